@@ -1,0 +1,55 @@
+#version 110
+// =====================================================================================
+// Bump mapping with Phong lighting in tangent space — fragment shader
+//
+// Thesis: Medić 2009, §4.1 (normal map, eq. 4.1.1–4.1.2), §4.2 (eq. 4.2.1.4–4.2.1.5),
+//         §4.3 (tangent space). Paper: Blinn 1978.
+//
+// Blinn's perturbed normal N' (eq. 4.2.1.4) is precomputed per texel: the normal map
+// holds the normal of the height field, eq. 4.1.1, packed into RGB by eq. 4.1.2. Phong's
+// model (eq. 4.2.1.5) then uses N' in place of the true normal:
+//
+//     I = k_a·i_a + k_d (L · N') i_d + k_s (R · V)^α i_s
+//
+// The geometry stays flat: there is no parallax. Look at the oblique and grazing views —
+// the bricks shade as if raised, but their outlines never move (Table 1: "no").
+// =====================================================================================
+
+uniform sampler2D color_map;   // material colour (the k_a and k_d of each texel)
+uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (§5.1)
+
+uniform vec4 ambient;     // i_a: ambient light colour (times k_a = the texel colour)
+uniform vec4 diffuse;     // i_d: diffuse light colour (times k_d = the texel colour)
+uniform vec4 specular;    // k_s·i_s: colour of the highlight
+uniform float shininess;  // α: Phong exponent; larger = smaller, sharper highlight
+
+varying vec2 tex_coord;
+varying vec3 light_ts;
+varying vec3 view_ts;
+
+void main()
+{
+    // ---- The perturbed normal N' -------------------------------------------------------
+    // Unpack eq. 4.1.2 (x = 2R − 1, ...) and renormalise (filtering shortens it).
+    vec3 n = normalize(texture2D(normal_map, tex_coord).rgb * 2.0 - 1.0);
+
+    // ---- The other Phong vectors, all in tangent space ---------------------------------
+    vec3 l = normalize(light_ts);  // L: toward the light
+    vec3 v = normalize(view_ts);   // V: toward the eye
+    vec3 r = reflect(-l, n);       // R: L mirrored about N'
+
+    // ---- Eq. 4.2.1.5 ---------------------------------------------------------------------
+    vec3 albedo = texture2D(color_map, tex_coord).rgb;
+    float n_dot_l = max(dot(n, l), 0.0);
+    float r_dot_v = max(dot(r, v), 0.0);
+
+    // A perturbed normal can face a light that is behind the real surface (l.z < 0);
+    // fade the direct light out as the light sets below the geometric horizon.
+    float horizon = clamp(4.0 * l.z, 0.0, 1.0);
+
+    vec3 color = ambient.rgb * albedo
+               + horizon * diffuse.rgb * albedo * n_dot_l
+               + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);
+
+    gl_FragColor = vec4(color, 1.0);
+}

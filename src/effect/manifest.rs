@@ -1,0 +1,260 @@
+//! `glsl/<id>/technique.toml`: one technique, no Rust needed to add one.
+//!
+//! ```toml
+//! name = "Bump mapping"
+//! section = "4.2–4.3"
+//! paper = "J. F. Blinn, Simulation of Wrinkled Surfaces, SIGGRAPH 1978"
+//! summary = "Per-fragment Phong with normals from a normal map, in tangent space."
+//! material = "bricks"            # default material (optional)
+//! model = "plane"                # default model (optional)
+//! # vertex = "bump.vert"         # default: <id>.vert and <id>.frag
+//!
+//! [states]                       # optional: depth_test, cull = none|back|front, clear_color
+//! cull = "back"
+//!
+//! [variables.world_view_projection]
+//! semantic = "WorldViewProjection"
+//!
+//! [variables.shininess]
+//! type = "float"                 # float int bool vec2 vec3 vec4 color
+//! default = 32.0
+//! min = 1.0
+//! max = 128.0
+//! doc = "α of eq. 4.2.1.5"
+//!
+//! [textures.normal_map]
+//! map = "normal"                 # color | height | normal (baked), or file = "x.png"
+//! depth_scale = 0.06             # bake parameter: a number or a variable's name
+//! filter = "trilinear"           # nearest | linear | trilinear
+//! wrap = "repeat"                # repeat | clamp | mirror
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::{
+    check_range, value::TYPE_NAMES, Editable, Effect, EffectError, Param, Pass, RenderStates, Semantic,
+    TextureBinding, TextureSource, ValueType, Variable, VariableKind,
+};
+use crate::gl::{Filter, SamplerState, ShaderSource, Wrap};
+
+pub const MANIFEST: &str = "technique.toml";
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    name: String,
+    section: String,
+    paper: String,
+    summary: String,
+    material: Option<String>,
+    model: Option<String>,
+    vertex: Option<String>,
+    fragment: Option<String>,
+    #[serde(default)]
+    states: RenderStates,
+    #[serde(default)]
+    defines: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    variables: toml::Table,
+    #[serde(default)]
+    textures: toml::Table,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VariableSpec {
+    #[serde(rename = "type")]
+    ty: Option<String>,
+    semantic: Option<String>,
+    default: Option<toml::Value>,
+    min: Option<toml::Value>,
+    max: Option<toml::Value>,
+    doc: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TextureSpec {
+    map: Option<String>,
+    file: Option<String>,
+    depth_scale: Option<toml::Value>,
+    #[serde(default)]
+    filter: Filter,
+    #[serde(default)]
+    wrap: Wrap,
+    #[serde(default = "one")]
+    anisotropy: f32,
+}
+
+fn one() -> f32 {
+    1.0
+}
+
+/// Loads the technique in folder `dir` (its name is the technique's id).
+pub fn load(dir: &Path) -> Result<Effect, EffectError> {
+    let path = dir.join(MANIFEST);
+    let id = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let text = std::fs::read_to_string(&path).map_err(|e| EffectError::manifest(&path, format!("cannot read: {e}")))?;
+    parse(&id, &path, &text)
+}
+
+/// Parses manifest `text` for technique `id`; `path` is used for messages and to find the
+/// shaders beside it.
+pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
+    let err = |m: String| EffectError::manifest(path, m);
+    let file: File = toml::from_str(text).map_err(|e| err(e.to_string().trim_end().to_owned()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+
+    let shader = |key: &str, given: &Option<String>, ext: &str| -> Result<ShaderSource, EffectError> {
+        let name = given.clone().unwrap_or_else(|| format!("{id}.{ext}"));
+        let shader_path = dir.join(&name);
+        ShaderSource::read(&shader_path)
+            .map_err(|e| err(format!("{key} = \"{name}\": cannot read {}: {e}", shader_path.display())))
+    };
+    let vertex = shader("vertex", &file.vertex, "vert")?;
+    let fragment = shader("fragment", &file.fragment, "frag")?;
+
+    let mut variables = Vec::new();
+    for (name, spec) in &file.variables {
+        variables.push(variable(name, spec).map_err(|m| err(format!("variables.{name}: {m}")))?);
+    }
+    let mut textures = Vec::new();
+    for (unit, (name, spec)) in file.textures.iter().enumerate() {
+        let binding = texture(name, unit as u32, spec, &variables, dir)
+            .map_err(|m| err(format!("textures.{name}: {m}")))?;
+        textures.push(binding);
+    }
+    let defines = file
+        .defines
+        .iter()
+        .map(|(k, v)| match v {
+            toml::Value::String(s) => Ok((k.clone(), s.clone())),
+            toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::Boolean(_) => Ok((k.clone(), v.to_string())),
+            _ => Err(err(format!("defines.{k}: expected a string or a number"))),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+
+    Ok(Effect {
+        id: id.to_owned(),
+        source: path.to_owned(),
+        name: file.name,
+        section: file.section,
+        paper: file.paper,
+        summary: file.summary,
+        material: file.material.unwrap_or_else(|| "bricks".into()),
+        model: file.model.unwrap_or_else(|| "plane".into()),
+        variables,
+        passes: vec![Pass { name: "main".into(), vertex, fragment, defines, states: file.states, textures }],
+    })
+}
+
+fn variable(name: &str, spec: &toml::Value) -> Result<Variable, String> {
+    let spec: VariableSpec = spec.clone().try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
+    let kind = match (&spec.ty, &spec.semantic) {
+        (Some(_), Some(_)) => return Err("give either `type` (artist-editable) or `semantic` (predefined), not both".into()),
+        (None, None) => return Err("needs a `type` (artist-editable) or a `semantic` (predefined)".into()),
+        (None, Some(semantic)) => {
+            if spec.default.is_some() || spec.min.is_some() || spec.max.is_some() {
+                return Err("a predefined variable takes no default, min or max".into());
+            }
+            VariableKind::Predefined(Semantic::parse(semantic).ok_or_else(|| {
+                format!("unknown semantic `{semantic}`; known: {}", Semantic::names().join(", "))
+            })?)
+        }
+        (Some(ty), None) => {
+            let ty = ValueType::parse(ty)
+                .ok_or_else(|| format!("unknown type `{ty}`; types are: {}", TYPE_NAMES.join(", ")))?;
+            let convert = |key: &str, v: &Option<toml::Value>| -> Result<Option<_>, String> {
+                v.as_ref().map(|v| ty.from_toml(v).map_err(|e| format!("{key}: {e}"))).transpose()
+            };
+            let default = convert("default", &spec.default)?.ok_or("an artist-editable variable needs a `default`")?;
+            let min = convert("min", &spec.min)?;
+            let max = convert("max", &spec.max)?;
+            if let (Some(lo), Some(hi)) = (&min, &max) {
+                check_range(lo, None, Some(hi)).map_err(|_| format!("min {lo} is above max {hi}"))?;
+            }
+            check_range(&default, min.as_ref(), max.as_ref()).map_err(|e| format!("default: {e}"))?;
+            VariableKind::Editable(Editable { ty, default, min, max, doc: spec.doc.unwrap_or_default() })
+        }
+    };
+    Ok(Variable { name: name.to_owned(), kind })
+}
+
+fn texture(name: &str, unit: u32, spec: &toml::Value, variables: &[Variable], dir: &Path) -> Result<TextureBinding, String> {
+    let spec: TextureSpec = spec.clone().try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
+    let depth_scale = match &spec.depth_scale {
+        None => None,
+        Some(toml::Value::Float(f)) => Some(Param::Value(*f as f32)),
+        Some(toml::Value::Integer(i)) => Some(Param::Value(*i as f32)),
+        Some(toml::Value::String(var)) => {
+            let ok = variables.iter().any(|v| {
+                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Float)
+            });
+            if !ok {
+                return Err(format!("depth_scale = \"{var}\" names no float variable of this technique"));
+            }
+            Some(Param::Variable(var.clone()))
+        }
+        Some(v) => return Err(format!("depth_scale: expected a number or a variable name, found {v}")),
+    };
+    let source = match (spec.map.as_deref(), &spec.file) {
+        (Some(_), Some(_)) => return Err("give either `map` or `file`, not both".into()),
+        (None, Some(file)) => TextureSource::File(dir.join(file)),
+        (Some("color"), None) => TextureSource::Color,
+        (Some("height"), None) => TextureSource::Height,
+        (Some("normal"), None) => TextureSource::NormalDepth { depth_scale: depth_scale.clone().unwrap_or(Param::Value(0.06)) },
+        (Some(other), None) => return Err(format!("unknown map `{other}`; maps are: color, height, normal")),
+        (None, None) => return Err("needs `map` (color, height, normal) or `file`".into()),
+    };
+    if depth_scale.is_some() && !matches!(source, TextureSource::NormalDepth { .. }) {
+        return Err("depth_scale applies to map = \"normal\" only".into());
+    }
+    Ok(TextureBinding {
+        uniform: name.to_owned(),
+        unit,
+        source,
+        sampler: SamplerState { filter: spec.filter, wrap: spec.wrap, anisotropy: spec.anisotropy },
+    })
+}
+
+/// The techniques under `glsl/`, in thesis order (by section number).
+pub fn catalog(glsl: &Path) -> Result<Vec<Effect>, EffectError> {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(glsl)
+        .map_err(|e| EffectError::manifest(glsl, format!("cannot list techniques: {e}")))?
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.join(MANIFEST).is_file())
+        .collect();
+    dirs.sort();
+    let mut effects = dirs.iter().map(|d| load(d)).collect::<Result<Vec<_>, _>>()?;
+    effects.sort_by(|a, b| section_key(&a.section).cmp(&section_key(&b.section)).then(a.id.cmp(&b.id)));
+    Ok(effects)
+}
+
+/// `"6.1.2"` → `[6, 1, 2]`, for sorting.
+fn section_key(section: &str) -> Vec<u32> {
+    section
+        .split(|c: char| !c.is_ascii_digit() && c != '.')
+        .next()
+        .unwrap_or("")
+        .split('.')
+        .filter_map(|p| p.parse().ok())
+        .collect()
+}
+
+/// Ids of the techniques under `glsl/`.
+pub fn ids(glsl: &Path) -> Vec<String> {
+    catalog(glsl).map(|c| c.into_iter().map(|e| e.id).collect()).unwrap_or_default()
+}
+
+/// The technique `id` under `glsl/`, or an error listing the known ones.
+pub fn find(glsl: &Path, id: &str) -> Result<Effect, EffectError> {
+    let dir = glsl.join(id);
+    if !id.is_empty() && !id.contains(['/', '\\', '.']) && dir.join(MANIFEST).is_file() {
+        return load(&dir);
+    }
+    Err(EffectError::Unknown { name: id.to_owned(), known: ids(glsl) })
+}

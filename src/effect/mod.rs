@@ -1,0 +1,273 @@
+//! The effect model, RenderMonkey's: passes in order, each a vertex + fragment shader, its
+//! render states and the textures it binds; variables that are either artist-editable or
+//! predefined by a semantic. `technique.toml` manifests (and, later, `.rfx` workspaces)
+//! load into it; the renderer draws it.
+
+pub mod manifest;
+pub mod semantic;
+pub mod value;
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+pub use semantic::Semantic;
+pub use value::{Value, ValueType};
+
+use crate::gl::program::ActiveVar;
+use crate::gl::{SamplerState, ShaderError, ShaderSource};
+
+/// An effect: one technique of the thesis, or an imported workspace.
+#[derive(Debug, Clone)]
+pub struct Effect {
+    /// The folder name under `glsl/`, e.g. `bump`.
+    pub id: String,
+    /// The file the effect came from (messages name it).
+    pub source: PathBuf,
+    pub name: String,
+    /// Thesis section, e.g. `4.2–4.3`.
+    pub section: String,
+    /// The paper the technique comes from.
+    pub paper: String,
+    pub summary: String,
+    /// Default material and model for the main job and the viewer.
+    pub material: String,
+    pub model: String,
+    pub variables: Vec<Variable>,
+    pub passes: Vec<Pass>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Variable {
+    /// The uniform it feeds, by exact name.
+    pub name: String,
+    pub kind: VariableKind,
+}
+
+#[derive(Debug, Clone)]
+pub enum VariableKind {
+    Editable(Editable),
+    Predefined(Semantic),
+}
+
+/// An artist-editable variable: what a slider in the viewer shows.
+#[derive(Debug, Clone)]
+pub struct Editable {
+    pub ty: ValueType,
+    pub default: Value,
+    pub min: Option<Value>,
+    pub max: Option<Value>,
+    pub doc: String,
+}
+
+#[derive(Debug, Clone)]
+pub struct Pass {
+    pub name: String,
+    pub vertex: ShaderSource,
+    pub fragment: ShaderSource,
+    pub defines: Vec<(String, String)>,
+    pub states: RenderStates,
+    pub textures: Vec<TextureBinding>,
+}
+
+/// Fixed-function state a pass sets before drawing.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RenderStates {
+    pub depth_test: bool,
+    pub cull: Cull,
+    /// Background colour the target is cleared to before the first pass.
+    pub clear_color: [f32; 4],
+}
+
+impl Default for RenderStates {
+    fn default() -> Self {
+        RenderStates { depth_test: true, cull: Cull::Back, clear_color: [0.10, 0.10, 0.12, 1.0] }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Cull {
+    None,
+    #[default]
+    Back,
+    Front,
+}
+
+/// A sampler uniform and what feeds it.
+#[derive(Debug, Clone)]
+pub struct TextureBinding {
+    pub uniform: String,
+    pub unit: u32,
+    pub source: TextureSource,
+    pub sampler: SamplerState,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum TextureSource {
+    /// The material's `color.png`.
+    Color,
+    /// The material's `height.png` (greyscale in RGB, height in alpha).
+    Height,
+    /// Baked from the material's height map: the normal map of eq. 4.1.1 packed by eq.
+    /// 4.1.2, depth `1 − h` in alpha (§5.1).
+    NormalDepth { depth_scale: Param },
+    /// An image file, relative to the effect's folder.
+    File(PathBuf),
+}
+
+/// A bake parameter: a literal, or the current value of a variable.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Param {
+    Value(f32),
+    Variable(String),
+}
+
+/// What can be wrong with an effect. Every message names the file it is about.
+#[derive(Debug, thiserror::Error)]
+pub enum EffectError {
+    #[error("{}: {message}", path.display())]
+    Manifest { path: PathBuf, message: String },
+    #[error("{0}")]
+    Shader(#[from] ShaderError),
+    #[error("unknown technique `{name}`; techniques are: {}", known.join(", "))]
+    Unknown { name: String, known: Vec<String> },
+}
+
+impl EffectError {
+    pub fn manifest(path: &Path, message: impl Into<String>) -> Self {
+        EffectError::Manifest { path: path.to_owned(), message: message.into() }
+    }
+}
+
+impl Effect {
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    pub fn editable(&self) -> impl Iterator<Item = (&str, &Editable)> {
+        self.variables.iter().filter_map(|v| match &v.kind {
+            VariableKind::Editable(e) => Some((v.name.as_str(), e)),
+            VariableKind::Predefined(_) => None,
+        })
+    }
+
+    /// Parses `name=value` for an editable variable, checking its range.
+    pub fn parse_assignment(&self, assignment: &str) -> Result<(String, Value), String> {
+        let (name, text) = assignment
+            .split_once('=')
+            .ok_or_else(|| format!("`{assignment}` is not name=value"))?;
+        let name = name.trim();
+        let Some((_, editable)) = self.editable().find(|(n, _)| *n == name) else {
+            let known: Vec<&str> = self.editable().map(|(n, _)| n).collect();
+            return Err(format!(
+                "technique `{}` has no variable `{name}`; its variables are: {}",
+                self.id,
+                known.join(", ")
+            ));
+        };
+        let value = editable.ty.parse_text(text).map_err(|e| format!("{name}: {e}"))?;
+        check_range(&value, editable.min.as_ref(), editable.max.as_ref()).map_err(|e| format!("{name}: {e}"))?;
+        Ok((name.to_owned(), value))
+    }
+
+    /// Checks a compiled pass against the manifest: every active uniform must be fed by a
+    /// variable or a texture of the right type, every attribute by a mesh stream.
+    pub fn check_interface(
+        &self,
+        pass: &Pass,
+        uniforms: &[ActiveVar],
+        attributes: &[ActiveVar],
+        streams: &[&str],
+    ) -> Result<(), EffectError> {
+        let shaders = format!("{} / {}", file_name(&pass.vertex.path), file_name(&pass.fragment.path));
+        for u in uniforms.iter().filter(|u| !u.name.starts_with("gl_")) {
+            if is_sampler(u.gl_type) {
+                if !pass.textures.iter().any(|t| t.uniform == u.name) {
+                    return Err(EffectError::manifest(
+                        &self.source,
+                        format!("sampler uniform `{}` of {shaders} has no [textures.{}] entry", u.name, u.name),
+                    ));
+                }
+                continue;
+            }
+            let Some(var) = self.variable(&u.name) else {
+                return Err(EffectError::manifest(
+                    &self.source,
+                    format!(
+                        "uniform `{}` of {shaders} is fed by no variable; add [variables.{}] \
+                         with a `type` or a `semantic`",
+                        u.name, u.name
+                    ),
+                ));
+            };
+            let (allowed, what) = match &var.kind {
+                VariableKind::Editable(e) => (e.ty.gl_types(), e.ty.name().to_owned()),
+                VariableKind::Predefined(s) => (s.gl_types(), format!("semantic {}", s.name())),
+            };
+            if !allowed.contains(&u.gl_type) {
+                return Err(EffectError::manifest(
+                    &self.source,
+                    format!(
+                        "variables.{}: the manifest says {what}, but {shaders} declares it as {}",
+                        u.name,
+                        gl_type_name(u.gl_type)
+                    ),
+                ));
+            }
+        }
+        for a in attributes.iter().filter(|a| !a.name.starts_with("gl_")) {
+            if !streams.contains(&a.name.as_str()) {
+                return Err(EffectError::manifest(
+                    &self.source,
+                    format!(
+                        "attribute `{}` of {shaders} is not a stream any mesh provides; streams are: {}",
+                        a.name,
+                        streams.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Checks min ≤ value ≤ max component-wise.
+pub fn check_range(value: &Value, min: Option<&Value>, max: Option<&Value>) -> Result<(), String> {
+    let v = value.components();
+    if let Some(min) = min {
+        if v.iter().zip(min.components()).any(|(a, b)| *a < b) {
+            return Err(format!("{value} is below the minimum {min}"));
+        }
+    }
+    if let Some(max) = max {
+        if v.iter().zip(max.components()).any(|(a, b)| *a > b) {
+            return Err(format!("{value} is above the maximum {max}"));
+        }
+    }
+    Ok(())
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+pub fn is_sampler(gl_type: u32) -> bool {
+    matches!(gl_type, glow::SAMPLER_2D | glow::SAMPLER_CUBE | glow::SAMPLER_3D | glow::SAMPLER_2D_SHADOW)
+}
+
+pub fn gl_type_name(gl_type: u32) -> &'static str {
+    match gl_type {
+        glow::FLOAT => "float",
+        glow::FLOAT_VEC2 => "vec2",
+        glow::FLOAT_VEC3 => "vec3",
+        glow::FLOAT_VEC4 => "vec4",
+        glow::INT => "int",
+        glow::BOOL => "bool",
+        glow::FLOAT_MAT3 => "mat3",
+        glow::FLOAT_MAT4 => "mat4",
+        glow::SAMPLER_2D => "sampler2D",
+        _ => "another type",
+    }
+}

@@ -1,0 +1,174 @@
+//! Values of artist-editable variables and the types a manifest may declare.
+
+use std::fmt;
+
+/// The declared type of an artist-editable variable (RenderMonkey's `float`, `int`,
+/// `bool`, `vec2`…`vec4`, and `color`, an RGBA `vec4` shown as a colour picker).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueType {
+    Float,
+    Int,
+    Bool,
+    Vec2,
+    Vec3,
+    Vec4,
+    Color,
+}
+
+pub const TYPE_NAMES: [&str; 7] = ["float", "int", "bool", "vec2", "vec3", "vec4", "color"];
+
+impl ValueType {
+    pub fn parse(name: &str) -> Option<ValueType> {
+        Some(match name {
+            "float" => ValueType::Float,
+            "int" => ValueType::Int,
+            "bool" => ValueType::Bool,
+            "vec2" => ValueType::Vec2,
+            "vec3" => ValueType::Vec3,
+            "vec4" => ValueType::Vec4,
+            "color" => ValueType::Color,
+            _ => return None,
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ValueType::Float => "float",
+            ValueType::Int => "int",
+            ValueType::Bool => "bool",
+            ValueType::Vec2 => "vec2",
+            ValueType::Vec3 => "vec3",
+            ValueType::Vec4 => "vec4",
+            ValueType::Color => "color",
+        }
+    }
+
+    /// Number of float components of a vector type.
+    fn components(self) -> Option<usize> {
+        match self {
+            ValueType::Vec2 => Some(2),
+            ValueType::Vec3 => Some(3),
+            ValueType::Vec4 | ValueType::Color => Some(4),
+            _ => None,
+        }
+    }
+
+    /// GLSL uniform types (GL enums) a variable of this type may feed.
+    pub fn gl_types(self) -> &'static [u32] {
+        match self {
+            ValueType::Float => &[glow::FLOAT],
+            ValueType::Int => &[glow::INT],
+            ValueType::Bool => &[glow::BOOL, glow::INT],
+            ValueType::Vec2 => &[glow::FLOAT_VEC2],
+            ValueType::Vec3 => &[glow::FLOAT_VEC3],
+            ValueType::Vec4 => &[glow::FLOAT_VEC4],
+            ValueType::Color => &[glow::FLOAT_VEC4, glow::FLOAT_VEC3],
+        }
+    }
+
+    /// Converts a TOML value; vectors are arrays of numbers, a colour may omit alpha.
+    pub fn from_toml(self, v: &toml::Value) -> Result<Value, String> {
+        let number = |v: &toml::Value| match v {
+            toml::Value::Float(f) => Some(*f as f32),
+            toml::Value::Integer(i) => Some(*i as f32),
+            _ => None,
+        };
+        match (self, v) {
+            (ValueType::Float, v) => number(v).map(Value::Float).ok_or_else(|| format!("expected a number, found {v}")),
+            (ValueType::Int, toml::Value::Integer(i)) => {
+                i32::try_from(*i).map(Value::Int).map_err(|_| format!("{i} does not fit an int"))
+            }
+            (ValueType::Bool, toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
+            (t, toml::Value::Array(items)) if t.components().is_some() => {
+                let floats: Option<Vec<f32>> = items.iter().map(number).collect();
+                let floats = floats.ok_or_else(|| format!("expected an array of numbers, found {v}"))?;
+                self.from_components(&floats)
+            }
+            (t, v) => Err(format!("expected a {} value, found {v}", t.name())),
+        }
+    }
+
+    fn from_components(self, c: &[f32]) -> Result<Value, String> {
+        let want = self.components().unwrap_or(1);
+        match (self, c.len()) {
+            (ValueType::Color, 3) => Ok(Value::Vector(vec![c[0], c[1], c[2], 1.0])),
+            (_, n) if n == want => Ok(Value::Vector(c.to_vec())),
+            (_, n) => Err(format!("a {} has {want} components, found {n}", self.name())),
+        }
+    }
+
+    /// Parses command-line text: `0.5`, `3`, `true`, `0.1,0.2,0.3`.
+    pub fn parse_text(self, text: &str) -> Result<Value, String> {
+        let text = text.trim();
+        let float = |s: &str| s.trim().parse::<f32>().map_err(|_| format!("`{s}` is not a number"));
+        match self {
+            ValueType::Float => float(text).map(Value::Float),
+            ValueType::Int => text.parse().map(Value::Int).map_err(|_| format!("`{text}` is not an int")),
+            ValueType::Bool => match text {
+                "true" | "1" | "on" => Ok(Value::Bool(true)),
+                "false" | "0" | "off" => Ok(Value::Bool(false)),
+                _ => Err(format!("`{text}` is not a bool (true/false)")),
+            },
+            _ => {
+                let floats = text.split(',').map(float).collect::<Result<Vec<_>, _>>()?;
+                self.from_components(&floats)
+            }
+        }
+    }
+}
+
+/// A variable's value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Float(f32),
+    Int(i32),
+    Bool(bool),
+    /// vec2, vec3, vec4 or colour components.
+    Vector(Vec<f32>),
+}
+
+impl Value {
+    /// The components as floats (bool: 0/1).
+    pub fn components(&self) -> Vec<f32> {
+        match self {
+            Value::Float(f) => vec![*f],
+            Value::Int(i) => vec![*i as f32],
+            Value::Bool(b) => vec![if *b { 1.0 } else { 0.0 }],
+            Value::Vector(v) => v.clone(),
+        }
+    }
+
+    pub fn as_f32(&self) -> f32 {
+        self.components()[0]
+    }
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Float(x) => write!(f, "{x}"),
+            Value::Int(i) => write!(f, "{i}"),
+            Value::Bool(b) => write!(f, "{b}"),
+            Value::Vector(v) => {
+                let parts: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+                write!(f, "({})", parts.join(", "))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_and_toml_agree() {
+        let t = ValueType::Vec3;
+        let a = t.parse_text("0.5, 1, 2").unwrap();
+        let b = t.from_toml(&toml::Value::Array(vec![0.5.into(), 1.into(), 2.0.into()])).unwrap();
+        assert_eq!(a, b);
+        assert!(ValueType::Vec3.parse_text("1,2").unwrap_err().contains("3 components"));
+        assert_eq!(ValueType::Color.parse_text("1,0,0").unwrap(), Value::Vector(vec![1.0, 0.0, 0.0, 1.0]));
+        assert!(ValueType::Int.from_toml(&toml::Value::Float(1.5)).is_err());
+    }
+}

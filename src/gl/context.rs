@@ -1,0 +1,188 @@
+//! Context creation. Headless rendering uses the EGL device platform
+//! (`EGL_EXT_platform_device`): no display server, works with Mesa llvmpipe, and prefers a
+//! hardware device when one exists. Windowed rendering goes through glutin-winit. Both hand
+//! out the same [`Gl`].
+
+use std::num::NonZeroU32;
+use std::rc::Rc;
+
+use glutin::api::egl;
+use glutin::config::{Config, ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
+use glutin::context::{
+    ContextApi, ContextAttributesBuilder, GlProfile, NotCurrentGlContext, PossiblyCurrentContext,
+    Version,
+};
+use glutin::display::{GetGlDisplay, GlDisplay};
+use glutin::surface::{GlSurface, Surface, SwapInterval, WindowSurface};
+use glow::HasContext;
+
+use super::{Gl, GlError};
+
+/// What the driver says about itself.
+#[derive(Debug, Clone)]
+pub struct GlInfo {
+    pub vendor: String,
+    pub renderer: String,
+    pub version: String,
+    pub glsl_version: String,
+}
+
+impl GlInfo {
+    fn query(gl: &glow::Context) -> Self {
+        // SAFETY: plain string queries on a current context.
+        unsafe {
+            GlInfo {
+                vendor: gl.get_parameter_string(glow::VENDOR),
+                renderer: gl.get_parameter_string(glow::RENDERER),
+                version: gl.get_parameter_string(glow::VERSION),
+                glsl_version: gl.get_parameter_string(glow::SHADING_LANGUAGE_VERSION),
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for GlInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({}, GLSL {})", self.renderer, self.version, self.glsl_version)
+    }
+}
+
+/// A surfaceless OpenGL context on an EGL device. Keep it alive while rendering.
+pub struct Headless {
+    pub gl: Gl,
+    pub info: GlInfo,
+    // Dropped after `gl`: the context, then the display.
+    _context: egl::context::PossiblyCurrentContext,
+    _display: egl::display::Display,
+}
+
+/// The attributes both paths ask for: a compatibility profile, OpenGL 2.1 or later, so
+/// GLSL 1.10/1.20 and the fixed-function built-ins (`gl_ModelViewMatrix`) are available.
+fn context_attributes(
+    window: Option<raw_window_handle::RawWindowHandle>,
+) -> glutin::context::ContextAttributes {
+    ContextAttributesBuilder::new()
+        .with_profile(GlProfile::Compatibility)
+        .with_context_api(ContextApi::OpenGl(Some(Version::new(2, 1))))
+        .build(window)
+}
+
+fn load_gl(display: &impl GlDisplay) -> glow::Context {
+    // SAFETY: the loader returns entry points of the context current on this thread.
+    unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) }
+}
+
+/// Creates a headless context on the first EGL device that works, hardware devices first.
+pub fn headless() -> Result<Headless, GlError> {
+    let devices: Vec<egl::device::Device> = egl::device::Device::query_devices()
+        .map_err(|e| GlError::Context(format!("no EGL devices ({e}); is Mesa's libegl installed?")))?
+        .collect();
+    let mut ordered: Vec<&egl::device::Device> = devices.iter().collect();
+    ordered.sort_by_key(|d| d.extensions().contains("EGL_MESA_device_software"));
+    let mut failures = Vec::new();
+    for device in ordered {
+        match headless_on(device) {
+            Ok(h) => return Ok(h),
+            Err(e) => failures.push(format!("{}: {e}", device.name().unwrap_or("EGL device"))),
+        }
+    }
+    if failures.is_empty() {
+        failures.push("no EGL device found".into());
+    }
+    Err(GlError::Context(failures.join("; ")))
+}
+
+fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
+    // SAFETY: the device comes from query_devices and outlives this call.
+    let display = unsafe { egl::display::Display::with_device(device, None) }.map_err(|e| e.to_string())?;
+    let template = ConfigTemplateBuilder::new()
+        .with_surface_type(ConfigSurfaceTypes::empty())
+        .build();
+    // SAFETY: the template is valid; configs are plain values.
+    let config = unsafe { display.find_configs(template) }
+        .map_err(|e| e.to_string())?
+        .next()
+        .ok_or("no surfaceless EGL config")?;
+    // SAFETY: config belongs to display.
+    let context = unsafe { display.create_context(&config, &context_attributes(None)) }
+        .map_err(|e| e.to_string())?
+        .make_current_surfaceless()
+        .map_err(|e| e.to_string())?;
+    let gl = load_gl(&display);
+    let info = GlInfo::query(&gl);
+    Ok(Headless { gl: Rc::new(gl), info, _context: context, _display: display })
+}
+
+/// A window with a current context on its surface.
+pub struct Windowed {
+    pub gl: Gl,
+    pub info: GlInfo,
+    pub surface: Surface<WindowSurface>,
+    pub context: PossiblyCurrentContext,
+    pub window: winit::window::Window,
+}
+
+impl Windowed {
+    /// Opens a window with a depth buffer and a current OpenGL context.
+    pub fn open(
+        event_loop: &winit::event_loop::ActiveEventLoop,
+        attributes: winit::window::WindowAttributes,
+    ) -> Result<Windowed, GlError> {
+        use glutin_winit::GlWindow;
+        use raw_window_handle::HasWindowHandle;
+        let template = ConfigTemplateBuilder::new().with_alpha_size(8).with_depth_size(24);
+        let (window, config) = glutin_winit::DisplayBuilder::new()
+            .with_window_attributes(Some(attributes))
+            .build(event_loop, template, pick_config)
+            .map_err(|e| GlError::Context(e.to_string()))?;
+        let window = window.ok_or_else(|| GlError::Context("no window was created".into()))?;
+        let raw = window
+            .window_handle()
+            .map_err(|e| GlError::Context(e.to_string()))?
+            .as_raw();
+        let display = config.display();
+        // SAFETY: config and window belong to display.
+        let context = unsafe { display.create_context(&config, &context_attributes(Some(raw))) }
+            .map_err(|e| GlError::Context(e.to_string()))?;
+        let surface_attributes = window
+            .build_surface_attributes(Default::default())
+            .map_err(|e| GlError::Context(e.to_string()))?;
+        // SAFETY: as above.
+        let surface = unsafe { display.create_window_surface(&config, &surface_attributes) }
+            .map_err(|e| GlError::Context(e.to_string()))?;
+        let context = context.make_current(&surface).map_err(|e| GlError::Context(e.to_string()))?;
+        // Vsync is a wish, not a requirement (Xvfb has none).
+        let _ = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN));
+        let gl = load_gl(&display);
+        let info = GlInfo::query(&gl);
+        Ok(Windowed { gl: Rc::new(gl), info, surface, context, window })
+    }
+
+    pub fn resize(&self, width: u32, height: u32) {
+        if let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) {
+            self.surface.resize(&self.context, w, h);
+        }
+    }
+
+    pub fn swap(&self) -> Result<(), GlError> {
+        self.surface.swap_buffers(&self.context).map_err(|e| GlError::Context(e.to_string()))
+    }
+}
+
+fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
+    configs
+        .reduce(|a, b| if b.num_samples() > a.num_samples() { b } else { a })
+        .expect("glutin offers at least one config")
+}
+
+/// Drains the GL error queue; used after uploads to turn driver errors into values.
+pub fn check_error(gl: &glow::Context, what: &str) -> Result<(), GlError> {
+    // SAFETY: glGetError has no preconditions.
+    let code = unsafe { gl.get_error() };
+    if code == glow::NO_ERROR {
+        Ok(())
+    } else {
+        while unsafe { gl.get_error() } != glow::NO_ERROR {}
+        Err(GlError::Resource(format!("{what}: GL error 0x{code:x}")))
+    }
+}

@@ -1,0 +1,128 @@
+//! Offscreen render targets: an RGBA8 or RGBA32F colour texture plus a depth buffer.
+
+use glow::HasContext;
+
+use super::{texture::flip_rows, Gl, GlError};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColorFormat {
+    Rgba8,
+    Rgba32F,
+}
+
+/// A framebuffer object. Deleted on drop.
+pub struct Framebuffer {
+    gl: Gl,
+    raw: glow::Framebuffer,
+    pub color: glow::Texture,
+    depth: glow::Renderbuffer,
+    pub width: u32,
+    pub height: u32,
+    pub format: ColorFormat,
+}
+
+impl Framebuffer {
+    pub fn new(gl: &Gl, width: u32, height: u32, format: ColorFormat) -> Result<Framebuffer, GlError> {
+        if width == 0 || height == 0 {
+            return Err(GlError::Resource(format!("framebuffer size {width}x{height}")));
+        }
+        let (internal, ty) = match format {
+            ColorFormat::Rgba8 => (glow::RGBA8, glow::UNSIGNED_BYTE),
+            ColorFormat::Rgba32F => (glow::RGBA32F, glow::FLOAT),
+        };
+        // SAFETY: objects created and attached here.
+        unsafe {
+            let color = gl.create_texture().map_err(GlError::Resource)?;
+            gl.bind_texture(glow::TEXTURE_2D, Some(color));
+            gl.tex_image_2d(
+                glow::TEXTURE_2D,
+                0,
+                internal as i32,
+                width as i32,
+                height as i32,
+                0,
+                glow::RGBA,
+                ty,
+                glow::PixelUnpackData::Slice(None),
+            );
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, glow::NEAREST as i32);
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, glow::NEAREST as i32);
+            let depth = gl.create_renderbuffer().map_err(GlError::Resource)?;
+            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
+            gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT24, width as i32, height as i32);
+            let raw = gl.create_framebuffer().map_err(GlError::Resource)?;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(raw));
+            gl.framebuffer_texture_2d(glow::FRAMEBUFFER, glow::COLOR_ATTACHMENT0, glow::TEXTURE_2D, Some(color), 0);
+            gl.framebuffer_renderbuffer(glow::FRAMEBUFFER, glow::DEPTH_ATTACHMENT, glow::RENDERBUFFER, Some(depth));
+            let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+            let fb = Framebuffer { gl: gl.clone(), raw, color, depth, width, height, format };
+            if status != glow::FRAMEBUFFER_COMPLETE {
+                return Err(GlError::Framebuffer(status));
+            }
+            Ok(fb)
+        }
+    }
+
+    /// Binds for drawing and sets the viewport to the whole target.
+    pub fn bind(&self) {
+        // SAFETY: our framebuffer.
+        unsafe {
+            self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.raw));
+            self.gl.viewport(0, 0, self.width as i32, self.height as i32);
+        }
+    }
+
+    /// RGBA8 pixels, top row first (as image files store them).
+    pub fn read_rgba8(&self) -> Vec<u8> {
+        let mut pixels = vec![0u8; self.width as usize * self.height as usize * 4];
+        // SAFETY: buffer sized for the whole target.
+        unsafe {
+            self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.raw));
+            self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
+            self.gl.read_pixels(
+                0,
+                0,
+                self.width as i32,
+                self.height as i32,
+                glow::RGBA,
+                glow::UNSIGNED_BYTE,
+                glow::PixelPackData::Slice(Some(&mut pixels)),
+            );
+        }
+        flip_rows(&pixels, self.width as usize * 4)
+    }
+
+    /// RGBA32F values, top row first.
+    pub fn read_rgba32f(&self) -> Vec<f32> {
+        let n = self.width as usize * self.height as usize * 4;
+        let mut bytes = vec![0u8; n * 4];
+        // SAFETY: buffer sized for the whole target.
+        unsafe {
+            self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.raw));
+            self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);
+            self.gl.read_pixels(
+                0,
+                0,
+                self.width as i32,
+                self.height as i32,
+                glow::RGBA,
+                glow::FLOAT,
+                glow::PixelPackData::Slice(Some(&mut bytes)),
+            );
+        }
+        let floats: Vec<f32> =
+            bytes.chunks_exact(4).map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]])).collect();
+        flip_rows(&floats, self.width as usize * 4)
+    }
+}
+
+impl Drop for Framebuffer {
+    fn drop(&mut self) {
+        // SAFETY: we own these objects.
+        unsafe {
+            self.gl.delete_framebuffer(self.raw);
+            self.gl.delete_texture(self.color);
+            self.gl.delete_renderbuffer(self.depth);
+        }
+    }
+}

@@ -1,0 +1,178 @@
+//! 2D textures with the sampler state a manifest asks for.
+
+use glow::HasContext;
+use serde::Deserialize;
+
+use super::{context::check_error, Gl, GlError};
+
+/// Minification/magnification filter. `Trilinear` builds mipmaps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Filter {
+    Nearest,
+    Linear,
+    #[default]
+    Trilinear,
+}
+
+/// Texture-coordinate wrap mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Wrap {
+    #[default]
+    Repeat,
+    Clamp,
+    Mirror,
+}
+
+/// How a sampler reads a texture.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SamplerState {
+    pub filter: Filter,
+    pub wrap: Wrap,
+    /// Maximum anisotropy (1 = off).
+    pub anisotropy: f32,
+}
+
+impl Default for SamplerState {
+    fn default() -> Self {
+        SamplerState { filter: Filter::Trilinear, wrap: Wrap::Repeat, anisotropy: 1.0 }
+    }
+}
+
+/// Texel layout of an upload.
+#[derive(Debug, Clone, Copy)]
+pub enum TexelData<'a> {
+    Rgba8(&'a [u8]),
+    Rgba32F(&'a [f32]),
+}
+
+/// A 2D texture. Deleted on drop.
+pub struct Texture {
+    gl: Gl,
+    pub raw: glow::Texture,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Texture {
+    /// Uploads `data`, given top row first as images store it; the rows are flipped so that
+    /// texture coordinate v = 0 is the image's bottom row (the OBJ/OpenGL convention).
+    pub fn new(
+        gl: &Gl,
+        width: u32,
+        height: u32,
+        data: TexelData<'_>,
+        sampler: SamplerState,
+    ) -> Result<Texture, GlError> {
+        let row_floats = width as usize * 4;
+        let expected = row_floats * height as usize;
+        let len = match data {
+            TexelData::Rgba8(d) => d.len(),
+            TexelData::Rgba32F(d) => d.len(),
+        };
+        if len != expected || width == 0 || height == 0 {
+            return Err(GlError::Resource(format!(
+                "texture {width}x{height} needs {expected} values, got {len}"
+            )));
+        }
+        // SAFETY: uploads sized exactly as checked above.
+        unsafe {
+            let raw = gl.create_texture().map_err(GlError::Resource)?;
+            gl.bind_texture(glow::TEXTURE_2D, Some(raw));
+            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
+            match data {
+                TexelData::Rgba8(d) => {
+                    let flipped = flip_rows(d, row_floats);
+                    gl.tex_image_2d(
+                        glow::TEXTURE_2D,
+                        0,
+                        glow::RGBA8 as i32,
+                        width as i32,
+                        height as i32,
+                        0,
+                        glow::RGBA,
+                        glow::UNSIGNED_BYTE,
+                        glow::PixelUnpackData::Slice(Some(&flipped)),
+                    );
+                }
+                TexelData::Rgba32F(d) => {
+                    let flipped = flip_rows(d, row_floats);
+                    let bytes: Vec<u8> = flipped.iter().flat_map(|f| f.to_ne_bytes()).collect();
+                    gl.tex_image_2d(
+                        glow::TEXTURE_2D,
+                        0,
+                        glow::RGBA32F as i32,
+                        width as i32,
+                        height as i32,
+                        0,
+                        glow::RGBA,
+                        glow::FLOAT,
+                        glow::PixelUnpackData::Slice(Some(&bytes)),
+                    );
+                }
+            }
+            let texture = Texture { gl: gl.clone(), raw, width, height };
+            texture.apply(sampler);
+            check_error(gl, "texture upload")?;
+            Ok(texture)
+        }
+    }
+
+    /// Sets filter, wrap and anisotropy; builds mipmaps for trilinear filtering.
+    pub fn apply(&self, sampler: SamplerState) {
+        let gl = &self.gl;
+        let (min, mag) = match sampler.filter {
+            Filter::Nearest => (glow::NEAREST, glow::NEAREST),
+            Filter::Linear => (glow::LINEAR, glow::LINEAR),
+            Filter::Trilinear => (glow::LINEAR_MIPMAP_LINEAR, glow::LINEAR),
+        };
+        let wrap = match sampler.wrap {
+            Wrap::Repeat => glow::REPEAT,
+            Wrap::Clamp => glow::CLAMP_TO_EDGE,
+            Wrap::Mirror => glow::MIRRORED_REPEAT,
+        };
+        // SAFETY: our texture, bound here.
+        unsafe {
+            gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
+            if sampler.filter == Filter::Trilinear {
+                gl.generate_mipmap(glow::TEXTURE_2D);
+            }
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, min as i32);
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, mag as i32);
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, wrap as i32);
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_T, wrap as i32);
+            if sampler.anisotropy > 1.0
+                && gl.supported_extensions().contains("GL_EXT_texture_filter_anisotropic")
+            {
+                gl.tex_parameter_f32(
+                    glow::TEXTURE_2D,
+                    glow::TEXTURE_MAX_ANISOTROPY_EXT,
+                    sampler.anisotropy,
+                );
+            }
+        }
+    }
+
+    /// Binds to texture unit `unit`.
+    pub fn bind(&self, unit: u32) {
+        // SAFETY: our texture.
+        unsafe {
+            self.gl.active_texture(glow::TEXTURE0 + unit);
+            self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
+        }
+    }
+}
+
+impl Drop for Texture {
+    fn drop(&mut self) {
+        // SAFETY: we own the texture.
+        unsafe { self.gl.delete_texture(self.raw) }
+    }
+}
+
+/// Reverses the order of rows of `row_len` values.
+pub fn flip_rows<T: Copy>(data: &[T], row_len: usize) -> Vec<T> {
+    data.chunks_exact(row_len).rev().flatten().copied().collect()
+}

@@ -1,0 +1,96 @@
+//! Camera, light and the named view presets.
+
+use glam::{Mat4, Quat, Vec3};
+
+/// The named views: the angle between the line of sight and the plane's normal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum View {
+    /// 0°: looking straight at the surface.
+    Front,
+    /// 45°.
+    Oblique,
+    /// 80°: where parallax techniques break down.
+    Grazing,
+}
+
+impl View {
+    pub const ALL: [View; 3] = [View::Front, View::Oblique, View::Grazing];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Front => "front",
+            View::Oblique => "oblique",
+            View::Grazing => "grazing",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<View> {
+        View::ALL.into_iter().find(|v| v.name() == name)
+    }
+
+    pub fn pitch(self) -> f32 {
+        match self {
+            View::Front => 0.0,
+            View::Oblique => 45.0,
+            View::Grazing => 80.0,
+        }
+    }
+
+    pub fn camera(self) -> Camera {
+        Camera { pitch: self.pitch(), ..Camera::default() }
+    }
+}
+
+/// An orbit camera around `target`. At yaw = pitch = 0 it sits on +Z looking down −Z
+/// (straight at the built-in plane); `pitch` tilts it up over the surface toward +Y,
+/// `yaw` turns it about the Y axis. Angles in degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub yaw: f32,
+    pub pitch: f32,
+    pub distance: f32,
+    pub fov_y: f32,
+    pub target: Vec3,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera { yaw: 0.0, pitch: 0.0, distance: 3.2, fov_y: 40.0, target: Vec3::ZERO }
+    }
+}
+
+impl Camera {
+    fn rotation(&self) -> Quat {
+        Quat::from_rotation_y(self.yaw.to_radians()) * Quat::from_rotation_x(-self.pitch.to_radians())
+    }
+
+    pub fn eye(&self) -> Vec3 {
+        self.target + self.rotation() * Vec3::Z * self.distance
+    }
+
+    pub fn view(&self) -> Mat4 {
+        Mat4::look_at_rh(self.eye(), self.target, self.rotation() * Vec3::Y)
+    }
+
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        Mat4::perspective_rh_gl(self.fov_y.to_radians(), aspect, 0.05, 100.0)
+    }
+}
+
+/// Where the light is unless told otherwise: above-left, in front of the surface.
+pub const DEFAULT_LIGHT: Vec3 = Vec3::new(-2.0, 2.5, 3.0);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_look_at_the_plane_at_their_angle() {
+        for view in View::ALL {
+            let eye = view.camera().eye().normalize();
+            let angle = eye.dot(Vec3::Z).clamp(-1.0, 1.0).acos().to_degrees();
+            assert!((angle - view.pitch()).abs() < 1e-3, "{view:?}: {angle}");
+            assert!(eye.y >= 0.0, "the camera rises above the surface");
+        }
+    }
+}

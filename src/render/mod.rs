@@ -1,0 +1,297 @@
+//! Draws an [`Effect`] on a mesh with a camera and a light into a target.
+//!
+//! The renderer resolves each pass's textures (material maps, baked maps, files), fills
+//! predefined variables from the scene, artist-editable ones from their defaults or the
+//! caller's overrides, binds uniforms by exact name and attributes by stream name.
+
+pub mod camera;
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::rc::Rc;
+
+use glam::{Mat4, Vec3, Vec4};
+use glow::HasContext;
+use image::RgbaImage;
+
+pub use camera::{Camera, View, DEFAULT_LIGHT};
+
+use crate::assets::{bake, image_io, AssetError, Material, Mesh};
+use crate::effect::{Cull, Effect, EffectError, Param, Semantic, TextureSource, Value, VariableKind};
+use crate::gl::texture::TexelData;
+use crate::gl::{ColorFormat, Framebuffer, Gl, GlError, GpuMesh, Program, Texture};
+
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error(transparent)]
+    Effect(#[from] EffectError),
+    #[error(transparent)]
+    Asset(#[from] AssetError),
+    #[error(transparent)]
+    Gl(#[from] GlError),
+}
+
+/// Everything about a frame that is not the effect: camera, light, time, model transform.
+#[derive(Debug, Clone, Copy)]
+pub struct Scene {
+    pub camera: Camera,
+    /// World-space light position (semantic `LightPosition`).
+    pub light: Vec3,
+    /// Seconds (semantic `Time0_X`).
+    pub time: f32,
+    pub world: Mat4,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene { camera: Camera::default(), light: DEFAULT_LIGHT, time: 0.0, world: Mat4::IDENTITY }
+    }
+}
+
+/// Overrides of artist-editable variables, by name.
+pub type Values = HashMap<String, Value>;
+
+#[derive(Hash, PartialEq, Eq, Clone)]
+enum TextureKey {
+    Color(PathBuf),
+    Height(PathBuf),
+    NormalDepth(PathBuf, u32),
+    File(PathBuf),
+}
+
+/// A pass made ready to draw: its program and its textures by unit.
+struct ReadyPass {
+    program: Program,
+    textures: Vec<(String, u32, Rc<Texture>)>,
+}
+
+/// An effect compiled and checked against a mesh, with its textures uploaded.
+pub struct Prepared {
+    passes: Vec<ReadyPass>,
+    mesh: GpuMesh,
+}
+
+/// Owns the GL handle and caches textures (material maps and bakes) between frames.
+pub struct Renderer {
+    gl: Gl,
+    textures: HashMap<TextureKey, Rc<Texture>>,
+}
+
+impl Renderer {
+    pub fn new(gl: Gl) -> Renderer {
+        Renderer { gl, textures: HashMap::new() }
+    }
+
+    pub fn gl(&self) -> &Gl {
+        &self.gl
+    }
+
+    /// Compiles every pass, checks its interface against the manifest and the mesh, and
+    /// uploads the textures it binds (baking them first where the manifest says so).
+    pub fn prepare(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        mesh: &Mesh,
+        values: &Values,
+    ) -> Result<Prepared, RenderError> {
+        let gpu_mesh = GpuMesh::new(&self.gl, &mesh.streams(), &mesh.indices)?;
+        let streams = gpu_mesh.stream_names();
+        let mut passes = Vec::new();
+        for pass in &effect.passes {
+            let program = Program::build(&self.gl, &pass.vertex, &pass.fragment, &pass.defines)
+                .map_err(EffectError::from)?;
+            effect.check_interface(pass, &program.uniforms, &program.attributes, &streams)?;
+            let mut textures = Vec::new();
+            for binding in &pass.textures {
+                let texture = self.texture(effect, values, material, &binding.source, binding.sampler)?;
+                textures.push((binding.uniform.clone(), binding.unit, texture));
+            }
+            passes.push(ReadyPass { program, textures });
+        }
+        Ok(Prepared { passes, mesh: gpu_mesh })
+    }
+
+    fn texture(
+        &mut self,
+        effect: &Effect,
+        values: &Values,
+        material: &Material,
+        source: &TextureSource,
+        sampler: crate::gl::SamplerState,
+    ) -> Result<Rc<Texture>, RenderError> {
+        let dir = material.dir.clone();
+        let key = match source {
+            TextureSource::Color => TextureKey::Color(dir),
+            TextureSource::Height => TextureKey::Height(dir),
+            TextureSource::NormalDepth { depth_scale } => {
+                TextureKey::NormalDepth(dir, param(effect, values, depth_scale).to_bits())
+            }
+            TextureSource::File(path) => TextureKey::File(path.clone()),
+        };
+        if let Some(t) = self.textures.get(&key) {
+            t.apply(sampler);
+            return Ok(t.clone());
+        }
+        let image: RgbaImage = match &key {
+            TextureKey::Color(_) => material.color.clone(),
+            TextureKey::Height(_) => {
+                let h = &material.height;
+                RgbaImage::from_fn(h.width, h.height, |x, y| {
+                    let v = (h.data[(y * h.width + x) as usize] * 255.0).round() as u8;
+                    image::Rgba([v, v, v, v])
+                })
+            }
+            TextureKey::NormalDepth(_, bits) => bake::normal_depth_map(&material.height, f32::from_bits(*bits)),
+            TextureKey::File(path) => image_io::load_rgba(path)?,
+        };
+        let texture = Rc::new(Texture::new(
+            &self.gl,
+            image.width(),
+            image.height(),
+            TexelData::Rgba8(image.as_raw()),
+            sampler,
+        )?);
+        self.textures.insert(key, texture.clone());
+        Ok(texture)
+    }
+
+    /// Draws `prepared` into the bound target of `width` × `height`.
+    pub fn draw(&self, effect: &Effect, prepared: &Prepared, scene: &Scene, values: &Values, width: u32, height: u32) {
+        let gl = &self.gl;
+        let frame = Frame::new(scene, width, height);
+        // SAFETY: state changes and draws on objects owned by `prepared`.
+        unsafe {
+            let clear = effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
+            gl.clear_color(clear[0], clear[1], clear[2], clear[3]);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            for (pass, ready) in effect.passes.iter().zip(&prepared.passes) {
+                if pass.states.depth_test {
+                    gl.enable(glow::DEPTH_TEST);
+                } else {
+                    gl.disable(glow::DEPTH_TEST);
+                }
+                match pass.states.cull {
+                    Cull::None => gl.disable(glow::CULL_FACE),
+                    Cull::Back | Cull::Front => {
+                        gl.enable(glow::CULL_FACE);
+                        gl.cull_face(if pass.states.cull == Cull::Back { glow::BACK } else { glow::FRONT });
+                    }
+                }
+                ready.program.bind();
+                for (uniform, unit, texture) in &ready.textures {
+                    texture.bind(*unit);
+                    if let Some(loc) = ready.program.uniform_location(uniform) {
+                        gl.uniform_1_i32(Some(&loc), *unit as i32);
+                    }
+                }
+                for u in &ready.program.uniforms {
+                    let Some(var) = effect.variable(&u.name) else { continue };
+                    let Some(loc) = ready.program.uniform_location(&u.name) else { continue };
+                    let data: Vec<f32> = match &var.kind {
+                        VariableKind::Editable(e) => values.get(&u.name).unwrap_or(&e.default).components(),
+                        VariableKind::Predefined(s) => frame.semantic(*s),
+                    };
+                    set_uniform(gl, &loc, u.gl_type, &data);
+                }
+                // The interface was checked in `prepare`, so every attribute has a stream.
+                let _ = prepared.mesh.draw(&ready.program);
+            }
+            gl.use_program(None);
+        }
+    }
+
+    /// Renders one frame offscreen and reads it back (top row first).
+    pub fn render_image(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        mesh: &Mesh,
+        scene: &Scene,
+        values: &Values,
+        width: u32,
+        height: u32,
+    ) -> Result<RgbaImage, RenderError> {
+        let prepared = self.prepare(effect, material, mesh, values)?;
+        let target = Framebuffer::new(&self.gl, width, height, ColorFormat::Rgba8)?;
+        target.bind();
+        self.draw(effect, &prepared, scene, values, width, height);
+        let pixels = target.read_rgba8();
+        // SAFETY: unbinding.
+        unsafe { self.gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+        Ok(RgbaImage::from_raw(width, height, pixels).expect("size matches"))
+    }
+}
+
+fn param(effect: &Effect, values: &Values, p: &Param) -> f32 {
+    match p {
+        Param::Value(v) => *v,
+        Param::Variable(name) => values
+            .get(name)
+            .or_else(|| effect.editable().find(|(n, _)| n == name).map(|(_, e)| &e.default))
+            .map(Value::as_f32)
+            .unwrap_or(0.0),
+    }
+}
+
+/// The matrices and vectors of one frame, from which predefined variables are read.
+struct Frame {
+    world: Mat4,
+    view: Mat4,
+    projection: Mat4,
+    eye: Vec3,
+    target: Vec3,
+    light: Vec3,
+    time: f32,
+    viewport: [f32; 2],
+}
+
+impl Frame {
+    fn new(scene: &Scene, width: u32, height: u32) -> Frame {
+        Frame {
+            world: scene.world,
+            view: scene.camera.view(),
+            projection: scene.camera.projection(width as f32 / height.max(1) as f32),
+            eye: scene.camera.eye(),
+            target: scene.camera.target,
+            light: scene.light,
+            time: scene.time,
+            viewport: [width as f32, height as f32],
+        }
+    }
+
+    fn semantic(&self, s: Semantic) -> Vec<f32> {
+        let m = |m: Mat4| m.to_cols_array().to_vec();
+        match s {
+            Semantic::World => m(self.world),
+            Semantic::WorldInverse => m(self.world.inverse()),
+            Semantic::WorldTranspose => m(self.world.transpose()),
+            Semantic::WorldInverseTranspose => m(self.world.inverse().transpose()),
+            Semantic::View => m(self.view),
+            Semantic::ViewInverse => m(self.view.inverse()),
+            Semantic::Projection => m(self.projection),
+            Semantic::ViewProjection => m(self.projection * self.view),
+            Semantic::WorldView => m(self.view * self.world),
+            Semantic::WorldViewProjection => m(self.projection * self.view * self.world),
+            Semantic::ViewPosition => self.eye.extend(1.0).to_array().to_vec(),
+            Semantic::ViewDirection => (self.target - self.eye).normalize().extend(0.0).to_array().to_vec(),
+            Semantic::ViewportDimensions => self.viewport.to_vec(),
+            Semantic::Time0X => vec![self.time],
+            Semantic::LightPosition => Vec4::from((self.light, 1.0)).to_array().to_vec(),
+        }
+    }
+}
+
+/// Sets a uniform of GL type `gl_type` from float components (truncated to its size).
+unsafe fn set_uniform(gl: &glow::Context, loc: &glow::UniformLocation, gl_type: u32, d: &[f32]) {
+    let at = |i: usize| d.get(i).copied().unwrap_or(0.0);
+    match gl_type {
+        glow::FLOAT => gl.uniform_1_f32(Some(loc), at(0)),
+        glow::FLOAT_VEC2 => gl.uniform_2_f32(Some(loc), at(0), at(1)),
+        glow::FLOAT_VEC3 => gl.uniform_3_f32(Some(loc), at(0), at(1), at(2)),
+        glow::FLOAT_VEC4 => gl.uniform_4_f32(Some(loc), at(0), at(1), at(2), at(3)),
+        glow::INT | glow::BOOL => gl.uniform_1_i32(Some(loc), at(0) as i32),
+        glow::FLOAT_MAT4 if d.len() == 16 => gl.uniform_matrix_4_f32_slice(Some(loc), false, d),
+        _ => {}
+    }
+}
