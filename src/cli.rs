@@ -13,7 +13,11 @@ use crate::offscreen::{self, glsl_dir, Shot};
 use crate::render::{Camera, Renderer, Scene, Values, View, DEFAULT_LIGHT};
 
 #[derive(Parser)]
-#[command(name = "relieflab", version, about = "Relief texture mapping techniques (Medić 2009) as GLSL 1.x shaders")]
+#[command(
+    name = "relieflab",
+    version,
+    about = "Relief texture mapping techniques (Medić 2009) as GLSL 1.x shaders"
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -66,8 +70,8 @@ struct RenderArgs {
     /// Camera distance from the target.
     #[arg(long)]
     distance: Option<f32>,
-    /// Light position x,y,z in world space.
-    #[arg(long, allow_negative_numbers = true)]
+    /// Light position x,y,z in world space, e.g. --light -3,1,2 (left) or 3,1,2 (right).
+    #[arg(long, allow_hyphen_values = true)]
     light: Option<String>,
     /// Set a variable: --set name=value (repeatable); vectors as 0.1,0.2,0.3.
     #[arg(long = "set", value_name = "NAME=VALUE")]
@@ -98,7 +102,13 @@ fn sheet(out: &std::path::Path, size: u32) -> Result<()> {
     for path in &written {
         println!("wrote {}", path.display());
     }
-    println!("contact sheet: {}", written.last().map(|p| p.display().to_string()).unwrap_or_default());
+    println!(
+        "contact sheet: {}",
+        written
+            .last()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default()
+    );
     Ok(())
 }
 
@@ -107,7 +117,10 @@ fn list() -> Result<()> {
         println!("{:<10} §{:<8} {}", effect.id, effect.section, effect.name);
         println!("           {}", effect.summary);
         println!("           paper: {}", effect.paper);
-        println!("           default material {}, model {}", effect.material, effect.model);
+        println!(
+            "           default material {}, model {}",
+            effect.material, effect.model
+        );
         for v in &effect.variables {
             match &v.kind {
                 VariableKind::Editable(e) => {
@@ -117,9 +130,17 @@ fn list() -> Result<()> {
                         (None, Some(hi)) => format!(" ≤ {hi}"),
                         (None, None) => String::new(),
                     };
-                    println!("    {:<22} {:<6} = {}{range}  {}", v.name, e.ty.name(), e.default, e.doc);
+                    println!(
+                        "    {:<22} {:<6} = {}{range}  {}",
+                        v.name,
+                        e.ty.name(),
+                        e.default,
+                        e.doc
+                    );
                 }
-                VariableKind::Predefined(s) => println!("    {:<22} {:<6}   (predefined: {})", v.name, "", s.name()),
+                VariableKind::Predefined(s) => {
+                    println!("    {:<22} {:<6}   (predefined: {})", v.name, "", s.name())
+                }
             }
         }
         println!();
@@ -145,14 +166,19 @@ fn parse_vec3(text: &str) -> Result<Vec3> {
 fn render(args: RenderArgs) -> Result<()> {
     let effect = manifest::find(&glsl_dir(), &args.technique)?;
     let Some(view) = View::parse(&args.view) else {
-        bail!("unknown view `{}`; views are: front, oblique, grazing", args.view);
+        bail!(
+            "unknown view `{}`; views are: front, oblique, grazing",
+            args.view
+        );
     };
     if !(16..=8192).contains(&args.size) {
         bail!("--size must be between 16 and 8192, got {}", args.size);
     }
     let mut values = Values::new();
     for assignment in &args.set {
-        let (name, value) = effect.parse_assignment(assignment).map_err(anyhow::Error::msg)?;
+        let (name, value) = effect
+            .parse_assignment(assignment)
+            .map_err(anyhow::Error::msg)?;
         values.insert(name, value);
     }
     let mut camera: Camera = view.camera();
@@ -168,18 +194,43 @@ fn render(args: RenderArgs) -> Result<()> {
         }
         camera.distance = distance;
     }
-    let light = args.light.as_deref().map(parse_vec3).transpose()?.unwrap_or(DEFAULT_LIGHT);
+    let light = args
+        .light
+        .as_deref()
+        .map(parse_vec3)
+        .transpose()?
+        .unwrap_or(DEFAULT_LIGHT);
     let material = Material::resolve(args.material.as_deref().unwrap_or(&effect.material))?;
     let model = assets::resolve_model(args.model.as_deref().unwrap_or(&effect.model))?;
 
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
-    let scene = Scene { camera, light, ..Scene::default() };
-    let shot = Shot { effect: &effect, material: &material, model: &model, scene, values, size: args.size };
+    let scene = Scene {
+        camera,
+        light,
+        ..Scene::default()
+    };
+    let shot = Shot {
+        effect: &effect,
+        material: &material,
+        model: &model,
+        scene,
+        values,
+        size: args.size,
+    };
     let image = offscreen::render(&mut renderer, &shot)?;
     assets::image_io::ensure_parent(&args.output)?;
-    image.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
-    println!("wrote {} ({} on {} / {}, {})", args.output.display(), effect.id, material.name, model.name, context.info);
+    image
+        .save(&args.output)
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    println!(
+        "wrote {} ({} on {} / {}, {})",
+        args.output.display(),
+        effect.id,
+        material.name,
+        model.name,
+        context.info
+    );
     Ok(())
 }
 
@@ -188,10 +239,16 @@ fn media(check: bool, dir: Option<PathBuf>) -> Result<()> {
     if check {
         let problems = procedural::check_media(&dir);
         if problems.is_empty() {
-            println!("{}: every material and model matches its generator", dir.display());
+            println!(
+                "{}: every material and model matches its generator",
+                dir.display()
+            );
             return Ok(());
         }
-        bail!("media differs from its generators:\n  {}", problems.join("\n  "));
+        bail!(
+            "media differs from its generators:\n  {}",
+            problems.join("\n  ")
+        );
     }
     for path in procedural::write_media(&dir)? {
         println!("wrote {}", path.display());

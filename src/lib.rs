@@ -5,9 +5,10 @@
 //! Layers, each calling only downward: [`gl`] → [`effect`] → [`assets`] → [`render`] →
 //! the programs ([`offscreen`], [`cli`]).
 
-pub mod gl;
 pub mod assets;
-pub mod effect;
-pub mod render;
-pub mod offscreen;
 pub mod cli;
+pub mod effect;
+pub mod gl;
+pub mod golden;
+pub mod offscreen;
+pub mod render;

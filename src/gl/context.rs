@@ -6,6 +6,7 @@
 use std::num::NonZeroU32;
 use std::rc::Rc;
 
+use glow::HasContext;
 use glutin::api::egl;
 use glutin::config::{Config, ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
@@ -14,7 +15,6 @@ use glutin::context::{
 };
 use glutin::display::{GetGlDisplay, GlDisplay};
 use glutin::surface::{GlSurface, Surface, SwapInterval, WindowSurface};
-use glow::HasContext;
 
 use super::{Gl, GlError};
 
@@ -43,7 +43,11 @@ impl GlInfo {
 
 impl std::fmt::Display for GlInfo {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({}, GLSL {})", self.renderer, self.version, self.glsl_version)
+        write!(
+            f,
+            "{} ({}, GLSL {})",
+            self.renderer, self.version, self.glsl_version
+        )
     }
 }
 
@@ -75,7 +79,9 @@ fn load_gl(display: &impl GlDisplay) -> glow::Context {
 /// Creates a headless context on the first EGL device that works, hardware devices first.
 pub fn headless() -> Result<Headless, GlError> {
     let devices: Vec<egl::device::Device> = egl::device::Device::query_devices()
-        .map_err(|e| GlError::Context(format!("no EGL devices ({e}); is Mesa's libegl installed?")))?
+        .map_err(|e| {
+            GlError::Context(format!("no EGL devices ({e}); is Mesa's libegl installed?"))
+        })?
         .collect();
     let mut ordered: Vec<&egl::device::Device> = devices.iter().collect();
     ordered.sort_by_key(|d| d.extensions().contains("EGL_MESA_device_software"));
@@ -94,7 +100,8 @@ pub fn headless() -> Result<Headless, GlError> {
 
 fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
     // SAFETY: the device comes from query_devices and outlives this call.
-    let display = unsafe { egl::display::Display::with_device(device, None) }.map_err(|e| e.to_string())?;
+    let display =
+        unsafe { egl::display::Display::with_device(device, None) }.map_err(|e| e.to_string())?;
     let template = ConfigTemplateBuilder::new()
         .with_surface_type(ConfigSurfaceTypes::empty())
         .build();
@@ -110,7 +117,12 @@ fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
         .map_err(|e| e.to_string())?;
     let gl = load_gl(&display);
     let info = GlInfo::query(&gl);
-    Ok(Headless { gl: Rc::new(gl), info, _context: context, _display: display })
+    Ok(Headless {
+        gl: Rc::new(gl),
+        info,
+        _context: context,
+        _display: display,
+    })
 }
 
 /// A window with a current context on its surface.
@@ -130,7 +142,9 @@ impl Windowed {
     ) -> Result<Windowed, GlError> {
         use glutin_winit::GlWindow;
         use raw_window_handle::HasWindowHandle;
-        let template = ConfigTemplateBuilder::new().with_alpha_size(8).with_depth_size(24);
+        let template = ConfigTemplateBuilder::new()
+            .with_alpha_size(8)
+            .with_depth_size(24);
         let (window, config) = glutin_winit::DisplayBuilder::new()
             .with_window_attributes(Some(attributes))
             .build(event_loop, template, pick_config)
@@ -150,12 +164,20 @@ impl Windowed {
         // SAFETY: as above.
         let surface = unsafe { display.create_window_surface(&config, &surface_attributes) }
             .map_err(|e| GlError::Context(e.to_string()))?;
-        let context = context.make_current(&surface).map_err(|e| GlError::Context(e.to_string()))?;
+        let context = context
+            .make_current(&surface)
+            .map_err(|e| GlError::Context(e.to_string()))?;
         // Vsync is a wish, not a requirement (Xvfb has none).
         let _ = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN));
         let gl = load_gl(&display);
         let info = GlInfo::query(&gl);
-        Ok(Windowed { gl: Rc::new(gl), info, surface, context, window })
+        Ok(Windowed {
+            gl: Rc::new(gl),
+            info,
+            surface,
+            context,
+            window,
+        })
     }
 
     pub fn resize(&self, width: u32, height: u32) {
@@ -165,13 +187,21 @@ impl Windowed {
     }
 
     pub fn swap(&self) -> Result<(), GlError> {
-        self.surface.swap_buffers(&self.context).map_err(|e| GlError::Context(e.to_string()))
+        self.surface
+            .swap_buffers(&self.context)
+            .map_err(|e| GlError::Context(e.to_string()))
     }
 }
 
 fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
     configs
-        .reduce(|a, b| if b.num_samples() > a.num_samples() { b } else { a })
+        .reduce(|a, b| {
+            if b.num_samples() > a.num_samples() {
+                b
+            } else {
+                a
+            }
+        })
         .expect("glutin offers at least one config")
 }
 

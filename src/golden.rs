@@ -1,0 +1,118 @@
+//! Image comparison for regression tests: NVIDIA FLIP (`nv-flip`), the perceptual
+//! difference the golden tests use, plus the bookkeeping of golden files
+//! (`UPDATE_GOLDEN=1` rewrites them; a mismatch writes `*.actual.png` and `*.diff.png`).
+
+use std::path::{Path, PathBuf};
+
+use image::{RgbImage, RgbaImage};
+
+/// FLIP statistics of a test image against a reference (0 = identical, 1 = maximal).
+#[derive(Debug, Clone, Copy)]
+pub struct FlipStats {
+    pub mean: f32,
+    /// The 99th percentile of the per-pixel error.
+    pub p99: f32,
+    pub max: f32,
+}
+
+/// How far a test image may be from its golden reference.
+#[derive(Debug, Clone, Copy)]
+pub struct Tolerance {
+    pub mean: f32,
+    pub p99: f32,
+}
+
+fn rgb(img: &RgbaImage) -> Vec<u8> {
+    img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+/// FLIP of `test` against `reference` (same size) and the error map in the magma palette.
+pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
+    let (w, h) = reference.dimensions();
+    let a = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference));
+    let b = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test));
+    let error = nv_flip::flip(a, b, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let mut pool = nv_flip::FlipPool::from_image(&error);
+    let stats = FlipStats {
+        mean: pool.mean(),
+        p99: pool.get_percentile(0.99, false),
+        max: pool.max_value(),
+    };
+    let map = error.apply_color_lut(&nv_flip::magma_lut());
+    let diff = RgbImage::from_raw(w, h, map.to_vec()).expect("size matches");
+    (stats, diff)
+}
+
+/// Compares `actual` with the golden PNG at `path`. With `UPDATE_GOLDEN=1` in the
+/// environment, (re)writes the golden instead. On a mismatch writes `<stem>.actual.png` and
+/// `<stem>.diff.png` beside it and returns a message with the statistics.
+pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<FlipStats, String> {
+    if std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v == "1") {
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        actual
+            .save(path)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        return Ok(FlipStats {
+            mean: 0.0,
+            p99: 0.0,
+            max: 0.0,
+        });
+    }
+    let reference = image::open(path)
+        .map_err(|e| {
+            format!(
+                "{}: cannot read golden image ({e}); run with UPDATE_GOLDEN=1 to create it",
+                path.display()
+            )
+        })?
+        .to_rgba8();
+    let sibling = |suffix: &str| -> PathBuf {
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        path.with_file_name(format!("{stem}.{suffix}.png"))
+    };
+    if reference.dimensions() != actual.dimensions() {
+        let _ = actual.save(sibling("actual"));
+        return Err(format!(
+            "{}: golden is {:?}, rendered {:?}",
+            path.display(),
+            reference.dimensions(),
+            actual.dimensions()
+        ));
+    }
+    let (stats, diff) = flip(&reference, actual);
+    if stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99 {
+        return Ok(stats);
+    }
+    let _ = actual.save(sibling("actual"));
+    let _ = diff.save(sibling("diff"));
+    Err(format!(
+        "{}: FLIP mean {:.4} (allowed {}), 99th percentile {:.4} (allowed {}), max {:.4}; wrote {} and {}",
+        path.display(),
+        stats.mean,
+        tolerance.mean,
+        stats.p99,
+        tolerance.p99,
+        stats.max,
+        sibling("actual").display(),
+        sibling("diff").display()
+    ))
+}
+
+/// Mean and standard deviation of the luminance (0–255) over a region, to tell a real
+/// picture from a blank one.
+pub fn luminance_stats(img: &RgbaImage, x0: u32, x1: u32) -> (f32, f32) {
+    let lum: Vec<f32> = img
+        .enumerate_pixels()
+        .filter(|(x, _, _)| *x >= x0 && *x < x1)
+        .map(|(_, _, p)| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32)
+        .collect();
+    let n = lum.len().max(1) as f32;
+    let mean = lum.iter().sum::<f32>() / n;
+    let var = lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / n;
+    (mean, var.sqrt())
+}

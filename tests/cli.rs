@@ -1,0 +1,161 @@
+//! The command line as a user meets it.
+
+mod common;
+
+use std::process::Command;
+
+fn relieflab(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_relieflab"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn unknown_names_fail_with_the_valid_ones() {
+    let (ok, _, err) = relieflab(&["render", "--technique", "nope"]);
+    assert!(!ok);
+    assert!(
+        err.contains("unknown technique `nope`") && err.contains("texture") && err.contains("bump"),
+        "{err}"
+    );
+    let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--material", "marble"]);
+    assert!(
+        !ok && err.contains("unknown material `marble`") && err.contains("fieldstone"),
+        "{err}"
+    );
+    let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--model", "donut"]);
+    assert!(
+        !ok && err.contains("unknown model `donut`") && err.contains("torus"),
+        "{err}"
+    );
+    let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--view", "side"]);
+    assert!(!ok && err.contains("front, oblique, grazing"), "{err}");
+    let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--set", "gloss=2"]);
+    assert!(
+        !ok && err.contains("no variable `gloss`") && err.contains("shininess"),
+        "{err}"
+    );
+}
+
+#[test]
+fn render_writes_the_picture_it_was_asked_for() {
+    let dir = common::scratch("cli-render");
+    let out = dir.join("teapot.png");
+    let (ok, stdout, err) = relieflab(&[
+        "render",
+        "--technique",
+        "bump",
+        "--material",
+        "emblem",
+        "--model",
+        "teapot",
+        "--view",
+        "oblique",
+        "--yaw",
+        "30",
+        "--light",
+        "-2,3,2",
+        "--set",
+        "shininess=48",
+        "--size",
+        "96",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("wrote"), "{stdout}");
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (96, 96));
+    let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 96);
+    assert!(spread > 10.0, "blank picture");
+}
+
+#[test]
+fn a_users_own_material_folder_works_and_a_broken_one_is_named() {
+    let dir = common::scratch("cli-material");
+    let material = dir.join("mine");
+    std::fs::create_dir_all(&material).unwrap();
+    std::fs::copy(
+        common::root().join("media/materials/tiles/color.png"),
+        material.join("color.png"),
+    )
+    .unwrap();
+    std::fs::copy(
+        common::root().join("media/materials/bricks/height.png"),
+        material.join("height.png"),
+    )
+    .unwrap();
+    let out = dir.join("mine.png");
+    let (ok, _, err) = relieflab(&[
+        "render",
+        "-t",
+        "bump",
+        "-m",
+        material.to_str().unwrap(),
+        "--size",
+        "32",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    std::fs::write(material.join("height.png"), b"not a png").unwrap();
+    let (ok, _, err) = relieflab(&[
+        "render",
+        "-t",
+        "bump",
+        "-m",
+        material.to_str().unwrap(),
+        "--size",
+        "32",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("height.png") && err.contains("cannot read image"),
+        "{err}"
+    );
+}
+
+#[test]
+fn list_shows_variables_with_defaults_and_ranges() {
+    let (ok, stdout, err) = relieflab(&["list"]);
+    assert!(ok, "{err}");
+    assert!(
+        stdout.contains("bump") && stdout.contains("§4.2–4.3"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("shininess") && stdout.contains("= 24 in [1, 128]"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("(predefined: WorldViewProjection)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("materials: bricks, emblem, fieldstone, testpattern, tiles"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn the_main_job_writes_a_sheet() {
+    let dir = common::scratch("cli-sheet");
+    let out = dir.join("out");
+    let (ok, stdout, err) = relieflab(&["sheet", "--out", out.to_str().unwrap(), "--size", "64"]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("sheet.png"), "{stdout}");
+    let sheet = image::open(out.join("sheet.png")).unwrap().to_rgba8();
+    assert!(sheet.width() > 3 * 64 && sheet.height() > 2 * 64);
+    for id in ["texture", "bump"] {
+        for view in ["front", "oblique", "grazing"] {
+            assert!(out.join(format!("{id}_{view}.png")).is_file());
+        }
+    }
+}

@@ -1,0 +1,84 @@
+//! The project's layout conventions (DESIGN.md §3): one stem per technique, a manifest that
+//! loads, GLSL files that start with their own `#version`, golden pictures for each.
+
+mod common;
+
+use relieflab::assets::procedural;
+use relieflab::effect::manifest;
+
+#[test]
+fn every_technique_folder_has_exactly_its_stem() {
+    let glsl = common::root().join("glsl");
+    let mut ids = Vec::new();
+    for entry in std::fs::read_dir(&glsl).unwrap() {
+        let dir = entry.unwrap().path();
+        if !dir.is_dir() {
+            continue;
+        }
+        let id = dir.file_name().unwrap().to_string_lossy().into_owned();
+        let mut files: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|f| f.ends_with(".vert") || f.ends_with(".frag") || f == "technique.toml")
+            .collect();
+        files.sort();
+        let mut want = vec![
+            format!("{id}.frag"),
+            format!("{id}.vert"),
+            "technique.toml".to_owned(),
+        ];
+        want.sort();
+        assert_eq!(files, want, "glsl/{id}/");
+        ids.push(id);
+    }
+    ids.sort();
+    let mut catalog = manifest::ids(&glsl);
+    catalog.sort();
+    assert_eq!(ids, catalog, "every folder's manifest loads");
+    assert!(ids.contains(&"texture".to_owned()) && ids.contains(&"bump".to_owned()));
+}
+
+#[test]
+fn every_glsl_file_starts_with_its_own_version() {
+    let glsl = common::root().join("glsl");
+    for effect in manifest::catalog(&glsl).unwrap() {
+        for pass in &effect.passes {
+            for source in [&pass.vertex, &pass.fragment] {
+                let first = source.text.lines().next().unwrap_or("");
+                assert!(
+                    first == "#version 110" || first == "#version 120",
+                    "{}: first line is `{first}`",
+                    source.path.display()
+                );
+                assert!(
+                    source.text.contains("Thesis:") && source.text.contains("Paper:"),
+                    "{}: cite the thesis and the paper",
+                    source.path.display()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_technique_has_golden_pictures() {
+    let golden = common::root().join("tests/golden");
+    for id in manifest::ids(&common::root().join("glsl")) {
+        for model in ["plane", "sphere"] {
+            for view in ["front", "oblique"] {
+                let path = golden.join(format!("{id}_{model}_{view}.png"));
+                assert!(path.is_file(), "missing {}", path.display());
+            }
+        }
+    }
+}
+
+#[test]
+fn media_regenerates_bit_for_bit() {
+    let problems = procedural::check_media(&common::root().join("media"));
+    assert!(
+        problems.is_empty(),
+        "run `cargo run --release -- media` and commit:\n{}",
+        problems.join("\n")
+    );
+}

@@ -1,0 +1,197 @@
+//! Relational checks of the renderer: they hold on any driver, not just the one that drew
+//! the golden images.
+
+mod common;
+
+use glam::Vec3;
+use relieflab::effect::Value;
+use relieflab::golden::luminance_stats;
+use relieflab::render::{Scene, Values, View};
+
+#[test]
+fn rendering_twice_gives_identical_pixels() {
+    let (_context, mut renderer) = common::renderer();
+    let scene = Scene {
+        camera: View::Oblique.camera(),
+        ..Scene::default()
+    };
+    let a = common::render(
+        &mut renderer,
+        "bump",
+        "fieldstone",
+        "sphere",
+        scene,
+        &Values::new(),
+        128,
+    );
+    let b = common::render(
+        &mut renderer,
+        "bump",
+        "fieldstone",
+        "sphere",
+        scene,
+        &Values::new(),
+        128,
+    );
+    assert!(
+        a.as_raw() == b.as_raw(),
+        "two renders of the same frame differ"
+    );
+    // And a fresh context agrees with the first.
+    let (_c2, mut second) = common::renderer();
+    let c = common::render(
+        &mut second,
+        "bump",
+        "fieldstone",
+        "sphere",
+        scene,
+        &Values::new(),
+        128,
+    );
+    assert!(
+        a.as_raw() == c.as_raw(),
+        "a second context renders differently"
+    );
+}
+
+#[test]
+fn bump_shading_follows_the_light() {
+    // A light far to the left brightens the left half of the bricks, and vice versa.
+    let (_context, mut renderer) = common::renderer();
+    let shot = |renderer: &mut _, x: f32| {
+        let scene = Scene {
+            light: Vec3::new(x, 0.0, 1.0),
+            camera: View::Front.camera(),
+            ..Scene::default()
+        };
+        common::render(
+            renderer,
+            "bump",
+            "bricks",
+            "plane",
+            scene,
+            &Values::new(),
+            128,
+        )
+    };
+    let left = shot(&mut renderer, -2.0);
+    let right = shot(&mut renderer, 2.0);
+    let (l_left, _) = luminance_stats(&left, 0, 64);
+    let (l_right, _) = luminance_stats(&left, 64, 128);
+    assert!(
+        l_left > l_right + 5.0,
+        "light on the left: left half {l_left} vs right {l_right}"
+    );
+    let (r_left, _) = luminance_stats(&right, 0, 64);
+    let (r_right, _) = luminance_stats(&right, 64, 128);
+    assert!(
+        r_right > r_left + 5.0,
+        "light on the right: left half {r_left} vs right {r_right}"
+    );
+    let differing = left
+        .pixels()
+        .zip(right.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differing > 128 * 128 / 2,
+        "only {differing} pixels changed with the light"
+    );
+}
+
+#[test]
+fn bump_with_only_white_ambient_light_equals_texture_mapping() {
+    // I = k_a·i_a with i_a = 1 and no direct light leaves the texel colour: eq. 4.2.1.5
+    // reduces to plain texture mapping (§2), pixel for pixel.
+    let (_context, mut renderer) = common::renderer();
+    let scene = Scene {
+        camera: View::Oblique.camera(),
+        ..Scene::default()
+    };
+    let mut values = Values::new();
+    values.insert("ambient".into(), Value::Vector(vec![1.0, 1.0, 1.0, 1.0]));
+    values.insert("diffuse".into(), Value::Vector(vec![0.0, 0.0, 0.0, 1.0]));
+    values.insert("specular".into(), Value::Vector(vec![0.0, 0.0, 0.0, 1.0]));
+    let bump = common::render(
+        &mut renderer,
+        "bump",
+        "tiles",
+        "sphere",
+        scene,
+        &values,
+        128,
+    );
+    let texture = common::render(
+        &mut renderer,
+        "texture",
+        "tiles",
+        "sphere",
+        scene,
+        &Values::new(),
+        128,
+    );
+    let worst = bump
+        .pixels()
+        .zip(texture.pixels())
+        .map(|(a, b)| {
+            (0..3)
+                .map(|c| (a[c] as i32 - b[c] as i32).abs())
+                .max()
+                .unwrap()
+        })
+        .max()
+        .unwrap();
+    assert!(
+        worst <= 1,
+        "bump with ambient only differs from texture by up to {worst}/255"
+    );
+}
+
+#[test]
+fn flat_relief_lights_like_a_flat_plane() {
+    // depth_scale = 0 bakes the normal (0, 0, 1) everywhere (eq. 4.1.1 of a flat field).
+    // Front view, light straight behind the eye at distance d: at the centre texel
+    // L = V = N, so I = k_a·i_a + k_d·i_d + k_s·i_s, with the texel colour as k_a = k_d.
+    let (_context, mut renderer) = common::renderer();
+    let camera = View::Front.camera();
+    let scene = Scene {
+        camera,
+        light: camera.eye(),
+        ..Scene::default()
+    };
+    let mut values = Values::new();
+    values.insert("depth_scale".into(), Value::Float(0.0));
+    values.insert("ambient".into(), Value::Vector(vec![0.1, 0.1, 0.1, 1.0]));
+    values.insert("diffuse".into(), Value::Vector(vec![0.5, 0.5, 0.5, 1.0]));
+    values.insert(
+        "specular".into(),
+        Value::Vector(vec![0.25, 0.25, 0.25, 1.0]),
+    );
+    let bump = common::render(
+        &mut renderer,
+        "bump",
+        "testpattern",
+        "plane",
+        scene,
+        &values,
+        129,
+    );
+    let texture = common::render(
+        &mut renderer,
+        "texture",
+        "testpattern",
+        "plane",
+        scene,
+        &Values::new(),
+        129,
+    );
+    let (b, t) = (bump.get_pixel(64, 64), texture.get_pixel(64, 64));
+    for c in 0..3 {
+        let expect = (0.1 + 0.5) * t[c] as f32 + 0.25 * 255.0;
+        assert!(
+            (b[c] as f32 - expect.min(255.0)).abs() <= 2.0,
+            "channel {c}: {} vs expected {expect}",
+            b[c]
+        );
+    }
+}
