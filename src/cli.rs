@@ -6,11 +6,12 @@ use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use glam::Vec3;
 
-use crate::assets::{self, material, procedural, shapes, Material};
-use crate::effect::{manifest, VariableKind};
+use crate::assets::{self, material, procedural, shapes, Material, Mesh};
+use crate::effect::{manifest, Effect, VariableKind};
 use crate::gl;
 use crate::offscreen::{self, glsl_dir, Shot};
 use crate::render::{Camera, Renderer, Scene, Values, View, DEFAULT_LIGHT};
+use crate::viewer;
 
 #[derive(Parser)]
 #[command(
@@ -29,6 +30,8 @@ enum Command {
     List,
     /// Render one picture offscreen.
     Render(RenderArgs),
+    /// Show one technique in a window (drag to orbit, scroll to zoom, Esc to close).
+    Show(ShowArgs),
     /// The main job: every technique from the three views into a folder, plus sheet.png.
     Sheet {
         #[arg(short, long, default_value = "out")]
@@ -49,6 +52,28 @@ enum Command {
 
 #[derive(clap::Args)]
 struct RenderArgs {
+    #[command(flatten)]
+    shot: ShotArgs,
+    /// Output PNG.
+    #[arg(short, long, default_value = "out.png")]
+    output: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct ShowArgs {
+    #[command(flatten)]
+    shot: ShotArgs,
+    /// Close after this many frames (0: when the window is closed).
+    #[arg(long, default_value_t = 0)]
+    frames: u32,
+    /// Save the last frame as a PNG (with --frames).
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+}
+
+/// What to draw, shared by `render` and `show`.
+#[derive(clap::Args)]
+struct ShotArgs {
     /// Technique id (a folder under glsl/).
     #[arg(short, long)]
     technique: String,
@@ -76,12 +101,9 @@ struct RenderArgs {
     /// Set a variable: --set name=value (repeatable); vectors as 0.1,0.2,0.3.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
-    /// Picture edge in pixels.
+    /// Picture (window) edge in pixels.
     #[arg(long, default_value_t = 512)]
     size: u32,
-    /// Output PNG.
-    #[arg(short, long, default_value = "out.png")]
-    output: PathBuf,
 }
 
 pub fn run(cli: Cli) -> Result<()> {
@@ -90,6 +112,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Sheet { out, size }) => sheet(&out, size),
         Some(Command::List) => list(),
         Some(Command::Render(args)) => render(args),
+        Some(Command::Show(args)) => show(args),
         Some(Command::Media { check, dir }) => media(check, dir),
     }
 }
@@ -163,7 +186,16 @@ fn parse_vec3(text: &str) -> Result<Vec3> {
     }
 }
 
-fn render(args: RenderArgs) -> Result<()> {
+/// Everything a picture needs, resolved from the arguments.
+struct Resolved {
+    effect: Effect,
+    material: Material,
+    model: Mesh,
+    scene: Scene,
+    values: Values,
+}
+
+fn resolve(args: &ShotArgs) -> Result<Resolved> {
     let effect = manifest::find(&glsl_dir(), &args.technique)?;
     let Some(view) = View::parse(&args.view) else {
         bail!(
@@ -202,21 +234,32 @@ fn render(args: RenderArgs) -> Result<()> {
         .unwrap_or(DEFAULT_LIGHT);
     let material = Material::resolve(args.material.as_deref().unwrap_or(&effect.material))?;
     let model = assets::resolve_model(args.model.as_deref().unwrap_or(&effect.model))?;
-
-    let context = gl::headless()?;
-    let mut renderer = Renderer::new(context.gl.clone());
     let scene = Scene {
         camera,
         light,
         ..Scene::default()
     };
-    let shot = Shot {
-        effect: &effect,
-        material: &material,
-        model: &model,
+    Ok(Resolved {
+        effect,
+        material,
+        model,
         scene,
         values,
-        size: args.size,
+    })
+}
+
+fn render(args: RenderArgs) -> Result<()> {
+    let r = resolve(&args.shot)?;
+    let context = gl::headless()?;
+    let mut renderer = Renderer::new(context.gl.clone());
+    let size = args.shot.size;
+    let shot = Shot {
+        effect: &r.effect,
+        material: &r.material,
+        model: &r.model,
+        scene: r.scene,
+        values: r.values,
+        size,
     };
     let image = offscreen::render(&mut renderer, &shot)?;
     assets::image_io::ensure_parent(&args.output)?;
@@ -226,12 +269,29 @@ fn render(args: RenderArgs) -> Result<()> {
     println!(
         "wrote {} ({} on {} / {}, {})",
         args.output.display(),
-        effect.id,
-        material.name,
-        model.name,
+        r.effect.id,
+        r.material.name,
+        r.model.name,
         context.info
     );
     Ok(())
+}
+
+fn show(args: ShowArgs) -> Result<()> {
+    let r = resolve(&args.shot)?;
+    if args.screenshot.is_some() && args.frames == 0 {
+        bail!("--screenshot needs --frames N (the frame to save)");
+    }
+    viewer::run(viewer::Show {
+        effect: r.effect,
+        material: r.material,
+        mesh: r.model,
+        scene: r.scene,
+        values: r.values,
+        size: args.shot.size,
+        frames: args.frames,
+        screenshot: args.screenshot,
+    })
 }
 
 fn media(check: bool, dir: Option<PathBuf>) -> Result<()> {

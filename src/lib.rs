@@ -12,3 +12,4 @@ pub mod gl;
 pub mod golden;
 pub mod offscreen;
 pub mod render;
+pub mod viewer;

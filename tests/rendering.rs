@@ -195,3 +195,41 @@ fn flat_relief_lights_like_a_flat_plane() {
         );
     }
 }
+
+#[test]
+fn a_float_target_holds_the_same_picture_as_an_rgba8_one() {
+    use relieflab::gl::{ColorFormat, Framebuffer};
+    let (context, mut renderer) = common::renderer();
+    let effect = common::technique("texture");
+    let material = relieflab::assets::Material::resolve("testpattern").unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = Scene {
+        camera: View::Oblique.camera(),
+        ..Scene::default()
+    };
+    let prepared = renderer
+        .prepare(&effect, &material, &mesh, &Values::new())
+        .unwrap();
+    let float = Framebuffer::new(&context.gl, 64, 48, ColorFormat::Rgba32F).unwrap();
+    float.bind();
+    renderer.draw(&effect, &prepared, &scene, &Values::new(), 64, 48);
+    let floats = float.read_rgba32f();
+    assert_eq!(floats.len(), 64 * 48 * 4);
+    let reference = renderer
+        .render_image(&effect, &material, &mesh, &scene, &Values::new(), (64, 48))
+        .unwrap();
+    let worst = floats
+        .iter()
+        .zip(reference.as_raw())
+        .map(|(f, b)| (f * 255.0 - *b as f32).abs())
+        .fold(0.0f32, f32::max);
+    assert!(
+        worst <= 1.0,
+        "float target differs from RGBA8 by {worst}/255"
+    );
+    // Both read back top row first: the top-left texel is the clear colour, unquantised.
+    assert!(floats[..4]
+        .iter()
+        .zip(&[0.10f32, 0.10, 0.12, 1.0])
+        .all(|(a, b)| (a - b).abs() < 1e-6));
+}

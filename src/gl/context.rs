@@ -193,10 +193,12 @@ impl Windowed {
     }
 }
 
+/// No multisampling: the window shows exactly what offscreen rendering (and the golden
+/// images) show.
 fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
     configs
         .reduce(|a, b| {
-            if b.num_samples() > a.num_samples() {
+            if b.num_samples() < a.num_samples() {
                 b
             } else {
                 a

@@ -168,3 +168,24 @@ impl Drop for Framebuffer {
         }
     }
 }
+
+/// RGBA8 pixels of the window's back buffer (framebuffer 0), top row first.
+pub fn read_default_rgba8(gl: &Gl, width: u32, height: u32) -> Vec<u8> {
+    let mut pixels = vec![0u8; width as usize * height as usize * 4];
+    // SAFETY: buffer sized for the region read.
+    unsafe {
+        gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+        gl.read_buffer(glow::BACK);
+        gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
+        gl.read_pixels(
+            0,
+            0,
+            width as i32,
+            height as i32,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelPackData::Slice(Some(&mut pixels)),
+        );
+    }
+    flip_rows(&pixels, width as usize * 4)
+}

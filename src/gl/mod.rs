@@ -10,7 +10,7 @@ pub mod program;
 pub mod texture;
 
 pub use buffer::GpuMesh;
-pub use context::{headless, Headless};
+pub use context::{headless, Headless, Windowed};
 pub use framebuffer::{ColorFormat, Framebuffer};
 pub use program::{Program, ShaderError, ShaderSource, Stage};
 pub use texture::{Filter, SamplerState, Texture, Wrap};
