@@ -92,30 +92,23 @@ fn a_users_own_material_folder_works_and_a_broken_one_is_named() {
     )
     .unwrap();
     let out = dir.join("mine.png");
-    let (ok, _, err) = relieflab(&[
-        "render",
-        "-t",
-        "bump",
-        "-m",
-        material.to_str().unwrap(),
-        "--size",
-        "32",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let render = || {
+        relieflab(&[
+            "render",
+            "-t",
+            "bump",
+            "-m",
+            material.to_str().unwrap(),
+            "--size",
+            "32",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (ok, _, err) = render();
     assert!(ok, "{err}");
     std::fs::write(material.join("height.png"), b"not a png").unwrap();
-    let (ok, _, err) = relieflab(&[
-        "render",
-        "-t",
-        "bump",
-        "-m",
-        material.to_str().unwrap(),
-        "--size",
-        "32",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let (ok, _, err) = render();
     assert!(
         !ok && err.contains("height.png") && err.contains("cannot read image"),
         "{err}"

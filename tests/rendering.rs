@@ -10,46 +10,31 @@ use relieflab::render::{Scene, Values, View};
 
 #[test]
 fn rendering_twice_gives_identical_pixels() {
-    let (_context, mut renderer) = common::renderer();
     let scene = Scene {
         camera: View::Oblique.camera(),
         ..Scene::default()
     };
-    let a = common::render(
-        &mut renderer,
-        "bump",
-        "fieldstone",
-        "sphere",
-        scene,
-        &Values::new(),
-        128,
-    );
-    let b = common::render(
-        &mut renderer,
-        "bump",
-        "fieldstone",
-        "sphere",
-        scene,
-        &Values::new(),
-        128,
-    );
+    let shot = |renderer: &mut relieflab::render::Renderer| {
+        common::render(
+            renderer,
+            "bump",
+            "fieldstone",
+            "sphere",
+            scene,
+            &Values::new(),
+            128,
+        )
+    };
+    let (_context, mut renderer) = common::renderer();
+    let (a, b) = (shot(&mut renderer), shot(&mut renderer));
     assert!(
         a.as_raw() == b.as_raw(),
         "two renders of the same frame differ"
     );
     // And a fresh context agrees with the first.
-    let (_c2, mut second) = common::renderer();
-    let c = common::render(
-        &mut second,
-        "bump",
-        "fieldstone",
-        "sphere",
-        scene,
-        &Values::new(),
-        128,
-    );
+    let (_second_context, mut second) = common::renderer();
     assert!(
-        a.as_raw() == c.as_raw(),
+        a.as_raw() == shot(&mut second).as_raw(),
         "a second context renders differently"
     );
 }

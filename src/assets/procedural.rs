@@ -340,38 +340,25 @@ fn emblem() -> Generated {
     for _ in 0..3 {
         mask = box_blur(&mask, n, 4);
     }
-    let mut height = Vec::with_capacity(n * n);
-    let mut color = RgbaImage::new(SIZE, SIZE);
-    for y in 0..n {
-        for x in 0..n {
-            let (fx, fy) = (x as f32 + 0.5, y as f32 + 0.5);
-            let r = Vec2::new(fx - centre, fy - centre).length();
-            let ring = (1.0 - ((r - 212.0) / 14.0).powi(2)).max(0.0).sqrt();
-            let rim = smoothstep(240.0, 236.0, r);
-            let letters = smoothstep(0.15, 0.85, mask[y * n + x]);
-            let plate = 0.18 + 0.1 * rim + 0.03 * fbm(fx, fy, 64, 3, 61);
-            let h = plate.max(0.18 + 0.62 * ring).max(plate + 0.62 * letters);
-            height.push(h.clamp(0.0, 1.0));
-            let raised = (ring.max(letters)).clamp(0.0, 1.0);
-            let patina = fbm(fx, fy, 16, 4, 63);
-            let plate_c = mix(
-                Vec3::new(0.36, 0.24, 0.12),
-                Vec3::new(0.22, 0.32, 0.26),
-                smoothstep(0.5, 0.8, patina) * 0.7,
-            );
-            let plate_c = mix(Vec3::new(0.20, 0.17, 0.15), plate_c, rim.max(0.0));
-            let gold = Vec3::new(0.86, 0.66, 0.32) * (0.9 + 0.15 * fbm(fx, fy, 128, 2, 65));
-            color.put_pixel(x as u32, y as u32, to_rgba(mix(plate_c, gold, raised)));
-        }
-    }
-    Generated {
-        color,
-        height: HeightMap {
-            width: SIZE,
-            height: SIZE,
-            data: height,
-        },
-    }
+    from_fn(|x, y| {
+        let (fx, fy) = (x as f32 + 0.5, y as f32 + 0.5);
+        let r = Vec2::new(fx - centre, fy - centre).length();
+        let ring = (1.0 - ((r - 212.0) / 14.0).powi(2)).max(0.0).sqrt();
+        let rim = smoothstep(240.0, 236.0, r);
+        let letters = smoothstep(0.15, 0.85, mask[y as usize * n + x as usize]);
+        let plate = 0.18 + 0.1 * rim + 0.03 * fbm(fx, fy, 64, 3, 61);
+        let h = plate.max(0.18 + 0.62 * ring).max(plate + 0.62 * letters);
+        let raised = (ring.max(letters)).clamp(0.0, 1.0);
+        let patina = fbm(fx, fy, 16, 4, 63);
+        let plate_c = mix(
+            Vec3::new(0.36, 0.24, 0.12),
+            Vec3::new(0.22, 0.32, 0.26),
+            smoothstep(0.5, 0.8, patina) * 0.7,
+        );
+        let plate_c = mix(Vec3::new(0.20, 0.17, 0.15), plate_c, rim.max(0.0));
+        let gold = Vec3::new(0.86, 0.66, 0.32) * (0.9 + 0.15 * fbm(fx, fy, 128, 2, 65));
+        (mix(plate_c, gold, raised), h)
+    })
 }
 
 fn box_blur(src: &[f32], n: usize, radius: i64) -> Vec<f32> {
