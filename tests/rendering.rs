@@ -218,3 +218,56 @@ fn a_float_target_holds_the_same_picture_as_an_rgba8_one() {
         .zip(&[0.10f32, 0.10, 0.12, 1.0])
         .all(|(a, b)| (a - b).abs() < 1e-6));
 }
+
+#[test]
+fn a_bump_mapped_hemisphere_is_lit_on_the_side_facing_the_light() {
+    // The test pattern's upper-left hemisphere sits at uv (1/8, 7/8), i.e. at (−0.75, 0.75)
+    // on the 2×2 plane. Its slopes facing +x must be brighter when the light is at +x, and
+    // those facing +y when it is at +y: this pins the signs of the baker (eq. 4.1.1), of
+    // the tangent frame (eq. 4.3.1) and of the shader's unpacking (eq. 4.1.2) at once.
+    let (_context, mut renderer) = common::renderer();
+    let size = 256;
+    let camera = View::Front.camera();
+    let to_pixel = |p: Vec3| {
+        let clip = camera.projection(1.0) * camera.view() * p.extend(1.0);
+        let ndc = clip.truncate() / clip.w;
+        (
+            ((ndc.x + 1.0) / 2.0 * size as f32) as u32,
+            ((1.0 - ndc.y) / 2.0 * size as f32) as u32,
+        )
+    };
+    let centre = Vec3::new(-0.75, 0.75, 0.0);
+    let offset = 0.09; // half the hemisphere's radius (3/32 of the tile = 0.1875 on the plane)
+    let lum = |img: &image::RgbaImage, p: Vec3| {
+        let (x, y) = to_pixel(p);
+        let px = img.get_pixel(x, y);
+        0.2126 * px[0] as f32 + 0.7152 * px[1] as f32 + 0.0722 * px[2] as f32
+    };
+    let mut values = Values::new();
+    values.insert("specular".into(), Value::Vector(vec![0.0, 0.0, 0.0, 1.0]));
+    for (light, toward) in [
+        (Vec3::new(3.0, 0.75, 0.6), Vec3::X),
+        (Vec3::new(-0.75, 3.0, 0.6), Vec3::Y),
+    ] {
+        let scene = Scene {
+            camera,
+            light,
+            ..Scene::default()
+        };
+        let img = common::render(
+            &mut renderer,
+            "bump",
+            "testpattern",
+            "plane",
+            scene,
+            &values,
+            size,
+        );
+        let lit = lum(&img, centre + toward * offset);
+        let dark = lum(&img, centre - toward * offset);
+        assert!(
+            lit > dark + 20.0,
+            "light toward {toward}: lit side {lit}, far side {dark}"
+        );
+    }
+}
