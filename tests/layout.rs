@@ -50,6 +50,11 @@ fn every_glsl_file_starts_with_its_own_version() {
                     "{}: first line is `{first}`",
                     source.path.display()
                 );
+                // GLSL 1.10's character set is a subset of ASCII; some drivers reject
+                // anything else even in comments.
+                if let Some((n, line)) = source.text.lines().enumerate().find(|(_, l)| !l.is_ascii()) {
+                    panic!("{}:{}: not ASCII: {line}", source.path.display(), n + 1);
+                }
                 assert!(
                     source.text.contains("Thesis:") && source.text.contains("Paper:"),
                     "{}: cite the thesis and the paper",

@@ -1,27 +1,27 @@
 #version 110
 // =====================================================================================
-// Bump mapping with Phong lighting in tangent space — fragment shader
+// Bump mapping with Phong lighting in tangent space - fragment shader
 //
-// Thesis: Medić 2009, §4.1 (normal map, eq. 4.1.1–4.1.2), §4.2 (eq. 4.2.1.4–4.2.1.5),
-//         §4.3 (tangent space). Paper: Blinn 1978.
+// Thesis: Medic 2009, Sec. 4.1 (normal map, eq. 4.1.1-4.1.2), Sec. 4.2 (eq. 4.2.1.4-4.2.1.5),
+//         Sec. 4.3 (tangent space). Paper: Blinn 1978.
 //
 // Blinn's perturbed normal N' (eq. 4.2.1.4) is precomputed per texel: the normal map
 // holds the normal of the height field, eq. 4.1.1, packed into RGB by eq. 4.1.2. Phong's
 // model (eq. 4.2.1.5) then uses N' in place of the true normal:
 //
-//     I = k_a·i_a + k_d (L · N') i_d + k_s (R · V)^α i_s
+//     I = k_a*i_a + k_d*dot(L, N')*i_d + k_s*dot(R, V)^alpha*i_s
 //
-// The geometry stays flat: there is no parallax. Look at the oblique and grazing views —
+// The geometry stays flat: there is no parallax. Look at the oblique and grazing views -
 // the bricks shade as if raised, but their outlines never move (Table 1: "no").
 // =====================================================================================
 
 uniform sampler2D color_map;   // material colour (the k_a and k_d of each texel)
-uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (§5.1)
+uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
 
 uniform vec4 ambient;     // i_a: ambient light colour (times k_a = the texel colour)
 uniform vec4 diffuse;     // i_d: diffuse light colour (times k_d = the texel colour)
-uniform vec4 specular;    // k_s·i_s: colour of the highlight
-uniform float shininess;  // α: Phong exponent; larger = smaller, sharper highlight
+uniform vec4 specular;    // k_s*i_s: colour of the highlight
+uniform float shininess;  // alpha: Phong exponent; larger = smaller, sharper highlight
 
 varying vec2 tex_coord;
 varying vec3 light_ts;
@@ -30,7 +30,7 @@ varying vec3 view_ts;
 void main()
 {
     // ---- The perturbed normal N' -------------------------------------------------------
-    // Unpack eq. 4.1.2 (x = 2R − 1, ...) and renormalise (filtering shortens it).
+    // Unpack eq. 4.1.2 (x = 2R - 1, ...) and renormalise (filtering shortens it).
     vec3 n = normalize(texture2D(normal_map, tex_coord).rgb * 2.0 - 1.0);
 
     // ---- The other Phong vectors, all in tangent space ---------------------------------

@@ -1,15 +1,15 @@
 #version 110
 // =====================================================================================
-// Bump mapping with Phong lighting in tangent space — vertex shader
+// Bump mapping with Phong lighting in tangent space - vertex shader
 //
-// Thesis: A. Medić, "Reljefne tehnike teksturiranja", FER Zagreb 2009,
-//         §4.2 (bump mapping: eq. 4.2.1.4 perturbed normal, eq. 4.2.1.5 Phong) and
-//         §4.3 (the tangent space, eq. 4.3.1).
+// Thesis: A. Medic, "Reljefne tehnike teksturiranja", FER Zagreb 2009,
+//         Sec. 4.2 (bump mapping: eq. 4.2.1.4 perturbed normal, eq. 4.2.1.5 Phong) and
+//         Sec. 4.3 (the tangent space, eq. 4.3.1).
 // Paper:  J. F. Blinn, "Simulation of Wrinkled Surfaces", SIGGRAPH 1978.
 //
-// Lighting needs every vector in one coordinate system (§4.3). The normal map stores
-// normals in the *tangent space* of the surface — x along +u (tangent T), y along +v
-// (binormal B), z along the surface normal N — so instead of moving each texel's normal
+// Lighting needs every vector in one coordinate system (Sec. 4.3). The normal map stores
+// normals in the *tangent space* of the surface - x along +u (tangent T), y along +v
+// (binormal B), z along the surface normal N - so instead of moving each texel's normal
 // out to the world, we move the two vectors the fragment shader needs, toward the light
 // and toward the eye, into tangent space once per vertex and let them be interpolated.
 // =====================================================================================
@@ -18,19 +18,19 @@
 attribute vec4 rm_Vertex;     // object-space position
 attribute vec3 rm_Normal;     // N, unit
 attribute vec2 rm_TexCoord0;  // (u, v)
-attribute vec3 rm_Tangent;    // T: direction of increasing u (MikkTSpace), unit, ⟂ N
-attribute vec3 rm_Binormal;   // B: direction of increasing v, B = ±(N × T)
+attribute vec3 rm_Tangent;    // T: direction of increasing u (MikkTSpace), unit, perpendicular to N
+attribute vec3 rm_Binormal;   // B: direction of increasing v, B = +/-(N x T)
 
 // ---- Predefined variables (RenderMonkey semantics) ------------------------------------
-uniform mat4 world_view_projection;  // WorldViewProjection: object → clip space
-uniform mat4 world_inverse;          // WorldInverse: world → object space
+uniform mat4 world_view_projection;  // WorldViewProjection: object -> clip space
+uniform mat4 world_inverse;          // WorldInverse: world -> object space
 uniform vec4 view_position;          // ViewPosition: the eye, world space
 uniform vec4 light_position;         // LightPosition: the light, world space
 
 // ---- To the fragment shader ------------------------------------------------------------
 varying vec2 tex_coord;
-varying vec3 light_ts;  // surface point → light, tangent space, not normalised
-varying vec3 view_ts;   // surface point → eye,   tangent space, not normalised
+varying vec3 light_ts;  // surface point -> light, tangent space, not normalised
+varying vec3 view_ts;   // surface point -> eye,   tangent space, not normalised
 
 void main()
 {
@@ -44,7 +44,7 @@ void main()
     vec3 to_light = light_os - rm_Vertex.xyz;
     vec3 to_eye = eye_os - rm_Vertex.xyz;
 
-    // ... then apply eq. 4.3.1: S = [T; B; N] · O, the matrix whose rows are T, B and N.
+    // ... then apply eq. 4.3.1: S = [T; B; N] * O, the matrix whose rows are T, B and N.
     // Each row's dot product gives one tangent-space component.
     light_ts = vec3(dot(rm_Tangent, to_light), dot(rm_Binormal, to_light), dot(rm_Normal, to_light));
     view_ts = vec3(dot(rm_Tangent, to_eye), dot(rm_Binormal, to_eye), dot(rm_Normal, to_eye));

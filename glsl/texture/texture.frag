@@ -1,11 +1,11 @@
 #version 110
 // =====================================================================================
-// Texture mapping — fragment shader
+// Texture mapping - fragment shader
 //
-// Thesis: Medić 2009, §2 and Table 1 (§8). Paper: Catmull 1974.
+// Thesis: Medic 2009, Sec. 2 and Table 1 (Sec. 8). Paper: Catmull 1974.
 //
 // The colour is the texel at the interpolated coordinate, nothing more: no light, so the
-// surface looks painted on. Compare it with bump mapping (§4.2), which keeps these very
+// surface looks painted on. Compare it with bump mapping (Sec. 4.2), which keeps these very
 // texture coordinates but lights every fragment with a normal from the normal map.
 // =====================================================================================
 

@@ -1,8 +1,8 @@
 #version 110
 // =====================================================================================
-// Texture mapping — vertex shader
+// Texture mapping - vertex shader
 //
-// Thesis: A. Medić, "Reljefne tehnike teksturiranja", FER Zagreb 2009, §2 and §8
+// Thesis: A. Medic, "Reljefne tehnike teksturiranja", FER Zagreb 2009, Sec. 2 and Sec. 8
 //         (Table 1: "Preslikavanje teksture", the baseline every other technique is
 //         compared against: no per-fragment lighting, speed 5, quality 1, no parallax).
 // Paper:  E. Catmull, "A Subdivision Algorithm for Computer Display of Curved
@@ -16,7 +16,7 @@
 attribute vec4 rm_Vertex;     // object-space position
 attribute vec2 rm_TexCoord0;  // (u, v) of the colour texture
 
-// Predefined (RenderMonkey semantic WorldViewProjection): object space → clip space.
+// Predefined (RenderMonkey semantic WorldViewProjection): object space -> clip space.
 uniform mat4 world_view_projection;
 
 varying vec2 tex_coord;
