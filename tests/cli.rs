@@ -152,3 +152,18 @@ fn the_main_job_writes_a_sheet() {
         }
     }
 }
+
+#[test]
+fn show_without_a_display_is_a_clear_error() {
+    let out = Command::new(env!("CARGO_BIN_EXE_relieflab"))
+        .args(["show", "--technique", "bump", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("cannot open a window"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

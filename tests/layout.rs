@@ -52,7 +52,9 @@ fn every_glsl_file_starts_with_its_own_version() {
                 );
                 // GLSL 1.10's character set is a subset of ASCII; some drivers reject
                 // anything else even in comments.
-                if let Some((n, line)) = source.text.lines().enumerate().find(|(_, l)| !l.is_ascii()) {
+                if let Some((n, line)) =
+                    source.text.lines().enumerate().find(|(_, l)| !l.is_ascii())
+                {
                     panic!("{}:{}: not ASCII: {line}", source.path.display(), n + 1);
                 }
                 assert!(

@@ -81,7 +81,9 @@ pub struct Prepared {
 /// Owns the GL handle and caches textures (material maps and bakes) between frames.
 pub struct Renderer {
     gl: Gl,
-    textures: HashMap<TextureKey, Rc<Texture>>,
+    /// Keyed by what the texels are and how they are sampled: OpenGL 2 keeps the sampler
+    /// state in the texture object, so two samplings of one image are two textures.
+    textures: HashMap<(TextureKey, [u32; 3]), Rc<Texture>>,
 }
 
 impl Renderer {
@@ -143,8 +145,12 @@ impl Renderer {
             }
             TextureSource::File(path) => TextureKey::File(path.clone()),
         };
-        if let Some(t) = self.textures.get(&key) {
-            t.apply(sampler);
+        let sampling = [
+            sampler.filter as u32,
+            sampler.wrap as u32,
+            sampler.anisotropy.to_bits(),
+        ];
+        if let Some(t) = self.textures.get(&(key.clone(), sampling)) {
             return Ok(t.clone());
         }
         let image: RgbaImage = match &key {
@@ -168,7 +174,7 @@ impl Renderer {
             TexelData::Rgba8(image.as_raw()),
             sampler,
         )?);
-        self.textures.insert(key, texture.clone());
+        self.textures.insert((key, sampling), texture.clone());
         Ok(texture)
     }
 
