@@ -40,6 +40,18 @@ enum Command {
         #[arg(long, default_value_t = 256)]
         size: u32,
     },
+    /// Bake a material's normal map (eq. 4.1.1, packed by eq. 4.1.2, depth 1 - h in alpha).
+    Bake {
+        /// Built-in material name or a folder with height.png.
+        #[arg(short, long)]
+        material: String,
+        /// Relief depth in texture units (the techniques' `depth_scale`).
+        #[arg(long, default_value_t = 0.06)]
+        depth_scale: f32,
+        /// Output PNG (RGBA: normal in RGB, depth in alpha).
+        #[arg(short, long, default_value = "normal.png")]
+        output: PathBuf,
+    },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
         /// Compare instead of writing; fails when anything differs.
@@ -114,6 +126,11 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Media { check, dir }) => media(check, dir),
+        Some(Command::Bake {
+            material,
+            depth_scale,
+            output,
+        }) => bake(&material, depth_scale, &output),
     }
 }
 
@@ -292,6 +309,21 @@ fn show(args: ShowArgs) -> Result<()> {
         frames: args.frames,
         screenshot: args.screenshot,
     })
+}
+
+fn bake(material: &str, depth_scale: f32, output: &std::path::Path) -> Result<()> {
+    if !(0.0..=10.0).contains(&depth_scale) {
+        bail!("--depth-scale must be in [0, 10], got {depth_scale}");
+    }
+    let material = Material::resolve(material)?;
+    let map = assets::bake::normal_depth_map(&material.height, depth_scale);
+    assets::image_io::save_rgba(output, &map)?;
+    println!(
+        "wrote {} (normal map of {}, depth_scale {depth_scale})",
+        output.display(),
+        material.name
+    );
+    Ok(())
 }
 
 fn media(check: bool, dir: Option<PathBuf>) -> Result<()> {

@@ -167,3 +167,28 @@ fn show_without_a_display_is_a_clear_error() {
     assert!(err.contains("cannot open a window"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn bake_writes_the_normal_map_the_renderer_uses() {
+    let dir = common::scratch("cli-bake");
+    let out = dir.join("normal.png");
+    let (ok, _, err) = relieflab(&[
+        "bake",
+        "-m",
+        "tiles",
+        "--depth-scale",
+        "0.1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let written = image::open(&out).unwrap().to_rgba8();
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    assert!(written == relieflab::assets::bake::normal_depth_map(&material.height, 0.1));
+    // The middle of a glazed tile is flat and high: normal (0, 0, 1), depth near 0.
+    let p = written.get_pixel(64, 64);
+    assert!(
+        p[0].abs_diff(128) <= 3 && p[1].abs_diff(128) <= 3 && p[2] >= 253 && p[3] < 40,
+        "{p:?}"
+    );
+}
