@@ -31,6 +31,13 @@ pub fn normal_at(height: &HeightMap, i: u32, row: u32, depth_scale: f32) -> Vec3
 }
 
 /// Eq. 4.1.2: a unit vector in [−1, 1]³ to bytes in [0, 255].
+///
+/// ```
+/// use relieflab::assets::bake::pack;
+/// // The flat normal (0, 0, 1) is the familiar normal-map blue.
+/// assert_eq!(pack(glam::Vec3::Z), [128, 128, 255]);
+/// assert_eq!(pack(glam::Vec3::NEG_X), [0, 128, 128]);
+/// ```
 pub fn pack(n: Vec3) -> [u8; 3] {
     [n.x, n.y, n.z].map(|c| (((c + 1.0) / 2.0).clamp(0.0, 1.0) * 255.0).round() as u8)
 }

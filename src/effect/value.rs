@@ -104,6 +104,14 @@ impl ValueType {
     }
 
     /// Parses command-line text: `0.5`, `3`, `true`, `0.1,0.2,0.3`.
+    ///
+    /// ```
+    /// use relieflab::effect::{Value, ValueType};
+    /// assert_eq!(ValueType::Float.parse_text("0.5"), Ok(Value::Float(0.5)));
+    /// // A colour given as RGB gets alpha 1.
+    /// assert_eq!(ValueType::Color.parse_text("1,0,0"), Ok(Value::Vector(vec![1.0, 0.0, 0.0, 1.0])));
+    /// assert!(ValueType::Vec3.parse_text("1,2").is_err());
+    /// ```
     pub fn parse_text(self, text: &str) -> Result<Value, String> {
         let text = text.trim();
         let float = |s: &str| {
