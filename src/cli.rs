@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand};
 use glam::Vec3;
 
 use crate::assets::{self, material, procedural, shapes, Material, Mesh};
-use crate::effect::{manifest, Effect, VariableKind};
+use crate::effect::{manifest, Effect, Param, TextureSource, VariableKind};
 use crate::gl;
 use crate::offscreen::{self, glsl_dir, Shot};
 use crate::render::{Camera, Renderer, Scene, Values, View, DEFAULT_LIGHT};
@@ -181,6 +181,31 @@ fn list() -> Result<()> {
                 VariableKind::Predefined(s) => {
                     println!("    {:<22} {:<6}   (predefined: {})", v.name, "", s.name())
                 }
+            }
+        }
+        for pass in &effect.passes {
+            for t in &pass.textures {
+                let source = match &t.source {
+                    TextureSource::Color => "material color.png".to_owned(),
+                    TextureSource::Height => "material height.png".to_owned(),
+                    TextureSource::NormalDepth {
+                        depth_scale: Param::Value(v),
+                    } => {
+                        format!(
+                            "normal map baked from height.png (depth_scale {v}), depth in alpha"
+                        )
+                    }
+                    TextureSource::NormalDepth {
+                        depth_scale: Param::Variable(v),
+                    } => {
+                        format!("normal map baked from height.png (depth_scale = `{v}`), depth in alpha")
+                    }
+                    TextureSource::File(path) => path.display().to_string(),
+                };
+                println!(
+                    "    {:<22} {:<6}   unit {}: {source}",
+                    t.uniform, "tex", t.unit
+                );
             }
         }
         println!();

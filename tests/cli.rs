@@ -146,6 +146,8 @@ fn the_main_job_writes_a_sheet() {
     assert!(stdout.contains("sheet.png"), "{stdout}");
     let sheet = image::open(out.join("sheet.png")).unwrap().to_rgba8();
     assert!(sheet.width() > 3 * 64 && sheet.height() > 2 * 64);
+    let (_, spread) = relieflab::golden::luminance_stats(&sheet, 0, sheet.width());
+    assert!(spread > 10.0, "the sheet looks blank");
     for id in ["texture", "bump"] {
         for view in ["front", "oblique", "grazing"] {
             assert!(out.join(format!("{id}_{view}.png")).is_file());
