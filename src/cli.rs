@@ -126,11 +126,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Media { check, dir }) => media(check, dir),
-        Some(Command::Bake {
-            material,
-            depth_scale,
-            output,
-        }) => bake(&material, depth_scale, &output),
+        Some(Command::Bake { material, depth_scale, output }) => bake(&material, depth_scale, &output),
     }
 }
 
@@ -142,13 +138,7 @@ fn sheet(out: &std::path::Path, size: u32) -> Result<()> {
     for path in &written {
         println!("wrote {}", path.display());
     }
-    println!(
-        "contact sheet: {}",
-        written
-            .last()
-            .map(|p| p.display().to_string())
-            .unwrap_or_default()
-    );
+    println!("contact sheet: {}", written.last().map(|p| p.display().to_string()).unwrap_or_default());
     Ok(())
 }
 
@@ -157,10 +147,7 @@ fn list() -> Result<()> {
         println!("{:<10} §{:<8} {}", effect.id, effect.section, effect.name);
         println!("           {}", effect.summary);
         println!("           paper: {}", effect.paper);
-        println!(
-            "           default material {}, model {}",
-            effect.material, effect.model
-        );
+        println!("           default material {}, model {}", effect.material, effect.model);
         for v in &effect.variables {
             match &v.kind {
                 VariableKind::Editable(e) => {
@@ -170,13 +157,7 @@ fn list() -> Result<()> {
                         (None, Some(hi)) => format!(" ≤ {hi}"),
                         (None, None) => String::new(),
                     };
-                    println!(
-                        "    {:<22} {:<6} = {}{range}  {}",
-                        v.name,
-                        e.ty.name(),
-                        e.default,
-                        e.doc
-                    );
+                    println!("    {:<22} {:<6} = {}{range}  {}", v.name, e.ty.name(), e.default, e.doc);
                 }
                 VariableKind::Predefined(s) => {
                     println!("    {:<22} {:<6}   (predefined: {})", v.name, "", s.name())
@@ -188,24 +169,15 @@ fn list() -> Result<()> {
                 let source = match &t.source {
                     TextureSource::Color => "material color.png".to_owned(),
                     TextureSource::Height => "material height.png".to_owned(),
-                    TextureSource::NormalDepth {
-                        depth_scale: Param::Value(v),
-                    } => {
-                        format!(
-                            "normal map baked from height.png (depth_scale {v}), depth in alpha"
-                        )
+                    TextureSource::NormalDepth { depth_scale: Param::Value(v) } => {
+                        format!("normal map baked from height.png (depth_scale {v}), depth in alpha")
                     }
-                    TextureSource::NormalDepth {
-                        depth_scale: Param::Variable(v),
-                    } => {
+                    TextureSource::NormalDepth { depth_scale: Param::Variable(v) } => {
                         format!("normal map baked from height.png (depth_scale = `{v}`), depth in alpha")
                     }
                     TextureSource::File(path) => path.display().to_string(),
                 };
-                println!(
-                    "    {:<22} {:<6}   unit {}: {source}",
-                    t.uniform, "tex", t.unit
-                );
+                println!("    {:<22} {:<6}   unit {}: {source}", t.uniform, "tex", t.unit);
             }
         }
         println!();
@@ -240,19 +212,14 @@ struct Resolved {
 fn resolve(args: &ShotArgs) -> Result<Resolved> {
     let effect = manifest::find(&glsl_dir(), &args.technique)?;
     let Some(view) = View::parse(&args.view) else {
-        bail!(
-            "unknown view `{}`; views are: front, oblique, grazing",
-            args.view
-        );
+        bail!("unknown view `{}`; views are: front, oblique, grazing", args.view);
     };
     if !(16..=8192).contains(&args.size) {
         bail!("--size must be between 16 and 8192, got {}", args.size);
     }
     let mut values = Values::new();
     for assignment in &args.set {
-        let (name, value) = effect
-            .parse_assignment(assignment)
-            .map_err(anyhow::Error::msg)?;
+        let (name, value) = effect.parse_assignment(assignment).map_err(anyhow::Error::msg)?;
         values.insert(name, value);
     }
     let mut camera: Camera = view.camera();
@@ -268,26 +235,11 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
         }
         camera.distance = distance;
     }
-    let light = args
-        .light
-        .as_deref()
-        .map(parse_vec3)
-        .transpose()?
-        .unwrap_or(DEFAULT_LIGHT);
+    let light = args.light.as_deref().map(parse_vec3).transpose()?.unwrap_or(DEFAULT_LIGHT);
     let material = Material::resolve(args.material.as_deref().unwrap_or(&effect.material))?;
     let model = assets::resolve_model(args.model.as_deref().unwrap_or(&effect.model))?;
-    let scene = Scene {
-        camera,
-        light,
-        ..Scene::default()
-    };
-    Ok(Resolved {
-        effect,
-        material,
-        model,
-        scene,
-        values,
-    })
+    let scene = Scene { camera, light, ..Scene::default() };
+    Ok(Resolved { effect, material, model, scene, values })
 }
 
 fn render(args: RenderArgs) -> Result<()> {
@@ -305,9 +257,7 @@ fn render(args: RenderArgs) -> Result<()> {
     };
     let image = offscreen::render(&mut renderer, &shot)?;
     assets::image_io::ensure_parent(&args.output)?;
-    image
-        .save(&args.output)
-        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    image.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
     println!(
         "wrote {} ({} on {} / {}, {})",
         args.output.display(),
@@ -343,11 +293,7 @@ fn bake(material: &str, depth_scale: f32, output: &std::path::Path) -> Result<()
     let material = Material::resolve(material)?;
     let map = assets::bake::normal_depth_map(&material.height, depth_scale);
     assets::image_io::save_rgba(output, &map)?;
-    println!(
-        "wrote {} (normal map of {}, depth_scale {depth_scale})",
-        output.display(),
-        material.name
-    );
+    println!("wrote {} (normal map of {}, depth_scale {depth_scale})", output.display(), material.name);
     Ok(())
 }
 
@@ -356,16 +302,10 @@ fn media(check: bool, dir: Option<PathBuf>) -> Result<()> {
     if check {
         let problems = procedural::check_media(&dir);
         if problems.is_empty() {
-            println!(
-                "{}: every material and model matches its generator",
-                dir.display()
-            );
+            println!("{}: every material and model matches its generator", dir.display());
             return Ok(());
         }
-        bail!(
-            "media differs from its generators:\n  {}",
-            problems.join("\n  ")
-        );
+        bail!("media differs from its generators:\n  {}", problems.join("\n  "));
     }
     for path in procedural::write_media(&dir)? {
         println!("wrote {}", path.display());

@@ -33,11 +33,7 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
     let b = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test));
     let error = nv_flip::flip(a, b, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let mut pool = nv_flip::FlipPool::from_image(&error);
-    let stats = FlipStats {
-        mean: pool.mean(),
-        p99: pool.get_percentile(0.99, false),
-        max: pool.max_value(),
-    };
+    let stats = FlipStats { mean: pool.mean(), p99: pool.get_percentile(0.99, false), max: pool.max_value() };
     let map = error.apply_color_lut(&nv_flip::magma_lut());
     let diff = RgbImage::from_raw(w, h, map.to_vec()).expect("size matches");
     (stats, diff)
@@ -51,14 +47,8 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         }
-        actual
-            .save(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        return Ok(FlipStats {
-            mean: 0.0,
-            p99: 0.0,
-            max: 0.0,
-        });
+        actual.save(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        return Ok(FlipStats { mean: 0.0, p99: 0.0, max: 0.0 });
     }
     let reference = image::open(path)
         .map_err(|e| {
@@ -69,10 +59,7 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
         })?
         .to_rgba8();
     let sibling = |suffix: &str| -> PathBuf {
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         path.with_file_name(format!("{stem}.{suffix}.png"))
     };
     if reference.dimensions() != actual.dimensions() {

@@ -50,53 +50,28 @@ pub fn main_job(out: &Path, size: u32) -> Result<Vec<PathBuf>> {
         let model = assets::resolve_model(&effect.model)?;
         let mut row = Vec::new();
         for view in View::ALL {
-            let scene = Scene {
-                camera: view.camera(),
-                ..Scene::default()
-            };
-            let shot = Shot {
-                effect,
-                material: &material,
-                model: &model,
-                scene,
-                values: Values::new(),
-                size,
-            };
+            let scene = Scene { camera: view.camera(), ..Scene::default() };
+            let shot =
+                Shot { effect, material: &material, model: &model, scene, values: Values::new(), size };
             let image = render(&mut renderer, &shot)?;
             let path = out.join(format!("{}_{}.png", effect.id, view.name()));
-            image
-                .save(&path)
-                .with_context(|| format!("cannot write {}", path.display()))?;
+            image.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
             written.push(path);
             row.push(image);
         }
         rows.push((format!("{} (§{})", effect.name, effect.section), row));
     }
     let columns: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
-    let sheet = contact_sheet(
-        &format!("relieflab - {}", context.info.renderer),
-        &columns,
-        &rows,
-    );
+    let sheet = contact_sheet(&format!("relieflab - {}", context.info.renderer), &columns, &rows);
     let path = out.join("sheet.png");
-    sheet
-        .save(&path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    sheet.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
     written.push(path);
     Ok(written)
 }
 
 /// A grid of equally sized images with a title, column headings and row labels.
-pub fn contact_sheet(
-    title: &str,
-    columns: &[&str],
-    rows: &[(String, Vec<RgbaImage>)],
-) -> RgbaImage {
-    let cell = rows
-        .first()
-        .and_then(|(_, r)| r.first())
-        .map(|i| i.width())
-        .unwrap_or(64);
+pub fn contact_sheet(title: &str, columns: &[&str], rows: &[(String, Vec<RgbaImage>)]) -> RgbaImage {
+    let cell = rows.first().and_then(|(_, r)| r.first()).map(|i| i.width()).unwrap_or(64);
     let (pad, label_h, title_h) = (8u32, 24u32, 32u32);
     let ncols = rows.iter().map(|(_, r)| r.len()).max().unwrap_or(0) as u32;
     let width = pad + ncols * (cell + pad);

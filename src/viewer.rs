@@ -55,14 +55,7 @@ struct App {
 pub fn run(show: Show) -> Result<()> {
     let event_loop =
         EventLoop::new().map_err(|e| anyhow!("cannot open a window (is there a display?): {e}"))?;
-    let mut app = App {
-        show,
-        live: None,
-        frames: 0,
-        dragging: None,
-        cursor: (0.0, 0.0),
-        error: None,
-    };
+    let mut app = App { show, live: None, frames: 0, dragging: None, cursor: (0.0, 0.0), error: None };
     event_loop.run_app(&mut app)?;
     match app.error {
         Some(e) => Err(e),
@@ -77,10 +70,7 @@ impl App {
     }
 
     fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
-        let title = format!(
-            "relieflab — {} (§{})",
-            self.show.effect.name, self.show.effect.section
-        );
+        let title = format!("relieflab — {} (§{})", self.show.effect.name, self.show.effect.section);
         let attributes = Window::default_attributes()
             .with_title(title)
             .with_inner_size(PhysicalSize::new(self.show.size, self.show.size));
@@ -89,11 +79,7 @@ impl App {
         let s = &self.show;
         let prepared = renderer.prepare(&s.effect, &s.material, &s.mesh, &s.values)?;
         windowed.window.request_redraw();
-        self.live = Some(Live {
-            prepared,
-            renderer,
-            windowed,
-        });
+        self.live = Some(Live { prepared, renderer, windowed });
         Ok(())
     }
 
@@ -110,17 +96,14 @@ impl App {
             live.windowed.gl.viewport(0, 0, w as i32, h as i32);
         }
         let s = &self.show;
-        live.renderer
-            .draw(&s.effect, &live.prepared, &s.scene, &s.values, w, h);
+        live.renderer.draw(&s.effect, &live.prepared, &s.scene, &s.values, w, h);
         self.frames += 1;
         let last = s.frames > 0 && self.frames >= s.frames;
         if last {
             if let Some(path) = &s.screenshot {
                 let pixels = read_default_rgba8(&live.windowed.gl, w, h);
                 let image = RgbaImage::from_raw(w, h, pixels).expect("size matches");
-                image
-                    .save(path)
-                    .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+                image.save(path).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
                 println!("wrote {}", path.display());
             }
         }
@@ -159,19 +142,14 @@ impl ApplicationHandler for App {
                     live.windowed.window.request_redraw();
                 }
             }
-            WindowEvent::MouseInput {
-                state,
-                button: MouseButton::Left,
-                ..
-            } => {
+            WindowEvent::MouseInput { state, button: MouseButton::Left, .. } => {
                 self.dragging = (state == ElementState::Pressed).then_some(self.cursor);
             }
             WindowEvent::CursorMoved { position, .. } => {
                 self.cursor = (position.x, position.y);
                 if let Some((x0, y0)) = self.dragging {
                     camera.yaw -= (position.x - x0) as f32 * 0.4;
-                    camera.pitch =
-                        (camera.pitch + (position.y - y0) as f32 * 0.4).clamp(-89.0, 89.0);
+                    camera.pitch = (camera.pitch + (position.y - y0) as f32 * 0.4).clamp(-89.0, 89.0);
                     self.dragging = Some(self.cursor);
                     if let Some(live) = &self.live {
                         live.windowed.window.request_redraw();

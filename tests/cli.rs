@@ -5,10 +5,7 @@ mod common;
 use std::process::Command;
 
 fn relieflab(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_relieflab"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_relieflab")).args(args).output().unwrap();
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -25,22 +22,13 @@ fn unknown_names_fail_with_the_valid_ones() {
         "{err}"
     );
     let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--material", "marble"]);
-    assert!(
-        !ok && err.contains("unknown material `marble`") && err.contains("fieldstone"),
-        "{err}"
-    );
+    assert!(!ok && err.contains("unknown material `marble`") && err.contains("fieldstone"), "{err}");
     let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--model", "donut"]);
-    assert!(
-        !ok && err.contains("unknown model `donut`") && err.contains("torus"),
-        "{err}"
-    );
+    assert!(!ok && err.contains("unknown model `donut`") && err.contains("torus"), "{err}");
     let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--view", "side"]);
     assert!(!ok && err.contains("front, oblique, grazing"), "{err}");
     let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--set", "gloss=2"]);
-    assert!(
-        !ok && err.contains("no variable `gloss`") && err.contains("shininess"),
-        "{err}"
-    );
+    assert!(!ok && err.contains("no variable `gloss`") && err.contains("shininess"), "{err}");
 }
 
 #[test]
@@ -81,16 +69,10 @@ fn a_users_own_material_folder_works_and_a_broken_one_is_named() {
     let dir = common::scratch("cli-material");
     let material = dir.join("mine");
     std::fs::create_dir_all(&material).unwrap();
-    std::fs::copy(
-        common::root().join("media/materials/tiles/color.png"),
-        material.join("color.png"),
-    )
-    .unwrap();
-    std::fs::copy(
-        common::root().join("media/materials/bricks/height.png"),
-        material.join("height.png"),
-    )
-    .unwrap();
+    std::fs::copy(common::root().join("media/materials/tiles/color.png"), material.join("color.png"))
+        .unwrap();
+    std::fs::copy(common::root().join("media/materials/bricks/height.png"), material.join("height.png"))
+        .unwrap();
     let out = dir.join("mine.png");
     let render = || {
         relieflab(&[
@@ -109,32 +91,17 @@ fn a_users_own_material_folder_works_and_a_broken_one_is_named() {
     assert!(ok, "{err}");
     std::fs::write(material.join("height.png"), b"not a png").unwrap();
     let (ok, _, err) = render();
-    assert!(
-        !ok && err.contains("height.png") && err.contains("cannot read image"),
-        "{err}"
-    );
+    assert!(!ok && err.contains("height.png") && err.contains("cannot read image"), "{err}");
 }
 
 #[test]
 fn list_shows_variables_with_defaults_and_ranges() {
     let (ok, stdout, err) = relieflab(&["list"]);
     assert!(ok, "{err}");
-    assert!(
-        stdout.contains("bump") && stdout.contains("§4.2–4.3"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("shininess") && stdout.contains("= 24 in [1, 128]"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("(predefined: WorldViewProjection)"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("materials: bricks, emblem, fieldstone, testpattern, tiles"),
-        "{stdout}"
-    );
+    assert!(stdout.contains("bump") && stdout.contains("§4.2–4.3"), "{stdout}");
+    assert!(stdout.contains("shininess") && stdout.contains("= 24 in [1, 128]"), "{stdout}");
+    assert!(stdout.contains("(predefined: WorldViewProjection)"), "{stdout}");
+    assert!(stdout.contains("materials: bricks, emblem, fieldstone, testpattern, tiles"), "{stdout}");
 }
 
 #[test]
@@ -174,23 +141,13 @@ fn show_without_a_display_is_a_clear_error() {
 fn bake_writes_the_normal_map_the_renderer_uses() {
     let dir = common::scratch("cli-bake");
     let out = dir.join("normal.png");
-    let (ok, _, err) = relieflab(&[
-        "bake",
-        "-m",
-        "tiles",
-        "--depth-scale",
-        "0.1",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let (ok, _, err) =
+        relieflab(&["bake", "-m", "tiles", "--depth-scale", "0.1", "-o", out.to_str().unwrap()]);
     assert!(ok, "{err}");
     let written = image::open(&out).unwrap().to_rgba8();
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
     assert!(written == relieflab::assets::bake::normal_depth_map(&material.height, 0.1));
     // The middle of a glazed tile is flat and high: normal (0, 0, 1), depth near 0.
     let p = written.get_pixel(64, 64);
-    assert!(
-        p[0].abs_diff(128) <= 3 && p[1].abs_diff(128) <= 3 && p[2] >= 253 && p[3] < 40,
-        "{p:?}"
-    );
+    assert!(p[0].abs_diff(128) <= 3 && p[1].abs_diff(128) <= 3 && p[2] >= 253 && p[3] < 40, "{p:?}");
 }

@@ -11,44 +11,19 @@ mod common;
 use relieflab::golden::{self, luminance_stats, Tolerance};
 use relieflab::render::{Scene, Values, View};
 
-const TOLERANCE: Tolerance = Tolerance {
-    mean: 0.01,
-    p99: 0.15,
-};
+const TOLERANCE: Tolerance = Tolerance { mean: 0.01, p99: 0.15 };
 
 fn golden_case(id: &str, model: &str, view: View) {
     let (_context, mut renderer) = common::renderer();
     let effect = common::technique(id);
-    let scene = Scene {
-        camera: view.camera(),
-        ..Scene::default()
-    };
-    let image = common::render(
-        &mut renderer,
-        id,
-        &effect.material,
-        model,
-        scene,
-        &Values::new(),
-        256,
-    );
+    let scene = Scene { camera: view.camera(), ..Scene::default() };
+    let image = common::render(&mut renderer, id, &effect.material, model, scene, &Values::new(), 256);
     // Not a blank frame: the object covers much of it and has texture.
     let (_, spread) = luminance_stats(&image, 0, 256);
-    assert!(
-        spread > 10.0,
-        "{id}/{model}/{}: picture looks blank (luminance σ {spread})",
-        view.name()
-    );
-    let path = common::root()
-        .join("tests/golden")
-        .join(format!("{id}_{model}_{}.png", view.name()));
+    assert!(spread > 10.0, "{id}/{model}/{}: picture looks blank (luminance σ {spread})", view.name());
+    let path = common::root().join("tests/golden").join(format!("{id}_{model}_{}.png", view.name()));
     let stats = golden::check(&path, &image, TOLERANCE).unwrap_or_else(|e| panic!("{e}"));
-    eprintln!(
-        "{}: FLIP mean {:.5}, p99 {:.5}",
-        path.display(),
-        stats.mean,
-        stats.p99
-    );
+    eprintln!("{}: FLIP mean {:.5}, p99 {:.5}", path.display(), stats.mean, stats.p99);
 }
 
 macro_rules! golden_tests {

@@ -22,11 +22,7 @@ fn every_technique_folder_has_exactly_its_stem() {
             .filter(|f| f.ends_with(".vert") || f.ends_with(".frag") || f == "technique.toml")
             .collect();
         files.sort();
-        let mut want = vec![
-            format!("{id}.frag"),
-            format!("{id}.vert"),
-            "technique.toml".to_owned(),
-        ];
+        let mut want = vec![format!("{id}.frag"), format!("{id}.vert"), "technique.toml".to_owned()];
         want.sort();
         assert_eq!(files, want, "glsl/{id}/");
         ids.push(id);
@@ -52,9 +48,7 @@ fn every_glsl_file_starts_with_its_own_version() {
                 );
                 // GLSL 1.10's character set is a subset of ASCII; some drivers reject
                 // anything else even in comments.
-                if let Some((n, line)) =
-                    source.text.lines().enumerate().find(|(_, l)| !l.is_ascii())
-                {
+                if let Some((n, line)) = source.text.lines().enumerate().find(|(_, l)| !l.is_ascii()) {
                     panic!("{}:{}: not ASCII: {line}", source.path.display(), n + 1);
                 }
                 assert!(
@@ -83,9 +77,5 @@ fn every_technique_has_golden_pictures() {
 #[test]
 fn media_regenerates_bit_for_bit() {
     let problems = procedural::check_media(&common::root().join("media"));
-    assert!(
-        problems.is_empty(),
-        "run `cargo run --release -- media` and commit:\n{}",
-        problems.join("\n")
-    );
+    assert!(problems.is_empty(), "run `cargo run --release -- media` and commit:\n{}", problems.join("\n"));
 }

@@ -8,8 +8,7 @@ use relieflab::effect::{manifest, EffectError, Value, VariableKind};
 use relieflab::render::{RenderError, Values};
 
 const VERT: &str = "#version 110\nattribute vec4 rm_Vertex;\nuniform mat4 world_view_projection;\nvoid main()\n{\n    gl_Position = world_view_projection * rm_Vertex;\n}\n";
-const FRAG: &str =
-    "#version 110\nuniform vec4 tint;\nvoid main()\n{\n    gl_FragColor = tint;\n}\n";
+const FRAG: &str = "#version 110\nuniform vec4 tint;\nvoid main()\n{\n    gl_FragColor = tint;\n}\n";
 const GOOD: &str = r#"
 name = "Fixture"
 section = "1"
@@ -40,10 +39,7 @@ fn load_error(test: &str, toml: &str) -> String {
         Ok(_) => panic!("{test}: manifest loaded"),
         Err(e) => {
             let text = e.to_string();
-            assert!(
-                text.contains(&dir.join("technique.toml").display().to_string()),
-                "no file in: {text}"
-            );
+            assert!(text.contains(&dir.join("technique.toml").display().to_string()), "no file in: {text}");
             text
         }
     }
@@ -55,9 +51,7 @@ fn prepare(dir: &Path) -> Result<(), RenderError> {
     let (_context, mut renderer) = common::renderer();
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
     let mesh = relieflab::assets::resolve_model("plane").unwrap();
-    renderer
-        .prepare(&effect, &material, &mesh, &Values::new())
-        .map(|_| ())
+    renderer.prepare(&effect, &material, &mesh, &Values::new()).map(|_| ())
 }
 
 #[test]
@@ -87,82 +81,43 @@ fn unknown_key() {
             "semantic = \"WorldViewProjection\"\nslider = true",
         ),
     );
-    assert!(
-        text.contains("variables.world_view_projection") && text.contains("slider"),
-        "{text}"
-    );
+    assert!(text.contains("variables.world_view_projection") && text.contains("slider"), "{text}");
 }
 
 #[test]
 fn wrong_types() {
-    let text = load_error(
-        "wrong-default",
-        &GOOD.replace("default = [1.0, 0.5, 0.25]", "default = \"red\""),
-    );
+    let text = load_error("wrong-default", &GOOD.replace("default = [1.0, 0.5, 0.25]", "default = \"red\""));
     assert!(
         text.contains("variables.tint: default: expected an array of numbers")
             || text.contains("variables.tint: default: expected a color"),
         "{text}"
     );
-    let text = load_error(
-        "wrong-type",
-        &GOOD.replace("type = \"color\"", "type = \"colour\""),
-    );
-    assert!(
-        text.contains("variables.tint: unknown type `colour`"),
-        "{text}"
-    );
-    let text = load_error(
-        "wrong-len",
-        &GOOD.replace("type = \"color\"", "type = \"vec2\""),
-    );
-    assert!(
-        text.contains("variables.tint: default: a vec2 has 2 components, found 3"),
-        "{text}"
-    );
-    let text = load_error(
-        "wrong-semantic",
-        &GOOD.replace("WorldViewProjection\"", "ModelViewProjection\""),
-    );
-    assert!(
-        text.contains("unknown semantic `ModelViewProjection`"),
-        "{text}"
-    );
+    let text = load_error("wrong-type", &GOOD.replace("type = \"color\"", "type = \"colour\""));
+    assert!(text.contains("variables.tint: unknown type `colour`"), "{text}");
+    let text = load_error("wrong-len", &GOOD.replace("type = \"color\"", "type = \"vec2\""));
+    assert!(text.contains("variables.tint: default: a vec2 has 2 components, found 3"), "{text}");
+    let text = load_error("wrong-semantic", &GOOD.replace("WorldViewProjection\"", "ModelViewProjection\""));
+    assert!(text.contains("unknown semantic `ModelViewProjection`"), "{text}");
 }
 
 #[test]
 fn default_outside_its_range() {
-    let toml =
-        format!("{GOOD}\n[variables.steps]\ntype = \"int\"\ndefault = 40\nmin = 1\nmax = 32\n");
+    let toml = format!("{GOOD}\n[variables.steps]\ntype = \"int\"\ndefault = 40\nmin = 1\nmax = 32\n");
     let text = load_error("range", &toml);
-    assert!(
-        text.contains("variables.steps: default: 40 is above the maximum 32"),
-        "{text}"
-    );
-    let toml = format!(
-        "{GOOD}\n[variables.steps]\ntype = \"float\"\ndefault = 1.0\nmin = 2.0\nmax = 1.0\n"
-    );
+    assert!(text.contains("variables.steps: default: 40 is above the maximum 32"), "{text}");
+    let toml = format!("{GOOD}\n[variables.steps]\ntype = \"float\"\ndefault = 1.0\nmin = 2.0\nmax = 1.0\n");
     let text = load_error("min-max", &toml);
-    assert!(
-        text.contains("variables.steps: min 2 is above max 1"),
-        "{text}"
-    );
+    assert!(text.contains("variables.steps: min 2 is above max 1"), "{text}");
 }
 
 #[test]
 fn textures_need_a_known_map() {
     let toml = format!("{GOOD}\n[textures.color_map]\nmap = \"albedo\"\n");
     let text = load_error("map", &toml);
-    assert!(
-        text.contains("textures.color_map: unknown map `albedo`"),
-        "{text}"
-    );
+    assert!(text.contains("textures.color_map: unknown map `albedo`"), "{text}");
     let toml = format!("{GOOD}\n[textures.normal_map]\nmap = \"normal\"\ndepth_scale = \"nope\"\n");
     let text = load_error("bake-param", &toml);
-    assert!(
-        text.contains("depth_scale = \"nope\" names no float variable"),
-        "{text}"
-    );
+    assert!(text.contains("depth_scale = \"nope\" names no float variable"), "{text}");
 }
 
 #[test]
@@ -170,10 +125,7 @@ fn a_uniform_no_variable_feeds() {
     let frag = "#version 110\nuniform vec4 tint;\nuniform float mystery;\nvoid main()\n{\n    gl_FragColor = tint * mystery;\n}\n";
     let dir = technique("unfed", GOOD, VERT, frag);
     let text = prepare(&dir).unwrap_err().to_string();
-    assert!(
-        text.contains("technique.toml") && text.contains("uniform `mystery`"),
-        "{text}"
-    );
+    assert!(text.contains("technique.toml") && text.contains("uniform `mystery`"), "{text}");
     assert!(text.contains("[variables.mystery]"), "{text}");
 }
 
@@ -185,7 +137,12 @@ fn a_uniform_of_the_wrong_type() {
         .replace("default = [1.0, 0.5, 0.25]", "default = 1.0");
     let dir = technique("mistyped", &toml, VERT, frag);
     let text = prepare(&dir).unwrap_err().to_string();
-    assert!(text.contains("variables.tint: the manifest says float, but fixture.vert / fixture.frag declares it as vec3"), "{text}");
+    assert!(
+        text.contains(
+            "variables.tint: the manifest says float, but fixture.vert / fixture.frag declares it as vec3"
+        ),
+        "{text}"
+    );
 }
 
 #[test]
@@ -193,10 +150,7 @@ fn a_sampler_without_a_texture() {
     let frag = "#version 110\nuniform vec4 tint;\nuniform sampler2D color_map;\nvoid main()\n{\n    gl_FragColor = tint * texture2D(color_map, vec2(0.5));\n}\n";
     let dir = technique("sampler", GOOD, VERT, frag);
     let text = prepare(&dir).unwrap_err().to_string();
-    assert!(
-        text.contains("sampler uniform `color_map`") && text.contains("[textures.color_map]"),
-        "{text}"
-    );
+    assert!(text.contains("sampler uniform `color_map`") && text.contains("[textures.color_map]"), "{text}");
 }
 
 #[test]
@@ -205,45 +159,25 @@ fn an_attribute_no_mesh_provides() {
     let frag = "#version 110\nuniform vec4 tint;\nvarying vec4 c;\nvoid main()\n{\n    gl_FragColor = tint * c;\n}\n";
     let dir = technique("attribute", GOOD, vert, frag);
     let text = prepare(&dir).unwrap_err().to_string();
-    assert!(
-        text.contains("attribute `rm_Color`") && text.contains("rm_Tangent"),
-        "{text}"
-    );
+    assert!(text.contains("attribute `rm_Color`") && text.contains("rm_Tangent"), "{text}");
 }
 
 #[test]
 fn a_missing_shader_file() {
-    let dir = technique(
-        "missing",
-        &format!("fragment = \"elsewhere.frag\"\n{GOOD}"),
-        VERT,
-        FRAG,
-    );
+    let dir = technique("missing", &format!("fragment = \"elsewhere.frag\"\n{GOOD}"), VERT, FRAG);
     let text = manifest::load(&dir).unwrap_err().to_string();
-    assert!(
-        text.contains("fragment = \"elsewhere.frag\": cannot read"),
-        "{text}"
-    );
+    assert!(text.contains("fragment = \"elsewhere.frag\": cannot read"), "{text}");
 }
 
 #[test]
 fn set_checks_names_types_and_ranges() {
     let bump = common::technique("bump");
-    assert_eq!(
-        bump.parse_assignment("shininess=64").unwrap().1,
-        Value::Float(64.0)
-    );
+    assert_eq!(bump.parse_assignment("shininess=64").unwrap().1, Value::Float(64.0));
     let e = bump.parse_assignment("shine=3").unwrap_err();
-    assert!(
-        e.contains("no variable `shine`") && e.contains("shininess"),
-        "{e}"
-    );
+    assert!(e.contains("no variable `shine`") && e.contains("shininess"), "{e}");
     let e = bump.parse_assignment("shininess=1000").unwrap_err();
     assert!(e.contains("above the maximum"), "{e}");
     let e = bump.parse_assignment("ambient=0.1,0.2").unwrap_err();
     assert!(e.contains("components"), "{e}");
-    assert!(matches!(
-        manifest::find(&common::root().join("glsl"), "nope"),
-        Err(EffectError::Unknown { .. })
-    ));
+    assert!(matches!(manifest::find(&common::root().join("glsl"), "nope"), Err(EffectError::Unknown { .. })));
 }

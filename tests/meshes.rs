@@ -16,17 +16,9 @@ fn tangent_frames_are_orthonormal_and_follow_u_and_v() {
         let mesh = assets::resolve_model(name).unwrap();
         assert!(mesh.triangle_count() > 0, "{name}");
         for i in 0..mesh.positions.len() {
-            let (t, b, n) = (
-                v(mesh.tangents[i]),
-                v(mesh.binormals[i]),
-                v(mesh.normals[i]),
-            );
+            let (t, b, n) = (v(mesh.tangents[i]), v(mesh.binormals[i]), v(mesh.normals[i]));
             for (what, x) in [("T", t), ("B", b), ("N", n)] {
-                assert!(
-                    (x.length() - 1.0).abs() < 1e-4,
-                    "{name} vertex {i}: |{what}| = {}",
-                    x.length()
-                );
+                assert!((x.length() - 1.0).abs() < 1e-4, "{name} vertex {i}: |{what}| = {}", x.length());
             }
             assert!(
                 t.dot(n).abs() < 1e-4 && b.dot(n).abs() < 1e-4 && t.dot(b).abs() < 1e-3,
@@ -37,16 +29,8 @@ fn tangent_frames_are_orthonormal_and_follow_u_and_v() {
         let (mut checked, mut wrong) = (0, 0);
         for tri in mesh.indices.chunks_exact(3) {
             let [a, b, c] = [0, 1, 2].map(|k| tri[k] as usize);
-            let (p0, p1, p2) = (
-                v(mesh.positions[a]),
-                v(mesh.positions[b]),
-                v(mesh.positions[c]),
-            );
-            let (t0, t1, t2) = (
-                Vec2::from(mesh.uvs[a]),
-                Vec2::from(mesh.uvs[b]),
-                Vec2::from(mesh.uvs[c]),
-            );
+            let (p0, p1, p2) = (v(mesh.positions[a]), v(mesh.positions[b]), v(mesh.positions[c]));
+            let (t0, t1, t2) = (Vec2::from(mesh.uvs[a]), Vec2::from(mesh.uvs[b]), Vec2::from(mesh.uvs[c]));
             let (e1, e2, d1, d2) = (p1 - p0, p2 - p0, t1 - t0, t2 - t0);
             let det = d1.x * d2.y - d2.x * d1.y;
             if det.abs() < 1e-6 || e1.cross(e2).length() < 1e-6 {
@@ -60,10 +44,7 @@ fn tangent_frames_are_orthonormal_and_follow_u_and_v() {
             }
         }
         assert!(checked > 0, "{name}");
-        assert_eq!(
-            wrong, 0,
-            "{name}: {wrong} of {checked} triangles have a frame against their UVs"
-        );
+        assert_eq!(wrong, 0, "{name}: {wrong} of {checked} triangles have a frame against their UVs");
     }
 }
 
@@ -80,12 +61,7 @@ fn the_plane_frame_is_x_y_z() {
 #[test]
 fn builtin_normals_point_outward() {
     // Convex shapes: every normal. The teapot's handle and spout face its body: most.
-    for (name, share) in [
-        ("sphere", 1.0),
-        ("cube", 1.0),
-        ("torus", 0.6),
-        ("teapot", 0.75),
-    ] {
+    for (name, share) in [("sphere", 1.0), ("cube", 1.0), ("torus", 0.6), ("teapot", 0.75)] {
         let mesh = assets::resolve_model(name).unwrap();
         let (lo, hi) = mesh.bounds();
         let centre = (lo + hi) / 2.0;
@@ -125,10 +101,7 @@ fn an_obj_without_uvs_is_an_error_naming_the_file() {
     let path = dir.join("bare.obj");
     std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let text = Mesh::load_obj(&path).unwrap_err().to_string();
-    assert!(
-        text.contains("bare.obj") && text.contains("no texture coordinates"),
-        "{text}"
-    );
+    assert!(text.contains("bare.obj") && text.contains("no texture coordinates"), "{text}");
 }
 
 #[test]
@@ -138,17 +111,10 @@ fn broken_and_missing_obj_files_are_errors() {
     std::fs::write(&path, "v 0 0 0\nvt 0 0\nf 1/1 7/7 9/9\n").unwrap();
     let text = Mesh::load_obj(&path).unwrap_err().to_string();
     assert!(text.contains("bad.obj"), "{text}");
-    let text = Mesh::load_obj(&dir.join("absent.obj"))
-        .unwrap_err()
-        .to_string();
+    let text = Mesh::load_obj(&dir.join("absent.obj")).unwrap_err().to_string();
     assert!(text.contains("absent.obj"), "{text}");
-    let text = assets::resolve_model("icosahedron")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        text.contains("unknown model `icosahedron`") && text.contains("teapot"),
-        "{text}"
-    );
+    let text = assets::resolve_model("icosahedron").unwrap_err().to_string();
+    assert!(text.contains("unknown model `icosahedron`") && text.contains("teapot"), "{text}");
 }
 
 #[test]

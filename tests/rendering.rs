@@ -10,33 +10,16 @@ use relieflab::render::{Scene, Values, View};
 
 #[test]
 fn rendering_twice_gives_identical_pixels() {
-    let scene = Scene {
-        camera: View::Oblique.camera(),
-        ..Scene::default()
-    };
+    let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
     let shot = |renderer: &mut relieflab::render::Renderer| {
-        common::render(
-            renderer,
-            "bump",
-            "fieldstone",
-            "sphere",
-            scene,
-            &Values::new(),
-            128,
-        )
+        common::render(renderer, "bump", "fieldstone", "sphere", scene, &Values::new(), 128)
     };
     let (_context, mut renderer) = common::renderer();
     let (a, b) = (shot(&mut renderer), shot(&mut renderer));
-    assert!(
-        a.as_raw() == b.as_raw(),
-        "two renders of the same frame differ"
-    );
+    assert!(a.as_raw() == b.as_raw(), "two renders of the same frame differ");
     // And a fresh context agrees with the first.
     let (_second_context, mut second) = common::renderer();
-    assert!(
-        a.as_raw() == shot(&mut second).as_raw(),
-        "a second context renders differently"
-    );
+    assert!(a.as_raw() == shot(&mut second).as_raw(), "a second context renders differently");
 }
 
 #[test]
@@ -44,44 +27,19 @@ fn bump_shading_follows_the_light() {
     // A light far to the left brightens the left half of the bricks, and vice versa.
     let (_context, mut renderer) = common::renderer();
     let shot = |renderer: &mut _, x: f32| {
-        let scene = Scene {
-            light: Vec3::new(x, 0.0, 1.0),
-            camera: View::Front.camera(),
-            ..Scene::default()
-        };
-        common::render(
-            renderer,
-            "bump",
-            "bricks",
-            "plane",
-            scene,
-            &Values::new(),
-            128,
-        )
+        let scene = Scene { light: Vec3::new(x, 0.0, 1.0), camera: View::Front.camera(), ..Scene::default() };
+        common::render(renderer, "bump", "bricks", "plane", scene, &Values::new(), 128)
     };
     let left = shot(&mut renderer, -2.0);
     let right = shot(&mut renderer, 2.0);
     let (l_left, _) = luminance_stats(&left, 0, 64);
     let (l_right, _) = luminance_stats(&left, 64, 128);
-    assert!(
-        l_left > l_right + 5.0,
-        "light on the left: left half {l_left} vs right {l_right}"
-    );
+    assert!(l_left > l_right + 5.0, "light on the left: left half {l_left} vs right {l_right}");
     let (r_left, _) = luminance_stats(&right, 0, 64);
     let (r_right, _) = luminance_stats(&right, 64, 128);
-    assert!(
-        r_right > r_left + 5.0,
-        "light on the right: left half {r_left} vs right {r_right}"
-    );
-    let differing = left
-        .pixels()
-        .zip(right.pixels())
-        .filter(|(a, b)| a != b)
-        .count();
-    assert!(
-        differing > 128 * 128 / 2,
-        "only {differing} pixels changed with the light"
-    );
+    assert!(r_right > r_left + 5.0, "light on the right: left half {r_left} vs right {r_right}");
+    let differing = left.pixels().zip(right.pixels()).filter(|(a, b)| a != b).count();
+    assert!(differing > 128 * 128 / 2, "only {differing} pixels changed with the light");
 }
 
 #[test]
@@ -89,47 +47,20 @@ fn bump_with_only_white_ambient_light_equals_texture_mapping() {
     // I = k_a·i_a with i_a = 1 and no direct light leaves the texel colour: eq. 4.2.1.5
     // reduces to plain texture mapping (§2), pixel for pixel.
     let (_context, mut renderer) = common::renderer();
-    let scene = Scene {
-        camera: View::Oblique.camera(),
-        ..Scene::default()
-    };
+    let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
     let mut values = Values::new();
     values.insert("ambient".into(), Value::Vector(vec![1.0, 1.0, 1.0, 1.0]));
     values.insert("diffuse".into(), Value::Vector(vec![0.0, 0.0, 0.0, 1.0]));
     values.insert("specular".into(), Value::Vector(vec![0.0, 0.0, 0.0, 1.0]));
-    let bump = common::render(
-        &mut renderer,
-        "bump",
-        "tiles",
-        "sphere",
-        scene,
-        &values,
-        128,
-    );
-    let texture = common::render(
-        &mut renderer,
-        "texture",
-        "tiles",
-        "sphere",
-        scene,
-        &Values::new(),
-        128,
-    );
+    let bump = common::render(&mut renderer, "bump", "tiles", "sphere", scene, &values, 128);
+    let texture = common::render(&mut renderer, "texture", "tiles", "sphere", scene, &Values::new(), 128);
     let worst = bump
         .pixels()
         .zip(texture.pixels())
-        .map(|(a, b)| {
-            (0..3)
-                .map(|c| (a[c] as i32 - b[c] as i32).abs())
-                .max()
-                .unwrap()
-        })
+        .map(|(a, b)| (0..3).map(|c| (a[c] as i32 - b[c] as i32).abs()).max().unwrap())
         .max()
         .unwrap();
-    assert!(
-        worst <= 1,
-        "bump with ambient only differs from texture by up to {worst}/255"
-    );
+    assert!(worst <= 1, "bump with ambient only differs from texture by up to {worst}/255");
 }
 
 #[test]
@@ -139,45 +70,19 @@ fn flat_relief_lights_like_a_flat_plane() {
     // L = V = N, so I = k_a·i_a + k_d·i_d + k_s·i_s, with the texel colour as k_a = k_d.
     let (_context, mut renderer) = common::renderer();
     let camera = View::Front.camera();
-    let scene = Scene {
-        camera,
-        light: camera.eye(),
-        ..Scene::default()
-    };
+    let scene = Scene { camera, light: camera.eye(), ..Scene::default() };
     let mut values = Values::new();
     values.insert("depth_scale".into(), Value::Float(0.0));
     values.insert("ambient".into(), Value::Vector(vec![0.1, 0.1, 0.1, 1.0]));
     values.insert("diffuse".into(), Value::Vector(vec![0.5, 0.5, 0.5, 1.0]));
-    values.insert(
-        "specular".into(),
-        Value::Vector(vec![0.25, 0.25, 0.25, 1.0]),
-    );
-    let bump = common::render(
-        &mut renderer,
-        "bump",
-        "testpattern",
-        "plane",
-        scene,
-        &values,
-        129,
-    );
-    let texture = common::render(
-        &mut renderer,
-        "texture",
-        "testpattern",
-        "plane",
-        scene,
-        &Values::new(),
-        129,
-    );
+    values.insert("specular".into(), Value::Vector(vec![0.25, 0.25, 0.25, 1.0]));
+    let bump = common::render(&mut renderer, "bump", "testpattern", "plane", scene, &values, 129);
+    let texture =
+        common::render(&mut renderer, "texture", "testpattern", "plane", scene, &Values::new(), 129);
     let (b, t) = (bump.get_pixel(64, 64), texture.get_pixel(64, 64));
     for c in 0..3 {
         let expect = (0.1 + 0.5) * t[c] as f32 + 0.25 * 255.0;
-        assert!(
-            (b[c] as f32 - expect.min(255.0)).abs() <= 2.0,
-            "channel {c}: {} vs expected {expect}",
-            b[c]
-        );
+        assert!((b[c] as f32 - expect.min(255.0)).abs() <= 2.0, "channel {c}: {} vs expected {expect}", b[c]);
     }
 }
 
@@ -188,35 +93,23 @@ fn a_float_target_holds_the_same_picture_as_an_rgba8_one() {
     let effect = common::technique("texture");
     let material = relieflab::assets::Material::resolve("testpattern").unwrap();
     let mesh = relieflab::assets::resolve_model("plane").unwrap();
-    let scene = Scene {
-        camera: View::Oblique.camera(),
-        ..Scene::default()
-    };
-    let prepared = renderer
-        .prepare(&effect, &material, &mesh, &Values::new())
-        .unwrap();
+    let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
+    let prepared = renderer.prepare(&effect, &material, &mesh, &Values::new()).unwrap();
     let float = Framebuffer::new(&context.gl, 64, 48, ColorFormat::Rgba32F).unwrap();
     float.bind();
     renderer.draw(&effect, &prepared, &scene, &Values::new(), 64, 48);
     let floats = float.read_rgba32f();
     assert_eq!(floats.len(), 64 * 48 * 4);
-    let reference = renderer
-        .render_image(&effect, &material, &mesh, &scene, &Values::new(), (64, 48))
-        .unwrap();
+    let reference =
+        renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), (64, 48)).unwrap();
     let worst = floats
         .iter()
         .zip(reference.as_raw())
         .map(|(f, b)| (f * 255.0 - *b as f32).abs())
         .fold(0.0f32, f32::max);
-    assert!(
-        worst <= 1.0,
-        "float target differs from RGBA8 by {worst}/255"
-    );
+    assert!(worst <= 1.0, "float target differs from RGBA8 by {worst}/255");
     // Both read back top row first: the top-left texel is the clear colour, unquantised.
-    assert!(floats[..4]
-        .iter()
-        .zip(&[0.10f32, 0.10, 0.12, 1.0])
-        .all(|(a, b)| (a - b).abs() < 1e-6));
+    assert!(floats[..4].iter().zip(&[0.10f32, 0.10, 0.12, 1.0]).all(|(a, b)| (a - b).abs() < 1e-6));
 }
 
 #[test]
@@ -231,10 +124,7 @@ fn a_bump_mapped_hemisphere_is_lit_on_the_side_facing_the_light() {
     let to_pixel = |p: Vec3| {
         let clip = camera.projection(1.0) * camera.view() * p.extend(1.0);
         let ndc = clip.truncate() / clip.w;
-        (
-            ((ndc.x + 1.0) / 2.0 * size as f32) as u32,
-            ((1.0 - ndc.y) / 2.0 * size as f32) as u32,
-        )
+        (((ndc.x + 1.0) / 2.0 * size as f32) as u32, ((1.0 - ndc.y) / 2.0 * size as f32) as u32)
     };
     let centre = Vec3::new(-0.75, 0.75, 0.0);
     let offset = 0.09; // half the hemisphere's radius (3/32 of the tile = 0.1875 on the plane)
@@ -245,29 +135,11 @@ fn a_bump_mapped_hemisphere_is_lit_on_the_side_facing_the_light() {
     };
     let mut values = Values::new();
     values.insert("specular".into(), Value::Vector(vec![0.0, 0.0, 0.0, 1.0]));
-    for (light, toward) in [
-        (Vec3::new(3.0, 0.75, 0.6), Vec3::X),
-        (Vec3::new(-0.75, 3.0, 0.6), Vec3::Y),
-    ] {
-        let scene = Scene {
-            camera,
-            light,
-            ..Scene::default()
-        };
-        let img = common::render(
-            &mut renderer,
-            "bump",
-            "testpattern",
-            "plane",
-            scene,
-            &values,
-            size,
-        );
+    for (light, toward) in [(Vec3::new(3.0, 0.75, 0.6), Vec3::X), (Vec3::new(-0.75, 3.0, 0.6), Vec3::Y)] {
+        let scene = Scene { camera, light, ..Scene::default() };
+        let img = common::render(&mut renderer, "bump", "testpattern", "plane", scene, &values, size);
         let lit = lum(&img, centre + toward * offset);
         let dark = lum(&img, centre - toward * offset);
-        assert!(
-            lit > dark + 20.0,
-            "light toward {toward}: lit side {lit}, far side {dark}"
-        );
+        assert!(lit > dark + 20.0, "light toward {toward}: lit side {lit}, far side {dark}");
     }
 }

@@ -23,32 +23,17 @@ fn compile_error(defines: &[(String, String)]) -> ShaderError {
 
 fn assert_line_10(e: &ShaderError) {
     match e {
-        ShaderError::Compile {
-            file,
-            stage,
-            line,
-            excerpt,
-            ..
-        } => {
+        ShaderError::Compile { file, stage, line, excerpt, .. } => {
             assert!(file.ends_with("broken/broken.frag"), "{}", file.display());
             assert_eq!(*stage, Stage::Fragment);
             assert_eq!(*line, Some(10), "{e}");
-            assert!(
-                excerpt.contains(">010:     gl_FragColor = color * undeclared_factor;"),
-                "{excerpt}"
-            );
-            assert!(
-                excerpt.contains(" 007:     vec4 color = tint;"),
-                "{excerpt}"
-            );
+            assert!(excerpt.contains(">010:     gl_FragColor = color * undeclared_factor;"), "{excerpt}");
+            assert!(excerpt.contains(" 007:     vec4 color = tint;"), "{excerpt}");
         }
         other => panic!("expected a compile error, got {other}"),
     }
     let text = e.to_string();
-    assert!(
-        text.contains("broken.frag:10: fragment shader failed to compile"),
-        "{text}"
-    );
+    assert!(text.contains("broken.frag:10: fragment shader failed to compile"), "{text}");
 }
 
 #[test]
@@ -58,22 +43,19 @@ fn error_names_file_stage_and_line() {
 
 #[test]
 fn inserted_defines_keep_the_files_line_numbers() {
-    let defines: Vec<(String, String)> = (0..5)
-        .map(|i| (format!("EXTRA_{i}"), i.to_string()))
-        .collect();
+    let defines: Vec<(String, String)> = (0..5).map(|i| (format!("EXTRA_{i}"), i.to_string())).collect();
     assert_line_10(&compile_error(&defines));
 }
 
 #[test]
 fn a_vertex_error_names_the_vertex_stage() {
     let (context, _) = common::renderer();
-    let text = "#version 110\nattribute vec4 rm_Vertex;\nvoid main()\n{\n    gl_Position = rm_Vertex * oops;\n}\n";
+    let text =
+        "#version 110\nattribute vec4 rm_Vertex;\nvoid main()\n{\n    gl_Position = rm_Vertex * oops;\n}\n";
     let vs = ShaderSource::new("inline.vert", text);
     let fs = ShaderSource::read(&fixture("broken.vert")).unwrap();
     match Program::build(&context.gl, &vs, &fs, &[]) {
-        Err(ShaderError::Compile {
-            file, stage, line, ..
-        }) => {
+        Err(ShaderError::Compile { file, stage, line, .. }) => {
             assert_eq!(file.to_str(), Some("inline.vert"));
             assert_eq!(stage, Stage::Vertex);
             assert_eq!(line, Some(5));
@@ -95,10 +77,7 @@ fn a_link_error_names_both_files() {
     match Program::build(&context.gl, &vs, &fs, &[]) {
         Err(e @ ShaderError::Link { .. }) => {
             let text = e.to_string();
-            assert!(
-                text.contains("broken.vert + reads_missing.frag: program failed to link"),
-                "{text}"
-            );
+            assert!(text.contains("broken.vert + reads_missing.frag: program failed to link"), "{text}");
         }
         Err(other) => panic!("expected a link error, got {other}"),
         Ok(_) => panic!("linked"),

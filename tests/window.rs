@@ -29,53 +29,25 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
         shot.to_str().unwrap(),
     ];
     let exe = env!("CARGO_BIN_EXE_relieflab");
-    let has_display =
-        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
+    let has_display = std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
     let output = if has_display {
         Command::new(exe).args(args).output().unwrap()
     } else if Command::new("xvfb-run").arg("--help").output().is_ok() {
-        Command::new("xvfb-run")
-            .args(["-a", "-s", "-screen 0 640x480x24", exe])
-            .args(args)
-            .output()
-            .unwrap()
+        Command::new("xvfb-run").args(["-a", "-s", "-screen 0 640x480x24", exe]).args(args).output().unwrap()
     } else {
-        eprintln!(
-            "SKIPPED: no display and no xvfb-run (apt-get install xvfb); .ci/run installs it"
-        );
+        eprintln!("SKIPPED: no display and no xvfb-run (apt-get install xvfb); .ci/run installs it");
         return;
     };
-    assert!(
-        output.status.success(),
-        "show failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "show failed: {}", String::from_utf8_lossy(&output.stderr));
     let window = image::open(&shot).unwrap().to_rgba8();
     assert_eq!(window.dimensions(), (128, 128));
 
     let (_context, mut renderer) = common::renderer();
-    let scene = Scene {
-        camera: View::Oblique.camera(),
-        ..Scene::default()
-    };
-    let offscreen = common::render(
-        &mut renderer,
-        "bump",
-        "tiles",
-        "plane",
-        scene,
-        &Values::new(),
-        128,
-    );
+    let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
+    let offscreen = common::render(&mut renderer, "bump", "tiles", "plane", scene, &Values::new(), 128);
     let (stats, _) = flip(&offscreen, &window);
     eprintln!("window vs offscreen: {stats:?}");
     // The same driver draws both; allow for a different default-framebuffer format.
-    let tolerance = Tolerance {
-        mean: 0.01,
-        p99: 0.1,
-    };
-    assert!(
-        stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99,
-        "window vs offscreen: {stats:?}"
-    );
+    let tolerance = Tolerance { mean: 0.01, p99: 0.1 };
+    assert!(stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99, "window vs offscreen: {stats:?}");
 }

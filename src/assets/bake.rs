@@ -61,15 +61,8 @@ mod tests {
     use super::*;
 
     fn map(w: u32, h: u32, f: impl Fn(u32, u32) -> f32) -> HeightMap {
-        let data = (0..h)
-            .flat_map(|row| (0..w).map(move |i| (i, row)))
-            .map(|(i, row)| f(i, row))
-            .collect();
-        HeightMap {
-            width: w,
-            height: h,
-            data,
-        }
+        let data = (0..h).flat_map(|row| (0..w).map(move |i| (i, row))).map(|(i, row)| f(i, row)).collect();
+        HeightMap { width: w, height: h, data }
     }
 
     #[test]

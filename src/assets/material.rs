@@ -43,16 +43,8 @@ impl Material {
         }
         let color = image_io::load_rgba(&dir.join("color.png"))?;
         let height = image_io::load_height(&dir.join("height.png"))?;
-        let name = dir
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        Ok(Material {
-            name,
-            dir: dir.to_owned(),
-            color,
-            height,
-        })
+        let name = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        Ok(Material { name, dir: dir.to_owned(), color, height })
     }
 
     /// A built-in name (`bricks`) or a path to a folder of the user's own.
@@ -65,11 +57,7 @@ impl Material {
         if path.is_dir() {
             return Material::load(path);
         }
-        Err(AssetError::Unknown {
-            kind: "material",
-            name: name_or_path.to_owned(),
-            known: builtin_names(),
-        })
+        Err(AssetError::Unknown { kind: "material", name: name_or_path.to_owned(), known: builtin_names() })
     }
 }
 

@@ -10,13 +10,7 @@ use glam::Vec3;
 use super::AssetError;
 
 /// RenderMonkey's default stream names, the attribute names our shaders use.
-pub const STREAMS: [&str; 5] = [
-    "rm_Vertex",
-    "rm_Normal",
-    "rm_TexCoord0",
-    "rm_Tangent",
-    "rm_Binormal",
-];
+pub const STREAMS: [&str; 5] = ["rm_Vertex", "rm_Normal", "rm_TexCoord0", "rm_Tangent", "rm_Binormal"];
 
 #[derive(Debug, Clone, Default)]
 pub struct Mesh {
@@ -48,11 +42,7 @@ impl Mesh {
     /// Loads an OBJ file (triangulated). Normals are generated when the file has none;
     /// a file without texture coordinates is an error, as every technique needs them.
     pub fn load_obj(path: &Path) -> Result<Mesh, AssetError> {
-        let options = tobj::LoadOptions {
-            triangulate: true,
-            single_index: true,
-            ..Default::default()
-        };
+        let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
         let (models, _) = tobj::load_obj(path, &options)
             .map_err(|e| AssetError::file(path, format!("cannot read OBJ: {e}")))?;
         let mut positions = Vec::new();
@@ -87,29 +77,13 @@ impl Mesh {
             return Err(AssetError::file(path, "OBJ holds no triangles"));
         }
         if let Some(bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
-            return Err(AssetError::file(
-                path,
-                format!("face index {bad} out of range"),
-            ));
+            return Err(AssetError::file(path, format!("face index {bad} out of range")));
         }
         if let Some(i) = positions.iter().flatten().position(|v| !v.is_finite()) {
-            return Err(AssetError::file(
-                path,
-                format!("vertex {} is not finite", i / 3 + 1),
-            ));
+            return Err(AssetError::file(path, format!("vertex {} is not finite", i / 3 + 1)));
         }
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let mut mesh = Mesh {
-            name,
-            positions,
-            normals,
-            uvs,
-            indices,
-            ..Default::default()
-        };
+        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let mut mesh = Mesh { name, positions, normals, uvs, indices, ..Default::default() };
         if any_missing_normals {
             mesh.generate_normals();
         }
@@ -132,13 +106,7 @@ impl Mesh {
         self.normals = self
             .positions
             .iter()
-            .map(|p| {
-                sums.get(&key(p))
-                    .copied()
-                    .unwrap_or(Vec3::Z)
-                    .normalize_or(Vec3::Z)
-                    .into()
-            })
+            .map(|p| sums.get(&key(p)).copied().unwrap_or(Vec3::Z).normalize_or(Vec3::Z).into())
             .collect();
     }
 
@@ -153,18 +121,12 @@ impl Mesh {
     /// arbitrary unit vector perpendicular to its normal.
     pub fn generate_tangents(&mut self) {
         let corners = self.indices.len();
-        let mut geometry = Corners {
-            mesh: self,
-            tangents: vec![None; corners],
-        };
+        let mut geometry = Corners { mesh: self, tangents: vec![None; corners] };
         // The error type of bevy_mikktspace is uninhabited.
         let _ = bevy_mikktspace::generate_tangents(&mut geometry);
         let tangents = geometry.tangents;
 
-        let mut welded = Mesh {
-            name: self.name.clone(),
-            ..Default::default()
-        };
+        let mut welded = Mesh { name: self.name.clone(), ..Default::default() };
         let mut seen: HashMap<[u32; 17], u32> = HashMap::new();
         for (corner, &index) in self.indices.iter().enumerate() {
             let i = index as usize;
@@ -178,23 +140,13 @@ impl Mesh {
                 t = n.any_orthonormal_vector();
             }
             let b = n.cross(t) * sign;
-            let vertex = (
-                self.positions[i],
-                self.normals[i],
-                self.uvs[i],
-                <[f32; 3]>::from(t),
-                <[f32; 3]>::from(b),
-            );
+            let vertex =
+                (self.positions[i], self.normals[i], self.uvs[i], <[f32; 3]>::from(t), <[f32; 3]>::from(b));
             let mut k = [0u32; 17];
-            for (slot, v) in k.iter_mut().zip(
-                vertex
-                    .0
-                    .iter()
-                    .chain(&vertex.1)
-                    .chain(&vertex.2)
-                    .chain(&vertex.3)
-                    .chain(&vertex.4),
-            ) {
+            for (slot, v) in k
+                .iter_mut()
+                .zip(vertex.0.iter().chain(&vertex.1).chain(&vertex.2).chain(&vertex.3).chain(&vertex.4))
+            {
                 *slot = v.to_bits();
             }
             let id = *seen.entry(k).or_insert_with(|| {
@@ -212,10 +164,9 @@ impl Mesh {
 
     /// Axis-aligned bounds (min, max).
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        self.positions.iter().fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), p| (lo.min(Vec3::from(*p)), hi.max(Vec3::from(*p))),
-        )
+        self.positions.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| {
+            (lo.min(Vec3::from(*p)), hi.max(Vec3::from(*p)))
+        })
     }
 }
 
@@ -250,10 +201,7 @@ impl bevy_mikktspace::Geometry for Corners<'_> {
     fn set_tangent(&mut self, ts: Option<bevy_mikktspace::TangentSpace>, face: usize, vert: usize) {
         self.tangents[face * 3 + vert] = ts.map(|ts| {
             let e = ts.tangent_encoded();
-            (
-                Vec3::new(e[0], e[1], e[2]),
-                if e[3] < 0.0 { -1.0 } else { 1.0 },
-            )
+            (Vec3::new(e[0], e[1], e[2]), if e[3] < 0.0 { -1.0 } else { 1.0 })
         });
     }
 }

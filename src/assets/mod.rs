@@ -20,19 +20,12 @@ pub enum AssetError {
     #[error("{}: {message}", path.display())]
     File { path: PathBuf, message: String },
     #[error("unknown {kind} `{name}`; built-in {kind}s are: {}", known.join(", "))]
-    Unknown {
-        kind: &'static str,
-        name: String,
-        known: Vec<String>,
-    },
+    Unknown { kind: &'static str, name: String, known: Vec<String> },
 }
 
 impl AssetError {
     pub fn file(path: &Path, message: impl Into<String>) -> Self {
-        AssetError::File {
-            path: path.to_owned(),
-            message: message.into(),
-        }
+        AssetError::File { path: path.to_owned(), message: message.into() }
     }
 }
 
@@ -51,18 +44,10 @@ pub fn media_dir() -> PathBuf {
 /// Loads a built-in model by name, or an OBJ by path.
 pub fn resolve_model(name_or_path: &str) -> Result<Mesh, AssetError> {
     if shapes::BUILTIN.contains(&name_or_path) {
-        return Mesh::load_obj(
-            &media_dir()
-                .join("models")
-                .join(format!("{name_or_path}.obj")),
-        );
+        return Mesh::load_obj(&media_dir().join("models").join(format!("{name_or_path}.obj")));
     }
     let path = Path::new(name_or_path);
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
-        || path.exists()
-    {
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) || path.exists() {
         return Mesh::load_obj(path);
     }
     Err(AssetError::Unknown {

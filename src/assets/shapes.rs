@@ -27,13 +27,7 @@ impl Shape {
     }
 
     pub fn to_obj(&self, header: &str) -> String {
-        write_obj(
-            header,
-            &self.positions,
-            &self.uvs,
-            &self.normals,
-            &self.triangles,
-        )
+        write_obj(header, &self.positions, &self.uvs, &self.normals, &self.triangles)
     }
 }
 
@@ -55,11 +49,7 @@ pub fn build(name: &str) -> Option<Shape> {
 pub fn plane() -> Shape {
     let mut s = Shape::default();
     for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-        s.push(
-            Vec3::new(x, y, 0.0),
-            Vec2::new((x + 1.0) / 2.0, (y + 1.0) / 2.0),
-            Vec3::Z,
-        );
+        s.push(Vec3::new(x, y, 0.0), Vec2::new((x + 1.0) / 2.0, (y + 1.0) / 2.0), Vec3::Z);
     }
     s.triangles = vec![[0, 1, 2], [0, 2, 3]];
     s
@@ -115,16 +105,8 @@ pub fn sphere(segments: u32, rings: u32) -> Shape {
         let theta = std::f32::consts::PI * j as f32 / rings as f32;
         for i in 0..=segments {
             let phi = std::f32::consts::TAU * i as f32 / segments as f32;
-            let n = Vec3::new(
-                theta.sin() * phi.sin(),
-                -theta.cos(),
-                theta.sin() * phi.cos(),
-            );
-            s.push(
-                n,
-                Vec2::new(2.0 * i as f32 / segments as f32, j as f32 / rings as f32),
-                n,
-            );
+            let n = Vec3::new(theta.sin() * phi.sin(), -theta.cos(), theta.sin() * phi.cos());
+            s.push(n, Vec2::new(2.0 * i as f32 / segments as f32, j as f32 / rings as f32), n);
         }
     }
     grid_triangles(&mut s, segments, rings);
@@ -141,11 +123,7 @@ pub fn torus(segments: u32, sides: u32) -> Shape {
         for i in 0..=segments {
             let phi = std::f32::consts::TAU * i as f32 / segments as f32;
             let centre = Vec3::new(phi.sin(), 0.0, phi.cos()) * major;
-            let n = Vec3::new(
-                theta.cos() * phi.sin(),
-                theta.sin(),
-                theta.cos() * phi.cos(),
-            );
+            let n = Vec3::new(theta.cos() * phi.sin(), theta.sin(), theta.cos() * phi.cos());
             let uv = Vec2::new(3.0 * i as f32 / segments as f32, j as f32 / sides as f32);
             s.push(centre + n * minor, uv, n);
         }
@@ -159,12 +137,7 @@ fn bernstein(t: f32) -> ([f32; 4], [f32; 4]) {
     let mt = 1.0 - t;
     (
         [mt * mt * mt, 3.0 * t * mt * mt, 3.0 * t * t * mt, t * t * t],
-        [
-            -3.0 * mt * mt,
-            3.0 * mt * mt - 6.0 * t * mt,
-            6.0 * t * mt - 3.0 * t * t,
-            3.0 * t * t,
-        ],
+        [-3.0 * mt * mt, 3.0 * mt * mt - 6.0 * t * mt, 6.0 * t * mt - 3.0 * t * t, 3.0 * t * t],
     )
 }
 
@@ -202,8 +175,7 @@ pub fn teapot(n: u32) -> Shape {
                 let mut normal = dpu.cross(dpv);
                 if normal.length_squared() < 1e-12 {
                     // A collapsed edge (lid knob, bottom centre): take the normal just inside.
-                    let (_, a, b) =
-                        patch_eval(&cps, u.clamp(1e-3, 1.0 - 1e-3), v.clamp(1e-3, 1.0 - 1e-3));
+                    let (_, a, b) = patch_eval(&cps, u.clamp(1e-3, 1.0 - 1e-3), v.clamp(1e-3, 1.0 - 1e-3));
                     normal = a.cross(b);
                 }
                 // Newell's patches run clockwise and top-down: turn their tile upright.
@@ -222,15 +194,8 @@ pub fn teapot(n: u32) -> Shape {
                         continue; // degenerate at a cusp
                     }
                     // Wind every triangle counter-clockwise around its vertex normals.
-                    let along: f32 = tri
-                        .iter()
-                        .map(|&k| Vec3::from(s.normals[k as usize]).dot(face))
-                        .sum();
-                    s.triangles.push(if along < 0.0 {
-                        [tri[0], tri[2], tri[1]]
-                    } else {
-                        tri
-                    });
+                    let along: f32 = tri.iter().map(|&k| Vec3::from(s.normals[k as usize]).dot(face)).sum();
+                    s.triangles.push(if along < 0.0 { [tri[0], tri[2], tri[1]] } else { tri });
                 }
             }
         }

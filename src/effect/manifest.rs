@@ -35,8 +35,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::{
-    check_range, value::TYPE_NAMES, Editable, Effect, EffectError, Param, Pass, RenderStates,
-    Semantic, TextureBinding, TextureSource, ValueType, Variable, VariableKind,
+    check_range, value::TYPE_NAMES, Editable, Effect, EffectError, Param, Pass, RenderStates, Semantic,
+    TextureBinding, TextureSource, ValueType, Variable, VariableKind,
 };
 use crate::gl::{Filter, SamplerState, ShaderSource, Wrap};
 
@@ -96,10 +96,7 @@ fn one() -> f32 {
 /// Loads the technique in folder `dir` (its name is the technique's id).
 pub fn load(dir: &Path) -> Result<Effect, EffectError> {
     let path = dir.join(MANIFEST);
-    let id = dir
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let id = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let text = std::fs::read_to_string(&path)
         .map_err(|e| EffectError::manifest(&path, format!("cannot read: {e}")))?;
     parse(&id, &path, &text)
@@ -112,17 +109,12 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
     let file: File = toml::from_str(text).map_err(|e| err(e.to_string().trim_end().to_owned()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
 
-    let shader =
-        |key: &str, given: &Option<String>, ext: &str| -> Result<ShaderSource, EffectError> {
-            let name = given.clone().unwrap_or_else(|| format!("{id}.{ext}"));
-            let shader_path = dir.join(&name);
-            ShaderSource::read(&shader_path).map_err(|e| {
-                err(format!(
-                    "{key} = \"{name}\": cannot read {}: {e}",
-                    shader_path.display()
-                ))
-            })
-        };
+    let shader = |key: &str, given: &Option<String>, ext: &str| -> Result<ShaderSource, EffectError> {
+        let name = given.clone().unwrap_or_else(|| format!("{id}.{ext}"));
+        let shader_path = dir.join(&name);
+        ShaderSource::read(&shader_path)
+            .map_err(|e| err(format!("{key} = \"{name}\": cannot read {}: {e}", shader_path.display())))
+    };
     let vertex = shader("vertex", &file.vertex, "vert")?;
     let fragment = shader("fragment", &file.fragment, "frag")?;
 
@@ -158,74 +150,43 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         material: file.material.unwrap_or_else(|| "bricks".into()),
         model: file.model.unwrap_or_else(|| "plane".into()),
         variables,
-        passes: vec![Pass {
-            name: "main".into(),
-            vertex,
-            fragment,
-            defines,
-            states: file.states,
-            textures,
-        }],
+        passes: vec![Pass { name: "main".into(), vertex, fragment, defines, states: file.states, textures }],
     })
 }
 
 fn variable(name: &str, spec: &toml::Value) -> Result<Variable, String> {
-    let spec: VariableSpec = spec
-        .clone()
-        .try_into()
-        .map_err(|e: toml::de::Error| e.message().to_owned())?;
+    let spec: VariableSpec = spec.clone().try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
     let kind = match (&spec.ty, &spec.semantic) {
         (Some(_), Some(_)) => {
-            return Err(
-                "give either `type` (artist-editable) or `semantic` (predefined), not both".into(),
-            )
+            return Err("give either `type` (artist-editable) or `semantic` (predefined), not both".into())
         }
-        (None, None) => {
-            return Err("needs a `type` (artist-editable) or a `semantic` (predefined)".into())
-        }
+        (None, None) => return Err("needs a `type` (artist-editable) or a `semantic` (predefined)".into()),
         (None, Some(semantic)) => {
             if spec.default.is_some() || spec.min.is_some() || spec.max.is_some() {
                 return Err("a predefined variable takes no default, min or max".into());
             }
             VariableKind::Predefined(Semantic::parse(semantic).ok_or_else(|| {
-                format!(
-                    "unknown semantic `{semantic}`; known: {}",
-                    Semantic::names().join(", ")
-                )
+                format!("unknown semantic `{semantic}`; known: {}", Semantic::names().join(", "))
             })?)
         }
         (Some(ty), None) => {
-            let ty = ValueType::parse(ty).ok_or_else(|| {
-                format!("unknown type `{ty}`; types are: {}", TYPE_NAMES.join(", "))
-            })?;
+            let ty = ValueType::parse(ty)
+                .ok_or_else(|| format!("unknown type `{ty}`; types are: {}", TYPE_NAMES.join(", ")))?;
             let convert = |key: &str, v: &Option<toml::Value>| -> Result<Option<_>, String> {
-                v.as_ref()
-                    .map(|v| ty.from_toml(v).map_err(|e| format!("{key}: {e}")))
-                    .transpose()
+                v.as_ref().map(|v| ty.from_toml(v).map_err(|e| format!("{key}: {e}"))).transpose()
             };
-            let default = convert("default", &spec.default)?
-                .ok_or("an artist-editable variable needs a `default`")?;
+            let default =
+                convert("default", &spec.default)?.ok_or("an artist-editable variable needs a `default`")?;
             let min = convert("min", &spec.min)?;
             let max = convert("max", &spec.max)?;
             if let (Some(lo), Some(hi)) = (&min, &max) {
-                check_range(lo, None, Some(hi))
-                    .map_err(|_| format!("min {lo} is above max {hi}"))?;
+                check_range(lo, None, Some(hi)).map_err(|_| format!("min {lo} is above max {hi}"))?;
             }
-            check_range(&default, min.as_ref(), max.as_ref())
-                .map_err(|e| format!("default: {e}"))?;
-            VariableKind::Editable(Editable {
-                ty,
-                default,
-                min,
-                max,
-                doc: spec.doc.unwrap_or_default(),
-            })
+            check_range(&default, min.as_ref(), max.as_ref()).map_err(|e| format!("default: {e}"))?;
+            VariableKind::Editable(Editable { ty, default, min, max, doc: spec.doc.unwrap_or_default() })
         }
     };
-    Ok(Variable {
-        name: name.to_owned(),
-        kind,
-    })
+    Ok(Variable { name: name.to_owned(), kind })
 }
 
 fn texture(
@@ -235,45 +196,31 @@ fn texture(
     variables: &[Variable],
     dir: &Path,
 ) -> Result<TextureBinding, String> {
-    let spec: TextureSpec = spec
-        .clone()
-        .try_into()
-        .map_err(|e: toml::de::Error| e.message().to_owned())?;
+    let spec: TextureSpec = spec.clone().try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
     let depth_scale = match &spec.depth_scale {
         None => None,
         Some(toml::Value::Float(f)) => Some(Param::Value(*f as f32)),
         Some(toml::Value::Integer(i)) => Some(Param::Value(*i as f32)),
         Some(toml::Value::String(var)) => {
             let ok = variables.iter().any(|v| {
-                &v.name == var
-                    && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Float)
+                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Float)
             });
             if !ok {
-                return Err(format!(
-                    "depth_scale = \"{var}\" names no float variable of this technique"
-                ));
+                return Err(format!("depth_scale = \"{var}\" names no float variable of this technique"));
             }
             Some(Param::Variable(var.clone()))
         }
-        Some(v) => {
-            return Err(format!(
-                "depth_scale: expected a number or a variable name, found {v}"
-            ))
-        }
+        Some(v) => return Err(format!("depth_scale: expected a number or a variable name, found {v}")),
     };
     let source = match (spec.map.as_deref(), &spec.file) {
         (Some(_), Some(_)) => return Err("give either `map` or `file`, not both".into()),
         (None, Some(file)) => TextureSource::File(dir.join(file)),
         (Some("color"), None) => TextureSource::Color,
         (Some("height"), None) => TextureSource::Height,
-        (Some("normal"), None) => TextureSource::NormalDepth {
-            depth_scale: depth_scale.clone().unwrap_or(Param::Value(0.06)),
-        },
-        (Some(other), None) => {
-            return Err(format!(
-                "unknown map `{other}`; maps are: color, height, normal"
-            ))
+        (Some("normal"), None) => {
+            TextureSource::NormalDepth { depth_scale: depth_scale.clone().unwrap_or(Param::Value(0.06)) }
         }
+        (Some(other), None) => return Err(format!("unknown map `{other}`; maps are: color, height, normal")),
         (None, None) => return Err("needs `map` (color, height, normal) or `file`".into()),
     };
     if depth_scale.is_some() && !matches!(source, TextureSource::NormalDepth { .. }) {
@@ -283,11 +230,7 @@ fn texture(
         uniform: name.to_owned(),
         unit,
         source,
-        sampler: SamplerState {
-            filter: spec.filter,
-            wrap: spec.wrap,
-            anisotropy: spec.anisotropy,
-        },
+        sampler: SamplerState { filter: spec.filter, wrap: spec.wrap, anisotropy: spec.anisotropy },
     })
 }
 
@@ -300,15 +243,8 @@ pub fn catalog(glsl: &Path) -> Result<Vec<Effect>, EffectError> {
         .filter(|p| p.join(MANIFEST).is_file())
         .collect();
     dirs.sort();
-    let mut effects = dirs
-        .iter()
-        .map(|d| load(d))
-        .collect::<Result<Vec<_>, _>>()?;
-    effects.sort_by(|a, b| {
-        section_key(&a.section)
-            .cmp(&section_key(&b.section))
-            .then(a.id.cmp(&b.id))
-    });
+    let mut effects = dirs.iter().map(|d| load(d)).collect::<Result<Vec<_>, _>>()?;
+    effects.sort_by(|a, b| section_key(&a.section).cmp(&section_key(&b.section)).then(a.id.cmp(&b.id)));
     Ok(effects)
 }
 
@@ -325,9 +261,7 @@ fn section_key(section: &str) -> Vec<u32> {
 
 /// Ids of the techniques under `glsl/`.
 pub fn ids(glsl: &Path) -> Vec<String> {
-    catalog(glsl)
-        .map(|c| c.into_iter().map(|e| e.id).collect())
-        .unwrap_or_default()
+    catalog(glsl).map(|c| c.into_iter().map(|e| e.id).collect()).unwrap_or_default()
 }
 
 /// The technique `id` under `glsl/`, or an error listing the known ones.
@@ -336,8 +270,5 @@ pub fn find(glsl: &Path, id: &str) -> Result<Effect, EffectError> {
     if !id.is_empty() && !id.contains(['/', '\\', '.']) && dir.join(MANIFEST).is_file() {
         return load(&dir);
     }
-    Err(EffectError::Unknown {
-        name: id.to_owned(),
-        known: ids(glsl),
-    })
+    Err(EffectError::Unknown { name: id.to_owned(), known: ids(glsl) })
 }

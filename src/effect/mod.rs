@@ -82,11 +82,7 @@ pub struct RenderStates {
 
 impl Default for RenderStates {
     fn default() -> Self {
-        RenderStates {
-            depth_test: true,
-            cull: Cull::Back,
-            clear_color: [0.10, 0.10, 0.12, 1.0],
-        }
+        RenderStates { depth_test: true, cull: Cull::Back, clear_color: [0.10, 0.10, 0.12, 1.0] }
     }
 }
 
@@ -141,10 +137,7 @@ pub enum EffectError {
 
 impl EffectError {
     pub fn manifest(path: &Path, message: impl Into<String>) -> Self {
-        EffectError::Manifest {
-            path: path.to_owned(),
-            message: message.into(),
-        }
+        EffectError::Manifest { path: path.to_owned(), message: message.into() }
     }
 }
 
@@ -162,9 +155,8 @@ impl Effect {
 
     /// Parses `name=value` for an editable variable, checking its range.
     pub fn parse_assignment(&self, assignment: &str) -> Result<(String, Value), String> {
-        let (name, text) = assignment
-            .split_once('=')
-            .ok_or_else(|| format!("`{assignment}` is not name=value"))?;
+        let (name, text) =
+            assignment.split_once('=').ok_or_else(|| format!("`{assignment}` is not name=value"))?;
         let name = name.trim();
         let Some((_, editable)) = self.editable().find(|(n, _)| *n == name) else {
             let known: Vec<&str> = self.editable().map(|(n, _)| n).collect();
@@ -174,10 +166,7 @@ impl Effect {
                 known.join(", ")
             ));
         };
-        let value = editable
-            .ty
-            .parse_text(text)
-            .map_err(|e| format!("{name}: {e}"))?;
+        let value = editable.ty.parse_text(text).map_err(|e| format!("{name}: {e}"))?;
         check_range(&value, editable.min.as_ref(), editable.max.as_ref())
             .map_err(|e| format!("{name}: {e}"))?;
         Ok((name.to_owned(), value))
@@ -192,11 +181,7 @@ impl Effect {
         attributes: &[ActiveVar],
         streams: &[&str],
     ) -> Result<(), EffectError> {
-        let shaders = format!(
-            "{} / {}",
-            file_name(&pass.vertex.path),
-            file_name(&pass.fragment.path)
-        );
+        let shaders = format!("{} / {}", file_name(&pass.vertex.path), file_name(&pass.fragment.path));
         for u in uniforms.iter().filter(|u| !u.name.starts_with("gl_")) {
             if is_sampler(u.gl_type) {
                 if !pass.textures.iter().any(|t| t.uniform == u.name) {
@@ -268,16 +253,11 @@ pub fn check_range(value: &Value, min: Option<&Value>, max: Option<&Value>) -> R
 }
 
 fn file_name(p: &Path) -> String {
-    p.file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default()
+    p.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
 pub fn is_sampler(gl_type: u32) -> bool {
-    matches!(
-        gl_type,
-        glow::SAMPLER_2D | glow::SAMPLER_CUBE | glow::SAMPLER_3D | glow::SAMPLER_2D_SHADOW
-    )
+    matches!(gl_type, glow::SAMPLER_2D | glow::SAMPLER_CUBE | glow::SAMPLER_3D | glow::SAMPLER_2D_SHADOW)
 }
 
 pub fn gl_type_name(gl_type: u32) -> &'static str {

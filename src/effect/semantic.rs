@@ -45,10 +45,7 @@ impl Semantic {
     }
 
     pub fn name(self) -> &'static str {
-        ALL.iter()
-            .find(|(s, _)| *s == self)
-            .map(|(_, n)| *n)
-            .unwrap_or("?")
+        ALL.iter().find(|(s, _)| *s == self).map(|(_, n)| *n).unwrap_or("?")
     }
 
     pub fn names() -> Vec<&'static str> {

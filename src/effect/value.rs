@@ -74,17 +74,16 @@ impl ValueType {
             _ => None,
         };
         match (self, v) {
-            (ValueType::Float, v) => number(v)
-                .map(Value::Float)
-                .ok_or_else(|| format!("expected a number, found {v}")),
-            (ValueType::Int, toml::Value::Integer(i)) => i32::try_from(*i)
-                .map(Value::Int)
-                .map_err(|_| format!("{i} does not fit an int")),
+            (ValueType::Float, v) => {
+                number(v).map(Value::Float).ok_or_else(|| format!("expected a number, found {v}"))
+            }
+            (ValueType::Int, toml::Value::Integer(i)) => {
+                i32::try_from(*i).map(Value::Int).map_err(|_| format!("{i} does not fit an int"))
+            }
             (ValueType::Bool, toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
             (t, toml::Value::Array(items)) if t.components().is_some() => {
                 let floats: Option<Vec<f32>> = items.iter().map(number).collect();
-                let floats =
-                    floats.ok_or_else(|| format!("expected an array of numbers, found {v}"))?;
+                let floats = floats.ok_or_else(|| format!("expected an array of numbers, found {v}"))?;
                 self.value_of_components(&floats)
             }
             (t, v) => Err(format!("expected a {} value, found {v}", t.name())),
@@ -96,10 +95,7 @@ impl ValueType {
         match (self, c.len()) {
             (ValueType::Color, 3) => Ok(Value::Vector(vec![c[0], c[1], c[2], 1.0])),
             (_, n) if n == want => Ok(Value::Vector(c.to_vec())),
-            (_, n) => Err(format!(
-                "a {} has {want} components, found {n}",
-                self.name()
-            )),
+            (_, n) => Err(format!("a {} has {want} components, found {n}", self.name())),
         }
     }
 
@@ -114,17 +110,10 @@ impl ValueType {
     /// ```
     pub fn parse_text(self, text: &str) -> Result<Value, String> {
         let text = text.trim();
-        let float = |s: &str| {
-            s.trim()
-                .parse::<f32>()
-                .map_err(|_| format!("`{s}` is not a number"))
-        };
+        let float = |s: &str| s.trim().parse::<f32>().map_err(|_| format!("`{s}` is not a number"));
         match self {
             ValueType::Float => float(text).map(Value::Float),
-            ValueType::Int => text
-                .parse()
-                .map(Value::Int)
-                .map_err(|_| format!("`{text}` is not an int")),
+            ValueType::Int => text.parse().map(Value::Int).map_err(|_| format!("`{text}` is not an int")),
             ValueType::Bool => match text {
                 "true" | "1" | "on" => Ok(Value::Bool(true)),
                 "false" | "0" | "off" => Ok(Value::Bool(false)),
@@ -186,18 +175,10 @@ mod tests {
     fn text_and_toml_agree() {
         let t = ValueType::Vec3;
         let a = t.parse_text("0.5, 1, 2").unwrap();
-        let b = t
-            .from_toml(&toml::Value::Array(vec![0.5.into(), 1.into(), 2.0.into()]))
-            .unwrap();
+        let b = t.from_toml(&toml::Value::Array(vec![0.5.into(), 1.into(), 2.0.into()])).unwrap();
         assert_eq!(a, b);
-        assert!(ValueType::Vec3
-            .parse_text("1,2")
-            .unwrap_err()
-            .contains("3 components"));
-        assert_eq!(
-            ValueType::Color.parse_text("1,0,0").unwrap(),
-            Value::Vector(vec![1.0, 0.0, 0.0, 1.0])
-        );
+        assert!(ValueType::Vec3.parse_text("1,2").unwrap_err().contains("3 components"));
+        assert_eq!(ValueType::Color.parse_text("1,0,0").unwrap(), Value::Vector(vec![1.0, 0.0, 0.0, 1.0]));
         assert!(ValueType::Int.from_toml(&toml::Value::Float(1.5)).is_err());
     }
 }

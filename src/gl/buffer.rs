@@ -20,11 +20,7 @@ pub struct GpuMesh {
 
 impl GpuMesh {
     /// `streams`: (attribute name, components per vertex, interleaved-free data).
-    pub fn new(
-        gl: &Gl,
-        streams: &[(&str, usize, &[f32])],
-        indices: &[u32],
-    ) -> Result<GpuMesh, GlError> {
+    pub fn new(gl: &Gl, streams: &[(&str, usize, &[f32])], indices: &[u32]) -> Result<GpuMesh, GlError> {
         // SAFETY: buffers created and filled here.
         unsafe {
             let mut out = Vec::new();
@@ -33,23 +29,14 @@ impl GpuMesh {
                 gl.bind_buffer(glow::ARRAY_BUFFER, Some(buffer));
                 let bytes: Vec<u8> = data.iter().flat_map(|f| f.to_ne_bytes()).collect();
                 gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, &bytes, glow::STATIC_DRAW);
-                out.push(Stream {
-                    name: name.to_string(),
-                    components: *components as i32,
-                    buffer,
-                });
+                out.push(Stream { name: name.to_string(), components: *components as i32, buffer });
             }
             let index_buffer = gl.create_buffer().map_err(GlError::Resource)?;
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(index_buffer));
             let bytes: Vec<u8> = indices.iter().flat_map(|i| i.to_ne_bytes()).collect();
             gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &bytes, glow::STATIC_DRAW);
             gl.bind_buffer(glow::ARRAY_BUFFER, None);
-            Ok(GpuMesh {
-                gl: gl.clone(),
-                streams: out,
-                indices: index_buffer,
-                count: indices.len() as i32,
-            })
+            Ok(GpuMesh { gl: gl.clone(), streams: out, indices: index_buffer, count: indices.len() as i32 })
         }
     }
 
@@ -72,17 +59,13 @@ impl GpuMesh {
                 if attribute.name.starts_with("gl_") {
                     continue;
                 }
-                let stream = self
-                    .streams
-                    .iter()
-                    .find(|s| s.name == attribute.name)
-                    .ok_or_else(|| {
-                        format!(
-                            "attribute `{}` is not a stream this mesh provides (it has: {})",
-                            attribute.name,
-                            self.stream_names().join(", ")
-                        )
-                    })?;
+                let stream = self.streams.iter().find(|s| s.name == attribute.name).ok_or_else(|| {
+                    format!(
+                        "attribute `{}` is not a stream this mesh provides (it has: {})",
+                        attribute.name,
+                        self.stream_names().join(", ")
+                    )
+                })?;
                 let Some(location) = program.attribute_location(&attribute.name) else {
                     continue;
                 };

@@ -10,8 +10,7 @@ use glow::HasContext;
 use glutin::api::egl;
 use glutin::config::{Config, ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
-    ContextApi, ContextAttributesBuilder, GlProfile, NotCurrentGlContext, PossiblyCurrentContext,
-    Version,
+    ContextApi, ContextAttributesBuilder, GlProfile, NotCurrentGlContext, PossiblyCurrentContext, Version,
 };
 use glutin::display::{GetGlDisplay, GlDisplay};
 use glutin::surface::{GlSurface, Surface, SwapInterval, WindowSurface};
@@ -43,11 +42,7 @@ impl GlInfo {
 
 impl std::fmt::Display for GlInfo {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} ({}, GLSL {})",
-            self.renderer, self.version, self.glsl_version
-        )
+        write!(f, "{} ({}, GLSL {})", self.renderer, self.version, self.glsl_version)
     }
 }
 
@@ -79,9 +74,7 @@ fn load_gl(display: &impl GlDisplay) -> glow::Context {
 /// Creates a headless context on the first EGL device that works, hardware devices first.
 pub fn headless() -> Result<Headless, GlError> {
     let devices: Vec<egl::device::Device> = egl::device::Device::query_devices()
-        .map_err(|e| {
-            GlError::Context(format!("no EGL devices ({e}); is Mesa's libegl installed?"))
-        })?
+        .map_err(|e| GlError::Context(format!("no EGL devices ({e}); is Mesa's libegl installed?")))?
         .collect();
     let mut ordered: Vec<&egl::device::Device> = devices.iter().collect();
     ordered.sort_by_key(|d| d.extensions().contains("EGL_MESA_device_software"));
@@ -100,11 +93,8 @@ pub fn headless() -> Result<Headless, GlError> {
 
 fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
     // SAFETY: the device comes from query_devices and outlives this call.
-    let display =
-        unsafe { egl::display::Display::with_device(device, None) }.map_err(|e| e.to_string())?;
-    let template = ConfigTemplateBuilder::new()
-        .with_surface_type(ConfigSurfaceTypes::empty())
-        .build();
+    let display = unsafe { egl::display::Display::with_device(device, None) }.map_err(|e| e.to_string())?;
+    let template = ConfigTemplateBuilder::new().with_surface_type(ConfigSurfaceTypes::empty()).build();
     // SAFETY: the template is valid; configs are plain values.
     let config = unsafe { display.find_configs(template) }
         .map_err(|e| e.to_string())?
@@ -117,12 +107,7 @@ fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
         .map_err(|e| e.to_string())?;
     let gl = load_gl(&display);
     let info = GlInfo::query(&gl);
-    Ok(Headless {
-        gl: Rc::new(gl),
-        info,
-        _context: context,
-        _display: display,
-    })
+    Ok(Headless { gl: Rc::new(gl), info, _context: context, _display: display })
 }
 
 /// A window with a current context on its surface.
@@ -142,18 +127,13 @@ impl Windowed {
     ) -> Result<Windowed, GlError> {
         use glutin_winit::GlWindow;
         use raw_window_handle::HasWindowHandle;
-        let template = ConfigTemplateBuilder::new()
-            .with_alpha_size(8)
-            .with_depth_size(24);
+        let template = ConfigTemplateBuilder::new().with_alpha_size(8).with_depth_size(24);
         let (window, config) = glutin_winit::DisplayBuilder::new()
             .with_window_attributes(Some(attributes))
             .build(event_loop, template, pick_config)
             .map_err(|e| GlError::Context(e.to_string()))?;
         let window = window.ok_or_else(|| GlError::Context("no window was created".into()))?;
-        let raw = window
-            .window_handle()
-            .map_err(|e| GlError::Context(e.to_string()))?
-            .as_raw();
+        let raw = window.window_handle().map_err(|e| GlError::Context(e.to_string()))?.as_raw();
         let display = config.display();
         // SAFETY: config and window belong to display.
         let context = unsafe { display.create_context(&config, &context_attributes(Some(raw))) }
@@ -164,20 +144,12 @@ impl Windowed {
         // SAFETY: as above.
         let surface = unsafe { display.create_window_surface(&config, &surface_attributes) }
             .map_err(|e| GlError::Context(e.to_string()))?;
-        let context = context
-            .make_current(&surface)
-            .map_err(|e| GlError::Context(e.to_string()))?;
+        let context = context.make_current(&surface).map_err(|e| GlError::Context(e.to_string()))?;
         // Vsync is a wish, not a requirement (Xvfb has none).
         let _ = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN));
         let gl = load_gl(&display);
         let info = GlInfo::query(&gl);
-        Ok(Windowed {
-            gl: Rc::new(gl),
-            info,
-            surface,
-            context,
-            window,
-        })
+        Ok(Windowed { gl: Rc::new(gl), info, surface, context, window })
     }
 
     pub fn resize(&self, width: u32, height: u32) {
@@ -187,9 +159,7 @@ impl Windowed {
     }
 
     pub fn swap(&self) -> Result<(), GlError> {
-        self.surface
-            .swap_buffers(&self.context)
-            .map_err(|e| GlError::Context(e.to_string()))
+        self.surface.swap_buffers(&self.context).map_err(|e| GlError::Context(e.to_string()))
     }
 }
 
@@ -197,13 +167,7 @@ impl Windowed {
 /// images) show.
 fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
     configs
-        .reduce(|a, b| {
-            if b.num_samples() < a.num_samples() {
-                b
-            } else {
-                a
-            }
-        })
+        .reduce(|a, b| if b.num_samples() < a.num_samples() { b } else { a })
         .expect("glutin offers at least one config")
 }
 

@@ -22,16 +22,9 @@ pub struct Framebuffer {
 }
 
 impl Framebuffer {
-    pub fn new(
-        gl: &Gl,
-        width: u32,
-        height: u32,
-        format: ColorFormat,
-    ) -> Result<Framebuffer, GlError> {
+    pub fn new(gl: &Gl, width: u32, height: u32, format: ColorFormat) -> Result<Framebuffer, GlError> {
         if width == 0 || height == 0 {
-            return Err(GlError::Resource(format!(
-                "framebuffer size {width}x{height}"
-            )));
+            return Err(GlError::Resource(format!("framebuffer size {width}x{height}")));
         }
         let (internal, ty) = match format {
             ColorFormat::Rgba8 => (glow::RGBA8, glow::UNSIGNED_BYTE),
@@ -52,24 +45,11 @@ impl Framebuffer {
                 ty,
                 glow::PixelUnpackData::Slice(None),
             );
-            gl.tex_parameter_i32(
-                glow::TEXTURE_2D,
-                glow::TEXTURE_MIN_FILTER,
-                glow::NEAREST as i32,
-            );
-            gl.tex_parameter_i32(
-                glow::TEXTURE_2D,
-                glow::TEXTURE_MAG_FILTER,
-                glow::NEAREST as i32,
-            );
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, glow::NEAREST as i32);
+            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, glow::NEAREST as i32);
             let depth = gl.create_renderbuffer().map_err(GlError::Resource)?;
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
-            gl.renderbuffer_storage(
-                glow::RENDERBUFFER,
-                glow::DEPTH_COMPONENT24,
-                width as i32,
-                height as i32,
-            );
+            gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT24, width as i32, height as i32);
             let raw = gl.create_framebuffer().map_err(GlError::Resource)?;
             gl.bind_framebuffer(glow::FRAMEBUFFER, Some(raw));
             gl.framebuffer_texture_2d(
@@ -86,15 +66,7 @@ impl Framebuffer {
                 Some(depth),
             );
             let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
-            let fb = Framebuffer {
-                gl: gl.clone(),
-                raw,
-                color,
-                depth,
-                width,
-                height,
-                format,
-            };
+            let fb = Framebuffer { gl: gl.clone(), raw, color, depth, width, height, format };
             if status != glow::FRAMEBUFFER_COMPLETE {
                 return Err(GlError::Framebuffer(status));
             }
@@ -107,8 +79,7 @@ impl Framebuffer {
         // SAFETY: our framebuffer.
         unsafe {
             self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.raw));
-            self.gl
-                .viewport(0, 0, self.width as i32, self.height as i32);
+            self.gl.viewport(0, 0, self.width as i32, self.height as i32);
         }
     }
 
@@ -150,10 +121,8 @@ impl Framebuffer {
                 glow::PixelPackData::Slice(Some(&mut bytes)),
             );
         }
-        let floats: Vec<f32> = bytes
-            .chunks_exact(4)
-            .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
-            .collect();
+        let floats: Vec<f32> =
+            bytes.chunks_exact(4).map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]])).collect();
         flip_rows(&floats, self.width as usize * 4)
     }
 }

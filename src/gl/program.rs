@@ -43,17 +43,11 @@ pub struct ShaderSource {
 
 impl ShaderSource {
     pub fn new(path: impl Into<PathBuf>, text: impl Into<String>) -> Self {
-        ShaderSource {
-            path: path.into(),
-            text: text.into(),
-        }
+        ShaderSource { path: path.into(), text: text.into() }
     }
 
     pub fn read(path: &Path) -> std::io::Result<Self> {
-        Ok(ShaderSource {
-            path: path.to_owned(),
-            text: std::fs::read_to_string(path)?,
-        })
+        Ok(ShaderSource { path: path.to_owned(), text: std::fs::read_to_string(path)? })
     }
 }
 
@@ -88,19 +82,9 @@ impl ShaderError {
 impl fmt::Display for ShaderError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ShaderError::Compile {
-                file,
-                stage,
-                line,
-                log,
-                excerpt,
-            } => {
+            ShaderError::Compile { file, stage, line, log, excerpt } => {
                 match line {
-                    Some(l) => write!(
-                        f,
-                        "{}:{l}: {stage} shader failed to compile",
-                        file.display()
-                    )?,
+                    Some(l) => write!(f, "{}:{l}: {stage} shader failed to compile", file.display())?,
                     None => write!(f, "{}: {stage} shader failed to compile", file.display())?,
                 }
                 write!(f, "\n{}", log.trim_end())?;
@@ -109,11 +93,7 @@ impl fmt::Display for ShaderError {
                 }
                 Ok(())
             }
-            ShaderError::Link {
-                vertex,
-                fragment,
-                log,
-            } => write!(
+            ShaderError::Link { vertex, fragment, log } => write!(
                 f,
                 "{} + {}: program failed to link\n{}",
                 vertex.display(),
@@ -152,11 +132,7 @@ pub fn with_defines(text: &str, defines: &[(String, String)]) -> String {
         .and_then(|v| v.split_whitespace().next())
         .and_then(|v| v.parse().ok())
         .unwrap_or(110);
-    let directive = if version >= 330 {
-        next_line
-    } else {
-        next_line - 1
-    };
+    let directive = if version >= 330 { next_line } else { next_line - 1 };
     out.push_str(&format!("#line {directive}\n"));
     out.push_str(rest);
     out
@@ -166,11 +142,7 @@ pub fn with_defines(text: &str, defines: &[(String, String)]) -> String {
 /// AMD/glslang `ERROR: 0:12:`.
 pub fn parse_log_line(log_line: &str) -> Option<u32> {
     let s = log_line.trim_start();
-    let s = s
-        .strip_prefix("ERROR:")
-        .or_else(|| s.strip_prefix("WARNING:"))
-        .unwrap_or(s)
-        .trim_start();
+    let s = s.strip_prefix("ERROR:").or_else(|| s.strip_prefix("WARNING:")).unwrap_or(s).trim_start();
     let digits = s.bytes().take_while(u8::is_ascii_digit).count();
     if digits == 0 {
         return None;
@@ -183,9 +155,7 @@ pub fn parse_log_line(log_line: &str) -> Option<u32> {
 
 /// The first line number any error line of the log names.
 fn first_error_line(log: &str) -> Option<u32> {
-    let errors = log
-        .lines()
-        .filter(|l| l.to_ascii_lowercase().contains("error"));
+    let errors = log.lines().filter(|l| l.to_ascii_lowercase().contains("error"));
     errors.chain(log.lines()).find_map(parse_log_line)
 }
 
@@ -269,18 +239,9 @@ impl Program {
                 .collect();
             let attributes = (0..gl.get_active_attributes(raw))
                 .filter_map(|i| gl.get_active_attribute(raw, i))
-                .map(|a| ActiveVar {
-                    name: a.name,
-                    gl_type: a.atype,
-                    size: a.size,
-                })
+                .map(|a| ActiveVar { name: a.name, gl_type: a.atype, size: a.size })
                 .collect();
-            Ok(Program {
-                gl: gl.clone(),
-                raw,
-                uniforms,
-                attributes,
-            })
+            Ok(Program { gl: gl.clone(), raw, uniforms, attributes })
         }
     }
 
@@ -343,10 +304,7 @@ mod tests {
     fn log_lines_of_three_vendors() {
         assert_eq!(parse_log_line("0:12(5): error: `x' undeclared"), Some(12));
         assert_eq!(parse_log_line("0(7) : error C0000: syntax error"), Some(7));
-        assert_eq!(
-            parse_log_line("ERROR: 0:31: 'foo' : undeclared identifier"),
-            Some(31)
-        );
+        assert_eq!(parse_log_line("ERROR: 0:31: 'foo' : undeclared identifier"), Some(31));
         assert_eq!(parse_log_line("error: no line here"), None);
     }
 
@@ -354,15 +312,9 @@ mod tests {
     fn defines_go_after_version_with_a_line_directive() {
         let src = "#version 120\nvoid main(){}\n";
         let out = with_defines(src, &[("MODE".into(), "2".into())]);
-        assert_eq!(
-            out,
-            "#version 120\n#define MODE 2\n#line 1\nvoid main(){}\n"
-        );
+        assert_eq!(out, "#version 120\n#define MODE 2\n#line 1\nvoid main(){}\n");
         let modern = with_defines("#version 330\nvoid main(){}\n", &[("A".into(), "1".into())]);
-        assert_eq!(
-            modern,
-            "#version 330\n#define A 1\n#line 2\nvoid main(){}\n"
-        );
+        assert_eq!(modern, "#version 330\n#define A 1\n#line 2\nvoid main(){}\n");
         assert_eq!(with_defines(src, &[]), src);
     }
 

@@ -37,11 +37,7 @@ pub struct SamplerState {
 
 impl Default for SamplerState {
     fn default() -> Self {
-        SamplerState {
-            filter: Filter::Trilinear,
-            wrap: Wrap::Repeat,
-            anisotropy: 1.0,
-        }
+        SamplerState { filter: Filter::Trilinear, wrap: Wrap::Repeat, anisotropy: 1.0 }
     }
 }
 
@@ -117,12 +113,7 @@ impl Texture {
                     );
                 }
             }
-            let texture = Texture {
-                gl: gl.clone(),
-                raw,
-                width,
-                height,
-            };
+            let texture = Texture { gl: gl.clone(), raw, width, height };
             texture.apply(sampler);
             check_error(gl, "texture upload")?;
             Ok(texture)
@@ -153,15 +144,9 @@ impl Texture {
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, wrap as i32);
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_T, wrap as i32);
             if sampler.anisotropy > 1.0
-                && gl
-                    .supported_extensions()
-                    .contains("GL_EXT_texture_filter_anisotropic")
+                && gl.supported_extensions().contains("GL_EXT_texture_filter_anisotropic")
             {
-                gl.tex_parameter_f32(
-                    glow::TEXTURE_2D,
-                    glow::TEXTURE_MAX_ANISOTROPY_EXT,
-                    sampler.anisotropy,
-                );
+                gl.tex_parameter_f32(glow::TEXTURE_2D, glow::TEXTURE_MAX_ANISOTROPY_EXT, sampler.anisotropy);
             }
         }
     }
@@ -185,9 +170,5 @@ impl Drop for Texture {
 
 /// Reverses the order of rows of `row_len` values.
 pub fn flip_rows<T: Copy>(data: &[T], row_len: usize) -> Vec<T> {
-    data.chunks_exact(row_len)
-        .rev()
-        .flatten()
-        .copied()
-        .collect()
+    data.chunks_exact(row_len).rev().flatten().copied().collect()
 }

@@ -37,10 +37,7 @@ impl View {
     }
 
     pub fn camera(self) -> Camera {
-        Camera {
-            pitch: self.pitch(),
-            ..Camera::default()
-        }
+        Camera { pitch: self.pitch(), ..Camera::default() }
     }
 }
 
@@ -58,20 +55,13 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Self {
-        Camera {
-            yaw: 0.0,
-            pitch: 0.0,
-            distance: 3.2,
-            fov_y: 40.0,
-            target: Vec3::ZERO,
-        }
+        Camera { yaw: 0.0, pitch: 0.0, distance: 3.2, fov_y: 40.0, target: Vec3::ZERO }
     }
 }
 
 impl Camera {
     fn rotation(&self) -> Quat {
-        Quat::from_rotation_y(self.yaw.to_radians())
-            * Quat::from_rotation_x(-self.pitch.to_radians())
+        Quat::from_rotation_y(self.yaw.to_radians()) * Quat::from_rotation_x(-self.pitch.to_radians())
     }
 
     pub fn eye(&self) -> Vec3 {

@@ -17,9 +17,7 @@ use image::RgbaImage;
 pub use camera::{Camera, View, DEFAULT_LIGHT};
 
 use crate::assets::{bake, image_io, AssetError, Material, Mesh};
-use crate::effect::{
-    Cull, Effect, EffectError, Param, Semantic, TextureSource, Value, VariableKind,
-};
+use crate::effect::{Cull, Effect, EffectError, Param, Semantic, TextureSource, Value, VariableKind};
 use crate::gl::texture::TexelData;
 use crate::gl::{ColorFormat, Framebuffer, Gl, GlError, GpuMesh, Program, Texture};
 
@@ -46,12 +44,7 @@ pub struct Scene {
 
 impl Default for Scene {
     fn default() -> Self {
-        Scene {
-            camera: Camera::default(),
-            light: DEFAULT_LIGHT,
-            time: 0.0,
-            world: Mat4::IDENTITY,
-        }
+        Scene { camera: Camera::default(), light: DEFAULT_LIGHT, time: 0.0, world: Mat4::IDENTITY }
     }
 }
 
@@ -88,10 +81,7 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(gl: Gl) -> Renderer {
-        Renderer {
-            gl,
-            textures: HashMap::new(),
-        }
+        Renderer { gl, textures: HashMap::new() }
     }
 
     pub fn gl(&self) -> &Gl {
@@ -116,16 +106,12 @@ impl Renderer {
             effect.check_interface(pass, &program.uniforms, &program.attributes, &streams)?;
             let mut textures = Vec::new();
             for binding in &pass.textures {
-                let texture =
-                    self.texture(effect, values, material, &binding.source, binding.sampler)?;
+                let texture = self.texture(effect, values, material, &binding.source, binding.sampler)?;
                 textures.push((binding.uniform.clone(), binding.unit, texture));
             }
             passes.push(ReadyPass { program, textures });
         }
-        Ok(Prepared {
-            passes,
-            mesh: gpu_mesh,
-        })
+        Ok(Prepared { passes, mesh: gpu_mesh })
     }
 
     fn texture(
@@ -145,11 +131,7 @@ impl Renderer {
             }
             TextureSource::File(path) => TextureKey::File(path.clone()),
         };
-        let sampling = [
-            sampler.filter as u32,
-            sampler.wrap as u32,
-            sampler.anisotropy.to_bits(),
-        ];
+        let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
         if let Some(t) = self.textures.get(&(key.clone(), sampling)) {
             return Ok(t.clone());
         }
@@ -192,11 +174,7 @@ impl Renderer {
         let frame = Frame::new(scene, width, height);
         // SAFETY: state changes and draws on objects owned by `prepared`.
         unsafe {
-            let clear = effect
-                .passes
-                .first()
-                .map(|p| p.states.clear_color)
-                .unwrap_or([0.0; 4]);
+            let clear = effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
             gl.clear_color(clear[0], clear[1], clear[2], clear[3]);
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
             for (pass, ready) in effect.passes.iter().zip(&prepared.passes) {
@@ -209,11 +187,7 @@ impl Renderer {
                     Cull::None => gl.disable(glow::CULL_FACE),
                     Cull::Back | Cull::Front => {
                         gl.enable(glow::CULL_FACE);
-                        gl.cull_face(if pass.states.cull == Cull::Back {
-                            glow::BACK
-                        } else {
-                            glow::FRONT
-                        });
+                        gl.cull_face(if pass.states.cull == Cull::Back { glow::BACK } else { glow::FRONT });
                     }
                 }
                 ready.program.bind();
@@ -231,9 +205,7 @@ impl Renderer {
                         continue;
                     };
                     let data: Vec<f32> = match &var.kind {
-                        VariableKind::Editable(e) => {
-                            values.get(&u.name).unwrap_or(&e.default).components()
-                        }
+                        VariableKind::Editable(e) => values.get(&u.name).unwrap_or(&e.default).components(),
                         VariableKind::Predefined(s) => frame.semantic(*s),
                     };
                     set_uniform(gl, &loc, u.gl_type, &data);
@@ -271,12 +243,7 @@ fn param(effect: &Effect, values: &Values, p: &Param) -> f32 {
         Param::Value(v) => *v,
         Param::Variable(name) => values
             .get(name)
-            .or_else(|| {
-                effect
-                    .editable()
-                    .find(|(n, _)| n == name)
-                    .map(|(_, e)| &e.default)
-            })
+            .or_else(|| effect.editable().find(|(n, _)| n == name).map(|(_, e)| &e.default))
             .map(Value::as_f32)
             .unwrap_or(0.0),
     }
@@ -322,11 +289,7 @@ impl Frame {
             Semantic::WorldView => m(self.view * self.world),
             Semantic::WorldViewProjection => m(self.projection * self.view * self.world),
             Semantic::ViewPosition => self.eye.extend(1.0).to_array().to_vec(),
-            Semantic::ViewDirection => (self.target - self.eye)
-                .normalize()
-                .extend(0.0)
-                .to_array()
-                .to_vec(),
+            Semantic::ViewDirection => (self.target - self.eye).normalize().extend(0.0).to_array().to_vec(),
             Semantic::ViewportDimensions => self.viewport.to_vec(),
             Semantic::Time0X => vec![self.time],
             Semantic::LightPosition => Vec4::from((self.light, 1.0)).to_array().to_vec(),
