@@ -1,5 +1,6 @@
 //! Offscreen programs: render one picture, and the main job's contact sheet.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
@@ -45,14 +46,21 @@ pub fn main_job(out: &Path, size: u32) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut written = Vec::new();
     let mut rows = Vec::new();
+    // Techniques share default materials and models: read each once.
+    let mut materials = HashMap::new();
+    let mut models = HashMap::new();
     for effect in &effects {
-        let material = Material::resolve(&effect.material)?;
-        let model = assets::resolve_model(&effect.model)?;
+        if !materials.contains_key(&effect.material) {
+            materials.insert(effect.material.clone(), Material::resolve(&effect.material)?);
+        }
+        if !models.contains_key(&effect.model) {
+            models.insert(effect.model.clone(), assets::resolve_model(&effect.model)?);
+        }
+        let (material, model) = (&materials[&effect.material], &models[&effect.model]);
         let mut row = Vec::new();
         for view in View::ALL {
             let scene = Scene { camera: view.camera(), ..Scene::default() };
-            let shot =
-                Shot { effect, material: &material, model: &model, scene, values: Values::new(), size };
+            let shot = Shot { effect, material, model, scene, values: Values::new(), size };
             let image = render(&mut renderer, &shot)?;
             let path = out.join(format!("{}_{}.png", effect.id, view.name()));
             image.save(&path).with_context(|| format!("cannot write {}", path.display()))?;

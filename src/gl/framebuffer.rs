@@ -85,22 +85,7 @@ impl Framebuffer {
 
     /// RGBA8 pixels, top row first (as image files store them).
     pub fn read_rgba8(&self) -> Vec<u8> {
-        let mut pixels = vec![0u8; self.width as usize * self.height as usize * 4];
-        // SAFETY: buffer sized for the whole target.
-        unsafe {
-            self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.raw));
-            self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
-            self.gl.read_pixels(
-                0,
-                0,
-                self.width as i32,
-                self.height as i32,
-                glow::RGBA,
-                glow::UNSIGNED_BYTE,
-                glow::PixelPackData::Slice(Some(&mut pixels)),
-            );
-        }
-        flip_rows(&pixels, self.width as usize * 4)
+        read_rgba8(&self.gl, Some(self.raw), self.width, self.height)
     }
 
     /// RGBA32F values, top row first.
@@ -140,11 +125,20 @@ impl Drop for Framebuffer {
 
 /// RGBA8 pixels of the window's back buffer (framebuffer 0), top row first.
 pub fn read_default_rgba8(gl: &Gl, width: u32, height: u32) -> Vec<u8> {
-    let mut pixels = vec![0u8; width as usize * height as usize * 4];
-    // SAFETY: buffer sized for the region read.
+    // SAFETY: selecting the default framebuffer's back buffer for reading.
     unsafe {
         gl.bind_framebuffer(glow::FRAMEBUFFER, None);
         gl.read_buffer(glow::BACK);
+    }
+    read_rgba8(gl, None, width, height)
+}
+
+/// RGBA8 pixels of `framebuffer` (None: the default one), top row first.
+fn read_rgba8(gl: &Gl, framebuffer: Option<glow::Framebuffer>, width: u32, height: u32) -> Vec<u8> {
+    let mut pixels = vec![0u8; width as usize * height as usize * 4];
+    // SAFETY: buffer sized for the region read.
+    unsafe {
+        gl.bind_framebuffer(glow::FRAMEBUFFER, framebuffer);
         gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
         gl.read_pixels(
             0,

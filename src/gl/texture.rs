@@ -121,7 +121,7 @@ impl Texture {
     }
 
     /// Sets filter, wrap and anisotropy; builds mipmaps for trilinear filtering.
-    pub fn apply(&self, sampler: SamplerState) {
+    fn apply(&self, sampler: SamplerState) {
         let gl = &self.gl;
         let (min, mag) = match sampler.filter {
             Filter::Nearest => (glow::NEAREST, glow::NEAREST),
