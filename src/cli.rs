@@ -2,12 +2,13 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use clap::{Parser, Subcommand};
 use glam::Vec3;
 
 use crate::assets::{self, material, procedural, shapes, Material, Mesh};
-use crate::effect::{manifest, Effect, Param, TextureSource, VariableKind};
+use crate::effect::{manifest, value, Effect, Param, TextureSource, VariableKind};
+use crate::files::{Format, Output};
 use crate::gl;
 use crate::offscreen::{self, glsl_dir, Shot};
 use crate::render::{Camera, Renderer, Scene, Values, View, DEFAULT_LIGHT};
@@ -46,7 +47,7 @@ enum Command {
         #[arg(short, long)]
         material: String,
         /// Relief depth in texture units (the techniques' `depth_scale`).
-        #[arg(long, default_value_t = 0.06)]
+        #[arg(long, default_value_t = 0.06, value_parser = finite, allow_negative_numbers = true)]
         depth_scale: f32,
         /// Output PNG (RGBA: normal in RGB, depth in alpha).
         #[arg(short, long, default_value = "normal.png")]
@@ -99,13 +100,13 @@ struct ShotArgs {
     #[arg(long, default_value = "oblique")]
     view: String,
     /// Camera yaw about Y in degrees (overrides the preset's).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     yaw: Option<f32>,
-    /// Camera pitch over the surface in degrees (overrides the preset's).
-    #[arg(long, allow_negative_numbers = true)]
+    /// Camera pitch over the surface in degrees, -90 to 90 (overrides the preset's).
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     pitch: Option<f32>,
-    /// Camera distance from the target.
-    #[arg(long)]
+    /// Camera distance from the target (positive).
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     distance: Option<f32>,
     /// Light position x,y,z in world space, e.g. --light -3,1,2 (left) or 3,1,2 (right).
     #[arg(long, allow_hyphen_values = true)]
@@ -134,16 +135,48 @@ fn sheet(out: &std::path::Path, size: u32) -> Result<()> {
     if !(16..=4096).contains(&size) {
         bail!("--size must be between 16 and 4096, got {size}");
     }
-    let written = offscreen::main_job(out, size)?;
-    for path in &written {
+    let report = offscreen::main_job(out, size)?;
+    for path in &report.written {
         println!("wrote {}", path.display());
     }
-    println!("contact sheet: {}", written.last().map(|p| p.display().to_string()).unwrap_or_default());
+    for w in &report.warnings {
+        warn(w);
+    }
+    let sheet = out.join("sheet.png");
+    if report.written.contains(&sheet) {
+        println!("contact sheet: {}", sheet.display());
+    }
+    if !report.failures.is_empty() {
+        for f in &report.failures {
+            eprintln!("failed: {f}");
+        }
+        bail!(
+            "{} technique(s) failed (listed above); {}",
+            report.failures.len(),
+            match report.rendered.len() {
+                0 => "nothing was written".to_owned(),
+                n => format!("the sheet shows the {n} that rendered: {}", report.rendered.join(", ")),
+            }
+        );
+    }
     Ok(())
 }
 
 fn list() -> Result<()> {
-    for effect in manifest::catalog(&glsl_dir())? {
+    let catalog = manifest::catalog(&glsl_dir()?)?;
+    // Compile the shaders too when OpenGL is there: a technique that does not compile is
+    // as broken as one whose manifest does not load.
+    let context = gl::headless();
+    if let Err(e) = &context {
+        warn(&format!("shaders not compiled ({e}); only the manifests were checked"));
+    }
+    let renderer = context.as_ref().ok().map(|c| Renderer::new(c.gl.clone()));
+    for effect in &catalog.effects {
+        if let Some(Err(e)) = renderer.as_ref().map(|r| r.check(effect)) {
+            println!("{:<10} BROKEN: {e}", effect.id);
+            println!();
+            continue;
+        }
         println!("{:<10} §{:<8} {}", effect.id, effect.section, effect.name);
         println!("           {}", effect.summary);
         println!("           paper: {}", effect.paper);
@@ -182,22 +215,38 @@ fn list() -> Result<()> {
         }
         println!();
     }
+    for broken in &catalog.broken {
+        println!("{:<10} BROKEN: {}", broken.id, broken.error);
+        println!();
+    }
     println!("materials: {}", material::builtin_names().join(", "));
     println!("models:    {}", shapes::BUILTIN.join(", "));
     println!("views:     front (0°), oblique (45°), grazing (80°)");
     Ok(())
 }
 
-fn parse_vec3(text: &str) -> Result<Vec3> {
-    let parts: Vec<f32> = text
+/// The command line's number rule: [`value::parse_number`] (finite, or an error that clap
+/// prefixes with the option's name).
+fn finite(text: &str) -> Result<f32, String> {
+    value::parse_number(text)
+}
+
+/// `x,y,z`, three finite numbers; `what` names the option in messages.
+fn parse_vec3(what: &str, text: &str) -> Result<Vec3> {
+    let parts = text
         .split(',')
-        .map(|p| p.trim().parse::<f32>())
-        .collect::<Result<_, _>>()
-        .with_context(|| format!("`{text}` is not x,y,z"))?;
+        .map(value::parse_number)
+        .collect::<Result<Vec<f32>, _>>()
+        .map_err(|e| anyhow!("{what} {text}: {e}; expected x,y,z"))?;
     match parts.as_slice() {
         [x, y, z] => Ok(Vec3::new(*x, *y, *z)),
-        _ => bail!("`{text}` is not x,y,z (three numbers)"),
+        _ => bail!("{what} {text}: expected x,y,z (three numbers), found {}", parts.len()),
     }
+}
+
+/// Prints a warning on stderr.
+fn warn(message: &str) {
+    eprintln!("warning: {message}");
 }
 
 /// Everything a picture needs, resolved from the arguments.
@@ -210,7 +259,7 @@ struct Resolved {
 }
 
 fn resolve(args: &ShotArgs) -> Result<Resolved> {
-    let effect = manifest::find(&glsl_dir(), &args.technique)?;
+    let effect = manifest::find(&glsl_dir()?, &args.technique)?;
     let Some(view) = View::parse(&args.view) else {
         bail!("unknown view `{}`; views are: front, oblique, grazing", args.view);
     };
@@ -219,7 +268,8 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
     }
     let mut values = Values::new();
     for assignment in &args.set {
-        let (name, value) = effect.parse_assignment(assignment).map_err(anyhow::Error::msg)?;
+        let (name, value) =
+            effect.parse_assignment(assignment).map_err(|e| anyhow!("--set {assignment}: {e}"))?;
         values.insert(name, value);
     }
     let mut camera: Camera = view.camera();
@@ -227,22 +277,39 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
         camera.yaw = yaw;
     }
     if let Some(pitch) = args.pitch {
+        if !(-90.0..=90.0).contains(&pitch) {
+            bail!("--pitch must be between -90 and 90 degrees, got {pitch}");
+        }
         camera.pitch = pitch;
     }
     if let Some(distance) = args.distance {
-        if !(distance > 0.0 && distance.is_finite()) {
-            bail!("--distance must be positive, got {distance}");
+        if !(distance > 0.0 && distance <= 1000.0) {
+            bail!("--distance must be positive (at most 1000), got {distance}");
         }
         camera.distance = distance;
     }
-    let light = args.light.as_deref().map(parse_vec3).transpose()?.unwrap_or(DEFAULT_LIGHT);
-    let material = Material::resolve(args.material.as_deref().unwrap_or(&effect.material))?;
-    let model = assets::resolve_model(args.model.as_deref().unwrap_or(&effect.model))?;
+    let light = args.light.as_deref().map(|l| parse_vec3("--light", l)).transpose()?.unwrap_or(DEFAULT_LIGHT);
+    // The command line's paths start in the working folder; the manifest's defaults in the
+    // technique's folder, and their errors name the manifest.
+    let material = match &args.material {
+        Some(m) => Material::resolve(m).map_err(|e| anyhow!("--material: {e}"))?,
+        None => Material::resolve_in(&effect.material, &effect.dir())
+            .map_err(|e| offscreen::default_error(&effect, "material", e))?,
+    };
+    let model = match &args.model {
+        Some(m) => assets::resolve_model(m).map_err(|e| anyhow!("--model: {e}"))?,
+        None => assets::resolve_model_in(&effect.model, &effect.dir())
+            .map_err(|e| offscreen::default_error(&effect, "model", e))?,
+    };
+    for w in material.warnings.iter().chain(&model.warnings) {
+        warn(w);
+    }
     let scene = Scene { camera, light, ..Scene::default() };
     Ok(Resolved { effect, material, model, scene, values })
 }
 
 fn render(args: RenderArgs) -> Result<()> {
+    let output = Output::check(&args.output, &[Format::Png])?;
     let r = resolve(&args.shot)?;
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
@@ -256,8 +323,7 @@ fn render(args: RenderArgs) -> Result<()> {
         size,
     };
     let image = offscreen::render(&mut renderer, &shot)?;
-    assets::image_io::ensure_parent(&args.output)?;
-    image.save(&args.output).with_context(|| format!("cannot write {}", args.output.display()))?;
+    output.write_png(&image)?;
     println!(
         "wrote {} ({} on {} / {}, {})",
         args.output.display(),
@@ -270,9 +336,13 @@ fn render(args: RenderArgs) -> Result<()> {
 }
 
 fn show(args: ShowArgs) -> Result<()> {
-    let r = resolve(&args.shot)?;
     if args.screenshot.is_some() && args.frames == 0 {
         bail!("--screenshot needs --frames N (the frame to save)");
+    }
+    let screenshot = args.screenshot.as_deref().map(|p| Output::check(p, &[Format::Png])).transpose()?;
+    let r = resolve(&args.shot)?;
+    if !r.scene.sees(&r.model, 1.0) {
+        warn(&offscreen::unseen(&r.model));
     }
     viewer::run(viewer::Show {
         effect: r.effect,
@@ -282,7 +352,7 @@ fn show(args: ShowArgs) -> Result<()> {
         values: r.values,
         size: args.shot.size,
         frames: args.frames,
-        screenshot: args.screenshot,
+        screenshot,
     })
 }
 
@@ -290,9 +360,13 @@ fn bake(material: &str, depth_scale: f32, output: &std::path::Path) -> Result<()
     if !(0.0..=10.0).contains(&depth_scale) {
         bail!("--depth-scale must be in [0, 10], got {depth_scale}");
     }
-    let material = Material::resolve(material)?;
+    let output_file = Output::check(output, &[Format::Png])?;
+    let material = Material::resolve(material).map_err(|e| anyhow!("--material: {e}"))?;
+    for w in &material.warnings {
+        warn(w);
+    }
     let map = assets::bake::normal_depth_map(&material.height, depth_scale);
-    assets::image_io::save_rgba(output, &map)?;
+    output_file.write_png(&map)?;
     println!("wrote {} (normal map of {}, depth_scale {depth_scale})", output.display(), material.name);
     Ok(())
 }
@@ -311,4 +385,21 @@ fn media(check: bool, dir: Option<PathBuf>) -> Result<()> {
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// An error and its chain of causes, each said once: a cause whose text the message
+/// already holds (a shader log wrapped by the effect that compiled it) adds nothing.
+pub fn message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let line = cause.to_string();
+        if text.contains(line.trim()) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&line);
+    }
+    text
 }

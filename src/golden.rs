@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 
 use image::{RgbImage, RgbaImage};
 
+use crate::files;
+
 /// FLIP statistics of a test image against a reference (0 = identical, 1 = maximal).
 #[derive(Debug, Clone, Copy)]
 pub struct FlipStats {
@@ -44,10 +46,7 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
 /// `<stem>.diff.png` beside it and returns a message with the statistics.
 pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<FlipStats, String> {
     if std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v == "1") {
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        }
-        actual.save(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        files::write_png(path, actual).map_err(|e| e.to_string())?;
         return Ok(FlipStats { mean: 0.0, p99: 0.0, max: 0.0 });
     }
     let reference = image::open(path)
@@ -63,7 +62,7 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
         path.with_file_name(format!("{stem}.{suffix}.png"))
     };
     if reference.dimensions() != actual.dimensions() {
-        let _ = actual.save(sibling("actual"));
+        let _ = files::write_png(&sibling("actual"), actual);
         return Err(format!(
             "{}: golden is {:?}, rendered {:?}",
             path.display(),
@@ -75,8 +74,8 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
     if stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99 {
         return Ok(stats);
     }
-    let _ = actual.save(sibling("actual"));
-    let _ = diff.save(sibling("diff"));
+    let _ = files::write_png(&sibling("actual"), actual);
+    let _ = files::write_png(&sibling("diff"), &image::DynamicImage::ImageRgb8(diff).to_rgba8());
     Err(format!(
         "{}: FLIP mean {:.4} (allowed {}), 99th percentile {:.4} (allowed {}), max {:.4}; wrote {} and {}",
         path.display(),
@@ -102,4 +101,11 @@ pub fn luminance_stats(img: &RgbaImage, x0: u32, x1: u32) -> (f32, f32) {
     let mean = lum.iter().sum::<f32>() / n;
     let var = lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / n;
     (mean, var.sqrt())
+}
+
+/// True when every pixel is the clear colour `background` (RGBA in 0..1, compared in
+/// bytes): nothing was drawn.
+pub fn only_background(img: &RgbaImage, background: [f32; 4]) -> bool {
+    let bg = background.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+    img.pixels().all(|p| p.0.iter().zip(bg).all(|(a, b)| a.abs_diff(b) <= 1))
 }

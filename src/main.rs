@@ -4,7 +4,7 @@ fn main() -> std::process::ExitCode {
     match relieflab::cli::run(relieflab::cli::Cli::parse()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", relieflab::cli::message(&e));
             std::process::ExitCode::FAILURE
         }
     }

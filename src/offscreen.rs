@@ -3,16 +3,17 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Result};
 use image::{Rgba, RgbaImage};
 
-use crate::assets::{self, Material};
-use crate::effect::{manifest, Effect};
-use crate::gl;
+use crate::assets::{self, AssetError, Material};
+use crate::effect::{manifest, Effect, EffectError};
 use crate::render::{Renderer, Scene, Values, View};
+use crate::{files, gl, golden};
 
-pub fn glsl_dir() -> PathBuf {
-    assets::root().join("glsl")
+/// `glsl/` under the project root, or an error naming the root and what it lacks.
+pub fn glsl_dir() -> Result<PathBuf, AssetError> {
+    assets::root_dir("glsl")
 }
 
 /// What one picture is: technique, material, model, scene, variable overrides, size.
@@ -25,56 +26,125 @@ pub struct Shot<'a> {
     pub size: u32,
 }
 
+/// Renders one picture. A picture of nothing but the background is an error: a blank
+/// image with success would hide a camera that misses the model or a shader that draws
+/// nothing.
 pub fn render(renderer: &mut Renderer, shot: &Shot) -> Result<RgbaImage> {
-    Ok(renderer.render_image(
+    let image = renderer.render_image(
         shot.effect,
         shot.material,
         shot.model,
         &shot.scene,
         &shot.values,
         (shot.size, shot.size),
-    )?)
+    )?;
+    let background = shot.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
+    if golden::only_background(&image, background) {
+        let why = if shot.scene.sees(shot.model, 1.0) {
+            "the model is in view, so the technique's shaders drew nothing (or only the background colour)"
+                .to_owned()
+        } else {
+            unseen(shot.model)
+        };
+        bail!("the picture shows only the background, so it was not written: {why}");
+    }
+    Ok(image)
+}
+
+/// Says that the camera sees none of `model`, and where the model is.
+pub fn unseen(model: &assets::Mesh) -> String {
+    let (lo, hi) = model.bounds();
+    format!(
+        "the camera sees none of model `{}`, which spans ({}, {}, {}) to ({}, {}, {}); the views \
+         orbit the origin at distance 3.2 (--distance, --yaw, --pitch move the camera)",
+        model.name, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+    )
+}
+
+/// What the main job did: the files it wrote, and each technique that failed.
+#[derive(Debug, Default)]
+pub struct JobReport {
+    pub written: Vec<PathBuf>,
+    /// The techniques that rendered, in sheet order.
+    pub rendered: Vec<String>,
+    /// One line per failed technique: its id, the file at fault and why.
+    pub failures: Vec<String>,
+    /// Things worth telling that did not stop anything.
+    pub warnings: Vec<String>,
 }
 
 /// The main job: every technique on its default material and model from the three view
 /// presets, into `out/<technique>_<view>.png`, plus `out/sheet.png`, a labelled grid
-/// (technique × view). Returns the paths written.
-pub fn main_job(out: &Path, size: u32) -> Result<Vec<PathBuf>> {
+/// (technique × view) of every technique that rendered. A technique that fails (its
+/// manifest, shaders, material or model) is reported and the others go on.
+pub fn main_job(out: &Path, size: u32) -> Result<JobReport> {
+    // Check where the pictures go before rendering anything.
+    let sheet_path = out.join("sheet.png");
+    files::Output::check(&sheet_path, &[files::Format::Png])?;
+    let catalog = manifest::catalog(&glsl_dir()?)?;
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
-    let effects = manifest::catalog(&glsl_dir())?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut written = Vec::new();
+    let mut report = JobReport::default();
+    for broken in &catalog.broken {
+        report.failures.push(format!("{}: {}", broken.id, broken.error));
+    }
     let mut rows = Vec::new();
     // Techniques share default materials and models: read each once.
     let mut materials = HashMap::new();
     let mut models = HashMap::new();
-    for effect in &effects {
-        if !materials.contains_key(&effect.material) {
-            materials.insert(effect.material.clone(), Material::resolve(&effect.material)?);
-        }
-        if !models.contains_key(&effect.model) {
-            models.insert(effect.model.clone(), assets::resolve_model(&effect.model)?);
-        }
-        let (material, model) = (&materials[&effect.material], &models[&effect.model]);
-        let mut row = Vec::new();
-        for view in View::ALL {
-            let scene = Scene { camera: view.camera(), ..Scene::default() };
-            let shot = Shot { effect, material, model, scene, values: Values::new(), size };
-            let image = render(&mut renderer, &shot)?;
+    for effect in &catalog.effects {
+        let pictures = (|| -> Result<Vec<RgbaImage>> {
+            let dir = effect.dir();
+            if !materials.contains_key(&effect.material) {
+                let m = Material::resolve_in(&effect.material, &dir)
+                    .map_err(|e| default_error(effect, "material", e))?;
+                report.warnings.extend(m.warnings.iter().cloned());
+                materials.insert(effect.material.clone(), m);
+            }
+            if !models.contains_key(&effect.model) {
+                let m = assets::resolve_model_in(&effect.model, &dir)
+                    .map_err(|e| default_error(effect, "model", e))?;
+                report.warnings.extend(m.warnings.iter().cloned());
+                models.insert(effect.model.clone(), m);
+            }
+            let (material, model) = (&materials[&effect.material], &models[&effect.model]);
+            View::ALL
+                .iter()
+                .map(|view| {
+                    let scene = Scene { camera: view.camera(), ..Scene::default() };
+                    let shot = Shot { effect, material, model, scene, values: Values::new(), size };
+                    render(&mut renderer, &shot)
+                })
+                .collect()
+        })();
+        let pictures = match pictures {
+            Ok(p) => p,
+            Err(e) => {
+                report.failures.push(format!("{}: {e:#}", effect.id));
+                continue;
+            }
+        };
+        for (view, image) in View::ALL.iter().zip(&pictures) {
             let path = out.join(format!("{}_{}.png", effect.id, view.name()));
-            image.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
-            written.push(path);
-            row.push(image);
+            files::write_png(&path, image)?;
+            report.written.push(path);
         }
-        rows.push((format!("{} (§{})", effect.name, effect.section), row));
+        rows.push((format!("{} (§{})", effect.name, effect.section), pictures));
+        report.rendered.push(effect.id.clone());
     }
-    let columns: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
-    let sheet = contact_sheet(&format!("relieflab - {}", context.info.renderer), &columns, &rows);
-    let path = out.join("sheet.png");
-    sheet.save(&path).with_context(|| format!("cannot write {}", path.display()))?;
-    written.push(path);
-    Ok(written)
+    if !rows.is_empty() {
+        let columns: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
+        let sheet = contact_sheet(&format!("relieflab - {}", context.info.renderer), &columns, &rows);
+        files::write_png(&sheet_path, &sheet)?;
+        report.written.push(sheet_path);
+    }
+    Ok(report)
+}
+
+/// An error in a technique's default material or model, naming its manifest.
+pub fn default_error(effect: &Effect, key: &str, e: AssetError) -> EffectError {
+    let value = if key == "material" { &effect.material } else { &effect.model };
+    EffectError::manifest(&effect.source, format!("{key} = \"{value}\": {e}"))
 }
 
 /// A grid of equally sized images with a title, column headings and row labels.

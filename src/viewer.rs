@@ -5,8 +5,6 @@
 //!
 //! The full viewer, with sliders for the variables and hot reload, is built on this.
 
-use std::path::PathBuf;
-
 use anyhow::{anyhow, Result};
 use image::RgbaImage;
 use winit::application::ApplicationHandler;
@@ -18,6 +16,7 @@ use winit::window::{Window, WindowId};
 
 use crate::assets::{Material, Mesh};
 use crate::effect::Effect;
+use crate::files::Output;
 use crate::gl::context::Windowed;
 use crate::gl::framebuffer::read_default_rgba8;
 use crate::render::{Prepared, Renderer, Scene, Values};
@@ -32,7 +31,8 @@ pub struct Show {
     pub size: u32,
     /// Close after this many frames (0: run until the window is closed).
     pub frames: u32,
-    pub screenshot: Option<PathBuf>,
+    /// Where the last frame goes, checked before the window opens.
+    pub screenshot: Option<Output>,
 }
 
 struct Live {
@@ -103,8 +103,8 @@ impl App {
             if let Some(path) = &s.screenshot {
                 let pixels = read_default_rgba8(&live.windowed.gl, w, h);
                 let image = RgbaImage::from_raw(w, h, pixels).expect("size matches");
-                image.save(path).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
-                println!("wrote {}", path.display());
+                path.write_png(&image)?;
+                println!("wrote {}", path.path().display());
             }
         }
         live.windowed.swap()?;

@@ -28,16 +28,18 @@ fn every_technique_folder_has_exactly_its_stem() {
         ids.push(id);
     }
     ids.sort();
-    let mut catalog = manifest::ids(&glsl);
-    catalog.sort();
-    assert_eq!(ids, catalog, "every folder's manifest loads");
+    let catalog = manifest::catalog(&glsl).unwrap();
+    assert!(catalog.broken.is_empty(), "broken techniques: {:?}", catalog.broken);
+    let mut loaded = catalog.ids();
+    loaded.sort();
+    assert_eq!(ids, loaded, "every folder's manifest loads");
     assert!(ids.contains(&"texture".to_owned()) && ids.contains(&"bump".to_owned()));
 }
 
 #[test]
 fn every_glsl_file_starts_with_its_own_version() {
     let glsl = common::root().join("glsl");
-    for effect in manifest::catalog(&glsl).unwrap() {
+    for effect in manifest::catalog(&glsl).unwrap().effects {
         for pass in &effect.passes {
             for source in [&pass.vertex, &pass.fragment] {
                 let first = source.text.lines().next().unwrap_or("");
@@ -64,7 +66,7 @@ fn every_glsl_file_starts_with_its_own_version() {
 #[test]
 fn every_technique_has_golden_pictures() {
     let golden = common::root().join("tests/golden");
-    for id in manifest::ids(&common::root().join("glsl")) {
+    for id in manifest::catalog(&common::root().join("glsl")).unwrap().ids() {
         for model in ["plane", "sphere"] {
             for view in ["front", "oblique"] {
                 let path = golden.join(format!("{id}_{model}_{view}.png"));

@@ -95,7 +95,7 @@ fn wrong_types() {
     let text = load_error("wrong-type", &GOOD.replace("type = \"color\"", "type = \"colour\""));
     assert!(text.contains("variables.tint: unknown type `colour`"), "{text}");
     let text = load_error("wrong-len", &GOOD.replace("type = \"color\"", "type = \"vec2\""));
-    assert!(text.contains("variables.tint: default: a vec2 has 2 components, found 3"), "{text}");
+    assert!(text.contains("variables.tint: default: a vec2 takes 2 components, found 3"), "{text}");
     let text = load_error("wrong-semantic", &GOOD.replace("WorldViewProjection\"", "ModelViewProjection\""));
     assert!(text.contains("unknown semantic `ModelViewProjection`"), "{text}");
 }

@@ -2,38 +2,57 @@
 
 use std::path::Path;
 
-use image::{ImageBuffer, Luma, RgbaImage};
+use image::{DynamicImage, ImageBuffer, ImageFormat, Luma, RgbaImage};
 
 use super::{AssetError, HeightMap};
+use crate::files::{self, describe};
+
+/// The image formats relieflab reads, recognised by their bytes (a JPEG named `.png`
+/// still loads); TGA, which has no signature, by its extension.
+pub const READABLE: &str = "PNG, JPEG, BMP, TGA";
+
+/// Opens an image, with an error that names the file and says what it is.
+pub fn open(path: &Path) -> Result<DynamicImage, AssetError> {
+    let fail = |m: String| AssetError::file(path, m);
+    if path.is_dir() {
+        return Err(fail("is a folder, not an image".into()));
+    }
+    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read image: {}", describe(&e))))?;
+    if bytes.is_empty() {
+        return Err(fail("cannot read image: the file is empty".into()));
+    }
+    let format = image::guess_format(&bytes).ok().or_else(|| ImageFormat::from_path(path).ok());
+    let Some(format) = format.filter(|f| f.reading_enabled()) else {
+        let what = match format {
+            Some(f) => format!("a {f:?} image"),
+            None => "not an image format relieflab knows".to_owned(),
+        };
+        return Err(fail(format!("cannot read image: it is {what}; relieflab reads {READABLE}")));
+    };
+    image::load_from_memory_with_format(&bytes, format)
+        .map_err(|e| fail(format!("cannot read image: not a valid {format:?} file ({e})")))
+}
 
 pub fn load_rgba(path: &Path) -> Result<RgbaImage, AssetError> {
-    let img = image::open(path).map_err(|e| AssetError::file(path, format!("cannot read image: {e}")))?;
-    Ok(img.to_rgba8())
+    Ok(open(path)?.to_rgba8())
 }
 
 /// Loads a height map from any greyscale or colour image (luminance), 0 = lowest.
 pub fn load_height(path: &Path) -> Result<HeightMap, AssetError> {
-    let img = image::open(path).map_err(|e| AssetError::file(path, format!("cannot read image: {e}")))?;
-    let luma = img.to_luma32f();
+    let luma = open(path)?.to_luma32f();
     Ok(HeightMap { width: luma.width(), height: luma.height(), data: luma.into_raw() })
 }
 
 pub fn save_rgba(path: &Path, img: &RgbaImage) -> Result<(), AssetError> {
-    ensure_parent(path)?;
-    img.save(path).map_err(|e| AssetError::file(path, format!("cannot write PNG: {e}")))
+    files::write_png(path, img).map_err(AssetError::from)
 }
 
 /// Writes a height map as a 16-bit greyscale PNG.
 pub fn save_height(path: &Path, height: &HeightMap) -> Result<(), AssetError> {
-    ensure_parent(path)?;
-    height.to_luma16().save(path).map_err(|e| AssetError::file(path, format!("cannot write PNG: {e}")))
-}
-
-pub fn ensure_parent(path: &Path) -> Result<(), AssetError> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| AssetError::file(dir, format!("cannot create folder: {e}")))?;
-    }
+    let luma = height.to_luma16();
+    let raw: Vec<u8> = luma.as_raw().iter().flat_map(|v| v.to_ne_bytes()).collect();
+    let bytes = files::png_bytes(&raw, height.width, height.height, image::ExtendedColorType::L16)?;
+    files::Output::check(path, &[files::Format::Png])?.write(&bytes)?;
     Ok(())
 }
 

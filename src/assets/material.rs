@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
 
-use super::{image_io, media_dir, AssetError};
+use super::{image_io, media_dir, root_dir, AssetError};
+use crate::files::Named;
 
 /// A height field, top image row first, values in [0, 1].
 #[derive(Debug, Clone, PartialEq)]
@@ -30,6 +31,8 @@ pub struct Material {
     pub dir: PathBuf,
     pub color: RgbaImage,
     pub height: HeightMap,
+    /// Things worth telling the user that do not stop rendering (printed on stderr).
+    pub warnings: Vec<String>,
 }
 
 impl Material {
@@ -38,29 +41,55 @@ impl Material {
         if !dir.is_dir() {
             return Err(AssetError::file(
                 dir,
-                "is not a material folder (expected color.png and height.png in it)",
+                "is a file, not a material folder (a folder holding color.png and height.png)",
             ));
         }
         let color = image_io::load_rgba(&dir.join("color.png"))?;
         let height = image_io::load_height(&dir.join("height.png"))?;
-        let name = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        Ok(Material { name, dir: dir.to_owned(), color, height })
+        // `.` and `./` have no name of their own: use the real folder's.
+        let real = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_owned());
+        let name = real.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "/".into());
+        let mut warnings = Vec::new();
+        if color.dimensions() != (height.width, height.height) {
+            warnings.push(format!(
+                "{}: color.png is {}x{} but height.png is {}x{}; each is stretched over the same \
+                 texture tile (0..1 in u and v), so they line up only where their proportions match",
+                dir.display(),
+                color.width(),
+                color.height(),
+                height.width,
+                height.height
+            ));
+        }
+        Ok(Material { name, dir: dir.to_owned(), color, height, warnings })
     }
 
-    /// A built-in name (`bricks`) or a path to a folder of the user's own.
-    pub fn resolve(name_or_path: &str) -> Result<Material, AssetError> {
-        let builtin = media_dir().join("materials").join(name_or_path);
-        if !name_or_path.contains(['/', '\\']) && builtin.is_dir() {
-            return Material::load(&builtin);
+    /// A folder path (relative to the working folder) or a built-in name (`bricks`).
+    pub fn resolve(arg: &str) -> Result<Material, AssetError> {
+        Material::resolve_in(arg, Path::new(""))
+    }
+
+    /// A folder path (relative to `base`) or a built-in name: paths first, see
+    /// [`crate::files::lookup`].
+    pub fn resolve_in(arg: &str, base: &Path) -> Result<Material, AssetError> {
+        let unknown = |reason: String| AssetError::Unknown {
+            kind: "material",
+            name: arg.to_owned(),
+            reason,
+            known: builtin_names(),
+        };
+        match crate::files::lookup(arg, base).map_err(unknown)? {
+            Named::Path(path) => Material::load(&path),
+            Named::Name(name) => {
+                let builtin = root_dir("media")?.join("materials").join(name);
+                if builtin.is_dir() {
+                    return Material::load(&builtin);
+                }
+                Err(unknown("no such folder, and no built-in material of that name".into()))
+            }
         }
-        let path = Path::new(name_or_path);
-        if path.is_dir() {
-            return Material::load(path);
-        }
-        Err(AssetError::Unknown { kind: "material", name: name_or_path.to_owned(), known: builtin_names() })
     }
 }
-
 /// The folders under `media/materials/`, sorted.
 pub fn builtin_names() -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(media_dir().join("materials"))

@@ -21,6 +21,8 @@ pub struct Mesh {
     pub tangents: Vec<[f32; 3]>,
     pub binormals: Vec<[f32; 3]>,
     pub indices: Vec<u32>,
+    /// Things worth telling the user that do not stop rendering (printed on stderr).
+    pub warnings: Vec<String>,
 }
 
 impl Mesh {
@@ -39,12 +41,45 @@ impl Mesh {
         self.indices.len() / 3
     }
 
+    /// Triangles that cover some area: not collinear, not a sliver thinner than a
+    /// ten-millionth of its longest edge.
+    pub fn drawable_triangles(&self) -> usize {
+        self.indices
+            .chunks_exact(3)
+            .filter(|t| {
+                let [a, b, c] = [0, 1, 2].map(|k| Vec3::from(self.positions[t[k] as usize]));
+                let longest =
+                    (b - a).length_squared().max((c - b).length_squared()).max((a - c).length_squared());
+                let area2 = (b - a).cross(c - a).length();
+                longest > 0.0 && area2.is_finite() && area2 > 1e-7 * longest
+            })
+            .count()
+    }
+
     /// Loads an OBJ file (triangulated). Normals are generated when the file has none;
     /// a file without texture coordinates is an error, as every technique needs them.
     pub fn load_obj(path: &Path) -> Result<Mesh, AssetError> {
+        let fail = |m: String| AssetError::file(path, m);
+        if path.is_dir() {
+            return Err(fail("is a folder, not an OBJ file".into()));
+        }
+        let bytes = std::fs::read(path)
+            .map_err(|e| fail(format!("cannot read OBJ: {}", crate::files::describe(&e))))?;
+        let text = obj_text(&bytes).map_err(fail)?;
+        Mesh::parse_obj(path, text)
+    }
+
+    /// Parses OBJ `text`; `path` names it in messages and gives the mesh its name. Every
+    /// syntax error names its line; the mesh must have at least one triangle that draws.
+    pub fn parse_obj(path: &Path, text: &str) -> Result<Mesh, AssetError> {
+        let stats =
+            check_obj(text).map_err(|(line, m)| AssetError::file(path, format!("line {line}: {m}")))?;
         let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-        let (models, _) = tobj::load_obj(path, &options)
-            .map_err(|e| AssetError::file(path, format!("cannot read OBJ: {e}")))?;
+        // Materials (`mtllib`) are not used: the technique's material textures the mesh.
+        let (models, _) = tobj::load_obj_buf(&mut std::io::Cursor::new(text.as_bytes()), &options, |_| {
+            Err(tobj::LoadError::OpenFileFailed)
+        })
+        .map_err(|e| AssetError::file(path, format!("cannot read OBJ: {e}")))?;
         let mut positions = Vec::new();
         let mut normals = Vec::new();
         let mut uvs = Vec::new();
@@ -73,17 +108,29 @@ impl Mesh {
             }
             indices.extend(m.indices.iter().map(|i| i + base));
         }
-        if indices.is_empty() {
-            return Err(AssetError::file(path, "OBJ holds no triangles"));
-        }
         if let Some(bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
             return Err(AssetError::file(path, format!("face index {bad} out of range")));
         }
-        if let Some(i) = positions.iter().flatten().position(|v| !v.is_finite()) {
-            return Err(AssetError::file(path, format!("vertex {} is not finite", i / 3 + 1)));
-        }
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let mut mesh = Mesh { name, positions, normals, uvs, indices, ..Default::default() };
+        let drawable = mesh.drawable_triangles();
+        if drawable == 0 {
+            let faces = match (stats.faces, stats.short_faces) {
+                (0, _) => "it has no faces (f lines)".to_owned(),
+                (n, short) => format!(
+                    "none of its {n} face(s) is a triangle with an area ({short} have fewer than 3 corners, \
+                     the others are collinear or repeat a point)"
+                ),
+            };
+            return Err(AssetError::file(path, format!("nothing to draw: {faces}")));
+        }
+        let skipped = stats.short_faces + (mesh.triangle_count() - drawable);
+        if skipped > 0 {
+            mesh.warnings.push(format!(
+                "{}: {skipped} of its faces have fewer than 3 corners or no area and draw nothing",
+                path.display()
+            ));
+        }
         if any_missing_normals {
             mesh.generate_normals();
         }
@@ -126,7 +173,8 @@ impl Mesh {
         let _ = bevy_mikktspace::generate_tangents(&mut geometry);
         let tangents = geometry.tangents;
 
-        let mut welded = Mesh { name: self.name.clone(), ..Default::default() };
+        let mut welded =
+            Mesh { name: self.name.clone(), warnings: self.warnings.clone(), ..Default::default() };
         let mut seen: HashMap<[u32; 17], u32> = HashMap::new();
         for (corner, &index) in self.indices.iter().enumerate() {
             let i = index as usize;
@@ -168,6 +216,117 @@ impl Mesh {
             (lo.min(Vec3::from(*p)), hi.max(Vec3::from(*p)))
         })
     }
+}
+
+/// The largest coordinate an OBJ may hold: beyond it, squares of lengths (normals,
+/// tangents, the camera) overflow single precision.
+pub const MAX_COORDINATE: f32 = 1e18;
+
+/// `bytes` as OBJ text, or what they are instead.
+fn obj_text(bytes: &[u8]) -> Result<&str, String> {
+    if bytes.is_empty() {
+        return Err("the file is empty".into());
+    }
+    let head = &bytes[..bytes.len().min(4096)];
+    if let Ok(format) = image::guess_format(head) {
+        return Err(format!("is a {format:?} image, not an OBJ file"));
+    }
+    if head.contains(&0) {
+        return Err("is a binary file, not a text OBJ file".into());
+    }
+    std::str::from_utf8(bytes).map_err(|e| {
+        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
+        format!("line {line}: not UTF-8 text: is this a binary file rather than an OBJ?")
+    })
+}
+
+/// What the syntax check counted.
+struct ObjStats {
+    faces: usize,
+    /// Faces (and `l` lines) of one or two corners: nothing to fill.
+    short_faces: usize,
+}
+
+/// Checks the OBJ lines relieflab reads (`v`, `vt`, `vn`, `f`) before they are parsed:
+/// numbers finite and not absurdly large, face corners referring to vertices defined
+/// above them. Errors carry the 1-based line number.
+fn check_obj(text: &str) -> Result<ObjStats, (usize, String)> {
+    let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
+    let mut stats = ObjStats { faces: 0, short_faces: 0 };
+    for (n, line) in text.lines().enumerate() {
+        let n = n + 1;
+        let mut words = line.split_whitespace();
+        let Some(keyword) = words.next() else { continue };
+        let numbers = |what: &str, min: usize, max: usize| -> Result<Vec<f32>, (usize, String)> {
+            let values: Vec<&str> = line.split_whitespace().skip(1).collect();
+            if values.len() < min {
+                return Err((n, format!("{what} needs {min} numbers, found {}", values.len())));
+            }
+            let values = values[..values.len().min(max)]
+                .iter()
+                .map(|t| crate::effect::value::parse_number(t).map_err(|e| (n, format!("{what}: {e}"))))
+                .collect::<Result<Vec<f32>, _>>()?;
+            if let Some(big) = values.iter().find(|x| x.abs() > MAX_COORDINATE) {
+                return Err((n, format!("{what}: {big:e} is too large (at most {MAX_COORDINATE:e})")));
+            }
+            Ok(values)
+        };
+        match keyword {
+            "v" => {
+                numbers("vertex position (v)", 3, 3)?;
+                v += 1;
+            }
+            "vt" => {
+                numbers("texture coordinate (vt)", 2, 2)?;
+                vt += 1;
+            }
+            "vn" => {
+                numbers("normal (vn)", 3, 3)?;
+                vn += 1;
+            }
+            "f" | "l" => {
+                let corners: Vec<&str> = words.collect();
+                for corner in &corners {
+                    let mut parts = corner.split('/');
+                    let kinds = [
+                        ("vertex", "vertices", v),
+                        ("texture coordinate", "texture coordinates", vt),
+                        ("normal", "normals", vn),
+                    ];
+                    for (k, (what, plural, count)) in kinds.into_iter().enumerate() {
+                        let Some(part) = parts.next() else { break };
+                        if part.is_empty() && k > 0 {
+                            continue;
+                        }
+                        let index: i64 = part
+                            .parse()
+                            .map_err(|_| (n, format!("face corner `{corner}`: `{part}` is not an index")))?;
+                        let resolved = if index < 0 { count as i64 + index + 1 } else { index };
+                        if index == 0 || resolved < 1 || resolved > count as i64 {
+                            return Err((
+                                n,
+                                format!(
+                                    "face corner `{corner}` refers to {what} {index}, but only {count} \
+                                     {plural} are defined above this line"
+                                ),
+                            ));
+                        }
+                    }
+                    if parts.next().is_some() {
+                        return Err((n, format!("face corner `{corner}` has more than v/vt/vn")));
+                    }
+                }
+                if keyword == "f" {
+                    stats.faces += 1;
+                }
+                if corners.len() < 3 {
+                    stats.short_faces += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(stats)
 }
 
 /// The mesh seen as independent triangle corners, as MikkTSpace wants it.

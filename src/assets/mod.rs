@@ -14,13 +14,21 @@ pub use mesh::Mesh;
 
 use std::path::{Path, PathBuf};
 
+use crate::files::Named;
+
 /// A problem with an input file: always names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum AssetError {
     #[error("{}: {message}", path.display())]
     File { path: PathBuf, message: String },
-    #[error("unknown {kind} `{name}`; built-in {kind}s are: {}", known.join(", "))]
-    Unknown { kind: &'static str, name: String, known: Vec<String> },
+    #[error("unknown {kind} `{name}`: {reason}; built-in {kind}s are: {}", known.join(", "))]
+    Unknown { kind: &'static str, name: String, reason: String, known: Vec<String> },
+}
+
+impl From<crate::files::OutputError> for AssetError {
+    fn from(e: crate::files::OutputError) -> Self {
+        AssetError::File { path: e.path, message: e.message }
+    }
 }
 
 impl AssetError {
@@ -37,22 +45,50 @@ pub fn root() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")))
 }
 
+/// `root()/sub` (`glsl`, `media`), or an error naming the root, where it came from and
+/// what it lacks.
+pub fn root_dir(sub: &str) -> Result<PathBuf, AssetError> {
+    let root = root();
+    let dir = root.join(sub);
+    if dir.is_dir() {
+        return Ok(dir);
+    }
+    let origin = match std::env::var_os("RELIEFLAB_ROOT") {
+        Some(_) => "RELIEFLAB_ROOT points here",
+        None => "it is the checkout this program was built from",
+    };
+    Err(AssetError::file(
+        &root,
+        format!(
+            "holds no {sub}/ folder ({origin}); set RELIEFLAB_ROOT to a relieflab \
+             checkout, one with glsl/ and media/"
+        ),
+    ))
+}
+
 pub fn media_dir() -> PathBuf {
     root().join("media")
 }
 
-/// Loads a built-in model by name, or an OBJ by path.
-pub fn resolve_model(name_or_path: &str) -> Result<Mesh, AssetError> {
-    if shapes::BUILTIN.contains(&name_or_path) {
-        return Mesh::load_obj(&media_dir().join("models").join(format!("{name_or_path}.obj")));
-    }
-    let path = Path::new(name_or_path);
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) || path.exists() {
-        return Mesh::load_obj(path);
-    }
-    Err(AssetError::Unknown {
+/// Loads a built-in model by name, or an OBJ by path relative to the working folder.
+pub fn resolve_model(arg: &str) -> Result<Mesh, AssetError> {
+    resolve_model_in(arg, Path::new(""))
+}
+
+/// Loads a built-in model by name, or an OBJ by path (paths first, see
+/// [`crate::files::lookup`]); `base` is the folder relative paths start from.
+pub fn resolve_model_in(arg: &str, base: &Path) -> Result<Mesh, AssetError> {
+    let unknown = |reason: String| AssetError::Unknown {
         kind: "model",
-        name: name_or_path.to_owned(),
+        name: arg.to_owned(),
+        reason,
         known: shapes::BUILTIN.iter().map(|s| s.to_string()).collect(),
-    })
+    };
+    match crate::files::lookup(arg, base).map_err(unknown)? {
+        Named::Path(path) => Mesh::load_obj(&path),
+        Named::Name(name) if shapes::BUILTIN.contains(&name) => {
+            Mesh::load_obj(&root_dir("media")?.join("models").join(format!("{name}.obj")))
+        }
+        Named::Name(_) => Err(unknown("no such file, and no built-in model of that name".into())),
+    }
 }

@@ -11,6 +11,7 @@ use glam::{Vec2, Vec3};
 use image::RgbaImage;
 
 use super::{image_io, shapes, AssetError, HeightMap};
+use crate::files;
 
 /// Edge length of every generated material.
 pub const SIZE: u32 = 512;
@@ -67,9 +68,8 @@ pub fn write_media(media: &Path) -> Result<Vec<std::path::PathBuf>, AssetError> 
     }
     for name in shapes::BUILTIN {
         let path = media.join("models").join(format!("{name}.obj"));
-        image_io::ensure_parent(&path)?;
         let text = shapes::build(name).expect("listed").to_obj(&model_header(name));
-        std::fs::write(&path, text).map_err(|e| AssetError::file(&path, e.to_string()))?;
+        files::Output::check(&path, &[files::Format::Obj])?.write(text.as_bytes())?;
         written.push(path);
     }
     Ok(written)

@@ -35,8 +35,10 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::{
-    check_range, value::TYPE_NAMES, Editable, Effect, EffectError, Param, Pass, RenderStates, Semantic,
-    TextureBinding, TextureSource, ValueType, Variable, VariableKind,
+    check_range,
+    value::{toml_number, TYPE_NAMES},
+    Editable, Effect, EffectError, Param, Pass, RenderStates, Semantic, TextureBinding, TextureSource,
+    ValueType, Variable, VariableKind,
 };
 use crate::gl::{Filter, SamplerState, ShaderSource, Wrap};
 
@@ -96,9 +98,16 @@ fn one() -> f32 {
 /// Loads the technique in folder `dir` (its name is the technique's id).
 pub fn load(dir: &Path) -> Result<Effect, EffectError> {
     let path = dir.join(MANIFEST);
-    let id = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| EffectError::manifest(&path, format!("cannot read: {e}")))?;
+    // `.` and `./` have no file name of their own: name the technique after the real folder.
+    let id = folder_name(&std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_owned()));
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        let what = match e.kind() {
+            std::io::ErrorKind::NotFound => format!("missing: the folder has no {MANIFEST}"),
+            std::io::ErrorKind::InvalidData => "is not UTF-8 text".to_owned(),
+            _ => format!("cannot read: {}", crate::files::describe(&e)),
+        };
+        EffectError::manifest(&path, what)
+    })?;
     parse(&id, &path, &text)
 }
 
@@ -108,6 +117,9 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
     let err = |m: String| EffectError::manifest(path, m);
     let file: File = toml::from_str(text).map_err(|e| err(e.to_string().trim_end().to_owned()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
+    if let Some(c) = file.states.clear_color.iter().find(|c| !c.is_finite()) {
+        return Err(err(format!("states.clear_color: {c} is not a finite number")));
+    }
 
     let shader = |key: &str, given: &Option<String>, ext: &str| -> Result<ShaderSource, EffectError> {
         let name = given.clone().unwrap_or_else(|| format!("{id}.{ext}"));
@@ -199,8 +211,9 @@ fn texture(
     let spec: TextureSpec = spec.clone().try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
     let depth_scale = match &spec.depth_scale {
         None => None,
-        Some(toml::Value::Float(f)) => Some(Param::Value(*f as f32)),
-        Some(toml::Value::Integer(i)) => Some(Param::Value(*i as f32)),
+        Some(v @ (toml::Value::Float(_) | toml::Value::Integer(_))) => {
+            Some(Param::Value(toml_number(v).map_err(|e| format!("depth_scale: {e}"))?))
+        }
         Some(toml::Value::String(var)) => {
             let ok = variables.iter().any(|v| {
                 &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Float)
@@ -226,6 +239,9 @@ fn texture(
     if depth_scale.is_some() && !matches!(source, TextureSource::NormalDepth { .. }) {
         return Err("depth_scale applies to map = \"normal\" only".into());
     }
+    if !(spec.anisotropy.is_finite() && (1.0..=16.0).contains(&spec.anisotropy)) {
+        return Err(format!("anisotropy: {} is not a number in [1, 16]", spec.anisotropy));
+    }
     Ok(TextureBinding {
         uniform: name.to_owned(),
         unit,
@@ -234,18 +250,112 @@ fn texture(
     })
 }
 
-/// The techniques under `glsl/`, in thesis order (by section number).
-pub fn catalog(glsl: &Path) -> Result<Vec<Effect>, EffectError> {
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(glsl)
-        .map_err(|e| EffectError::manifest(glsl, format!("cannot list techniques: {e}")))?
+/// What `glsl/` holds: the techniques that load, in thesis order (by section number), and
+/// the folders that do not, each with its error. One broken folder hides nothing else.
+#[derive(Debug, Default)]
+pub struct Catalog {
+    pub effects: Vec<Effect>,
+    pub broken: Vec<Broken>,
+}
+
+/// A technique folder that does not load.
+#[derive(Debug)]
+pub struct Broken {
+    pub id: String,
+    pub error: EffectError,
+}
+
+impl Catalog {
+    pub fn ids(&self) -> Vec<String> {
+        self.effects.iter().map(|e| e.id.clone()).collect()
+    }
+
+    /// "techniques are: a, b (and broken: c)", for messages about unknown names.
+    pub fn describe(&self) -> String {
+        let mut text = match self.effects.len() {
+            0 => "no technique loads".to_owned(),
+            _ => format!("techniques are: {}", self.ids().join(", ")),
+        };
+        if !self.broken.is_empty() {
+            let broken: Vec<&str> = self.broken.iter().map(|b| b.id.as_str()).collect();
+            text.push_str(&format!(" (broken, see `relieflab list`: {})", broken.join(", ")));
+        }
+        text
+    }
+}
+
+/// Loads every folder under `glsl` (hidden ones excepted). Fails only when `glsl` itself
+/// cannot be listed.
+pub fn catalog(glsl: &Path) -> Result<Catalog, EffectError> {
+    let entries = std::fs::read_dir(glsl).map_err(|e| {
+        EffectError::manifest(
+            glsl,
+            format!("cannot list the techniques folder: {}", crate::files::describe(&e)),
+        )
+    })?;
+    let mut dirs: Vec<PathBuf> = entries
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.join(MANIFEST).is_file())
+        .filter(|p| p.is_dir() && !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
         .collect();
     dirs.sort();
-    let mut effects = dirs.iter().map(|d| load(d)).collect::<Result<Vec<_>, _>>()?;
-    effects.sort_by(|a, b| section_key(&a.section).cmp(&section_key(&b.section)).then(a.id.cmp(&b.id)));
-    Ok(effects)
+    let mut catalog = Catalog::default();
+    for dir in dirs {
+        match load(&dir) {
+            Ok(effect) => catalog.effects.push(effect),
+            Err(error) => catalog.broken.push(Broken { id: folder_name(&dir), error }),
+        }
+    }
+    catalog
+        .effects
+        .sort_by(|a, b| section_key(&a.section).cmp(&section_key(&b.section)).then(a.id.cmp(&b.id)));
+    Ok(catalog)
+}
+
+fn folder_name(dir: &Path) -> String {
+    dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+/// The technique a user names: a folder path (that exists), else a built-in id under
+/// `glsl`. Loads only that one folder, so a broken neighbour does not stand in the way;
+/// an unknown name lists the ones that load.
+pub fn find(glsl: &Path, arg: &str) -> Result<Effect, EffectError> {
+    let unknown = |reason: String| {
+        let known = catalog(glsl).map(|c| c.describe()).unwrap_or_else(|e| e.to_string());
+        EffectError::Unknown { name: arg.to_owned(), reason, known }
+    };
+    match crate::files::lookup(arg, Path::new("")) {
+        Err(reason) => Err(unknown(reason)),
+        Ok(crate::files::Named::Path(path)) => load_folder(&path),
+        Ok(crate::files::Named::Name(name)) => {
+            let dir = glsl.join(name);
+            if dir.is_dir() {
+                load_folder(&dir)
+            } else {
+                Err(unknown("no such folder here, and no built-in technique of that name".into()))
+            }
+        }
+    }
+}
+
+/// Loads a technique folder, saying what is wrong with a path that is not one.
+fn load_folder(path: &Path) -> Result<Effect, EffectError> {
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("rfx")) && path.is_file() {
+        return Err(EffectError::manifest(path, "RenderMonkey .rfx workspaces cannot be opened yet"));
+    }
+    if !path.is_dir() {
+        return Err(EffectError::manifest(
+            path,
+            "is a file, not a technique folder (one holding technique.toml)",
+        ));
+    }
+    if !path.join(MANIFEST).is_file() {
+        return Err(EffectError::manifest(
+            path,
+            format!("is not a technique folder: it has no {MANIFEST} (next to <id>.vert and <id>.frag)"),
+        ));
+    }
+    load(path)
 }
 
 /// `"6.1.2"` → `[6, 1, 2]`, for sorting.
@@ -257,18 +367,4 @@ fn section_key(section: &str) -> Vec<u32> {
         .split('.')
         .filter_map(|p| p.parse().ok())
         .collect()
-}
-
-/// Ids of the techniques under `glsl/`.
-pub fn ids(glsl: &Path) -> Vec<String> {
-    catalog(glsl).map(|c| c.into_iter().map(|e| e.id).collect()).unwrap_or_default()
-}
-
-/// The technique `id` under `glsl/`, or an error listing the known ones.
-pub fn find(glsl: &Path, id: &str) -> Result<Effect, EffectError> {
-    let dir = glsl.join(id);
-    if !id.is_empty() && !id.contains(['/', '\\', '.']) && dir.join(MANIFEST).is_file() {
-        return load(&dir);
-    }
-    Err(EffectError::Unknown { name: id.to_owned(), known: ids(glsl) })
 }

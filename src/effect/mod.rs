@@ -129,10 +129,10 @@ pub enum Param {
 pub enum EffectError {
     #[error("{}: {message}", path.display())]
     Manifest { path: PathBuf, message: String },
-    #[error("{0}")]
+    #[error(transparent)]
     Shader(#[from] ShaderError),
-    #[error("unknown technique `{name}`; techniques are: {}", known.join(", "))]
-    Unknown { name: String, known: Vec<String> },
+    #[error("unknown technique `{name}`: {reason}; {known}")]
+    Unknown { name: String, reason: String, known: String },
 }
 
 impl EffectError {
@@ -142,6 +142,11 @@ impl EffectError {
 }
 
 impl Effect {
+    /// The folder the effect came from (relative paths in its manifest start here).
+    pub fn dir(&self) -> PathBuf {
+        self.source.parent().map(Path::to_owned).unwrap_or_default()
+    }
+
     pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }

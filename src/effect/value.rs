@@ -68,22 +68,14 @@ impl ValueType {
 
     /// Converts a TOML value; vectors are arrays of numbers, a colour may omit alpha.
     pub fn from_toml(self, v: &toml::Value) -> Result<Value, String> {
-        let number = |v: &toml::Value| match v {
-            toml::Value::Float(f) => Some(*f as f32),
-            toml::Value::Integer(i) => Some(*i as f32),
-            _ => None,
-        };
         match (self, v) {
-            (ValueType::Float, v) => {
-                number(v).map(Value::Float).ok_or_else(|| format!("expected a number, found {v}"))
-            }
+            (ValueType::Float, v) => toml_number(v).map(Value::Float),
             (ValueType::Int, toml::Value::Integer(i)) => {
                 i32::try_from(*i).map(Value::Int).map_err(|_| format!("{i} does not fit an int"))
             }
             (ValueType::Bool, toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
             (t, toml::Value::Array(items)) if t.components().is_some() => {
-                let floats: Option<Vec<f32>> = items.iter().map(number).collect();
-                let floats = floats.ok_or_else(|| format!("expected an array of numbers, found {v}"))?;
+                let floats = items.iter().map(toml_number).collect::<Result<Vec<f32>, _>>()?;
                 self.value_of_components(&floats)
             }
             (t, v) => Err(format!("expected a {} value, found {v}", t.name())),
@@ -95,7 +87,10 @@ impl ValueType {
         match (self, c.len()) {
             (ValueType::Color, 3) => Ok(Value::Vector(vec![c[0], c[1], c[2], 1.0])),
             (_, n) if n == want => Ok(Value::Vector(c.to_vec())),
-            (_, n) => Err(format!("a {} has {want} components, found {n}", self.name())),
+            (ValueType::Color, n) => {
+                Err(format!("a color takes 3 or 4 components (r,g,b or r,g,b,a), found {n}"))
+            }
+            (_, n) => Err(format!("a {} takes {want} components, found {n}", self.name())),
         }
     }
 
@@ -110,9 +105,8 @@ impl ValueType {
     /// ```
     pub fn parse_text(self, text: &str) -> Result<Value, String> {
         let text = text.trim();
-        let float = |s: &str| s.trim().parse::<f32>().map_err(|_| format!("`{s}` is not a number"));
         match self {
-            ValueType::Float => float(text).map(Value::Float),
+            ValueType::Float => parse_number(text).map(Value::Float),
             ValueType::Int => text.parse().map(Value::Int).map_err(|_| format!("`{text}` is not an int")),
             ValueType::Bool => match text {
                 "true" | "1" | "on" => Ok(Value::Bool(true)),
@@ -120,10 +114,40 @@ impl ValueType {
                 _ => Err(format!("`{text}` is not a bool (true/false)")),
             },
             _ => {
-                let floats = text.split(',').map(float).collect::<Result<Vec<_>, _>>()?;
+                let floats = text.split(',').map(parse_number).collect::<Result<Vec<_>, _>>()?;
                 self.value_of_components(&floats)
             }
         }
+    }
+}
+
+/// The one rule for every number a user gives (command line, `--set`, manifests, files):
+/// a decimal number that is finite. NaN and infinities slip past every range check and
+/// make blank pictures, so they are refused here, once, with the text that was given.
+///
+/// ```
+/// use relieflab::effect::value::parse_number;
+/// assert_eq!(parse_number(" -30 "), Ok(-30.0));
+/// assert!(parse_number("nan").unwrap_err().contains("not a finite number"));
+/// assert!(parse_number("1e40").is_err()); // overflows f32 to infinity
+/// assert!(parse_number("ten").unwrap_err().contains("not a number"));
+/// ```
+pub fn parse_number(text: &str) -> Result<f32, String> {
+    let text = text.trim();
+    match text.parse::<f32>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("`{text}` is not a finite number")),
+        Err(_) => Err(format!("`{text}` is not a number")),
+    }
+}
+
+/// A finite number from TOML (integer or float).
+pub fn toml_number(v: &toml::Value) -> Result<f32, String> {
+    match v {
+        toml::Value::Float(f) if (*f as f32).is_finite() => Ok(*f as f32),
+        toml::Value::Float(f) => Err(format!("{f} is not a finite number")),
+        toml::Value::Integer(i) => Ok(*i as f32),
+        _ => Err(format!("expected a number, found {v}")),
     }
 }
 
@@ -178,6 +202,9 @@ mod tests {
         let b = t.from_toml(&toml::Value::Array(vec![0.5.into(), 1.into(), 2.0.into()])).unwrap();
         assert_eq!(a, b);
         assert!(ValueType::Vec3.parse_text("1,2").unwrap_err().contains("3 components"));
+        assert!(ValueType::Color.parse_text("0.5").unwrap_err().contains("3 or 4 components"));
+        assert!(ValueType::Float.from_toml(&toml::Value::Float(f64::NAN)).unwrap_err().contains("finite"));
+        assert!(ValueType::Vec2.parse_text("1,inf").unwrap_err().contains("finite"));
         assert_eq!(ValueType::Color.parse_text("1,0,0").unwrap(), Value::Vector(vec![1.0, 0.0, 0.0, 1.0]));
         assert!(ValueType::Int.from_toml(&toml::Value::Float(1.5)).is_err());
     }

@@ -168,6 +168,12 @@ impl Drop for Texture {
     }
 }
 
+/// The largest texture edge the driver takes (`GL_MAX_TEXTURE_SIZE`).
+pub fn max_size(gl: &glow::Context) -> u32 {
+    // SAFETY: a plain query on a current context.
+    unsafe { gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(64) as u32 }
+}
+
 /// Reverses the order of rows of `row_len` values.
 pub fn flip_rows<T: Copy>(data: &[T], row_len: usize) -> Vec<T> {
     data.chunks_exact(row_len).rev().flatten().copied().collect()

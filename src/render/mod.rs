@@ -48,6 +48,27 @@ impl Default for Scene {
     }
 }
 
+impl Scene {
+    /// Whether any triangle of `mesh` can land in the picture: false when every
+    /// triangle lies wholly outside one plane of the view frustum (or its coordinates
+    /// overflow on the way to clip space). Conservative: true may still draw nothing.
+    pub fn sees(&self, mesh: &Mesh, aspect: f32) -> bool {
+        let m = self.camera.projection(aspect) * self.camera.view() * self.world;
+        let clip: Vec<Vec4> = mesh.positions.iter().map(|p| m * Vec3::from(*p).extend(1.0)).collect();
+        let outside = |c: &Vec4| -> u8 {
+            if !c.is_finite() {
+                return 0x7f;
+            }
+            let planes = [c.x < -c.w, c.x > c.w, c.y < -c.w, c.y > c.w, c.z < -c.w, c.z > c.w, c.w <= 0.0];
+            planes.iter().enumerate().fold(0, |bits, (k, &out)| bits | ((out as u8) << k))
+        };
+        mesh.indices.chunks_exact(3).any(|t| {
+            let [a, b, c] = [0, 1, 2].map(|k| outside(&clip[t[k] as usize]));
+            a & b & c == 0 && a != 0x7f && b != 0x7f && c != 0x7f
+        })
+    }
+}
+
 /// Overrides of artist-editable variables, by name.
 pub type Values = HashMap<String, Value>;
 
@@ -86,6 +107,22 @@ impl Renderer {
 
     pub fn gl(&self) -> &Gl {
         &self.gl
+    }
+
+    /// Compiles every pass and checks its interface against the manifest and the streams
+    /// every mesh provides, without a mesh or textures: what `relieflab list` reports.
+    pub fn check(&self, effect: &Effect) -> Result<(), RenderError> {
+        for pass in &effect.passes {
+            let program = Program::build(&self.gl, &pass.vertex, &pass.fragment, &pass.defines)
+                .map_err(EffectError::from)?;
+            effect.check_interface(
+                pass,
+                &program.uniforms,
+                &program.attributes,
+                &crate::assets::mesh::STREAMS,
+            )?;
+        }
+        Ok(())
     }
 
     /// Compiles every pass, checks its interface against the manifest and the mesh, and
@@ -135,6 +172,12 @@ impl Renderer {
         if let Some(t) = self.textures.get(&(key.clone(), sampling)) {
             return Ok(t.clone());
         }
+        // Where the texels come from, for messages.
+        let origin = match &key {
+            TextureKey::Color(dir) => dir.join("color.png"),
+            TextureKey::Height(dir) | TextureKey::NormalDepth(dir, _) => dir.join("height.png"),
+            TextureKey::File(path) => path.clone(),
+        };
         let image: RgbaImage = match &key {
             TextureKey::Color(_) => material.color.clone(),
             TextureKey::Height(_) => {
@@ -149,13 +192,22 @@ impl Renderer {
             }
             TextureKey::File(path) => image_io::load_rgba(path)?,
         };
-        let texture = Rc::new(Texture::new(
-            &self.gl,
-            image.width(),
-            image.height(),
-            TexelData::Rgba8(image.as_raw()),
-            sampler,
-        )?);
+        let limit = crate::gl::texture::max_size(&self.gl);
+        if image.width() > limit || image.height() > limit {
+            return Err(AssetError::file(
+                &origin,
+                format!(
+                    "{}x{} is larger than this driver's GL_MAX_TEXTURE_SIZE ({limit}); scale it down",
+                    image.width(),
+                    image.height()
+                ),
+            )
+            .into());
+        }
+        let texture =
+            Texture::new(&self.gl, image.width(), image.height(), TexelData::Rgba8(image.as_raw()), sampler)
+                .map_err(|e| AssetError::file(&origin, e.to_string()))?;
+        let texture = Rc::new(texture);
         self.textures.insert((key, sampling), texture.clone());
         Ok(texture)
     }
