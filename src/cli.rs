@@ -18,7 +18,9 @@ use crate::viewer;
 #[command(
     name = "relieflab",
     version,
-    about = "Relief texture mapping techniques (Medić 2009) as GLSL 1.x shaders"
+    about = "Relief texture mapping techniques (Medić 2009) as GLSL 1.x shaders",
+    // A later option wins over an earlier one, as in most tools (`--size 64 ... --size 128`).
+    args_override_self = true
 )]
 pub struct Cli {
     #[command(subcommand)]

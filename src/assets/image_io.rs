@@ -21,11 +21,18 @@ pub fn open(path: &Path) -> Result<DynamicImage, AssetError> {
     if bytes.is_empty() {
         return Err(fail("cannot read image: the file is empty".into()));
     }
-    let format = image::guess_format(&bytes).ok().or_else(|| ImageFormat::from_path(path).ok());
+    let named = ImageFormat::from_path(path).ok();
+    // Only TGA has no signature to know it by; any other name is just a name.
+    let format = image::guess_format(&bytes).ok().or(named.filter(|f| *f == ImageFormat::Tga));
     let Some(format) = format.filter(|f| f.reading_enabled()) else {
         let what = match format {
             Some(f) => format!("a {f:?} image"),
-            None => "not an image format relieflab knows".to_owned(),
+            None => match named {
+                Some(n) => format!(
+                    "not an image format relieflab knows (named like a {n:?}, but its bytes are not one)"
+                ),
+                None => "not an image format relieflab knows".to_owned(),
+            },
         };
         return Err(fail(format!("cannot read image: it is {what}; relieflab reads {READABLE}")));
     };

@@ -74,7 +74,14 @@ impl Mesh {
     pub fn parse_obj(path: &Path, text: &str) -> Result<Mesh, AssetError> {
         let stats =
             check_obj(text).map_err(|(line, m)| AssetError::file(path, format!("line {line}: {m}")))?;
-        let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+        // Points and lines (and faces of one or two corners) would become zero-area
+        // triangles: leave them out.
+        let options = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ignore_points: true,
+            ignore_lines: true,
+        };
         // Materials (`mtllib`) are not used: the technique's material textures the mesh.
         let (models, _) = tobj::load_obj_buf(&mut std::io::Cursor::new(text.as_bytes()), &options, |_| {
             Err(tobj::LoadError::OpenFileFailed)

@@ -1,0 +1,176 @@
+//! Property tests: manifests and OBJ files mutated at random never make loading panic.
+//! Each run starts from a real file (the `bump` manifest, the built-in cube) and applies a
+//! few edits — deleting a span, inserting a troublesome token, repeating a line — so the
+//! inputs stay close enough to valid to reach deep into the loaders.
+
+mod common;
+
+use std::path::Path;
+
+use proptest::prelude::*;
+use relieflab::assets::Mesh;
+use relieflab::effect::manifest;
+
+/// One edit at a position given as a fraction of the text's length (so it stays valid
+/// whatever the earlier edits did to the length).
+#[derive(Debug, Clone)]
+enum Edit {
+    Delete { at: f64, len: usize },
+    Insert { at: f64, token: &'static str },
+    RepeatLine { at: f64 },
+}
+
+fn apply(text: &str, edits: &[Edit]) -> String {
+    let mut chars: Vec<char> = text.chars().collect();
+    for edit in edits {
+        let pos = |at: f64| ((at * chars.len() as f64) as usize).min(chars.len());
+        match edit {
+            Edit::Delete { at, len } => {
+                let start = pos(*at);
+                let end = (start + len).min(chars.len());
+                chars.drain(start..end);
+            }
+            Edit::Insert { at, token } => {
+                let start = pos(*at);
+                chars.splice(start..start, token.chars());
+            }
+            Edit::RepeatLine { at } => {
+                let start = pos(*at);
+                let line_start = chars[..start].iter().rposition(|&c| c == '\n').map_or(0, |i| i + 1);
+                let line_end =
+                    chars[start..].iter().position(|&c| c == '\n').map_or(chars.len(), |i| start + i + 1);
+                let line: Vec<char> = chars[line_start..line_end].to_vec();
+                chars.splice(line_end..line_end, line);
+            }
+        }
+    }
+    chars.into_iter().collect()
+}
+
+fn edits(tokens: &'static [&'static str]) -> impl Strategy<Value = Vec<Edit>> {
+    let edit = prop_oneof![
+        (0.0..1.0f64, 1..40usize).prop_map(|(at, len)| Edit::Delete { at, len }),
+        (0.0..1.0f64, proptest::sample::select(tokens)).prop_map(|(at, token)| Edit::Insert { at, token }),
+        (0.0..1.0f64).prop_map(|at| Edit::RepeatLine { at }),
+    ];
+    proptest::collection::vec(edit, 1..6)
+}
+
+const MANIFEST_TOKENS: &[&str] = &[
+    "\"",
+    "'",
+    "[",
+    "]",
+    "{",
+    "}",
+    "=",
+    ",",
+    "\n",
+    "#",
+    ".",
+    "nan",
+    "inf",
+    "-inf",
+    "1e400",
+    "-1",
+    "0",
+    "true",
+    "\"\"",
+    "[[",
+    "]]",
+    "\n[variables.x]\n",
+    "\n[textures.t]\nmap = \"normal\"\n",
+    "type = \"vec4\"\n",
+    "type = \"int\"\n",
+    "default = [1, 2]\n",
+    "min = 5\n",
+    "max = -5\n",
+    "semantic = \"World\"\n",
+    "depth_scale = \"nope\"\n",
+    "file = \"../../x.png\"\n",
+    "wrap = \"clamp\"\n",
+    "filter = \"cubic\"\n",
+    "anisotropy = 0\n",
+    "\n[states]\ncull = \"both\"\n",
+    "vertex = \"/nonexistent.vert\"\n",
+    "é",
+    "\u{0}",
+    "\u{feff}",
+    "2147483648",
+    "-9223372036854775808",
+];
+
+const OBJ_TOKENS: &[&str] = &[
+    "v ",
+    "vt ",
+    "vn ",
+    "f ",
+    "l ",
+    "p ",
+    "o x\n",
+    "g\n",
+    "s off\n",
+    "mtllib none.mtl\n",
+    "usemtl x\n",
+    "/",
+    "//",
+    "-1",
+    "-100",
+    "0",
+    "9999999",
+    "nan",
+    "inf",
+    "1e30",
+    "1e-45",
+    "\n",
+    " ",
+    "\t",
+    "\\\n",
+    "#",
+    "f 1 2\n",
+    "f 1/1 2/2 3/3 4/4 5/5 6/6 7/7\n",
+    "f -1/-1/-1 -2/-2/-2 -3/-3/-3\n",
+    "v 0 0 0\n",
+    "vt 0.5 0.5\n",
+    "vn 0 0 0\n",
+    "v 1 2\n",
+    "f 1//1 2//2 3//3\n",
+    "é",
+    "\u{0}",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_mutated_manifest_loads_or_fails_without_panicking(e in edits(MANIFEST_TOKENS)) {
+        let path = common::root().join("glsl/bump/technique.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mutated = apply(&text, &e);
+        if let Err(err) = manifest::parse("bump", &path, &mutated) {
+            // Every error names the manifest.
+            prop_assert!(err.to_string().contains("technique.toml"), "{err}");
+        }
+    }
+
+    #[test]
+    fn a_mutated_obj_loads_or_fails_without_panicking(e in edits(OBJ_TOKENS)) {
+        let path = common::root().join("media/models/cube.obj");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mutated = apply(&text, &e);
+        match Mesh::parse_obj(Path::new("fuzz.obj"), &mutated) {
+            Ok(mesh) => {
+                // What loads is drawable and finite, with a unit frame per vertex.
+                prop_assert!(mesh.drawable_triangles() > 0);
+                prop_assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.positions.len()));
+                for n in &mesh.normals {
+                    prop_assert!(n.iter().all(|c| c.is_finite()));
+                }
+                for t in &mesh.tangents {
+                    prop_assert!(t.iter().all(|c| c.is_finite()));
+                }
+            }
+            Err(err) => prop_assert!(err.to_string().contains("fuzz.obj"), "{err}"),
+        }
+    }
+}
