@@ -11,7 +11,7 @@ use crate::effect::{manifest, value, Effect, Param, TextureSource, VariableKind}
 use crate::files::{Format, Output};
 use crate::gl;
 use crate::offscreen::{self, glsl_dir, Shot};
-use crate::render::{Camera, Renderer, Scene, Values, View, DEFAULT_LIGHT};
+use crate::render::{OutputMode, Renderer, Scene, Values, View, DEFAULT_LIGHT};
 use crate::viewer;
 
 #[derive(Parser)]
@@ -69,9 +69,13 @@ enum Command {
 struct RenderArgs {
     #[command(flatten)]
     shot: ShotArgs,
-    /// Output PNG.
-    #[arg(short, long, default_value = "out.png")]
-    output: PathBuf,
+    /// What to write: color (the picture, PNG), hit (u, v, depth, fetches per pixel as
+    /// OpenEXR, -1 where nothing was drawn), steps (height-map fetches as a heat-map PNG).
+    #[arg(long = "output", default_value = "color", value_name = "MODE")]
+    mode: String,
+    /// The file to write [default: out.png, or out.exr for --output hit].
+    #[arg(short = 'o', long = "out")]
+    out: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -204,6 +208,7 @@ fn list() -> Result<()> {
                 let source = match &t.source {
                     TextureSource::Color => "material color.png".to_owned(),
                     TextureSource::Height => "material height.png".to_owned(),
+                    TextureSource::Depth => "material depth, 1 - height.png".to_owned(),
                     TextureSource::NormalDepth { depth_scale: Param::Value(v) } => {
                         format!("normal map baked from height.png (depth_scale {v}), depth in alpha")
                     }
@@ -274,7 +279,20 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
             effect.parse_assignment(assignment).map_err(|e| anyhow!("--set {assignment}: {e}"))?;
         values.insert(name, value);
     }
-    let mut camera: Camera = view.camera();
+    let light = args.light.as_deref().map(|l| parse_vec3("--light", l)).transpose()?.unwrap_or(DEFAULT_LIGHT);
+    // The command line's paths start in the working folder; the manifest's defaults in the
+    // technique's folder, and their errors name the manifest.
+    let material = match &args.material {
+        Some(m) => Material::resolve(m).map_err(|e| anyhow!("--material: {e}"))?,
+        None => Material::resolve_in(&effect.material, &effect.dir())
+            .map_err(|e| offscreen::default_error(&effect, "material", e))?,
+    };
+    let model = match &args.model {
+        Some(m) => assets::resolve_model(m).map_err(|e| anyhow!("--model: {e}"))?,
+        None => assets::resolve_model_in(&effect.model, &effect.dir())
+            .map_err(|e| offscreen::default_error(&effect, "model", e))?,
+    };
+    let mut camera = view.framing(&model);
     if let Some(yaw) = args.yaw {
         camera.yaw = yaw;
     }
@@ -290,19 +308,6 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
         }
         camera.distance = distance;
     }
-    let light = args.light.as_deref().map(|l| parse_vec3("--light", l)).transpose()?.unwrap_or(DEFAULT_LIGHT);
-    // The command line's paths start in the working folder; the manifest's defaults in the
-    // technique's folder, and their errors name the manifest.
-    let material = match &args.material {
-        Some(m) => Material::resolve(m).map_err(|e| anyhow!("--material: {e}"))?,
-        None => Material::resolve_in(&effect.material, &effect.dir())
-            .map_err(|e| offscreen::default_error(&effect, "material", e))?,
-    };
-    let model = match &args.model {
-        Some(m) => assets::resolve_model(m).map_err(|e| anyhow!("--model: {e}"))?,
-        None => assets::resolve_model_in(&effect.model, &effect.dir())
-            .map_err(|e| offscreen::default_error(&effect, "model", e))?,
-    };
     for w in material.warnings.iter().chain(&model.warnings) {
         warn(w);
     }
@@ -311,7 +316,12 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
 }
 
 fn render(args: RenderArgs) -> Result<()> {
-    let output = Output::check(&args.output, &[Format::Png])?;
+    let Some(mode) = OutputMode::parse(&args.mode) else {
+        bail!("--output {}: unknown output; outputs are: color, hit, steps", args.mode);
+    };
+    let format = if mode == OutputMode::Hit { Format::Exr } else { Format::Png };
+    let default = PathBuf::from(format!("out.{}", format.extension()));
+    let output = Output::check(args.out.as_ref().unwrap_or(&default), &[format])?;
     let r = resolve(&args.shot)?;
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
@@ -324,11 +334,22 @@ fn render(args: RenderArgs) -> Result<()> {
         values: r.values,
         size,
     };
-    let image = offscreen::render(&mut renderer, &shot)?;
-    output.write_png(&image)?;
+    match mode {
+        OutputMode::Color => output.write_png(&offscreen::render(&mut renderer, &shot)?)?,
+        OutputMode::Hit => {
+            let hit = offscreen::render_float(&mut renderer, &shot, mode)?;
+            output.write_exr(hit.width, hit.height, &hit.data)?;
+        }
+        OutputMode::Steps => {
+            let steps = offscreen::render_float(&mut renderer, &shot, mode)?;
+            let title = format!("{}: height-map fetches per pixel", r.effect.id);
+            output.write_png(&offscreen::heat_map(&steps, &title))?;
+        }
+    }
     println!(
-        "wrote {} ({} on {} / {}, {})",
-        args.output.display(),
+        "wrote {} ({} {} on {} / {}, {})",
+        output.path().display(),
+        mode.name(),
         r.effect.id,
         r.material.name,
         r.model.name,

@@ -18,6 +18,8 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     Png,
+    /// OpenEXR, 32-bit float RGBA (the `hit` output).
+    Exr,
     Obj,
 }
 
@@ -25,13 +27,14 @@ impl Format {
     pub fn extension(self) -> &'static str {
         match self {
             Format::Png => "png",
+            Format::Exr => "exr",
             Format::Obj => "obj",
         }
     }
 
     fn of(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        [Format::Png, Format::Obj].into_iter().find(|f| f.extension() == ext)
+        [Format::Png, Format::Exr, Format::Obj].into_iter().find(|f| f.extension() == ext)
     }
 }
 
@@ -117,6 +120,17 @@ impl Output {
                 format!("cannot write: {}; the previous file, if any, is unchanged", describe(&e)),
             )
         })
+    }
+
+    /// Encodes RGBA32F pixels (top row first) as OpenEXR and writes them.
+    pub fn write_exr(&self, width: u32, height: u32, rgba: &[f32]) -> Result<(), OutputError> {
+        use image::ImageEncoder;
+        let raw: Vec<u8> = rgba.iter().flat_map(|f| f.to_ne_bytes()).collect();
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        image::codecs::openexr::OpenExrEncoder::new(&mut bytes)
+            .write_image(&raw, width, height, image::ExtendedColorType::Rgba32F)
+            .map_err(|e| error(&self.path, format!("cannot encode OpenEXR: {e}")))?;
+        self.write(bytes.get_ref())
     }
 
     /// Encodes `image` as PNG and writes it.

@@ -17,11 +17,41 @@ pub struct FlipStats {
     pub max: f32,
 }
 
-/// How far a test image may be from its golden reference.
+/// How far a test image may be from its golden reference: FLIP bounds and, optionally, a
+/// WebRender-style fuzzy bound — no channel of any pixel off by more than `max_diff`, and
+/// at most `pixels` pixels different at all. Each golden test states its own.
 #[derive(Debug, Clone, Copy)]
 pub struct Tolerance {
     pub mean: f32,
     pub p99: f32,
+    pub fuzzy: Option<Fuzzy>,
+}
+
+/// (maximum channel difference, number of differing pixels).
+#[derive(Debug, Clone, Copy)]
+pub struct Fuzzy {
+    pub max_diff: u8,
+    pub pixels: usize,
+}
+
+impl Tolerance {
+    /// FLIP bounds only.
+    pub const fn flip(mean: f32, p99: f32) -> Tolerance {
+        Tolerance { mean, p99, fuzzy: None }
+    }
+
+    /// FLIP bounds and a fuzzy bound.
+    pub const fn fuzzy(mean: f32, p99: f32, max_diff: u8, pixels: usize) -> Tolerance {
+        Tolerance { mean, p99, fuzzy: Some(Fuzzy { max_diff, pixels }) }
+    }
+}
+
+/// The largest channel difference and the number of pixels that differ at all.
+pub fn pixel_difference(a: &RgbaImage, b: &RgbaImage) -> (u8, usize) {
+    a.pixels().zip(b.pixels()).fold((0u8, 0usize), |(worst, count), (p, q)| {
+        let d = p.0.iter().zip(q.0).map(|(x, y)| x.abs_diff(y)).max().unwrap_or(0);
+        (worst.max(d), count + (d > 0) as usize)
+    })
 }
 
 fn rgb(img: &RgbaImage) -> Vec<u8> {
@@ -71,13 +101,22 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
         ));
     }
     let (stats, diff) = flip(&reference, actual);
-    if stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99 {
+    let (worst, differing) = pixel_difference(&reference, actual);
+    let fuzzy_ok = tolerance.fuzzy.is_none_or(|f| worst <= f.max_diff && differing <= f.pixels);
+    if stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99 && fuzzy_ok {
         return Ok(stats);
     }
+    let fuzzy = match tolerance.fuzzy {
+        Some(f) => format!(
+            "; {differing} pixels differ, by up to {worst} (allowed: {} pixels, by up to {})",
+            f.pixels, f.max_diff
+        ),
+        None => String::new(),
+    };
     let _ = files::write_png(&sibling("actual"), actual);
     let _ = files::write_png(&sibling("diff"), &image::DynamicImage::ImageRgb8(diff).to_rgba8());
     Err(format!(
-        "{}: FLIP mean {:.4} (allowed {}), 99th percentile {:.4} (allowed {}), max {:.4}; wrote {} and {}",
+        "{}: FLIP mean {:.4} (allowed {}), 99th percentile {:.4} (allowed {}), max {:.4}{fuzzy}; wrote {} and {}",
         path.display(),
         stats.mean,
         tolerance.mean,

@@ -8,7 +8,7 @@ use image::{Rgba, RgbaImage};
 
 use crate::assets::{self, AssetError, Material};
 use crate::effect::{manifest, Effect, EffectError};
-use crate::render::{Renderer, Scene, Values, View};
+use crate::render::{FloatImage, OutputMode, Renderer, Scene, Values, View, NO_HIT};
 use crate::{files, gl, golden};
 
 /// `glsl/` under the project root, or an error naming the root and what it lacks.
@@ -49,6 +49,64 @@ pub fn render(renderer: &mut Renderer, shot: &Shot) -> Result<RgbaImage> {
         bail!("the picture shows only the background, so it was not written: {why}");
     }
     Ok(image)
+}
+
+/// Renders one frame in `hit` or `steps` mode (RGBA32F, [`NO_HIT`] where nothing was drawn).
+pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> Result<FloatImage> {
+    let image = renderer.render_float(
+        shot.effect,
+        shot.material,
+        shot.model,
+        &shot.scene,
+        &shot.values,
+        (shot.size, shot.size),
+        mode,
+    )?;
+    if image.pixels().all(|p| p[0] == NO_HIT) {
+        bail!("nothing was drawn: no pixel of the {} output holds a value", mode.name());
+    }
+    Ok(image)
+}
+
+/// The `steps` output as a picture: height-map fetches per pixel on a colour scale from 0
+/// to the largest count, pixels nothing drew in grey, and the scale drawn underneath.
+pub fn heat_map(steps: &FloatImage, title: &str) -> RgbaImage {
+    let max = steps.pixels().map(|p| p[0]).fold(0.0f32, f32::max).max(1.0);
+    let (w, h) = (steps.width, steps.height);
+    let legend = 44u32;
+    let mut img = RgbaImage::from_pixel(w, h + legend, Rgba([24, 24, 28, 255]));
+    for (i, p) in steps.pixels().enumerate() {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        let c = if p[0] < 0.0 { Rgba([70, 70, 74, 255]) } else { heat(p[0] / max) };
+        img.put_pixel(x, y, c);
+    }
+    // The scale: a bar from 0 to max with its end labels.
+    let bar = (h + 4)..(h + 16);
+    for x in 0..w {
+        let c = heat(x as f32 / (w - 1).max(1) as f32);
+        for y in bar.clone() {
+            img.put_pixel(x, y, c);
+        }
+    }
+    let text = Rgba([230, 230, 230, 255]);
+    draw_text(&mut img, 2, h + 20, "0", 1, text);
+    let label = format!("{max:.0} fetches");
+    let x = w.saturating_sub(label.len() as u32 * 8 + 2);
+    draw_text(&mut img, x, h + 20, &label, 1, text);
+    draw_text(&mut img, 2, h + 32, title, 1, Rgba([180, 180, 190, 255]));
+    img
+}
+
+/// The heat-map colour of `t` in [0, 1]: dark blue, cyan, green, yellow, red (a perceptually
+/// ordered ramp, readable without a legend's help for "more" and "less").
+pub fn heat(t: f32) -> Rgba<u8> {
+    const STOPS: [[f32; 3]; 5] =
+        [[0.05, 0.05, 0.35], [0.0, 0.6, 0.8], [0.2, 0.75, 0.2], [0.95, 0.85, 0.1], [0.85, 0.1, 0.1]];
+    let t = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f32;
+    let k = (t.floor() as usize).min(STOPS.len() - 2);
+    let f = t - k as f32;
+    let c = |i: usize| ((STOPS[k][i] * (1.0 - f) + STOPS[k + 1][i] * f) * 255.0).round() as u8;
+    Rgba([c(0), c(1), c(2), 255])
 }
 
 /// Says that the camera sees none of `model`, and where the model is.
@@ -111,7 +169,7 @@ pub fn main_job(out: &Path, size: u32) -> Result<JobReport> {
             View::ALL
                 .iter()
                 .map(|view| {
-                    let scene = Scene { camera: view.camera(), ..Scene::default() };
+                    let scene = Scene { camera: view.framing(model), ..Scene::default() };
                     let shot = Shot { effect, material, model, scene, values: Values::new(), size };
                     render(&mut renderer, &shot)
                 })

@@ -185,7 +185,7 @@ fn output_paths_are_checked_before_rendering_and_nothing_is_destroyed() {
             &["render", "-t", "bump", "-o", "adir"],
             &["adir", "is a folder"],
         ),
-        case("render -o empty", Exit::Fails, &["render", "-t", "bump", "-o", ""], &["--output"]),
+        case("render -o empty", Exit::Fails, &["render", "-t", "bump", "-o", ""], &["--out"]),
         case(
             "render -o inside a file",
             Exit::Fails,

@@ -11,7 +11,7 @@ mod common;
 use relieflab::golden::{self, luminance_stats, Tolerance};
 use relieflab::render::{Scene, Values, View};
 
-const TOLERANCE: Tolerance = Tolerance { mean: 0.01, p99: 0.15 };
+const TOLERANCE: Tolerance = Tolerance::flip(0.01, 0.15);
 
 fn golden_case(id: &str, model: &str, view: View) {
     let (_context, mut renderer) = common::renderer();

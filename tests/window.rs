@@ -48,6 +48,6 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     let (stats, _) = flip(&offscreen, &window);
     eprintln!("window vs offscreen: {stats:?}");
     // The same driver draws both; allow for a different default-framebuffer format.
-    let tolerance = Tolerance { mean: 0.01, p99: 0.1 };
+    let tolerance = Tolerance::flip(0.01, 0.1);
     assert!(stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99, "window vs offscreen: {stats:?}");
 }

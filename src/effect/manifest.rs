@@ -23,10 +23,14 @@
 //! doc = "α of eq. 4.2.1.5"
 //!
 //! [textures.normal_map]
-//! map = "normal"                 # color | height | normal (baked), or file = "x.png"
+//! map = "normal"                 # color | height | depth (1 - h) | normal (baked), or file = "x.png"
 //! depth_scale = 0.06             # bake parameter: a number or a variable's name
 //! filter = "trilinear"           # nearest | linear | trilinear
 //! wrap = "repeat"                # repeat | clamp | mirror
+//!
+//! [streams]                      # optional: attribute name -> mesh stream, for shaders
+//! aPos = "position"              # written elsewhere (position normal texcoord0 tangent
+//! aTexCoords = "texcoord0"       # binormal); unlisted attributes read the stream of their name
 //! ```
 
 use std::collections::BTreeMap;
@@ -63,7 +67,18 @@ struct File {
     variables: toml::Table,
     #[serde(default)]
     textures: toml::Table,
+    #[serde(default)]
+    streams: BTreeMap<String, String>,
 }
+
+/// The stream names a `[streams]` table may use, and the mesh streams they are.
+pub const STREAM_NAMES: [(&str, &str); 5] = [
+    ("position", "rm_Vertex"),
+    ("normal", "rm_Normal"),
+    ("texcoord0", "rm_TexCoord0"),
+    ("tangent", "rm_Tangent"),
+    ("binormal", "rm_Binormal"),
+];
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -151,6 +166,17 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             _ => Err(err(format!("defines.{k}: expected a string or a number"))),
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let streams = file
+        .streams
+        .iter()
+        .map(|(attribute, stream)| {
+            let known = STREAM_NAMES.iter().find(|(n, rm)| n == stream || rm == stream);
+            known.map(|(_, rm)| (attribute.clone(), rm.to_string())).ok_or_else(|| {
+                let names: Vec<&str> = STREAM_NAMES.iter().map(|(n, _)| *n).collect();
+                err(format!("streams.{attribute}: unknown stream `{stream}`; streams are: {}", names.join(", ")))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
 
     Ok(Effect {
         id: id.to_owned(),
@@ -162,7 +188,15 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         material: file.material.unwrap_or_else(|| "bricks".into()),
         model: file.model.unwrap_or_else(|| "plane".into()),
         variables,
-        passes: vec![Pass { name: "main".into(), vertex, fragment, defines, states: file.states, textures }],
+        passes: vec![Pass {
+            name: "main".into(),
+            vertex,
+            fragment,
+            defines,
+            states: file.states,
+            textures,
+            streams,
+        }],
     })
 }
 
@@ -230,11 +264,14 @@ fn texture(
         (None, Some(file)) => TextureSource::File(dir.join(file)),
         (Some("color"), None) => TextureSource::Color,
         (Some("height"), None) => TextureSource::Height,
+        (Some("depth"), None) => TextureSource::Depth,
         (Some("normal"), None) => {
             TextureSource::NormalDepth { depth_scale: depth_scale.clone().unwrap_or(Param::Value(0.06)) }
         }
-        (Some(other), None) => return Err(format!("unknown map `{other}`; maps are: color, height, normal")),
-        (None, None) => return Err("needs `map` (color, height, normal) or `file`".into()),
+        (Some(other), None) => {
+            return Err(format!("unknown map `{other}`; maps are: color, height, depth, normal"))
+        }
+        (None, None) => return Err("needs `map` (color, height, depth, normal) or `file`".into()),
     };
     if depth_scale.is_some() && !matches!(source, TextureSource::NormalDepth { .. }) {
         return Err("depth_scale applies to map = \"normal\" only".into());

@@ -68,6 +68,16 @@ pub struct Pass {
     pub defines: Vec<(String, String)>,
     pub states: RenderStates,
     pub textures: Vec<TextureBinding>,
+    /// Attribute name → mesh stream (RenderMonkey's stream map), for shaders whose
+    /// attributes are not named `rm_*`; an attribute not listed reads the stream of its name.
+    pub streams: Vec<(String, String)>,
+}
+
+impl Pass {
+    /// The mesh stream attribute `name` reads.
+    pub fn stream_of<'a>(&'a self, name: &'a str) -> &'a str {
+        self.streams.iter().find(|(a, _)| a == name).map_or(name, |(_, s)| s.as_str())
+    }
 }
 
 /// Fixed-function state a pass sets before drawing.
@@ -110,6 +120,9 @@ pub enum TextureSource {
     Color,
     /// The material's `height.png` (greyscale in RGB, height in alpha).
     Height,
+    /// The material's depth map, `1 − h` in every channel (what POM and LearnOpenGL-style
+    /// shaders sample).
+    Depth,
     /// Baked from the material's height map: the normal map of eq. 4.1.1 packed by eq.
     /// 4.1.2, depth `1 − h` in alpha (§5.1).
     NormalDepth { depth_scale: Param },
@@ -226,13 +239,16 @@ impl Effect {
             }
         }
         for a in attributes.iter().filter(|a| !a.name.starts_with("gl_")) {
-            if !streams.contains(&a.name.as_str()) {
+            let stream = pass.stream_of(&a.name);
+            if !streams.contains(&stream) {
                 return Err(EffectError::manifest(
                     &self.source,
                     format!(
-                        "attribute `{}` of {shaders} is not a stream any mesh provides; streams are: {}",
+                        "attribute `{}` of {shaders} is not a stream any mesh provides; streams are: {} \
+                         (or map it in [streams]: {} = \"position\")",
                         a.name,
-                        streams.join(", ")
+                        streams.join(", "),
+                        a.name
                     ),
                 ));
             }

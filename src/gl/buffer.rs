@@ -48,9 +48,10 @@ impl GpuMesh {
         self.streams.iter().map(|s| s.name.as_str()).collect()
     }
 
-    /// Draws the triangles with `program`, feeding each active attribute from the stream of
-    /// the same name. An attribute no stream provides is an error naming it.
-    pub fn draw(&self, program: &Program) -> Result<(), String> {
+    /// Draws the triangles with `program`, feeding each active attribute from the stream
+    /// `streams` maps it to (attribute name → stream name), or else the stream of the same
+    /// name. An attribute no stream provides is an error naming it.
+    pub fn draw(&self, program: &Program, streams: &[(String, String)]) -> Result<(), String> {
         let gl = &self.gl;
         let mut enabled = Vec::new();
         // SAFETY: buffers and program are alive; attribute arrays are disabled afterwards.
@@ -59,7 +60,11 @@ impl GpuMesh {
                 if attribute.name.starts_with("gl_") {
                     continue;
                 }
-                let stream = self.streams.iter().find(|s| s.name == attribute.name).ok_or_else(|| {
+                let wanted = streams
+                    .iter()
+                    .find(|(a, _)| *a == attribute.name)
+                    .map_or(attribute.name.as_str(), |(_, s)| s.as_str());
+                let stream = self.streams.iter().find(|s| s.name == wanted).ok_or_else(|| {
                     format!(
                         "attribute `{}` is not a stream this mesh provides (it has: {})",
                         attribute.name,

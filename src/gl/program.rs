@@ -68,12 +68,21 @@ pub enum ShaderError {
         fragment: PathBuf,
         log: String,
     },
+    /// The file requires (`#extension NAME : require`) what this driver does not have.
+    Extension {
+        file: PathBuf,
+        stage: Stage,
+        line: u32,
+        extension: String,
+        renderer: String,
+    },
 }
 
 impl ShaderError {
     pub fn line(&self) -> Option<u32> {
         match self {
             ShaderError::Compile { line, .. } => *line,
+            ShaderError::Extension { line, .. } => Some(*line),
             ShaderError::Link { .. } => None,
         }
     }
@@ -93,6 +102,12 @@ impl fmt::Display for ShaderError {
                 }
                 Ok(())
             }
+            ShaderError::Extension { file, stage, line, extension, renderer } => write!(
+                f,
+                "{}:{line}: the {stage} shader requires {extension}, which this driver ({renderer}) \
+                 does not offer",
+                file.display()
+            ),
             ShaderError::Link { vertex, fragment, log } => write!(
                 f,
                 "{} + {}: program failed to link\n{}",
@@ -268,12 +283,36 @@ impl Drop for Program {
     }
 }
 
+/// The extensions `text` requires: (line, name) of each `#extension NAME : require`.
+pub fn required_extensions(text: &str) -> Vec<(u32, String)> {
+    text.lines()
+        .enumerate()
+        .filter_map(|(i, line)| {
+            let rest = line.trim_start().strip_prefix('#')?.trim_start().strip_prefix("extension")?;
+            let (name, behaviour) = rest.split_once(':')?;
+            (behaviour.trim() == "require").then(|| (i as u32 + 1, name.trim().to_owned()))
+        })
+        .collect()
+}
+
 unsafe fn compile(
     gl: &Gl,
     stage: Stage,
     source: &ShaderSource,
     defines: &[(String, String)],
 ) -> Result<glow::Shader, ShaderError> {
+    // Say plainly when the driver lacks a required extension, rather than relay its log.
+    for (line, extension) in required_extensions(&source.text) {
+        if !gl.supported_extensions().contains(&extension) {
+            return Err(ShaderError::Extension {
+                file: source.path.clone(),
+                stage,
+                line,
+                extension,
+                renderer: gl.get_parameter_string(glow::RENDERER),
+            });
+        }
+    }
     let fail = |log: String| {
         let line = first_error_line(&log);
         ShaderError::Compile {
@@ -316,6 +355,12 @@ mod tests {
         let modern = with_defines("#version 330\nvoid main(){}\n", &[("A".into(), "1".into())]);
         assert_eq!(modern, "#version 330\n#define A 1\n#line 2\nvoid main(){}\n");
         assert_eq!(with_defines(src, &[]), src);
+    }
+
+    #[test]
+    fn required_extensions_are_found_with_their_lines() {
+        let text = "#version 110\n#extension GL_ARB_shader_texture_lod : require\n# extension GL_X : enable\n";
+        assert_eq!(required_extensions(text), vec![(2, "GL_ARB_shader_texture_lod".to_owned())]);
     }
 
     #[test]

@@ -2,6 +2,8 @@
 
 use glam::{Mat4, Quat, Vec3};
 
+use crate::assets::Mesh;
+
 /// The named views: the angle between the line of sight and the plane's normal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum View {
@@ -39,6 +41,27 @@ impl View {
     pub fn camera(self) -> Camera {
         Camera { pitch: self.pitch(), ..Camera::default() }
     }
+
+    /// The camera of this view for `mesh`. Every view orbits the origin at distance 3.2,
+    /// except `grazing` on a flat model (a plane: one extent under 1 % of the largest),
+    /// which comes in to [`GRAZING_FLAT_DISTANCE`] so that the surface, seen at 80°, fills
+    /// most of the picture instead of a sliver a few dozen pixels tall.
+    pub fn framing(self, mesh: &Mesh) -> Camera {
+        let mut camera = self.camera();
+        if self == View::Grazing && is_flat(mesh) {
+            camera.distance = GRAZING_FLAT_DISTANCE;
+        }
+        camera
+    }
+}
+
+/// Camera distance of the grazing view on a flat model.
+pub const GRAZING_FLAT_DISTANCE: f32 = 1.2;
+
+fn is_flat(mesh: &Mesh) -> bool {
+    let (lo, hi) = mesh.bounds();
+    let extent = hi - lo;
+    extent.is_finite() && extent.min_element() < 0.01 * extent.max_element()
 }
 
 /// An orbit camera around `target`. At yaw = pitch = 0 it sits on +Z looking down −Z

@@ -69,6 +69,78 @@ impl Scene {
     }
 }
 
+/// What a frame's pixels hold: the picture, or what the tracers found (DESIGN.md §3, the
+/// harness-inserted define `RELIEFLAB_OUTPUT`, which every technique honours):
+///
+/// | mode | `RELIEFLAB_OUTPUT` | target | a pixel |
+/// | --- | --- | --- | --- |
+/// | `color` | 0 | RGBA8 | the shaded colour |
+/// | `hit` | 1 | RGBA32F | (u, v, depth, height-map fetches) of the surface point the ray hit |
+/// | `steps` | 2 | RGBA32F | (height-map fetches, 0, 0, 1) |
+///
+/// Float targets are cleared to [`NO_HIT`], which no hit can produce (depth is in [0, 1]
+/// and fetches are never negative).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputMode {
+    Color,
+    Hit,
+    Steps,
+}
+
+/// The clear value of `hit` and `steps` targets: a pixel no fragment wrote.
+pub const NO_HIT: f32 = -1.0;
+
+impl OutputMode {
+    pub const ALL: [OutputMode; 3] = [OutputMode::Color, OutputMode::Hit, OutputMode::Steps];
+    pub const DEFINE: &'static str = "RELIEFLAB_OUTPUT";
+
+    pub fn name(self) -> &'static str {
+        match self {
+            OutputMode::Color => "color",
+            OutputMode::Hit => "hit",
+            OutputMode::Steps => "steps",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<OutputMode> {
+        OutputMode::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The value of `RELIEFLAB_OUTPUT` for this mode.
+    pub fn value(self) -> u32 {
+        self as u32
+    }
+}
+
+/// One object of a frame: an effect on a mesh with its material, variable overrides and
+/// model transform. Frames of several layers show relief and real geometry together.
+pub struct Layer<'a> {
+    pub effect: &'a Effect,
+    pub material: &'a Material,
+    pub mesh: &'a Mesh,
+    pub values: &'a Values,
+    pub world: Mat4,
+}
+
+/// A frame read back as floats (`hit` and `steps` modes), top row first, RGBA.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloatImage {
+    pub width: u32,
+    pub height: u32,
+    pub data: Vec<f32>,
+}
+
+impl FloatImage {
+    pub fn pixel(&self, x: u32, y: u32) -> [f32; 4] {
+        let i = (y as usize * self.width as usize + x as usize) * 4;
+        [self.data[i], self.data[i + 1], self.data[i + 2], self.data[i + 3]]
+    }
+
+    pub fn pixels(&self) -> impl Iterator<Item = [f32; 4]> + '_ {
+        self.data.chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]])
+    }
+}
+
 /// Overrides of artist-editable variables, by name.
 pub type Values = HashMap<String, Value>;
 
@@ -76,6 +148,7 @@ pub type Values = HashMap<String, Value>;
 enum TextureKey {
     Color(PathBuf),
     Height(PathBuf),
+    Depth(PathBuf),
     NormalDepth(PathBuf, u32),
     File(PathBuf),
 }
@@ -86,10 +159,12 @@ struct ReadyPass {
     textures: Vec<(String, u32, Rc<Texture>)>,
 }
 
-/// An effect compiled and checked against a mesh, with its textures uploaded.
+/// An effect compiled (in one output mode) and checked against a mesh, with its textures
+/// uploaded.
 pub struct Prepared {
     passes: Vec<ReadyPass>,
     mesh: GpuMesh,
+    mode: OutputMode,
 }
 
 /// Owns the GL handle and caches textures (material maps and bakes) between frames.
@@ -113,8 +188,7 @@ impl Renderer {
     /// every mesh provides, without a mesh or textures: what `relieflab list` reports.
     pub fn check(&self, effect: &Effect) -> Result<(), RenderError> {
         for pass in &effect.passes {
-            let program = Program::build(&self.gl, &pass.vertex, &pass.fragment, &pass.defines)
-                .map_err(EffectError::from)?;
+            let program = build(&self.gl, pass, OutputMode::Color)?;
             effect.check_interface(
                 pass,
                 &program.uniforms,
@@ -134,12 +208,23 @@ impl Renderer {
         mesh: &Mesh,
         values: &Values,
     ) -> Result<Prepared, RenderError> {
+        self.prepare_mode(effect, material, mesh, values, OutputMode::Color)
+    }
+
+    /// [`Renderer::prepare`] for an output mode (`RELIEFLAB_OUTPUT` defined to its value).
+    pub fn prepare_mode(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        mesh: &Mesh,
+        values: &Values,
+        mode: OutputMode,
+    ) -> Result<Prepared, RenderError> {
         let gpu_mesh = GpuMesh::new(&self.gl, &mesh.streams(), &mesh.indices)?;
         let streams = gpu_mesh.stream_names();
         let mut passes = Vec::new();
         for pass in &effect.passes {
-            let program = Program::build(&self.gl, &pass.vertex, &pass.fragment, &pass.defines)
-                .map_err(EffectError::from)?;
+            let program = build(&self.gl, pass, mode)?;
             effect.check_interface(pass, &program.uniforms, &program.attributes, &streams)?;
             let mut textures = Vec::new();
             for binding in &pass.textures {
@@ -148,7 +233,7 @@ impl Renderer {
             }
             passes.push(ReadyPass { program, textures });
         }
-        Ok(Prepared { passes, mesh: gpu_mesh })
+        Ok(Prepared { passes, mesh: gpu_mesh, mode })
     }
 
     fn texture(
@@ -163,6 +248,7 @@ impl Renderer {
         let key = match source {
             TextureSource::Color => TextureKey::Color(dir),
             TextureSource::Height => TextureKey::Height(dir),
+            TextureSource::Depth => TextureKey::Depth(dir),
             TextureSource::NormalDepth { depth_scale } => {
                 TextureKey::NormalDepth(dir, param(effect, values, depth_scale).to_bits())
             }
@@ -175,15 +261,20 @@ impl Renderer {
         // Where the texels come from, for messages.
         let origin = match &key {
             TextureKey::Color(dir) => dir.join("color.png"),
-            TextureKey::Height(dir) | TextureKey::NormalDepth(dir, _) => dir.join("height.png"),
+            TextureKey::Height(dir) | TextureKey::Depth(dir) | TextureKey::NormalDepth(dir, _) => {
+                dir.join("height.png")
+            }
             TextureKey::File(path) => path.clone(),
         };
         let image: RgbaImage = match &key {
             TextureKey::Color(_) => material.color.clone(),
-            TextureKey::Height(_) => {
+            TextureKey::Height(_) | TextureKey::Depth(_) => {
                 let h = &material.height;
+                let depth = matches!(key, TextureKey::Depth(_));
                 RgbaImage::from_fn(h.width, h.height, |x, y| {
-                    let v = (h.data[(y * h.width + x) as usize] * 255.0).round() as u8;
+                    let height = h.data[(y * h.width + x) as usize];
+                    let value = if depth { 1.0 - height } else { height };
+                    let v = (value.clamp(0.0, 1.0) * 255.0).round() as u8;
                     image::Rgba([v, v, v, v])
                 })
             }
@@ -212,8 +303,31 @@ impl Renderer {
         Ok(texture)
     }
 
-    /// Draws `prepared` into the bound target of `width` × `height`.
+    /// Clears the bound target of `width` × `height` and draws `prepared` into it.
     pub fn draw(
+        &self,
+        effect: &Effect,
+        prepared: &Prepared,
+        scene: &Scene,
+        values: &Values,
+        width: u32,
+        height: u32,
+    ) {
+        let clear = match prepared.mode {
+            OutputMode::Color => effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]),
+            OutputMode::Hit | OutputMode::Steps => [NO_HIT; 4],
+        };
+        // SAFETY: clearing the bound target.
+        unsafe {
+            self.gl.clear_color(clear[0], clear[1], clear[2], clear[3]);
+            self.gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        self.draw_over(effect, prepared, scene, values, width, height);
+    }
+
+    /// Draws `prepared` into the bound target without clearing it (a later layer of a
+    /// frame); `scene.world` places the mesh.
+    pub fn draw_over(
         &self,
         effect: &Effect,
         prepared: &Prepared,
@@ -226,9 +340,6 @@ impl Renderer {
         let frame = Frame::new(scene, width, height);
         // SAFETY: state changes and draws on objects owned by `prepared`.
         unsafe {
-            let clear = effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
-            gl.clear_color(clear[0], clear[1], clear[2], clear[3]);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
             for (pass, ready) in effect.passes.iter().zip(&prepared.passes) {
                 if pass.states.depth_test {
                     gl.enable(glow::DEPTH_TEST);
@@ -263,7 +374,7 @@ impl Renderer {
                     set_uniform(gl, &loc, u.gl_type, &data);
                 }
                 // The interface was checked in `prepare`, so every attribute has a stream.
-                let _ = prepared.mesh.draw(&ready.program);
+                let _ = prepared.mesh.draw(&ready.program, &pass.streams);
             }
             gl.use_program(None);
         }
@@ -277,17 +388,74 @@ impl Renderer {
         mesh: &Mesh,
         scene: &Scene,
         values: &Values,
+        size: (u32, u32),
+    ) -> Result<RgbaImage, RenderError> {
+        let layer = Layer { effect, material, mesh, values, world: scene.world };
+        self.render_layers(&[layer], scene, size)
+    }
+
+    /// Renders the layers in order into one frame (one depth buffer), read back as RGBA8.
+    pub fn render_layers(
+        &mut self,
+        layers: &[Layer],
+        scene: &Scene,
         (width, height): (u32, u32),
     ) -> Result<RgbaImage, RenderError> {
-        let prepared = self.prepare(effect, material, mesh, values)?;
-        let target = Framebuffer::new(&self.gl, width, height, ColorFormat::Rgba8)?;
-        target.bind();
-        self.draw(effect, &prepared, scene, values, width, height);
+        let target = self.render_target(layers, scene, (width, height), OutputMode::Color)?;
         let pixels = target.read_rgba8();
-        // SAFETY: unbinding.
-        unsafe { self.gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
         Ok(RgbaImage::from_raw(width, height, pixels).expect("size matches"))
     }
+
+    /// Renders one frame in `hit` or `steps` mode into an RGBA32F target and reads it back.
+    #[allow(clippy::too_many_arguments)]
+    pub fn render_float(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        mesh: &Mesh,
+        scene: &Scene,
+        values: &Values,
+        (width, height): (u32, u32),
+        mode: OutputMode,
+    ) -> Result<FloatImage, RenderError> {
+        let layer = Layer { effect, material, mesh, values, world: scene.world };
+        let target = self.render_target(&[layer], scene, (width, height), mode)?;
+        Ok(FloatImage { width, height, data: target.read_rgba32f() })
+    }
+
+    fn render_target(
+        &mut self,
+        layers: &[Layer],
+        scene: &Scene,
+        (width, height): (u32, u32),
+        mode: OutputMode,
+    ) -> Result<Framebuffer, RenderError> {
+        let format = if mode == OutputMode::Color { ColorFormat::Rgba8 } else { ColorFormat::Rgba32F };
+        let prepared = layers
+            .iter()
+            .map(|l| self.prepare_mode(l.effect, l.material, l.mesh, l.values, mode))
+            .collect::<Result<Vec<_>, _>>()?;
+        let target = Framebuffer::new(&self.gl, width, height, format)?;
+        target.bind();
+        for (k, (layer, prepared)) in layers.iter().zip(&prepared).enumerate() {
+            let scene = Scene { world: layer.world, ..*scene };
+            if k == 0 {
+                self.draw(layer.effect, prepared, &scene, layer.values, width, height);
+            } else {
+                self.draw_over(layer.effect, prepared, &scene, layer.values, width, height);
+            }
+        }
+        // SAFETY: unbinding.
+        unsafe { self.gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+        Ok(target)
+    }
+}
+
+/// Compiles a pass in an output mode: its own defines plus `RELIEFLAB_OUTPUT`.
+fn build(gl: &Gl, pass: &crate::effect::Pass, mode: OutputMode) -> Result<Program, RenderError> {
+    let mut defines = pass.defines.clone();
+    defines.push((OutputMode::DEFINE.to_owned(), mode.value().to_string()));
+    Ok(Program::build(gl, &pass.vertex, &pass.fragment, &defines).map_err(EffectError::from)?)
 }
 
 fn param(effect: &Effect, values: &Values, p: &Param) -> f32 {

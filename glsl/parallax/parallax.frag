@@ -1,0 +1,86 @@
+#version 110
+// =====================================================================================
+// Parallax mapping - fragment shader
+//
+// Thesis: Medic 2009, Sec. 5.2 (eq. 5.2.1 and 5.2.2, Fig. 22-24), Sec. 5.1.
+// Paper:  T. Kaneko et al., "Detailed Shape Representation with Parallax Mapping", ICAT 2001.
+//
+// Looking at the polygon we see the texel T; had the surface really the shape of the
+// height field, we would see B (Fig. 22). Parallax mapping guesses B from the one height
+// it reads at T, as if the whole surface had that height (Fig. 23):
+//
+//     T_n = T_v + h' * V.xy / V.z      (eq. 5.2.1)      h' = h * s + b      (eq. 5.2.2)
+//
+// V is the view vector in tangent space, V.xy / V.z the slope of the line of sight; h' is
+// the height scaled by `scale` (s) and shifted by `bias` (b), so the offset stays a small
+// fraction of the tile. Fig. 24: s = 0.06, b = -0.02 hides the approximation; s = 0.116,
+// b = 0 makes the texture "swim" (texels run together at steep slopes and low angles).
+// There is no occlusion and no silhouette: seen from the side, the polygon is flat.
+// =====================================================================================
+
+// ---- Output mode (inserted by the harness; DESIGN.md Sec. 3) -----------------------------
+// 0 = colour; 1 = hit: (u, v, depth of the hit, height-map fetches); 2 = steps: (fetches,
+// 0, 0, 1). Standalone (glslangValidator, other hosts) the file compiles as colour.
+#ifndef RELIEFLAB_OUTPUT
+#define RELIEFLAB_OUTPUT 0
+#endif
+
+uniform sampler2D color_map;   // material colour
+uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
+
+uniform vec4 ambient;     // i_a: ambient light colour (times k_a = the texel colour)
+uniform vec4 diffuse;     // i_d: diffuse light colour (times k_d = the texel colour)
+uniform vec4 specular;    // k_s*i_s: colour of the highlight
+uniform float shininess;  // alpha: Phong exponent; larger = smaller, sharper highlight
+uniform float scale;      // s of eq. 5.2.2
+uniform float bias;       // b of eq. 5.2.2
+
+varying vec2 tex_coord;
+varying vec3 light_ts;
+varying vec3 view_ts;
+
+// ---- Shading: Phong, eq. 4.2.1.5, the same in every technique -------------------------
+// I = k_a*i_a + k_d*dot(L, N')*i_d + k_s*dot(R, V)^alpha*i_s with N' from the normal map at
+// the texture coordinate the technique found, so pictures differ only in *where* they
+// shade. `lit` scales the direct light: 1 in the open, 0 in a hard shadow (Sec. 6.1.3),
+// in between for a soft one.
+vec3 shade(vec2 uv, float lit)
+{
+    // The perturbed normal N': unpack eq. 4.1.2 (x = 2R - 1, ...) and renormalise.
+    vec3 n = normalize(texture2D(normal_map, uv).rgb * 2.0 - 1.0);
+    vec3 l = normalize(light_ts);  // L: toward the light
+    vec3 v = normalize(view_ts);   // V: toward the eye
+    vec3 r = reflect(-l, n);       // R: L mirrored about N'
+    vec3 albedo = texture2D(color_map, uv).rgb;
+    float n_dot_l = max(dot(n, l), 0.0);
+    float r_dot_v = max(dot(r, v), 0.0);
+    // Addition, not in the thesis: a perturbed normal can face a light that is behind the
+    // real surface (l.z < 0); fade the direct light out as the light sets below the
+    // geometric horizon.
+    float horizon = clamp(4.0 * l.z, 0.0, 1.0) * lit;
+    return ambient.rgb * albedo
+         + horizon * diffuse.rgb * albedo * n_dot_l
+         + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);
+}
+
+void main()
+{
+    vec3 v = normalize(view_ts);  // V: toward the eye, tangent space
+
+    // ---- Eq. 5.2.2: the scaled height at T ----------------------------------------------
+    // The map stores depth (Sec. 5.1, 0 = top); parallax wants height, h = 1 - depth.
+    float depth = texture2D(normal_map, tex_coord).a;
+    float h = (1.0 - depth) * scale + bias;
+
+    // ---- Eq. 5.2.1: shift T along the line of sight -------------------------------------
+    // (The floor on V.z only keeps the division finite exactly at the silhouette.)
+    vec2 uv = tex_coord + h * v.xy / max(v.z, 1e-3);
+
+#if RELIEFLAB_OUTPUT == 1
+    gl_FragColor = vec4(uv, depth, 1.0);
+#elif RELIEFLAB_OUTPUT == 2
+    gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0);
+#else
+    gl_FragColor = vec4(shade(uv, 1.0), 1.0);
+#endif
+}
