@@ -55,6 +55,17 @@ enum Command {
         #[arg(short, long, default_value = "normal.png")]
         output: PathBuf,
     },
+    /// Draw one of the thesis's figures (11, 24, 52) or all of them as labelled PNG panels.
+    Figure {
+        /// Figure number (11, 24, 52) or `all`.
+        which: String,
+        /// Folder for figure_<n>.png.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Edge of each panel in pixels.
+        #[arg(long, default_value_t = 320)]
+        size: u32,
+    },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
         /// Compare instead of writing; fails when anything differs.
@@ -133,6 +144,15 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Media { check, dir }) => media(check, dir),
+        Some(Command::Figure { which, out, size }) => {
+            if !(16..=2048).contains(&size) {
+                bail!("--size must be between 16 and 2048, got {size}");
+            }
+            for path in crate::figures::write(&which, &out, size)? {
+                println!("wrote {}", path.display());
+            }
+            Ok(())
+        }
         Some(Command::Bake { material, depth_scale, output }) => bake(&material, depth_scale, &output),
     }
 }

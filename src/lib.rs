@@ -8,6 +8,7 @@
 pub mod assets;
 pub mod cli;
 pub mod effect;
+pub mod figures;
 pub mod files;
 pub mod gl;
 pub mod golden;

@@ -210,7 +210,9 @@ pub fn contact_sheet(title: &str, columns: &[&str], rows: &[(String, Vec<RgbaIma
     let cell = rows.first().and_then(|(_, r)| r.first()).map(|i| i.width()).unwrap_or(64);
     let (pad, label_h, title_h) = (8u32, 24u32, 32u32);
     let ncols = rows.iter().map(|(_, r)| r.len()).max().unwrap_or(0) as u32;
-    let width = pad + ncols * (cell + pad);
+    // Wide enough for the pictures and for every line of text (16 pixels a character).
+    let text = std::iter::once(title.chars().count()).chain(rows.iter().map(|(l, _)| l.chars().count()));
+    let width = (pad + ncols * (cell + pad)).max(2 * pad + 16 * text.max().unwrap_or(0) as u32);
     let top = title_h + label_h; // title, then the column headings
     let height = top + rows.len() as u32 * (label_h + cell + pad);
     let mut sheet = RgbaImage::from_pixel(width.max(1), height, Rgba([24, 24, 28, 255]));
@@ -228,6 +230,30 @@ pub fn contact_sheet(title: &str, columns: &[&str], rows: &[(String, Vec<RgbaIma
         }
     }
     sheet
+}
+
+/// A figure: a title, a row of labelled panels and caption lines under them (8×8 font at
+/// scale 1 for labels and caption, 2 for the title).
+pub fn figure_panel(title: &str, panels: &[(String, RgbaImage)], caption: &[String]) -> RgbaImage {
+    let cell = panels.first().map(|(_, i)| i.width()).unwrap_or(64);
+    let cell_h = panels.first().map(|(_, i)| i.height()).unwrap_or(64);
+    let (pad, title_h, label_h, line_h) = (8u32, 28u32, 14u32, 12u32);
+    let grid = pad + panels.len() as u32 * (cell + pad);
+    let longest = caption.iter().map(|l| l.chars().count() as u32 * 8).max().unwrap_or(0);
+    let width = grid.max(2 * pad + longest).max(2 * pad + 16 * title.chars().count() as u32);
+    let height = title_h + label_h + cell_h + pad + caption.len() as u32 * line_h + pad;
+    let mut img = RgbaImage::from_pixel(width, height, Rgba([24, 24, 28, 255]));
+    draw_text(&mut img, pad, 6, title, 2, Rgba([240, 240, 240, 255]));
+    for (k, (label, panel)) in panels.iter().enumerate() {
+        let x = pad + k as u32 * (cell + pad);
+        draw_text(&mut img, x, title_h, label, 1, Rgba([230, 210, 150, 255]));
+        image::imageops::overlay(&mut img, panel, x as i64, (title_h + label_h) as i64);
+    }
+    let top = title_h + label_h + cell_h + pad;
+    for (k, line) in caption.iter().enumerate() {
+        draw_text(&mut img, pad, top + k as u32 * line_h, line, 1, Rgba([200, 200, 205, 255]));
+    }
+    img
 }
 
 /// Draws `text` with the public-domain 8×8 font, each font pixel `scale`² image pixels.

@@ -1,44 +1,60 @@
-//! Golden images: each technique on the plane and the sphere from two views, 256², compared
-//! with NVIDIA FLIP. `UPDATE_GOLDEN=1 cargo test --test golden` rewrites the references; a
-//! mismatch writes `tests/golden/<name>.actual.png` and `<name>.diff.png` (git-ignored).
+//! Golden images: every technique on the plane and the sphere from the three views, 256²,
+//! compared with NVIDIA FLIP and, for the ray tracers, a WebRender-style fuzzy bound.
+//! `UPDATE_GOLDEN=1 cargo test --test golden` rewrites the references; a mismatch writes
+//! `tests/golden/<name>.actual.png` and `<name>.diff.png` (git-ignored).
 //!
-//! Tolerance: mean FLIP ≤ 0.01 and 99th-percentile FLIP ≤ 0.15. Set on Mesa 22.3 llvmpipe
-//! (LLVM 15, 256 bits), where repeated runs are bit-identical (FLIP 0); the margin is for
+//! Tolerances, each stated with its test. Set on Mesa 22.3 llvmpipe (LLVM 15, 256 bits),
+//! where repeated runs are bit-identical (FLIP 0, no pixel differs); the margins are for
 //! other llvmpipe builds, whose rasterisation and filtering differ in the last bits.
+//! - `SHADED` (texture, bump, the parallax pair: one fetch, smooth images): FLIP mean ≤
+//!   0.01, 99th percentile ≤ 0.15.
+//! - `TRACED` (steep parallax, POM, relief): FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most
+//!   64 of the 65 536 pixels differ at all, by at most 48 per channel. One binary step more
+//!   or fewer in relief changes thousands of pixels (`an_off_by_one_in_the_search_fails_
+//!   the_golden` in tests/rendering.rs checks that this bound catches it).
 
 mod common;
 
 use relieflab::golden::{self, luminance_stats, Tolerance};
 use relieflab::render::{Scene, Values, View};
 
-const TOLERANCE: Tolerance = Tolerance::flip(0.01, 0.15);
+const SHADED: Tolerance = Tolerance::flip(0.01, 0.15);
+pub const TRACED: Tolerance = Tolerance::fuzzy(0.004, 0.08, 48, 64);
 
-fn golden_case(id: &str, model: &str, view: View) {
+fn golden_case(id: &str, model: &str, view: View, tolerance: Tolerance) {
     let (_context, mut renderer) = common::renderer();
     let effect = common::technique(id);
-    let scene = Scene { camera: view.camera(), ..Scene::default() };
+    let mesh = relieflab::assets::resolve_model(model).unwrap();
+    let scene = Scene { camera: view.framing(&mesh), ..Scene::default() };
     let image = common::render(&mut renderer, id, &effect.material, model, scene, &Values::new(), 256);
     // Not a blank frame: the object covers much of it and has texture.
     let (_, spread) = luminance_stats(&image, 0, 256);
     assert!(spread > 10.0, "{id}/{model}/{}: picture looks blank (luminance σ {spread})", view.name());
     let path = common::root().join("tests/golden").join(format!("{id}_{model}_{}.png", view.name()));
-    let stats = golden::check(&path, &image, TOLERANCE).unwrap_or_else(|e| panic!("{e}"));
+    let stats = golden::check(&path, &image, tolerance).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("{}: FLIP mean {:.5}, p99 {:.5}", path.display(), stats.mean, stats.p99);
 }
 
 macro_rules! golden_tests {
-    ($($name:ident: $id:literal, $model:literal, $view:expr;)*) => {
-        $( #[test] fn $name() { golden_case($id, $model, $view); } )*
+    ($($id:ident: $tolerance:expr;)*) => {
+        $( mod $id {
+            use super::*;
+            #[test] fn plane_front() { golden_case(stringify!($id), "plane", View::Front, $tolerance); }
+            #[test] fn plane_oblique() { golden_case(stringify!($id), "plane", View::Oblique, $tolerance); }
+            #[test] fn plane_grazing() { golden_case(stringify!($id), "plane", View::Grazing, $tolerance); }
+            #[test] fn sphere_front() { golden_case(stringify!($id), "sphere", View::Front, $tolerance); }
+            #[test] fn sphere_oblique() { golden_case(stringify!($id), "sphere", View::Oblique, $tolerance); }
+            #[test] fn sphere_grazing() { golden_case(stringify!($id), "sphere", View::Grazing, $tolerance); }
+        } )*
     };
 }
 
 golden_tests! {
-    texture_plane_front: "texture", "plane", View::Front;
-    texture_plane_oblique: "texture", "plane", View::Oblique;
-    texture_sphere_front: "texture", "sphere", View::Front;
-    texture_sphere_oblique: "texture", "sphere", View::Oblique;
-    bump_plane_front: "bump", "plane", View::Front;
-    bump_plane_oblique: "bump", "plane", View::Oblique;
-    bump_sphere_front: "bump", "sphere", View::Front;
-    bump_sphere_oblique: "bump", "sphere", View::Oblique;
+    texture: SHADED;
+    bump: SHADED;
+    parallax: SHADED;
+    parallax_limited: SHADED;
+    steep_parallax: TRACED;
+    pom: TRACED;
+    relief: TRACED;
 }

@@ -68,7 +68,7 @@ fn every_technique_has_golden_pictures() {
     let golden = common::root().join("tests/golden");
     for id in manifest::catalog(&common::root().join("glsl")).unwrap().ids() {
         for model in ["plane", "sphere"] {
-            for view in ["front", "oblique"] {
+            for view in ["front", "oblique", "grazing"] {
                 let path = golden.join(format!("{id}_{model}_{view}.png"));
                 assert!(path.is_file(), "missing {}", path.display());
             }

@@ -9,11 +9,25 @@
 // texture coordinates but lights every fragment with a normal from the normal map.
 // =====================================================================================
 
+// ---- Output mode (inserted by the harness; DESIGN.md Sec. 3) -----------------------------
+// 0 = colour; 1 = hit: (u, v, depth of the hit, height-map fetches); 2 = steps: (fetches,
+// 0, 0, 1). Standalone (glslangValidator, other hosts) the file compiles as colour.
+#ifndef RELIEFLAB_OUTPUT
+#define RELIEFLAB_OUTPUT 0
+#endif
+
 uniform sampler2D color_map;  // the material's colour texture (color.png)
 
 varying vec2 tex_coord;
 
 void main()
 {
+    // Hit output: the polygon's own coordinate, depth 0, no height-map fetches.
+#if RELIEFLAB_OUTPUT == 1
+    gl_FragColor = vec4(tex_coord, 0.0, 0.0);
+#elif RELIEFLAB_OUTPUT == 2
+    gl_FragColor = vec4(0.0, 0.0, 0.0, 1.0);
+#else
     gl_FragColor = vec4(texture2D(color_map, tex_coord).rgb, 1.0);
+#endif
 }
