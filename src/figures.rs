@@ -49,7 +49,8 @@ fn figure(number: u32) -> Option<Figure> {
                 "One polygon drawn from the same viewpoint with three techniques: a) bump mapping,".into(),
                 "b) parallax mapping, c) relief mapping with self-shadowing. Only c) hides what is".into(),
                 "behind the bricks and casts their shadows; a) has no parallax at all.".into(),
-                "Bricks, plane, 60 degrees; depth_scale 0.06; parallax s = 0.06, b = -0.02; relief 11 + 5,".into(),
+                "Bricks, plane, 60 degrees; depth_scale 0.06; parallax s = 0.06, b = -0.02; relief 11 + 5,"
+                    .into(),
                 "rays that leave the tile discarded (clip_tile), so c) has the relief's silhouette.".into(),
             ],
             material: "bricks",
@@ -58,7 +59,11 @@ fn figure(number: u32) -> Option<Figure> {
             panels: vec![
                 panel("a) bump mapping", "bump", &[]),
                 panel("b) parallax mapping", "parallax", &[]),
-                panel("c) relief + self-shadowing", "relief", &[("self_shadow", "true"), ("clip_tile", "true")]),
+                panel(
+                    "c) relief + self-shadowing",
+                    "relief",
+                    &[("self_shadow", "true"), ("clip_tile", "true")],
+                ),
             ],
         },
         24 => Figure {
@@ -109,7 +114,8 @@ pub fn draw(renderer: &mut Renderer, number: u32, size: u32) -> Result<RgbaImage
         let effect: Effect = manifest::find(&glsl, p.technique)?;
         let mut values = Values::new();
         for (name, value) in &p.set {
-            let (name, value) = effect.parse_assignment(&format!("{name}={value}")).map_err(anyhow::Error::msg)?;
+            let (name, value) =
+                effect.parse_assignment(&format!("{name}={value}")).map_err(anyhow::Error::msg)?;
             values.insert(name, value);
         }
         let shot = Shot { effect: &effect, material: &material, model: &model, scene, values, size };

@@ -644,14 +644,14 @@ fn broken_root(w: &World) -> PathBuf {
 fn one_broken_technique_hides_nothing() {
     let w = World::new("bad-techniques");
     let root = broken_root(&w);
+    // The line of bump.frag that the `typo` copy breaks.
+    let bump = std::fs::read_to_string(common::root().join("glsl/bump/bump.frag")).unwrap();
+    let line = bump.lines().position(|l| l.contains("normalize(light_ts)")).unwrap() + 1;
+    let (at, marked) = (format!("typo.frag:{line}"), format!(">{line:03}:"));
     let r = |name, t: &str, says: &[&str]| render_case(&w, name, &["-t", t], says).root(&root);
     let cases = vec![
-        r(
-            "shader typo: file, stage, line, once",
-            "typo",
-            &["typo.frag:37", "fragment shader", "light_tz", ">037:"],
-        )
-        .once("failed to compile"),
+        r("shader typo: file, stage, line, once", "typo", &[&at, "fragment shader", "light_tz", &marked])
+            .once("failed to compile"),
         r(
             "varying mismatch: both files, once",
             "mismatch",
@@ -721,7 +721,7 @@ fn one_broken_technique_hides_nothing() {
             &["sheet", "--out", "sheet-out", "--size", "32"],
             &[
                 "failed: typo",
-                "typo.frag:37",
+                &at,
                 "failed: badkey",
                 "failed: marble",
                 "failed: nomanifest",

@@ -151,3 +151,81 @@ fn bake_writes_the_normal_map_the_renderer_uses() {
     let p = written.get_pixel(64, 64);
     assert!(p[0].abs_diff(128) <= 3 && p[1].abs_diff(128) <= 3 && p[2] >= 253 && p[3] < 40, "{p:?}");
 }
+
+/// GL's bilinear sample of the depth (alpha) of `map` at (u, v): texel centres at
+/// (i + 1/2) / N, v = 0 at the image's bottom row, repeat wrap.
+fn bilinear_depth(map: &image::RgbaImage, u: f32, v: f32) -> f32 {
+    let (w, h) = (map.width() as i64, map.height() as i64);
+    let (x, y) = (u * w as f32 - 0.5, v * h as f32 - 0.5);
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let at = |i: i64, j: i64| {
+        let (i, j) = (i.rem_euclid(w), j.rem_euclid(h));
+        map.get_pixel(i as u32, (h - 1 - j) as u32)[3] as f32 / 255.0
+    };
+    let (i, j) = (x0 as i64, y0 as i64);
+    let top = at(i, j + 1) * (1.0 - fx) + at(i + 1, j + 1) * fx;
+    let bottom = at(i, j) * (1.0 - fx) + at(i + 1, j) * fx;
+    bottom * (1.0 - fy) + top * fy
+}
+
+#[test]
+fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
+    let dir = common::scratch("cli-hit");
+    let out = dir.join("hit.exr");
+    let (ok, stdout, err) = relieflab(&[
+        "render",
+        "-t",
+        "relief",
+        "--output",
+        "hit",
+        "--size",
+        "96",
+        "--set",
+        "linear_steps=32",
+        "--set",
+        "binary_steps=8",
+        "--set",
+        "self_shadow=false",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok && stdout.contains("wrote"), "{err}");
+    let img = image::open(&out).unwrap().to_rgba32f();
+    assert_eq!(img.dimensions(), (96, 96));
+    let material = relieflab::assets::Material::resolve("bricks").unwrap();
+    let map = relieflab::assets::bake::normal_depth_map(&material.height, 0.06);
+    let mut gaps = Vec::new();
+    let mut background = 0;
+    for p in img.pixels() {
+        if p[0] == relieflab::render::NO_HIT {
+            background += 1;
+            assert!(p.0.iter().all(|&c| c == relieflab::render::NO_HIT));
+            continue;
+        }
+        assert!((0.0..=1.0).contains(&p[2]) && p[3] >= 1.0, "{p:?}");
+        gaps.push((p[2] - bilinear_depth(&map, p[0], p[1])).abs());
+    }
+    assert!(background > 100 && gaps.len() > 3000, "{background} background, {} hits", gaps.len());
+    gaps.sort_by(f32::total_cmp);
+    let (median, p90) = (gaps[gaps.len() / 2], gaps[gaps.len() * 9 / 10]);
+    eprintln!("|hit depth - height field depth|: median {median:.5}, p90 {p90:.5}");
+    assert!(median < 0.005 && p90 < 0.03, "median {median}, p90 {p90}");
+}
+
+#[test]
+fn the_steps_output_is_a_heat_map_with_its_scale() {
+    let dir = common::scratch("cli-steps");
+    let out = dir.join("steps.png");
+    let (ok, _, err) =
+        relieflab(&["render", "-t", "pom", "--output", "steps", "--size", "96", "-o", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert!(img.width() == 96 && img.height() > 96, "the scale is drawn under the picture");
+    let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 96);
+    assert!(spread > 10.0);
+    // The scale bar runs from the colour of 0 to the colour of the maximum.
+    let bar_y = 96 + 8;
+    assert_eq!(*img.get_pixel(0, bar_y), relieflab::offscreen::heat(0.0));
+    assert_eq!(*img.get_pixel(95, bar_y), relieflab::offscreen::heat(1.0));
+}

@@ -11,15 +11,13 @@
 //! - `TRACED` (steep parallax, POM, relief): FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most
 //!   64 of the 65 536 pixels differ at all, by at most 48 per channel. One binary step more
 //!   or fewer in relief changes thousands of pixels (`an_off_by_one_in_the_search_fails_
-//!   the_golden` in tests/rendering.rs checks that this bound catches it).
+//!   the_golden` in tests/tracers.rs checks that this bound catches it).
 
 mod common;
 
+use common::{SHADED, TRACED};
 use relieflab::golden::{self, luminance_stats, Tolerance};
 use relieflab::render::{Scene, Values, View};
-
-const SHADED: Tolerance = Tolerance::flip(0.01, 0.15);
-pub const TRACED: Tolerance = Tolerance::fuzzy(0.004, 0.08, 48, 64);
 
 fn golden_case(id: &str, model: &str, view: View, tolerance: Tolerance) {
     let (_context, mut renderer) = common::renderer();

@@ -181,3 +181,45 @@ fn set_checks_names_types_and_ranges() {
     assert!(e.contains("components"), "{e}");
     assert!(matches!(manifest::find(&common::root().join("glsl"), "nope"), Err(EffectError::Unknown { .. })));
 }
+
+#[test]
+fn a_shader_with_other_attribute_names_renders_through_streams() {
+    // tests/fixtures/foreign: `aPos` and `aTexCoords` mapped by [streams], the depth map
+    // (map = "depth", 1 - h) shown as grey on the plane seen from the front.
+    let dir = common::root().join("tests/fixtures/foreign");
+    let effect = manifest::load(&dir).unwrap();
+    let (_context, mut renderer) = common::renderer();
+    let material = relieflab::assets::Material::resolve("testpattern").unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = relieflab::render::Scene::default();
+    let img = renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), (65, 65)).unwrap();
+    // The middle of the picture is the middle of the tile, u = v = 0.5: its grey is
+    // 1 - h of one of the texels around it.
+    let h = &material.height;
+    let (cx, cy) = (h.width / 2, h.height / 2);
+    let near: Vec<u8> = [(cx - 1, cy - 1), (cx, cy - 1), (cx - 1, cy), (cx, cy)]
+        .iter()
+        .map(|&(x, y)| ((1.0 - h.data[(y * h.width + x) as usize]) * 255.0).round() as u8)
+        .collect();
+    let got = img.get_pixel(32, 32)[0];
+    let (lo, hi) = (*near.iter().min().unwrap(), *near.iter().max().unwrap());
+    assert!(got as i32 + 1 >= lo as i32 && got as i32 <= hi as i32 + 1, "grey {got}, depth texels {near:?}");
+    let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 65);
+    assert!(spread > 10.0, "the depth map of the test pattern is not flat");
+
+    // Without the stream map the same shaders are refused, naming the attribute and the fix.
+    let text = std::fs::read_to_string(dir.join("technique.toml")).unwrap();
+    let unmapped = text.split("\n[streams]").next().unwrap().to_owned();
+    let copy = technique(
+        "foreign-unmapped",
+        &unmapped,
+        &std::fs::read_to_string(dir.join("foreign.vert")).unwrap(),
+        &std::fs::read_to_string(dir.join("foreign.frag")).unwrap(),
+    );
+    let e = prepare(&copy).unwrap_err().to_string();
+    assert!(e.contains("attribute `aPos`") && e.contains("[streams]"), "{e}");
+    // And a stream map naming no stream is a manifest error.
+    let bad = technique("foreign-bad", &format!("{unmapped}\n[streams]\naPos = \"colour\"\n"), VERT, FRAG);
+    let e = manifest::load(&bad).unwrap_err().to_string();
+    assert!(e.contains("streams.aPos: unknown stream `colour`") && e.contains("texcoord0"), "{e}");
+}

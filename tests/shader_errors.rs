@@ -117,3 +117,33 @@ fn glsl_330_counts_line_directives_the_newer_way() {
         Ok(_) => panic!("compiled"),
     }
 }
+
+#[test]
+fn a_missing_extension_is_named_with_file_and_line() {
+    let (context, _) = common::renderer();
+    let vs = ShaderSource::new(
+        "lod.vert",
+        "#version 110\nattribute vec4 rm_Vertex;\nvoid main()\n{\n    gl_Position = rm_Vertex;\n}\n",
+    );
+    let fs = ShaderSource::new(
+        "lod.frag",
+        "#version 110\n// needs a made-up extension\n#extension GL_RELIEFLAB_imaginary : require\nvoid main()\n{\n    gl_FragColor = vec4(1.0);\n}\n",
+    );
+    match Program::build(&context.gl, &vs, &fs, &[]) {
+        Err(e @ ShaderError::Extension { .. }) => {
+            let text = e.to_string();
+            assert!(
+                text.starts_with("lod.frag:3: the fragment shader requires GL_RELIEFLAB_imaginary"),
+                "{text}"
+            );
+            assert!(text.contains("does not offer"), "{text}");
+        }
+        Err(other) => panic!("expected an extension error, got {other}"),
+        Ok(_) => panic!("compiled"),
+    }
+    // The one the thesis's steep parallax needs is there on Mesa, and that shader builds.
+    let effect = common::technique("steep_parallax");
+    let pass = &effect.passes[0];
+    assert!(glow::HasContext::supported_extensions(&*context.gl).contains("GL_ARB_shader_texture_lod"));
+    Program::build(&context.gl, &pass.vertex, &pass.fragment, &[]).unwrap();
+}

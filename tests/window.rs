@@ -34,6 +34,9 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
         Command::new(exe).args(args).output().unwrap()
     } else if Command::new("xvfb-run").arg("--help").output().is_ok() {
         Command::new("xvfb-run").args(["-a", "-s", "-screen 0 640x480x24", exe]).args(args).output().unwrap()
+    } else if std::env::var_os("CI").is_some() {
+        // .ci/run installs Xvfb: a skip there would hide a broken window path.
+        panic!("CI is set but there is no display and no xvfb-run: the window test cannot run");
     } else {
         eprintln!("SKIPPED: no display and no xvfb-run (apt-get install xvfb); .ci/run installs it");
         return;

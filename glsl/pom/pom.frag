@@ -46,7 +46,7 @@ varying vec2 tex_coord;
 varying vec3 light_ts;
 varying vec3 view_ts;
 
-const int MAX_LINEAR = 128;   // the loops' constant bound (max_linear_steps' maximum)
+const int MAX_LINEAR = 256;   // the loops' constant bound (max_linear_steps' maximum)
 const int SHADOW_SAMPLES = 8; // samples along the light's ray for the soft shadow
 const float MIN_COS = 0.05;   // keeps the ray finite at the silhouette
 

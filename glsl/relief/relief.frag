@@ -57,7 +57,7 @@ varying vec3 view_os;
 
 // Loops in GLSL 1.10 need constant bounds on some drivers: these are the largest counts
 // the variables may ask for (their manifest ranges stop here).
-const int MAX_LINEAR = 128;
+const int MAX_LINEAR = 256;
 const int MAX_BINARY = 16;
 
 // The ray at grazing angles: its slope 1/V.z grows without bound at the silhouette;

@@ -48,7 +48,7 @@ varying vec2 tex_coord;
 varying vec3 light_ts;
 varying vec3 view_ts;
 
-const int MAX_LINEAR = 128;       // the loop's constant bound (linear_steps' maximum)
+const int MAX_LINEAR = 256;       // the loop's constant bound (linear_steps' maximum)
 const float MIN_COS = 0.05;       // keeps the ray finite at the silhouette
 
 // ---- Shading: Phong, eq. 4.2.1.5, the same in every technique -------------------------

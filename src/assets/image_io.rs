@@ -36,11 +36,12 @@ pub fn open(path: &Path) -> Result<DynamicImage, AssetError> {
         };
         return Err(fail(format!("cannot read image: it is {what}; relieflab reads {READABLE}")));
     };
-    image::load_from_memory_with_format(&bytes, format)
-        .map_err(|e| match e {
-            image::ImageError::Limits(l) => fail(format!("cannot read image: {format:?} too large to load ({l})")),
-            e => fail(format!("cannot read image: not a valid {format:?} file ({e})")),
-        })
+    image::load_from_memory_with_format(&bytes, format).map_err(|e| match e {
+        image::ImageError::Limits(l) => {
+            fail(format!("cannot read image: {format:?} too large to load ({l})"))
+        }
+        e => fail(format!("cannot read image: not a valid {format:?} file ({e})")),
+    })
 }
 
 pub fn load_rgba(path: &Path) -> Result<RgbaImage, AssetError> {

@@ -173,7 +173,10 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             let known = STREAM_NAMES.iter().find(|(n, rm)| n == stream || rm == stream);
             known.map(|(_, rm)| (attribute.clone(), rm.to_string())).ok_or_else(|| {
                 let names: Vec<&str> = STREAM_NAMES.iter().map(|(n, _)| *n).collect();
-                err(format!("streams.{attribute}: unknown stream `{stream}`; streams are: {}", names.join(", ")))
+                err(format!(
+                    "streams.{attribute}: unknown stream `{stream}`; streams are: {}",
+                    names.join(", ")
+                ))
             })
         })
         .collect::<Result<Vec<_>, _>>()?;

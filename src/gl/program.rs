@@ -359,7 +359,8 @@ mod tests {
 
     #[test]
     fn required_extensions_are_found_with_their_lines() {
-        let text = "#version 110\n#extension GL_ARB_shader_texture_lod : require\n# extension GL_X : enable\n";
+        let text =
+            "#version 110\n#extension GL_ARB_shader_texture_lod : require\n# extension GL_X : enable\n";
         assert_eq!(required_extensions(text), vec![(2, "GL_ARB_shader_texture_lod".to_owned())]);
     }
 

@@ -1,0 +1,332 @@
+//! The ray tracers (parallax, steep parallax, POM, relief) checked by relations that hold
+//! on any driver, mostly through the `hit` and `steps` outputs: parallax with s = b = 0 is
+//! bump mapping; more steps converge; a flat relief is hit where geometry says; the step
+//! counts are what the loops make; shadows fall where the light says; depth correction
+//! puts the relief's occlusion boundary where the geometry's is.
+
+mod common;
+
+use std::path::PathBuf;
+
+use glam::{Mat4, Vec3};
+use image::{Rgba, RgbaImage};
+use relieflab::assets::{self, Material};
+use relieflab::effect::Effect;
+use relieflab::golden;
+use relieflab::render::{Camera, FloatImage, Layer, OutputMode, Renderer, Scene, Values, View, NO_HIT};
+
+const SIZE: u32 = 128;
+
+fn values(effect: &Effect, set: &[(&str, &str)]) -> Values {
+    set.iter()
+        .map(|(k, v)| effect.parse_assignment(&format!("{k}={v}")).unwrap_or_else(|e| panic!("{e}")))
+        .collect()
+}
+
+/// A material folder with one colour and one height everywhere.
+fn flat_material(name: &str, color: [u8; 3], height: f32) -> Material {
+    let dir: PathBuf = common::scratch(name);
+    RgbaImage::from_pixel(16, 16, Rgba([color[0], color[1], color[2], 255]))
+        .save(dir.join("color.png"))
+        .unwrap();
+    let h = (height * 255.0).round() as u8;
+    RgbaImage::from_pixel(16, 16, Rgba([h, h, h, 255])).save(dir.join("height.png")).unwrap();
+    Material::load(&dir).unwrap()
+}
+
+fn hit(
+    renderer: &mut Renderer,
+    id: &str,
+    material: &Material,
+    model: &str,
+    scene: &Scene,
+    set: &[(&str, &str)],
+    mode: OutputMode,
+) -> FloatImage {
+    let effect = common::technique(id);
+    let mesh = assets::resolve_model(model).unwrap();
+    let values = values(&effect, set);
+    renderer
+        .render_float(&effect, material, &mesh, scene, &values, (SIZE, SIZE), mode)
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn oblique() -> Scene {
+    Scene { camera: View::Oblique.camera(), ..Scene::default() }
+}
+
+/// Per pixel drawn in both, the distance between two hits' (u, v) in texels of an
+/// `n`-texel map; sorted.
+fn uv_errors(a: &FloatImage, b: &FloatImage, n: f32) -> Vec<f32> {
+    let mut e: Vec<f32> = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| p[0] != NO_HIT && q[0] != NO_HIT)
+        .map(|(p, q)| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt() * n)
+        .collect();
+    e.sort_by(f32::total_cmp);
+    assert!(e.len() > 1000, "too few pixels drawn: {}", e.len());
+    e
+}
+
+fn percentile(sorted: &[f32], p: f32) -> f32 {
+    sorted[((sorted.len() - 1) as f32 * p) as usize]
+}
+
+fn mean(v: &[f32]) -> f32 {
+    v.iter().sum::<f32>() / v.len() as f32
+}
+
+#[test]
+fn parallax_with_no_scale_and_no_bias_is_bump_mapping() {
+    let (_c, mut renderer) = common::renderer();
+    for model in ["plane", "sphere"] {
+        let bump = common::render(&mut renderer, "bump", "bricks", model, oblique(), &Values::new(), SIZE);
+        for id in ["parallax", "parallax_limited"] {
+            let effect = common::technique(id);
+            let v = values(&effect, &[("scale", "0"), ("bias", "0")]);
+            let p = common::render(&mut renderer, id, "bricks", model, oblique(), &v, SIZE);
+            assert_eq!(golden::pixel_difference(&bump, &p), (0, 0), "{id} on {model}");
+            // And with its defaults it is not: the offset moves the texture.
+            let moved = common::render(&mut renderer, id, "bricks", model, oblique(), &Values::new(), SIZE);
+            assert!(golden::pixel_difference(&bump, &moved).1 > 1000, "{id} on {model} did not move");
+        }
+    }
+}
+
+#[test]
+fn relief_with_more_steps_converges() {
+    // 64 + 8 and 256 + 16 steps find the same hits to within a small fraction of a texel
+    // (the bricks are 512 texels wide), except where 64 linear steps jump over a feature
+    // that 256 see: at most 1 % of the pixels.
+    let (_c, mut renderer) = common::renderer();
+    let bricks = Material::resolve("bricks").unwrap();
+    let off = [("self_shadow", "false")];
+    let fine = hit(
+        &mut renderer,
+        "relief",
+        &bricks,
+        "plane",
+        &oblique(),
+        &[("linear_steps", "64"), ("binary_steps", "8"), off[0]],
+        OutputMode::Hit,
+    );
+    let finer = hit(
+        &mut renderer,
+        "relief",
+        &bricks,
+        "plane",
+        &oblique(),
+        &[("linear_steps", "256"), ("binary_steps", "16"), off[0]],
+        OutputMode::Hit,
+    );
+    let e = uv_errors(&fine, &finer, 512.0);
+    eprintln!(
+        "64+8 vs 256+16: mean {:.4} texels, p95 {:.4}, p99 {:.4}",
+        mean(&e),
+        percentile(&e, 0.95),
+        percentile(&e, 0.99)
+    );
+    assert!(percentile(&e, 0.95) < 0.25, "p95 {}", percentile(&e, 0.95));
+    assert!(percentile(&e, 0.99) < 1.0, "p99 {}", percentile(&e, 0.99));
+}
+
+#[test]
+fn too_few_steps_make_stair_steps_and_enough_steps_do_not() {
+    // Fig. 52: at a low angle, 6 + 2 is far from the converged hit, 11 + 5 much nearer, and
+    // 11 + 5 differs from 64 + 8 by little.
+    let (_c, mut renderer) = common::renderer();
+    let bricks = Material::resolve("bricks").unwrap();
+    let scene =
+        Scene { camera: Camera { pitch: 65.0, distance: 2.2, ..Camera::default() }, ..Scene::default() };
+    let run = |r: &mut Renderer, l: &str, b: &str| {
+        hit(
+            r,
+            "relief",
+            &bricks,
+            "plane",
+            &scene,
+            &[("linear_steps", l), ("binary_steps", b), ("self_shadow", "false")],
+            OutputMode::Hit,
+        )
+    };
+    let reference = run(&mut renderer, "256", "16");
+    let coarse = uv_errors(&run(&mut renderer, "6", "2"), &reference, 512.0);
+    let thesis = uv_errors(&run(&mut renderer, "11", "5"), &reference, 512.0);
+    let fine = uv_errors(&run(&mut renderer, "64", "8"), &reference, 512.0);
+    let (c, t, f) = (mean(&coarse), mean(&thesis), mean(&fine));
+    eprintln!("mean hit error vs 256+16 (texels): 6+2 {c:.3}, 11+5 {t:.3}, 64+8 {f:.3}");
+    assert!(c > 2.0, "6 + 2 should be visibly wrong: {c}");
+    assert!(c > 3.0 * t, "11 + 5 should be much better than 6 + 2: {t} vs {c}");
+    assert!(f < 0.5 * t && f < 0.5, "64 + 8 should be close to converged: {f}");
+    // Stair steps: at 6 + 2 many pixels are off by more than a texel.
+    let off = coarse.iter().filter(|&&e| e > 1.0).count() as f32 / coarse.len() as f32;
+    assert!(off > 0.2, "{off}");
+}
+
+#[test]
+fn a_flat_relief_is_hit_at_its_depth_by_every_tracer() {
+    // Height 0.5 everywhere: depth 1 - 128/255 in the map. Every tracer must find a hit at
+    // that depth, at the coordinate the ray reaches there; relief and POM to within their
+    // precision, steep parallax to within one of its steps.
+    let (_c, mut renderer) = common::renderer();
+    let flat = flat_material("flat-half", [128, 128, 128], 0.5);
+    let depth = 1.0 - 128.0 / 255.0;
+    let scene = oblique();
+    let relief = hit(&mut renderer, "relief", &flat, "plane", &scene, &[], OutputMode::Hit);
+    let cases = [("relief", 1.0 / (11.0 * 32.0)), ("pom", 1e-3), ("steep_parallax", 1.0 / 32.0)];
+    for (id, tolerance) in cases {
+        let h = hit(&mut renderer, id, &flat, "plane", &scene, &[], OutputMode::Hit);
+        let mut drawn = 0;
+        for p in h.pixels().filter(|p| p[0] != NO_HIT) {
+            assert!((p[2] - depth).abs() <= tolerance + 1e-4, "{id}: depth {} vs {depth}", p[2]);
+            drawn += 1;
+        }
+        assert!(drawn > 4000, "{id}: {drawn} pixels");
+        // The same (u, v) as relief, to within what the depth tolerance moves it: at 45°
+        // the ray moves depth_scale = 0.06 per unit of depth, 0.06 * 512 = 31 texels.
+        let e = uv_errors(&h, &relief, 512.0);
+        let allowed = (tolerance + 1.0 / (11.0 * 32.0)) * 0.06 * 512.0 * 1.5 + 0.01;
+        assert!(percentile(&e, 1.0) <= allowed, "{id}: {} texels (allowed {allowed})", percentile(&e, 1.0));
+    }
+}
+
+#[test]
+fn the_steps_output_counts_linear_then_binary_fetches() {
+    let (_c, mut renderer) = common::renderer();
+    let scene = oblique();
+    let no_shadow = [("self_shadow", "false")];
+    // At the top (height 1, depth 0) the first linear sample is already inside: 1 + 5.
+    let top = flat_material("flat-top", [128, 128, 128], 1.0);
+    let s = hit(&mut renderer, "relief", &top, "plane", &scene, &no_shadow, OutputMode::Steps);
+    let counts: Vec<f32> = s.pixels().filter(|p| p[0] != NO_HIT).map(|p| p[0]).collect();
+    assert!(counts.len() > 4000);
+    assert!(counts.iter().all(|&c| c == 1.0 + 5.0), "{:?}", &counts[..8]);
+    // At depth 1 - 128/255 = 0.498: the first sample inside is the 6th of 11 (6/11 = 0.545),
+    // then 5 binary steps: 11. With 7 + 3: 4th of 7 (0.571), 4 + 3 = 7.
+    let half = flat_material("flat-half-steps", [128, 128, 128], 0.5);
+    for (l, b, want) in [("11", "5", 11.0), ("7", "3", 7.0)] {
+        let s = hit(
+            &mut renderer,
+            "relief",
+            &half,
+            "plane",
+            &scene,
+            &[("linear_steps", l), ("binary_steps", b), no_shadow[0]],
+            OutputMode::Steps,
+        );
+        assert!(s.pixels().filter(|p| p[0] != NO_HIT).all(|p| p[0] == want), "{l} + {b}");
+    }
+    // The hit output carries the same count in its alpha.
+    let h = hit(&mut renderer, "relief", &half, "plane", &scene, &no_shadow, OutputMode::Hit);
+    assert!(h.pixels().filter(|p| p[0] != NO_HIT).all(|p| p[3] == 11.0));
+}
+
+#[test]
+fn a_grazing_light_shadows_the_bricks_and_an_overhead_light_shadows_nothing_flat() {
+    let (_c, mut renderer) = common::renderer();
+    let front = Scene { camera: View::Front.camera(), ..Scene::default() };
+    let bricks = "bricks";
+    for id in ["relief", "pom"] {
+        let effect = common::technique(id);
+        let shadow = values(&effect, &[("self_shadow", "true")]);
+        let open = values(&effect, &[("self_shadow", "false")]);
+        // A low light from the left: bricks shadow the mortar to their right.
+        let low = Scene { light: Vec3::new(-6.0, 0.0, 0.9), ..front };
+        let with = common::render(&mut renderer, id, bricks, "plane", low, &shadow, SIZE);
+        let without = common::render(&mut renderer, id, bricks, "plane", low, &open, SIZE);
+        let darker = with
+            .pixels()
+            .zip(without.pixels())
+            .filter(|(a, b)| {
+                (a[0] as i32 + a[1] as i32 + a[2] as i32) + 30 < (b[0] as i32 + b[1] as i32 + b[2] as i32)
+            })
+            .count() as f32
+            / (SIZE * SIZE) as f32;
+        eprintln!("{id}: {:.1} % of the pixels darkened by self-shadowing", darker * 100.0);
+        assert!(darker > 0.02, "{id}: {darker}");
+        // A flat material under an overhead light: nothing to cast a shadow.
+        let flat = flat_material(&format!("flat-{id}"), [180, 90, 60], 0.6);
+        let mesh = assets::resolve_model("plane").unwrap();
+        let high = Scene { light: Vec3::new(0.0, 0.0, 5.0), ..front };
+        let a = renderer.render_image(&effect, &flat, &mesh, &high, &shadow, (SIZE, SIZE)).unwrap();
+        let b = renderer.render_image(&effect, &flat, &mesh, &high, &open, (SIZE, SIZE)).unwrap();
+        assert_eq!(golden::pixel_difference(&a, &b), (0, 0), "{id}");
+    }
+}
+
+#[test]
+fn depth_correction_puts_the_occlusion_boundary_where_the_geometry_is() {
+    // A relief plane (red, flat at depth 1: its surface lies depth_scale texture units =
+    // 0.1 * 2 = 0.2 object units behind the polygon, as the plane is 2 units per tile)
+    // crossed by a real polygon (blue) tilted 30° about x, so that its z = y * tan 30°.
+    // With depth correction the polygon disappears behind the relief where its z < -0.2;
+    // without, where z < 0. Seen from the front, the boundary is a row of the picture.
+    let (_c, mut renderer) = common::renderer();
+    let relief = common::technique("relief");
+    let texture = common::technique("texture");
+    let red = flat_material("depth-red", [220, 20, 20], 0.0);
+    let blue = flat_material("depth-blue", [20, 20, 220], 0.0);
+    let plane = assets::resolve_model("plane").unwrap();
+    let camera = Camera { distance: 3.0, ..View::Front.camera() };
+    let scene = Scene { camera, light: Vec3::new(0.0, 0.0, 5.0), ..Scene::default() };
+    let tilt = Mat4::from_rotation_x(30f32.to_radians());
+    let size = 256u32;
+    let boundary_row = |renderer: &mut Renderer, correct: &str| -> i32 {
+        let v = values(
+            &relief,
+            &[("depth_scale", "0.1"), ("depth_correction", correct), ("self_shadow", "false")],
+        );
+        let none = Values::new();
+        let layers = [
+            Layer { effect: &relief, material: &red, mesh: &plane, values: &v, world: Mat4::IDENTITY },
+            Layer { effect: &texture, material: &blue, mesh: &plane, values: &none, world: tilt },
+        ];
+        let img = renderer.render_layers(&layers, &scene, (size, size)).unwrap();
+        // Down the middle column: blue (polygon in front) above, red (relief) below.
+        let column: Vec<bool> = (0..size)
+            .map(|y| {
+                let p = img.get_pixel(size / 2, y);
+                p[2] > p[0]
+            })
+            .collect();
+        let first_red = column.iter().position(|&blue| !blue).expect("no relief visible");
+        assert!(column[..first_red].iter().all(|&b| b) && first_red > 10, "not one boundary");
+        first_red as i32
+    };
+    // Where geometry puts the boundary: the point of the tilted polygon at z = z0, x = 0.
+    let row_of = |z0: f32| -> i32 {
+        let y_local = z0 / 30f32.to_radians().sin();
+        let p = tilt.transform_point3(Vec3::new(0.0, y_local, 0.0));
+        let clip = camera.projection(1.0) * camera.view() * p.extend(1.0);
+        let ndc_y = clip.y / clip.w;
+        ((1.0 - ndc_y) * 0.5 * size as f32) as i32
+    };
+    let on = boundary_row(&mut renderer, "true");
+    let off = boundary_row(&mut renderer, "false");
+    eprintln!(
+        "boundary row: correction on {on} (geometry {}), off {off} (geometry {})",
+        row_of(-0.2),
+        row_of(0.0)
+    );
+    assert!((on - row_of(-0.2)).abs() <= 2, "on: {on} vs {}", row_of(-0.2));
+    assert!((off - row_of(0.0)).abs() <= 2, "off: {off} vs {}", row_of(0.0));
+    assert!((on - off).abs() > 10, "depth correction should move the boundary");
+}
+
+#[test]
+fn an_off_by_one_in_the_search_fails_the_golden() {
+    // The tracers' golden tolerance must catch one binary step too few.
+    let (_c, mut renderer) = common::renderer();
+    let effect = common::technique("relief");
+    let mesh = assets::resolve_model("plane").unwrap();
+    let scene = Scene { camera: View::Oblique.framing(&mesh), ..Scene::default() };
+    let v = values(&effect, &[("binary_steps", "4")]);
+    let image = common::render(&mut renderer, "relief", &effect.material, "plane", scene, &v, 256);
+    let reference =
+        image::open(common::root().join("tests/golden/relief_plane_oblique.png")).unwrap().to_rgba8();
+    let (worst, differing) = golden::pixel_difference(&reference, &image);
+    eprintln!("binary_steps 4 vs 5: {differing} pixels differ, by up to {worst}");
+    let fuzzy = common::TRACED.fuzzy.unwrap();
+    assert!(worst > fuzzy.max_diff || differing > fuzzy.pixels, "the golden bound would not notice");
+}
