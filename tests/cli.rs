@@ -229,3 +229,20 @@ fn the_steps_output_is_a_heat_map_with_its_scale() {
     assert_eq!(*img.get_pixel(0, bar_y), relieflab::offscreen::heat(0.0));
     assert_eq!(*img.get_pixel(95, bar_y), relieflab::offscreen::heat(1.0));
 }
+
+#[test]
+fn the_readme_figures_are_what_figure_draws() {
+    // docs/figure_<n>.png, shown in the README, must be today's output of `relieflab figure`
+    // (regenerate with `cargo run --release -- figure all --out docs`).
+    let (_context, mut renderer) = common::renderer();
+    for n in relieflab::figures::FIGURES {
+        let drawn = relieflab::figures::draw(&mut renderer, n, 320).unwrap();
+        let path = common::root().join(format!("docs/figure_{n}.png"));
+        let shown = image::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8();
+        assert_eq!(shown.dimensions(), drawn.dimensions(), "{}", path.display());
+        let (stats, _) = relieflab::golden::flip(&shown, &drawn);
+        assert!(stats.mean <= 0.01 && stats.p99 <= 0.15, "{}: {stats:?}", path.display());
+        let (_, spread) = relieflab::golden::luminance_stats(&drawn, 0, drawn.width());
+        assert!(spread > 10.0, "figure {n} looks blank");
+    }
+}
