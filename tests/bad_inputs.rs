@@ -575,6 +575,10 @@ fn broken_root(w: &World) -> PathBuf {
         std::fs::write(dir.join("technique.toml"), edit("toml", toml)).unwrap();
     };
     let same = |_: &str, t: String| t;
+    // A copy of bump whose manifest is edited.
+    let copy_toml = |to: &str, edit: &dyn Fn(String) -> String| {
+        copy("bump", to, &|ext, t| if ext == "toml" { edit(t) } else { t })
+    };
     copy("texture", "texture", &same);
     copy("bump", "bump", &same);
     copy("bump", "bump.v2", &same);
@@ -593,48 +597,12 @@ fn broken_root(w: &World) -> PathBuf {
             t
         }
     });
-    copy("bump", "badkey", &|ext, t| {
-        if ext == "toml" {
-            t.replace("[variables.shininess]", "[variables.shininess]\nslider = true")
-        } else {
-            t
-        }
-    });
-    copy("bump", "nandefault", &|ext, t| {
-        if ext == "toml" {
-            t.replace("default = 24.0", "default = nan")
-        } else {
-            t
-        }
-    });
-    copy("bump", "nanclear", &|ext, t| {
-        if ext == "toml" {
-            format!("{t}\n[states]\nclear_color = [0.1, nan, 0.1, 1.0]\n")
-        } else {
-            t
-        }
-    });
-    copy("bump", "marble", &|ext, t| {
-        if ext == "toml" {
-            t.replace("material = \"bricks\"", "material = \"marble\"")
-        } else {
-            t
-        }
-    });
-    copy("bump", "nomodel", &|ext, t| {
-        if ext == "toml" {
-            t.replace("model = \"plane\"", "model = \"donut\"")
-        } else {
-            t
-        }
-    });
-    copy("bump", "badaniso", &|ext, t| {
-        if ext == "toml" {
-            t.replacen("anisotropy = 8.0", "anisotropy = inf", 1)
-        } else {
-            t
-        }
-    });
+    copy_toml("badkey", &|t| t.replace("[variables.shininess]", "[variables.shininess]\nslider = true"));
+    copy_toml("nandefault", &|t| t.replace("default = 24.0", "default = nan"));
+    copy_toml("nanclear", &|t| format!("{t}\n[states]\nclear_color = [0.1, nan, 0.1, 1.0]\n"));
+    copy_toml("marble", &|t| t.replace("material = \"bricks\"", "material = \"marble\""));
+    copy_toml("nomodel", &|t| t.replace("model = \"plane\"", "model = \"donut\""));
+    copy_toml("badaniso", &|t| t.replacen("anisotropy = 8.0", "anisotropy = inf", 1));
     std::fs::create_dir_all(glsl.join("nomanifest")).unwrap();
     std::fs::write(glsl.join("nomanifest/nomanifest.vert"), "#version 110\nvoid main() {}\n").unwrap();
     root

@@ -73,7 +73,7 @@ void main()
     float h = (1.0 - depth) * scale + bias;
 
     // ---- Eq. 5.2.1: shift T along the line of sight -------------------------------------
-    // (The floor on V.z only keeps the division finite exactly at the silhouette.)
+    // (Addition: the floor on V.z only keeps the division finite at the silhouette.)
     vec2 uv = tex_coord + h * v.xy / max(v.z, 1e-3);
 
 #if RELIEFLAB_OUTPUT == 1

@@ -48,7 +48,7 @@ varying vec3 view_ts;
 
 const int MAX_LINEAR = 256;   // the loops' constant bound (max_linear_steps' maximum)
 const int SHADOW_SAMPLES = 8; // samples along the light's ray for the soft shadow
-const float MIN_COS = 0.05;   // keeps the ray finite at the silhouette
+const float MIN_COS = 0.05;   // addition: a floor on V.z keeps the ray finite at the silhouette
 
 float fetches = 0.0;  // height-map reads made, for the hit and steps outputs
 

@@ -60,8 +60,8 @@ varying vec3 view_os;
 const int MAX_LINEAR = 256;
 const int MAX_BINARY = 16;
 
-// The ray at grazing angles: its slope 1/V.z grows without bound at the silhouette;
-// this floor keeps the ray finite (an 87-degree angle).
+// Addition, not in the thesis: the ray's slope 1/V.z grows without bound at the
+// silhouette; this floor on V.z keeps the ray finite (an 87-degree angle).
 const float MIN_COS = 0.05;
 
 float fetches = 0.0;  // height-map reads made, for the hit and steps outputs
@@ -164,8 +164,8 @@ void main()
         for (int i = 1; i < MAX_LINEAR; i++) {
             if (i >= linear_steps) break;
             float d = hit * float(i) / n;  // the light ray's depth at this sample
-            // The surface is above the light ray here: blocked. The margin of half a linear
-            // step keeps a point from shadowing itself.
+            // The surface is above the light ray here: blocked. (Addition: a margin of half
+            // a linear step keeps a point from shadowing itself.)
             if (d > depth_at(entry + down_light * d) + 0.5 / n) {
                 lit = 0.0;
                 break;

@@ -49,7 +49,7 @@ varying vec3 light_ts;
 varying vec3 view_ts;
 
 const int MAX_LINEAR = 256;       // the loop's constant bound (linear_steps' maximum)
-const float MIN_COS = 0.05;       // keeps the ray finite at the silhouette
+const float MIN_COS = 0.05;       // addition: a floor on V.z keeps the ray finite at the silhouette
 
 // ---- Shading: Phong, eq. 4.2.1.5, the same in every technique -------------------------
 // I = k_a*i_a + k_d*dot(L, N')*i_d + k_s*dot(R, V)^alpha*i_s with N' from the normal map at
