@@ -6,6 +6,7 @@
 //! the programs ([`offscreen`], [`cli`]).
 
 pub mod assets;
+pub mod bench;
 pub mod cli;
 pub mod effect;
 pub mod figures;

@@ -71,13 +71,60 @@ fn load_gl(display: &impl GlDisplay) -> glow::Context {
     unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) }
 }
 
-/// Creates a headless context on the first EGL device that works, hardware devices first.
+/// Which EGL device a headless context uses: `RELIEFLAB_DEVICE=software|hardware|auto`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Device {
+    /// Mesa's software rasteriser (llvmpipe): what the golden images were made with.
+    Software,
+    /// A GPU's EGL device; an error when there is none.
+    Hardware,
+    /// A GPU when there is one, else software (the default).
+    Auto,
+}
+
+impl Device {
+    /// From `RELIEFLAB_DEVICE` (unset: auto).
+    pub fn from_env() -> Result<Device, GlError> {
+        match std::env::var("RELIEFLAB_DEVICE").as_deref() {
+            Err(_) | Ok("") | Ok("auto") => Ok(Device::Auto),
+            Ok("software") => Ok(Device::Software),
+            Ok("hardware") => Ok(Device::Hardware),
+            Ok(other) => Err(GlError::Context(format!(
+                "RELIEFLAB_DEVICE={other}: expected software, hardware or auto"
+            ))),
+        }
+    }
+}
+
+/// Creates a headless context on the device `RELIEFLAB_DEVICE` asks for.
 pub fn headless() -> Result<Headless, GlError> {
+    headless_on_device(Device::from_env()?)
+}
+
+/// Creates a headless context on the first EGL device of the kind asked for that works
+/// (auto: hardware devices first).
+pub fn headless_on_device(kind: Device) -> Result<Headless, GlError> {
     let devices: Vec<egl::device::Device> = egl::device::Device::query_devices()
         .map_err(|e| GlError::Context(format!("no EGL devices ({e}); is Mesa's libegl installed?")))?
         .collect();
-    let mut ordered: Vec<&egl::device::Device> = devices.iter().collect();
-    ordered.sort_by_key(|d| d.extensions().contains("EGL_MESA_device_software"));
+    let software = |d: &egl::device::Device| d.extensions().contains("EGL_MESA_device_software");
+    let mut ordered: Vec<&egl::device::Device> = devices
+        .iter()
+        .filter(|d| match kind {
+            Device::Software => software(d),
+            Device::Hardware => !software(d),
+            Device::Auto => true,
+        })
+        .collect();
+    if ordered.is_empty() {
+        return Err(GlError::Context(format!(
+            "no {} EGL device among the {} found (RELIEFLAB_DEVICE={})",
+            if kind == Device::Software { "software" } else { "hardware" },
+            devices.len(),
+            if kind == Device::Software { "software" } else { "hardware" }
+        )));
+    }
+    ordered.sort_by_key(|d| software(d));
     let mut failures = Vec::new();
     for device in ordered {
         match headless_on(device) {

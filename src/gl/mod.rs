@@ -10,7 +10,7 @@ pub mod program;
 pub mod texture;
 
 pub use buffer::GpuMesh;
-pub use context::{headless, Headless, Windowed};
+pub use context::{headless, headless_on_device, Device, Headless, Windowed};
 pub use framebuffer::{ColorFormat, Framebuffer};
 pub use program::{Program, ShaderError, ShaderSource, Stage};
 pub use texture::{Filter, SamplerState, Texture, Wrap};

@@ -24,9 +24,16 @@ pub fn technique(id: &str) -> Effect {
     manifest::find(&root().join("glsl"), id).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// A headless context and a renderer on it; keep both alive together.
+/// A headless context and a renderer on it; keep both alive together. Pinned to Mesa's
+/// software rasteriser, which made the golden images: a machine with a GPU runs the same
+/// tests, and a context on anything else fails naming the renderer it got.
 pub fn renderer() -> (Headless, Renderer) {
-    let context = gl::headless().unwrap_or_else(|e| panic!("{e}"));
+    let context = gl::headless_on_device(gl::Device::Software).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        context.info.renderer.contains("llvmpipe"),
+        "the golden images were made with llvmpipe; this context is {}",
+        context.info
+    );
     let renderer = Renderer::new(context.gl.clone());
     (context, renderer)
 }

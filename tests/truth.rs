@@ -1,0 +1,129 @@
+//! The ground truth (`src/bench/truth.rs`) against the GPU: its sampler is the driver's
+//! `GL_LINEAR` + `GL_REPEAT`, and the tracers converge on its hits.
+
+mod common;
+
+use glam::{DVec2, Vec3};
+use relieflab::assets::{self, bake, Material};
+use relieflab::bench::truth::{self, DepthField};
+use relieflab::gl::texture::TexelData;
+use relieflab::gl::{ColorFormat, Filter, Framebuffer, GpuMesh, Program, SamplerState, ShaderSource, Texture, Wrap};
+use relieflab::render::{Camera, OutputMode, Scene, Values, NO_HIT};
+
+const VERT: &str = "#version 110\nattribute vec4 rm_Vertex;\nvoid main()\n{\n    gl_Position = rm_Vertex;\n}\n";
+/// Samples the relief texture at a (u, v) known from the pixel: uv = xy·0.01731 + 0.1234,
+/// which lands between texel centres and wraps the tile several times.
+const FRAG: &str = "#version 110\nuniform sampler2D map;\nvoid main()\n{\n    vec2 uv = gl_FragCoord.xy * 0.01731 + 0.1234;\n    gl_FragColor = vec4(texture2D(map, uv).a, uv, 1.0);\n}\n";
+
+#[test]
+fn the_cpu_sampler_is_the_gpus() {
+    let (context, _) = common::renderer();
+    let gl = &context.gl;
+    let material = Material::resolve("bricks").unwrap();
+    let map = bake::normal_depth_map(&material.height, 0.06);
+    let field = DepthField::from_relief_map(&map);
+    let sampler = SamplerState { filter: Filter::Linear, wrap: Wrap::Repeat, anisotropy: 1.0 };
+    let texture = Texture::new(gl, map.width(), map.height(), TexelData::Rgba8(map.as_raw()), sampler).unwrap();
+    let program =
+        Program::build(gl, &ShaderSource::new("probe.vert", VERT), &ShaderSource::new("probe.frag", FRAG), &[]).unwrap();
+    let quad: [f32; 12] = [-1.0, -1.0, 0.0, 3.0, -1.0, 0.0, -1.0, 3.0, 0.0, 0.0, 0.0, 0.0];
+    let mesh = GpuMesh::new(gl, &[("rm_Vertex", 3, &quad)], &[0, 1, 2]).unwrap();
+    let (w, h) = (128u32, 96u32);
+    let target = Framebuffer::new(gl, w, h, ColorFormat::Rgba32F).unwrap();
+    target.bind();
+    program.bind();
+    texture.bind(0);
+    // SAFETY: plain state on the current context.
+    unsafe {
+        use glow::HasContext;
+        gl.disable(glow::DEPTH_TEST);
+        gl.uniform_1_i32(program.uniform_location("map").as_ref(), 0);
+    }
+    mesh.draw(&program, &[]).unwrap();
+    let pixels = target.read_rgba32f();
+    let mut worst = 0.0f64;
+    let mut exact = 0;
+    for (k, p) in pixels.chunks_exact(4).enumerate() {
+        // Read back top row first: row 0 is gl_FragCoord.y = h - 0.5.
+        let uv = DVec2::new(p[1] as f64, p[2] as f64);
+        let cpu = field.sample(uv);
+        worst = worst.max((cpu - p[0] as f64).abs());
+        if (field.sample_unorm8(uv) * 255.0).round() == (p[0] as f64 * 255.0).round() {
+            exact += 1;
+        }
+        let (x, y) = (k as u32 % w, h - 1 - k as u32 / w);
+        let expect = DVec2::new(x as f64 + 0.5, y as f64 + 0.5) * 0.01731 + 0.1234;
+        assert!((uv - expect).length() < 1e-4, "pixel {x},{y}: uv {uv} vs {expect}");
+    }
+    let samples = pixels.len() / 4;
+    eprintln!("{exact} of {samples} samples equal the 8-bit model; exact bilinear within {worst:.2e}");
+    // Same texels, same centres, same v direction, same wrap: the model of llvmpipe's 8-bit
+    // filtering reproduces every sample exactly ...
+    assert_eq!(exact, samples);
+    // ... and the exact bilinear patch the ground truth intersects is within one 8-bit step.
+    assert!(worst <= 1.0 / 255.0, "{worst}");
+}
+
+#[test]
+fn relief_converges_on_the_ground_truth_and_parallax_does_not() {
+    let (_c, mut renderer) = common::renderer();
+    let material = Material::resolve("bricks").unwrap();
+    let mesh = assets::resolve_model("plane").unwrap();
+    let depth_scale = 0.06;
+    let field = DepthField::from_relief_map(&bake::normal_depth_map(&material.height, depth_scale));
+    let size = 128u32;
+    let texels = material.height.width as f64;
+    let errors = |renderer: &mut relieflab::render::Renderer, id: &str, set: &[&str], camera: Camera| -> Vec<f64> {
+        let effect = common::technique(id);
+        let values: Values = set.iter().map(|a| effect.parse_assignment(a).unwrap()).collect();
+        let scene = Scene { camera, ..Scene::default() };
+        let gpu = renderer.render_float(&effect, &material, &mesh, &scene, &values, (size, size), OutputMode::Hit).unwrap();
+        let rays = relieflab::bench::rays_on_plane(&camera, size, depth_scale);
+        let mut e: Vec<f64> = gpu
+            .pixels()
+            .zip(&rays)
+            .filter_map(|(p, ray)| {
+                let (a, r) = (*ray)?;
+                if p[0] == NO_HIT {
+                    return None;
+                }
+                let truth = field.first_hit(a, r);
+                Some((DVec2::new(p[0] as f64, p[1] as f64) - truth.uv).length() * texels)
+            })
+            .collect();
+        e.sort_by(f64::total_cmp);
+        assert!(e.len() > 2000, "{id}: {} pixels", e.len());
+        e
+    };
+    let at45 = Camera { pitch: 45.0, ..Camera::default() };
+    let relief = errors(&mut renderer, "relief", &["linear_steps=64", "binary_steps=8", "self_shadow=false"], at45);
+    let (median, p95) = (relief[relief.len() / 2], relief[relief.len() * 95 / 100]);
+    eprintln!("relief 64 + 8 at 45°: median {median:.4} texels, p95 {p95:.4}");
+    assert!(median < 0.1 && p95 < 0.5, "median {median}, p95 {p95}");
+    let at80 = Camera { pitch: 80.0, distance: 1.2, ..Camera::default() };
+    let parallax = errors(&mut renderer, "parallax", &[], at80);
+    let mean = parallax.iter().sum::<f64>() / parallax.len() as f64;
+    eprintln!("parallax at 80°: mean {mean:.2} texels");
+    assert!(mean > 5.0, "parallax should be off by many texels at 80°: {mean}");
+}
+
+#[test]
+fn the_cpu_rays_are_the_shaders_rays() {
+    // The ray the bench intersects enters the plane where the pixel's centre looks and
+    // moves as the shaders' −V.xy/V.z·depth_scale: at the image centre of the front view,
+    // straight down.
+    let camera = Camera::default();
+    let rays = relieflab::bench::rays_on_plane(&camera, 64, 0.06);
+    let (a, r) = rays[32 * 64 + 32].unwrap();
+    assert!((a - DVec2::new(0.5, 0.5)).length() < 0.02, "{a}");
+    assert!(r.length() < 0.002, "{r}");
+    // At 45° the step is depth_scale·tan 45° away from the eye: v decreases (the eye is up
+    // in +y), |r| ≈ 0.06.
+    let oblique = relieflab::bench::rays_on_plane(&Camera { pitch: 45.0, ..camera }, 64, 0.06);
+    let (_, r) = oblique[32 * 64 + 32].unwrap();
+    let shader = truth::ray_step(Vec3::new(0.0, 1.0, 1.0), 0.06);
+    assert!((r - shader.as_dvec2()).length() < 1e-3, "{r} vs {shader}");
+    // Outside the plane: no ray.
+    let far = relieflab::bench::rays_on_plane(&Camera { distance: 20.0, ..camera }, 64, 0.06);
+    assert!(far[0].is_none() && far[32 * 64 + 32].is_some());
+}
