@@ -66,6 +66,16 @@ enum Command {
         #[arg(long, default_value_t = 320)]
         size: u32,
     },
+    /// Measure every technique against the exact ground truth: Table 1 as numbers, with a
+    /// CSV of every row, a chart of error against cost and hit-error heat-maps.
+    Bench {
+        /// A short run: two materials at 128², three timed frames.
+        #[arg(long)]
+        quick: bool,
+        /// Folder for table1.md, bench.csv, chart.png and error_<technique>_80.png.
+        #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
+    },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
         /// Compare instead of writing; fails when anything differs.
@@ -144,6 +154,12 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Media { check, dir }) => media(check, dir),
+        Some(Command::Bench { quick, out }) => {
+            let (_, table) = crate::bench::run(&crate::bench::Options { quick, out: out.clone() })?;
+            println!("{table}");
+            println!("wrote {}/table1.md, bench.csv, chart.png and error_<technique>_80.png", out.display());
+            Ok(())
+        }
         Some(Command::Figure { which, out, size }) => {
             if !(16..=2048).contains(&size) {
                 bail!("--size must be between 16 and 2048, got {size}");
@@ -236,6 +252,9 @@ fn list() -> Result<()> {
                         format!("normal map baked from height.png (depth_scale = `{v}`), depth in alpha")
                     }
                     TextureSource::File(path) => path.display().to_string(),
+                    TextureSource::Floats { width, height, .. } => {
+                        format!("{width}x{height} floats made by the program")
+                    }
                 };
                 println!("    {:<22} {:<6}   unit {}: {source}", t.uniform, "tex", t.unit);
             }
@@ -363,7 +382,7 @@ fn render(args: RenderArgs) -> Result<()> {
         OutputMode::Steps => {
             let steps = offscreen::render_float(&mut renderer, &shot, mode)?;
             let title = format!("{}: height-map fetches per pixel", r.effect.id);
-            output.write_png(&offscreen::heat_map(&steps, &title))?;
+            output.write_png(&offscreen::heat_map(&steps, None, "fetches", &title))?;
         }
     }
     println!(

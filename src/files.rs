@@ -21,6 +21,10 @@ pub enum Format {
     /// OpenEXR, 32-bit float RGBA (the `hit` output).
     Exr,
     Obj,
+    /// Comma-separated values (the bench's rows).
+    Csv,
+    /// Markdown text (the bench's Table 1).
+    Md,
 }
 
 impl Format {
@@ -29,12 +33,16 @@ impl Format {
             Format::Png => "png",
             Format::Exr => "exr",
             Format::Obj => "obj",
+            Format::Csv => "csv",
+            Format::Md => "md",
         }
     }
 
     fn of(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        [Format::Png, Format::Exr, Format::Obj].into_iter().find(|f| f.extension() == ext)
+        [Format::Png, Format::Exr, Format::Obj, Format::Csv, Format::Md]
+            .into_iter()
+            .find(|f| f.extension() == ext)
     }
 }
 

@@ -68,10 +68,14 @@ pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> R
     Ok(image)
 }
 
-/// The `steps` output as a picture: height-map fetches per pixel on a colour scale from 0
-/// to the largest count, pixels nothing drew in grey, and the scale drawn underneath.
-pub fn heat_map(steps: &FloatImage, title: &str) -> RgbaImage {
-    let max = steps.pixels().map(|p| p[0]).fold(0.0f32, f32::max).max(1.0);
+/// A per-pixel quantity (channel 0 of `values`: the `steps` output's fetches, the bench's
+/// hit error) as a picture on a colour scale from 0 to `top` (None: the largest value;
+/// larger values take the top colour), pixels holding a negative value (nothing drawn) in
+/// grey, and the scale with its `unit` drawn underneath.
+pub fn heat_map(values: &FloatImage, top: Option<f32>, unit: &str, title: &str) -> RgbaImage {
+    let steps = values;
+    let largest = steps.pixels().map(|p| p[0]).fold(0.0f32, f32::max).max(1.0);
+    let max = top.unwrap_or(largest);
     let (w, h) = (steps.width, steps.height);
     let legend = 44u32;
     let mut img = RgbaImage::from_pixel(w, h + legend, Rgba([24, 24, 28, 255]));
@@ -90,7 +94,7 @@ pub fn heat_map(steps: &FloatImage, title: &str) -> RgbaImage {
     }
     let text = Rgba([230, 230, 230, 255]);
     draw_text(&mut img, 2, h + 20, "0", 1, text);
-    let label = format!("{max:.0} fetches");
+    let label = format!("{max:.0}{} {unit}", if largest > max { "+" } else { "" });
     let x = w.saturating_sub(label.len() as u32 * 8 + 2);
     draw_text(&mut img, x, h + 20, &label, 1, text);
     draw_text(&mut img, 2, h + 32, title, 1, Rgba([180, 180, 190, 255]));

@@ -7,10 +7,13 @@ use glam::{DVec2, Vec3};
 use relieflab::assets::{self, bake, Material};
 use relieflab::bench::truth::{self, DepthField};
 use relieflab::gl::texture::TexelData;
-use relieflab::gl::{ColorFormat, Filter, Framebuffer, GpuMesh, Program, SamplerState, ShaderSource, Texture, Wrap};
+use relieflab::gl::{
+    ColorFormat, Filter, Framebuffer, GpuMesh, Program, SamplerState, ShaderSource, Texture, Wrap,
+};
 use relieflab::render::{Camera, OutputMode, Scene, Values, NO_HIT};
 
-const VERT: &str = "#version 110\nattribute vec4 rm_Vertex;\nvoid main()\n{\n    gl_Position = rm_Vertex;\n}\n";
+const VERT: &str =
+    "#version 110\nattribute vec4 rm_Vertex;\nvoid main()\n{\n    gl_Position = rm_Vertex;\n}\n";
 /// Samples the relief texture at a (u, v) known from the pixel: uv = xy·0.01731 + 0.1234,
 /// which lands between texel centres and wraps the tile several times.
 const FRAG: &str = "#version 110\nuniform sampler2D map;\nvoid main()\n{\n    vec2 uv = gl_FragCoord.xy * 0.01731 + 0.1234;\n    gl_FragColor = vec4(texture2D(map, uv).a, uv, 1.0);\n}\n";
@@ -23,9 +26,15 @@ fn the_cpu_sampler_is_the_gpus() {
     let map = bake::normal_depth_map(&material.height, 0.06);
     let field = DepthField::from_relief_map(&map);
     let sampler = SamplerState { filter: Filter::Linear, wrap: Wrap::Repeat, anisotropy: 1.0 };
-    let texture = Texture::new(gl, map.width(), map.height(), TexelData::Rgba8(map.as_raw()), sampler).unwrap();
-    let program =
-        Program::build(gl, &ShaderSource::new("probe.vert", VERT), &ShaderSource::new("probe.frag", FRAG), &[]).unwrap();
+    let texture =
+        Texture::new(gl, map.width(), map.height(), TexelData::Rgba8(map.as_raw()), sampler).unwrap();
+    let program = Program::build(
+        gl,
+        &ShaderSource::new("probe.vert", VERT),
+        &ShaderSource::new("probe.frag", FRAG),
+        &[],
+    )
+    .unwrap();
     let quad: [f32; 12] = [-1.0, -1.0, 0.0, 3.0, -1.0, 0.0, -1.0, 3.0, 0.0, 0.0, 0.0, 0.0];
     let mesh = GpuMesh::new(gl, &[("rm_Vertex", 3, &quad)], &[0, 1, 2]).unwrap();
     let (w, h) = (128u32, 96u32);
@@ -73,30 +82,34 @@ fn relief_converges_on_the_ground_truth_and_parallax_does_not() {
     let field = DepthField::from_relief_map(&bake::normal_depth_map(&material.height, depth_scale));
     let size = 128u32;
     let texels = material.height.width as f64;
-    let errors = |renderer: &mut relieflab::render::Renderer, id: &str, set: &[&str], camera: Camera| -> Vec<f64> {
-        let effect = common::technique(id);
-        let values: Values = set.iter().map(|a| effect.parse_assignment(a).unwrap()).collect();
-        let scene = Scene { camera, ..Scene::default() };
-        let gpu = renderer.render_float(&effect, &material, &mesh, &scene, &values, (size, size), OutputMode::Hit).unwrap();
-        let rays = relieflab::bench::rays_on_plane(&camera, size, depth_scale);
-        let mut e: Vec<f64> = gpu
-            .pixels()
-            .zip(&rays)
-            .filter_map(|(p, ray)| {
-                let (a, r) = (*ray)?;
-                if p[0] == NO_HIT {
-                    return None;
-                }
-                let truth = field.first_hit(a, r);
-                Some((DVec2::new(p[0] as f64, p[1] as f64) - truth.uv).length() * texels)
-            })
-            .collect();
-        e.sort_by(f64::total_cmp);
-        assert!(e.len() > 2000, "{id}: {} pixels", e.len());
-        e
-    };
+    let errors =
+        |renderer: &mut relieflab::render::Renderer, id: &str, set: &[&str], camera: Camera| -> Vec<f64> {
+            let effect = common::technique(id);
+            let values: Values = set.iter().map(|a| effect.parse_assignment(a).unwrap()).collect();
+            let scene = Scene { camera, ..Scene::default() };
+            let gpu = renderer
+                .render_float(&effect, &material, &mesh, &scene, &values, (size, size), OutputMode::Hit)
+                .unwrap();
+            let rays = relieflab::bench::rays_on_plane(&camera, size, depth_scale);
+            let mut e: Vec<f64> = gpu
+                .pixels()
+                .zip(&rays)
+                .filter_map(|(p, ray)| {
+                    let (a, r) = (*ray)?;
+                    if p[0] == NO_HIT {
+                        return None;
+                    }
+                    let truth = field.first_hit(a, r);
+                    Some((DVec2::new(p[0] as f64, p[1] as f64) - truth.uv).length() * texels)
+                })
+                .collect();
+            e.sort_by(f64::total_cmp);
+            assert!(e.len() > 2000, "{id}: {} pixels", e.len());
+            e
+        };
     let at45 = Camera { pitch: 45.0, ..Camera::default() };
-    let relief = errors(&mut renderer, "relief", &["linear_steps=64", "binary_steps=8", "self_shadow=false"], at45);
+    let relief =
+        errors(&mut renderer, "relief", &["linear_steps=64", "binary_steps=8", "self_shadow=false"], at45);
     let (median, p95) = (relief[relief.len() / 2], relief[relief.len() * 95 / 100]);
     eprintln!("relief 64 + 8 at 45°: median {median:.4} texels, p95 {p95:.4}");
     assert!(median < 0.1 && p95 < 0.5, "median {median}, p95 {p95}");

@@ -17,7 +17,8 @@ pub fn rays_on_plane(camera: &Camera, size: u32, depth_scale: f32) -> Vec<Option
     let mut rays = Vec::with_capacity((size * size) as usize);
     for row in 0..size {
         for col in 0..size {
-            let ndc = DVec4::new(2.0 * (col as f64 + 0.5) / n - 1.0, 1.0 - 2.0 * (row as f64 + 0.5) / n, 1.0, 1.0);
+            let ndc =
+                DVec4::new(2.0 * (col as f64 + 0.5) / n - 1.0, 1.0 - 2.0 * (row as f64 + 0.5) / n, 1.0, 1.0);
             let far = inverse * ndc;
             let dir = (far.truncate() / far.w - eye).normalize();
             if dir.z >= 0.0 || eye.z <= 0.0 {
@@ -36,4 +37,540 @@ pub fn rays_on_plane(camera: &Camera, size: u32, depth_scale: f32) -> Vec<Option
         }
     }
     rays
+}
+
+// ---------------------------------------------------------------------------------------
+// relieflab bench: every technique × view × material against the ground truth.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use glow::HasContext;
+use image::RgbaImage;
+
+use crate::assets::{self, bake, Material, Mesh};
+use crate::effect::{manifest, Effect, Semantic, TextureBinding, TextureSource, Variable, VariableKind};
+use crate::files::{Format, Output};
+use crate::gl::{ColorFormat, Filter, Framebuffer, SamplerState, ShaderSource, Wrap};
+use crate::offscreen::{glsl_dir, heat_map};
+use crate::render::{FloatImage, OutputMode, Renderer, Scene, Values, NO_HIT};
+use truth::{DepthField, Hit};
+
+/// The views of the bench: angle between the line of sight and the plane's normal. The
+/// camera comes nearer as the angle grows (3.2 at 45° or less, 1.2 at 80°) so that the
+/// surface fills most of the picture, as the `grazing` preset does.
+pub const VIEWS: [f32; 4] = [0.0, 45.0, 70.0, 80.0];
+
+pub fn camera_at(pitch: f32) -> Camera {
+    let t = ((pitch - 45.0) / 35.0).clamp(0.0, 1.0);
+    Camera { pitch, distance: 3.2 - 2.0 * t, ..Camera::default() }
+}
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Two materials at 128² with few timed frames instead of all at 256².
+    pub quick: bool,
+    pub out: PathBuf,
+}
+
+/// The measurements of one technique at one view on one material.
+#[derive(Debug, Clone)]
+pub struct Row {
+    pub technique: String,
+    pub view: f32,
+    pub material: String,
+    /// Hit error in texels against the ground truth (None: the technique finds no hit).
+    pub hit: Option<HitError>,
+    /// Mean FLIP of the colour image against the ground-truth colour image.
+    pub flip: f64,
+    /// Height-map fetches per pixel: mean, maximum (None for texture and bump mapping).
+    pub fetches: Option<(f64, f64)>,
+    /// Median frame time in milliseconds, and its ratio to texture mapping's.
+    pub time_ms: f64,
+    pub time_ratio: f64,
+}
+
+/// Hit error statistics in texels.
+#[derive(Debug, Clone, Copy)]
+pub struct HitError {
+    pub mean: f64,
+    pub p95: f64,
+    /// Fraction of the pixels more than one texel off.
+    pub over_one: f64,
+}
+
+/// The ground truth of one picture: per pixel the exact hit and whether light reaches it,
+/// and the picture shaded there.
+struct Reference {
+    hits: Vec<Option<Hit>>,
+    color: RgbaImage,
+}
+
+/// Runs the bench; returns the rows (also written to `out/bench.csv`) and the Table 1
+/// Markdown (also written to `out/table1.md`), with the chart (`chart.png`), the hit-error
+/// heat-maps at 80° (`error_<technique>_80.png`) and the ground-truth pictures of the first
+/// material (`truth_<view>.png`) beside them.
+pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
+    let out = &options.out;
+    let outputs = [("bench.csv", Format::Csv), ("table1.md", Format::Md), ("chart.png", Format::Png)]
+        .map(|(name, f)| Output::check(&out.join(name), &[f]));
+    let [csv, md, chart] = outputs;
+    let (csv, md, chart) = (csv?, md?, chart?);
+    let catalog = manifest::catalog(&glsl_dir()?)?;
+    let effects = catalog.effects;
+    let texture = effects
+        .iter()
+        .position(|e| e.id == "texture")
+        .context("the bench needs the `texture` technique as its baseline")?;
+    let bump = effects
+        .iter()
+        .find(|e| e.id == "bump")
+        .context("the bench shades its ground truth with `bump`'s vertex shader")?;
+    let context = crate::gl::headless()?;
+    let mut renderer = Renderer::new(context.gl.clone());
+    let (size, frames, material_names): (u32, usize, Vec<&str>) = if options.quick {
+        (128, 5, vec!["bricks", "testpattern"])
+    } else {
+        (256, 9, vec!["bricks", "emblem", "fieldstone", "testpattern", "tiles"])
+    };
+    let plane = assets::resolve_model("plane")?;
+    let total = (material_names.len() * VIEWS.len() * effects.len()) as u64;
+    let progress = indicatif::ProgressBar::new(total).with_style(
+        indicatif::ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    progress.set_prefix("bench");
+    eprintln!(
+        "bench: {} techniques × {} views × {} materials at {size}² on {}",
+        effects.len(),
+        VIEWS.len(),
+        material_names.len(),
+        context.info
+    );
+
+    let mut rows = Vec::new();
+    let mut heat_maps = Vec::new();
+    let mut truths = Vec::new();
+    for name in &material_names {
+        let material = Material::resolve(name)?;
+        for &view in &VIEWS {
+            let scene = Scene { camera: camera_at(view), ..Scene::default() };
+            let mut references: HashMap<u32, Reference> = HashMap::new();
+            let times = median_frame_ms(&mut renderer, &effects, &material, &plane, &scene, size, frames)?;
+            let base_time = times[texture];
+            for (effect, time_ms) in effects.iter().zip(times) {
+                progress.set_message(format!("{} {view}° {name}", effect.id));
+                let depth_scale = default_f32(effect, "depth_scale").unwrap_or(0.06);
+                let reference = match references.entry(depth_scale.to_bits()) {
+                    std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+                    std::collections::hash_map::Entry::Vacant(e) => e.insert(reference(
+                        &mut renderer,
+                        bump,
+                        &material,
+                        &plane,
+                        &scene,
+                        size,
+                        depth_scale,
+                    )?),
+                };
+                if effect.id == "relief" && *name == material_names[0] {
+                    truths.push((view, reference.color.clone()));
+                }
+                let values = Values::new();
+                let color =
+                    renderer.render_image(effect, &material, &plane, &scene, &values, (size, size))?;
+                let (flip, _) = crate::golden::flip(&reference.color, &color);
+                let hit = renderer.render_float(
+                    effect,
+                    &material,
+                    &plane,
+                    &scene,
+                    &values,
+                    (size, size),
+                    OutputMode::Hit,
+                )?;
+                let tracer = hit.pixels().any(|p| p[3] > 0.0);
+                let texels = material.height.width as f64;
+                let (hit_error, fetches, errors) = if tracer {
+                    let (stats, errors) = hit_errors(&hit, &reference.hits, texels);
+                    (Some(stats), Some(fetch_stats(&hit)), Some(errors))
+                } else {
+                    (None, None, None)
+                };
+                if let (Some(errors), true, true) = (errors, view == 80.0, *name == material_names[0]) {
+                    heat_maps.push((effect.id.clone(), errors));
+                }
+                rows.push(Row {
+                    technique: effect.id.clone(),
+                    view,
+                    material: name.to_string(),
+                    hit: hit_error,
+                    flip: flip.mean as f64,
+                    fetches,
+                    time_ms,
+                    time_ratio: time_ms / base_time,
+                });
+                progress.inc(1);
+            }
+        }
+    }
+    progress.finish_and_clear();
+
+    csv.write(to_csv(&rows).as_bytes())?;
+    let table = table1(&effects, &rows, &context.info.to_string(), options.quick);
+    md.write(table.as_bytes())?;
+    chart.write_png(&chart_image(&rows)?)?;
+    for (view, picture) in truths {
+        Output::check(&out.join(format!("truth_{view}.png")), &[Format::Png])?.write_png(&picture)?;
+    }
+    for (id, errors) in heat_maps {
+        let path = out.join(format!("error_{id}_80.png"));
+        // One scale for every technique, so the maps compare: 0 to 8 texels.
+        let title = format!("{id}, 80 deg, {}", material_names[0]);
+        Output::check(&path, &[Format::Png])?.write_png(&heat_map(&errors, Some(8.0), "texels", &title))?;
+    }
+    Ok((rows, table))
+}
+
+/// The default of a float variable.
+fn default_f32(effect: &Effect, name: &str) -> Option<f32> {
+    effect.editable().find(|(n, _)| *n == name).map(|(_, e)| e.default.as_f32())
+}
+
+/// The exact hits of a picture of the plane and the ground-truth colour image: shaded on
+/// the GPU by `src/bench/reference.frag` at those hits, with bump mapping's vertex shader,
+/// textures and lighting, the normal map filtered as the tracers filter it.
+fn reference(
+    renderer: &mut Renderer,
+    bump: &Effect,
+    material: &Material,
+    plane: &Mesh,
+    scene: &Scene,
+    size: u32,
+    depth_scale: f32,
+) -> Result<Reference> {
+    let field = DepthField::from_relief_map(&bake::normal_depth_map(&material.height, depth_scale));
+    let rays = rays_on_plane(&scene.camera, size, depth_scale);
+    let light = (scene.world.inverse() * scene.light.extend(1.0)).truncate().as_dvec3();
+    let mut hits = Vec::with_capacity(rays.len());
+    let mut texels = Vec::with_capacity(rays.len() * 4);
+    for ray in &rays {
+        let Some((a, r)) = *ray else {
+            hits.push(None);
+            texels.extend([NO_HIT; 4]);
+            continue;
+        };
+        let hit = field.first_hit(a, r);
+        // Light reaches the hit when the light's ray, entering the relief above it, meets
+        // the surface first at the hit itself (the shaders take L at the polygon point).
+        let polygon = glam::DVec3::new(2.0 * a.x - 1.0, 2.0 * a.y - 1.0, 0.0);
+        let l = (light - polygon).normalize();
+        let lit = if l.z <= 0.0 {
+            0.0
+        } else {
+            let down = DVec2::new(l.x, l.y) / -l.z * depth_scale as f64;
+            let first = field.first_hit(hit.uv - down * hit.depth, down);
+            if first.depth < hit.depth - 1e-4 {
+                0.0
+            } else {
+                1.0
+            }
+        };
+        hits.push(Some(hit));
+        texels.extend([hit.uv.x as f32, hit.uv.y as f32, lit, 1.0]);
+    }
+    let effect = reference_effect(bump, size, texels);
+    let color = renderer.render_image(&effect, material, plane, scene, &Values::new(), (size, size))?;
+    Ok(Reference { hits, color })
+}
+
+/// Bump mapping's effect with the ground-truth fragment shader and the hit map.
+fn reference_effect(bump: &Effect, size: u32, texels: Vec<f32>) -> Effect {
+    let mut effect = bump.clone();
+    effect.id = "ground truth".into();
+    let pass = &mut effect.passes[0];
+    pass.fragment = ShaderSource::new(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("src/bench/reference.frag"),
+        include_str!("reference.frag"),
+    );
+    let linear = SamplerState { filter: Filter::Linear, wrap: Wrap::Repeat, anisotropy: 1.0 };
+    for t in pass.textures.iter_mut().filter(|t| t.uniform == "normal_map") {
+        t.sampler = linear;
+    }
+    let unit = pass.textures.len() as u32;
+    pass.textures.push(TextureBinding {
+        uniform: "hit_map".into(),
+        unit,
+        source: TextureSource::Floats { width: size, height: size, data: Rc::new(texels) },
+        sampler: SamplerState { filter: Filter::Nearest, wrap: Wrap::Clamp, anisotropy: 1.0 },
+    });
+    effect.variables.push(Variable {
+        name: "viewport".into(),
+        kind: VariableKind::Predefined(Semantic::ViewportDimensions),
+    });
+    effect
+}
+
+/// Hit errors in texels where both the technique and the truth hit, and their picture.
+fn hit_errors(hit: &FloatImage, truth: &[Option<Hit>], texels: f64) -> (HitError, FloatImage) {
+    let mut picture = FloatImage { width: hit.width, height: hit.height, data: vec![NO_HIT; hit.data.len()] };
+    let mut errors = Vec::new();
+    for (k, (p, t)) in hit.pixels().zip(truth).enumerate() {
+        let Some(t) = t else { continue };
+        if p[0] == NO_HIT {
+            continue;
+        }
+        let e = (DVec2::new(p[0] as f64, p[1] as f64) - t.uv).length() * texels;
+        errors.push(e);
+        picture.data[k * 4] = e as f32;
+    }
+    errors.sort_by(f64::total_cmp);
+    let n = errors.len().max(1) as f64;
+    let stats = HitError {
+        mean: errors.iter().sum::<f64>() / n,
+        p95: errors.get(errors.len() * 95 / 100).copied().unwrap_or(0.0),
+        over_one: errors.iter().filter(|&&e| e > 1.0).count() as f64 / n,
+    };
+    (stats, picture)
+}
+
+/// Mean and maximum of the fetch counts (alpha of the hit output) over drawn pixels.
+fn fetch_stats(hit: &FloatImage) -> (f64, f64) {
+    let counts: Vec<f64> = hit.pixels().filter(|p| p[0] != NO_HIT).map(|p| p[3] as f64).collect();
+    let n = counts.len().max(1) as f64;
+    (counts.iter().sum::<f64>() / n, counts.iter().copied().fold(0.0, f64::max))
+}
+
+/// The median wall-clock time of `frames` frames of each effect, each frame drawn and
+/// finished (`glFinish`: on llvmpipe timer queries are unreliable, and the wall clock is
+/// what a user waits). The effects take turns frame by frame, so that a change in the
+/// machine's load falls on all of them alike.
+fn median_frame_ms(
+    renderer: &mut Renderer,
+    effects: &[Effect],
+    material: &Material,
+    mesh: &Mesh,
+    scene: &Scene,
+    size: u32,
+    frames: usize,
+) -> Result<Vec<f64>> {
+    let values = Values::new();
+    let prepared = effects
+        .iter()
+        .map(|e| renderer.prepare(e, material, mesh, &values))
+        .collect::<Result<Vec<_>, _>>()?;
+    let target = Framebuffer::new(renderer.gl(), size, size, ColorFormat::Rgba8)?;
+    target.bind();
+    let mut times = vec![Vec::with_capacity(frames); effects.len()];
+    for round in 0..=frames {
+        for (k, (effect, prepared)) in effects.iter().zip(&prepared).enumerate() {
+            let start = Instant::now();
+            renderer.draw(effect, prepared, scene, &values, size, size);
+            // SAFETY: waits for the frame just drawn.
+            unsafe { renderer.gl().finish() };
+            // Round 0 warms up (first use of the program and its textures).
+            if round > 0 {
+                times[k].push(start.elapsed().as_secs_f64() * 1000.0);
+            }
+        }
+    }
+    // SAFETY: unbinding our target.
+    unsafe { renderer.gl().bind_framebuffer(glow::FRAMEBUFFER, None) };
+    Ok(times
+        .into_iter()
+        .map(|mut t| {
+            t.sort_by(f64::total_cmp);
+            t[t.len() / 2]
+        })
+        .collect())
+}
+
+fn to_csv(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "technique,view_deg,material,hit_mean_texels,hit_p95_texels,hit_over_1_texel,flip_mean,fetches_mean,fetches_max,time_ms,time_ratio\n",
+    );
+    let opt = |v: Option<f64>| v.map(|v| format!("{v:.6}")).unwrap_or_default();
+    for r in rows {
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{:.6},{},{},{:.4},{:.4}\n",
+            r.technique,
+            r.view,
+            r.material,
+            opt(r.hit.map(|h| h.mean)),
+            opt(r.hit.map(|h| h.p95)),
+            opt(r.hit.map(|h| h.over_one)),
+            r.flip,
+            opt(r.fetches.map(|f| f.0)),
+            opt(r.fetches.map(|f| f.1)),
+            r.time_ms,
+            r.time_ratio
+        ));
+    }
+    s
+}
+
+/// Speed score from the frame-time ratio to texture mapping (geometric mean over views
+/// and materials).
+pub fn speed_score(ratio: f64) -> u8 {
+    match ratio {
+        r if r < 1.5 => 5,
+        r if r < 3.0 => 4,
+        r if r < 6.0 => 3,
+        r if r < 12.0 => 2,
+        _ => 1,
+    }
+}
+
+/// Quality score from the mean FLIP against the ground-truth picture (over views and
+/// materials).
+pub fn quality_score(flip: f64) -> u8 {
+    match flip {
+        f if f < 0.04 => 5,
+        f if f < 0.07 => 4,
+        f if f < 0.10 => 3,
+        f if f < 0.14 => 2,
+        _ => 1,
+    }
+}
+
+fn table1(effects: &[Effect], rows: &[Row], renderer: &str, quick: bool) -> String {
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    let mut s = String::new();
+    s.push_str(&format!(
+        "Table 1, measured ({renderer}; {}). Thesis columns from §8; measured columns against the exact ground truth on the plane.\n\n",
+        if quick { "--quick: 2 materials, 128²" } else { "5 materials, 256²" }
+    ));
+    s.push_str("| technique | per-fragment lighting | speed (thesis) | single pass | quality (thesis) | correct parallax | frame time ÷ texture | fetches / pixel | hit error 45° (texels) | hit error 80° (texels) | > 1 texel at 80° | FLIP vs truth | speed (measured) | quality (measured) |\n");
+    s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    for effect in effects {
+        let mine: Vec<&Row> = rows.iter().filter(|r| r.technique == effect.id).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let n = mine.len() as f64;
+        let ratio = (mine.iter().map(|r| r.time_ratio.max(1e-9).ln()).sum::<f64>() / n).exp();
+        let flip = mine.iter().map(|r| r.flip).sum::<f64>() / n;
+        let at = |view: f32, f: &dyn Fn(&HitError) -> f64| -> Option<f64> {
+            let v: Vec<f64> =
+                mine.iter().filter(|r| r.view == view).filter_map(|r| r.hit.as_ref().map(f)).collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        let fetches: Vec<f64> = mine.iter().filter_map(|r| r.fetches.map(|f| f.0)).collect();
+        let fmt =
+            |v: Option<f64>, digits: usize| v.map(|v| format!("{v:.digits$}")).unwrap_or_else(|| "—".into());
+        let thesis = effect.table1;
+        s.push_str(&format!(
+            "| {} (§{}) | {} | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} | {:.4} | {} | {} |\n",
+            effect.name,
+            effect.section,
+            thesis.map(|t| yes(t.lighting)).unwrap_or("—"),
+            thesis.map(|t| t.speed.to_string()).unwrap_or_else(|| "—".into()),
+            thesis.map(|t| yes(t.single_pass)).unwrap_or("—"),
+            thesis.map(|t| t.quality.to_string()).unwrap_or_else(|| "—".into()),
+            thesis.map(|t| yes(t.parallax)).unwrap_or("—"),
+            ratio,
+            fmt((!fetches.is_empty()).then(|| fetches.iter().sum::<f64>() / fetches.len() as f64), 1),
+            fmt(at(45.0, &|h| h.mean), 2),
+            fmt(at(80.0, &|h| h.mean), 2),
+            at(80.0, &|h| h.over_one * 100.0).map(|v| format!("{v:.0} %")).unwrap_or_else(|| "—".into()),
+            flip,
+            speed_score(ratio),
+            quality_score(flip),
+        ));
+    }
+    s.push_str(
+        "\nMeasured scores: speed from the frame-time ratio r to texture mapping (geometric mean over views and materials): \
+         5 if r < 1.5, 4 if < 3, 3 if < 6, 2 if < 12, else 1. Quality from the mean FLIP f of the colour image against the \
+         ground-truth picture (over views and materials): 5 if f < 0.04, 4 if < 0.07, 3 if < 0.10, 2 if < 0.14, else 1. \
+         Hit errors are means over materials of the per-picture mean distance, in texels, between the texture coordinate a \
+         technique shades and the exact one; texture and bump mapping find no hit and are scored on the picture alone.\n",
+    );
+    s
+}
+
+/// Error against cost: one point per technique and view (mean over materials), log scales.
+fn chart_image(rows: &[Row]) -> Result<RgbaImage> {
+    use plotters::prelude::*;
+    // No system fonts: the chart's text uses a font compiled into the program.
+    let _ =
+        plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
+    let (w, h) = (900u32, 560u32);
+    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    let mut points: Vec<(String, f32, f64, f64)> = Vec::new();
+    let mut techniques: Vec<String> = Vec::new();
+    for r in rows {
+        if !techniques.contains(&r.technique) {
+            techniques.push(r.technique.clone());
+        }
+    }
+    for t in &techniques {
+        for &view in &VIEWS {
+            let sel: Vec<&Row> =
+                rows.iter().filter(|r| &r.technique == t && r.view == view && r.hit.is_some()).collect();
+            if sel.is_empty() {
+                continue;
+            }
+            let n = sel.len() as f64;
+            let ratio = (sel.iter().map(|r| r.time_ratio.max(1e-9).ln()).sum::<f64>() / n).exp();
+            let err = sel.iter().map(|r| r.hit.map(|h| h.mean).unwrap_or(0.0)).sum::<f64>() / n;
+            points.push((t.clone(), view, ratio, err.max(1e-3)));
+        }
+    }
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot draw the chart: {e}");
+        root.fill(&WHITE).map_err(|e| fail(&e))?;
+        let x_max = points.iter().map(|p| p.2).fold(2.0, f64::max) * 1.3;
+        let y_max = points.iter().map(|p| p.3).fold(1.0, f64::max) * 2.0;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Hit error against cost (one point per technique and view)", ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d((0.5f64..x_max).log_scale(), (1e-3f64..y_max).log_scale())
+            .map_err(|e| fail(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("frame time / texture mapping's")
+            .y_desc("mean hit error (texels)")
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| fail(&e))?;
+        for (k, t) in techniques.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            let mine: Vec<(f64, f64, f32)> =
+                points.iter().filter(|p| &p.0 == t).map(|p| (p.2, p.3, p.1)).collect();
+            if mine.is_empty() {
+                continue;
+            }
+            chart
+                .draw_series(LineSeries::new(mine.iter().map(|p| (p.0, p.1)), color.stroke_width(1)))
+                .map_err(|e| fail(&e))?
+                .label(t.as_str())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+            chart
+                .draw_series(mine.iter().map(|p| {
+                    EmptyElement::at((p.0, p.1))
+                        + Circle::new((0, 0), 5, color.filled())
+                        + Text::new(format!("{:.0}°", p.2), (7, -14), ("sans-serif", 12))
+                }))
+                .map_err(|e| fail(&e))?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
+            .map_err(|e| fail(&e))?;
+        root.present().map_err(|e| fail(&e))?;
+    }
+    let rgb = image::RgbImage::from_raw(w, h, buffer).context("chart buffer")?;
+    Ok(image::DynamicImage::ImageRgb8(rgb).to_rgba8())
 }

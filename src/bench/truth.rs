@@ -139,12 +139,22 @@ impl DepthField {
 
     /// The smallest d in [d0, d1] where `d − D(d) ≥ 0` inside cell (i, j), if any.
     #[allow(clippy::too_many_arguments)]
-    fn root_in_cell(&self, i: i64, j: i64, x0: f64, y0: f64, qx: f64, qy: f64, d0: f64, d1: f64) -> Option<f64> {
+    fn root_in_cell(
+        &self,
+        i: i64,
+        j: i64,
+        x0: f64,
+        y0: f64,
+        qx: f64,
+        qy: f64,
+        d0: f64,
+        d1: f64,
+    ) -> Option<f64> {
         let (t00, t10, t01, t11) =
             (self.texel(i, j), self.texel(i + 1, j), self.texel(i, j + 1), self.texel(i + 1, j + 1));
         let (a1, b1, c1) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
         let (px, py) = (x0 - i as f64, y0 - j as f64); // fx = px + qx·d, fy = py + qy·d
-        // D(d) = k0 + k1·d + k2·d²
+                                                       // D(d) = k0 + k1·d + k2·d²
         let k0 = t00 + a1 * px + b1 * py + c1 * px * py;
         let k1 = a1 * qx + b1 * qy + c1 * (px * qy + py * qx);
         let k2 = c1 * qx * qy;
@@ -292,10 +302,8 @@ mod tests {
         ] {
             let hit = field.first_hit(a, r);
             let steps = 1_000_000;
-            let scan = (0..=steps)
-                .map(|k| k as f64 / steps as f64)
-                .find(|&d| d >= field.sample(a + r * d))
-                .unwrap();
+            let scan =
+                (0..=steps).map(|k| k as f64 / steps as f64).find(|&d| d >= field.sample(a + r * d)).unwrap();
             assert!((hit.depth - scan).abs() <= 2.0 / steps as f64, "{} vs scan {scan}", hit.depth);
         }
     }

@@ -28,6 +28,13 @@
 //! filter = "trilinear"           # nearest | linear | trilinear
 //! wrap = "repeat"                # repeat | clamp | mirror
 //!
+//! [table1]                       # optional: the technique's row of the thesis's Table 1
+//! lighting = true                # per-fragment lighting
+//! speed = 4                      # 1-5
+//! single_pass = true
+//! quality = 2                    # 1-5
+//! parallax = false               # correct parallax
+//!
 //! [streams]                      # optional: attribute name -> mesh stream, for shaders
 //! aPos = "position"              # written elsewhere (position normal texcoord0 tangent
 //! aTexCoords = "texcoord0"       # binormal); unlisted attributes read the stream of their name
@@ -69,6 +76,7 @@ struct File {
     textures: toml::Table,
     #[serde(default)]
     streams: BTreeMap<String, String>,
+    table1: Option<super::Table1>,
 }
 
 /// The stream names a `[streams]` table may use, and the mesh streams they are.
@@ -181,6 +189,14 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         })
         .collect::<Result<Vec<_>, _>>()?;
 
+    if let Some(t) = &file.table1 {
+        for (key, score) in [("speed", t.speed), ("quality", t.quality)] {
+            if !(1..=5).contains(&score) {
+                return Err(err(format!("table1.{key}: {score} is not a score from 1 to 5")));
+            }
+        }
+    }
+
     Ok(Effect {
         id: id.to_owned(),
         source: path.to_owned(),
@@ -200,6 +216,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             textures,
             streams,
         }],
+        table1: file.table1,
     })
 }
 

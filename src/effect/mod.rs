@@ -35,6 +35,25 @@ pub struct Effect {
     pub model: String,
     pub variables: Vec<Variable>,
     pub passes: Vec<Pass>,
+    /// The technique's row of the thesis's Table 1 (§8), when it has one.
+    pub table1: Option<Table1>,
+}
+
+/// A row of the thesis's Table 1 (§8), as the thesis scored it from impressions in
+/// RenderMonkey; `relieflab bench` prints it beside the measured columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table1 {
+    /// Per-fragment lighting.
+    pub lighting: bool,
+    /// Speed, 1 (slowest) to 5.
+    pub speed: u8,
+    /// Feasible in a single pass.
+    pub single_pass: bool,
+    /// Quality, 1 to 5.
+    pub quality: u8,
+    /// Gives correct parallax.
+    pub parallax: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -128,6 +147,9 @@ pub enum TextureSource {
     NormalDepth { depth_scale: Param },
     /// An image file, relative to the effect's folder.
     File(PathBuf),
+    /// RGBA32F texels made by the program (top row first), such as the bench's reference
+    /// hits; uploaded each time, never cached.
+    Floats { width: u32, height: u32, data: std::rc::Rc<Vec<f32>> },
 }
 
 /// A bake parameter: a literal, or the current value of a variable.

@@ -244,6 +244,10 @@ impl Renderer {
         source: &TextureSource,
         sampler: crate::gl::SamplerState,
     ) -> Result<Rc<Texture>, RenderError> {
+        if let TextureSource::Floats { width, height, data } = source {
+            let texture = Texture::new(&self.gl, *width, *height, TexelData::Rgba32F(data), sampler)?;
+            return Ok(Rc::new(texture));
+        }
         let dir = material.dir.clone();
         let key = match source {
             TextureSource::Color => TextureKey::Color(dir),
@@ -253,6 +257,7 @@ impl Renderer {
                 TextureKey::NormalDepth(dir, param(effect, values, depth_scale).to_bits())
             }
             TextureSource::File(path) => TextureKey::File(path.clone()),
+            TextureSource::Floats { .. } => unreachable!("uploaded above"),
         };
         let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
         if let Some(t) = self.textures.get(&(key.clone(), sampling)) {
