@@ -138,6 +138,7 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
         (256, 9, vec!["bricks", "emblem", "fieldstone", "testpattern", "tiles"])
     };
     let plane = assets::resolve_model("plane")?;
+    let clock = Clock::for_context(&context.info, &context.gl);
     let total = (material_names.len() * VIEWS.len() * effects.len()) as u64;
     let progress = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {msg}")
@@ -161,7 +162,8 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
         for &view in &VIEWS {
             let scene = Scene { camera: camera_at(view), ..Scene::default() };
             let mut references: HashMap<u32, Reference> = HashMap::new();
-            let times = median_frame_ms(&mut renderer, &effects, &material, &plane, &scene, size, frames)?;
+            let times =
+                median_frame_ms(&mut renderer, &effects, &material, &plane, &scene, size, frames, clock)?;
             let base_time = times[texture];
             for (effect, time_ms) in effects.iter().zip(times) {
                 progress.set_message(format!("{} {view}° {name}", effect.id));
@@ -222,7 +224,8 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
     progress.finish_and_clear();
 
     csv.write(to_csv(&rows).as_bytes())?;
-    let table = table1(&effects, &rows, &context.info.to_string(), options.quick);
+    let device = format!("{}, timed by {}", context.info, clock.describe());
+    let table = table1(&effects, &rows, &device, options.quick);
     md.write(table.as_bytes())?;
     chart.write_png(&chart_image(&rows)?)?;
     for (view, picture) in truths {
@@ -346,10 +349,36 @@ fn fetch_stats(hit: &FloatImage) -> (f64, f64) {
     (counts.iter().sum::<f64>() / n, counts.iter().copied().fold(0.0, f64::max))
 }
 
-/// The median wall-clock time of `frames` frames of each effect, each frame drawn and
-/// finished (`glFinish`: on llvmpipe timer queries are unreliable, and the wall clock is
-/// what a user waits). The effects take turns frame by frame, so that a change in the
-/// machine's load falls on all of them alike.
+/// How frames are timed: `GL_TIME_ELAPSED` queries on a GPU that has them; on llvmpipe,
+/// whose timer queries are unreliable (about 1/70 of wall time), `glFinish` and the wall
+/// clock.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Clock {
+    TimerQuery,
+    WallClock,
+}
+
+impl Clock {
+    pub fn for_context(info: &crate::gl::context::GlInfo, gl: &glow::Context) -> Clock {
+        let timer = gl.supported_extensions().contains("GL_ARB_timer_query");
+        if timer && !info.renderer.contains("llvmpipe") {
+            Clock::TimerQuery
+        } else {
+            Clock::WallClock
+        }
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            Clock::TimerQuery => "GL_TIME_ELAPSED queries",
+            Clock::WallClock => "glFinish + wall clock",
+        }
+    }
+}
+
+/// The median time of `frames` frames of each effect, in milliseconds. The effects take
+/// turns frame by frame, so that a change in the machine's load falls on all of them alike.
+#[allow(clippy::too_many_arguments)]
 fn median_frame_ms(
     renderer: &mut Renderer,
     effects: &[Effect],
@@ -358,6 +387,7 @@ fn median_frame_ms(
     scene: &Scene,
     size: u32,
     frames: usize,
+    clock: Clock,
 ) -> Result<Vec<f64>> {
     let values = Values::new();
     let prepared = effects
@@ -367,17 +397,41 @@ fn median_frame_ms(
     let target = Framebuffer::new(renderer.gl(), size, size, ColorFormat::Rgba8)?;
     target.bind();
     let mut times = vec![Vec::with_capacity(frames); effects.len()];
+    let gl = renderer.gl().clone();
+    // SAFETY: a query object of the current context, deleted below.
+    let query = match clock {
+        Clock::TimerQuery => Some(unsafe { gl.create_query() }.map_err(anyhow::Error::msg)?),
+        Clock::WallClock => None,
+    };
     for round in 0..=frames {
         for (k, (effect, prepared)) in effects.iter().zip(&prepared).enumerate() {
             let start = Instant::now();
-            renderer.draw(effect, prepared, scene, &values, size, size);
-            // SAFETY: waits for the frame just drawn.
-            unsafe { renderer.gl().finish() };
+            // SAFETY: a query around one frame's commands, then waiting for its result.
+            let ms = unsafe {
+                if let Some(q) = query {
+                    gl.begin_query(glow::TIME_ELAPSED, q);
+                }
+                renderer.draw(effect, prepared, scene, &values, size, size);
+                match query {
+                    Some(q) => {
+                        gl.end_query(glow::TIME_ELAPSED);
+                        gl.get_query_parameter_u32(q, glow::QUERY_RESULT) as f64 / 1e6
+                    }
+                    None => {
+                        gl.finish();
+                        start.elapsed().as_secs_f64() * 1000.0
+                    }
+                }
+            };
             // Round 0 warms up (first use of the program and its textures).
             if round > 0 {
-                times[k].push(start.elapsed().as_secs_f64() * 1000.0);
+                times[k].push(ms);
             }
         }
+    }
+    if let Some(q) = query {
+        // SAFETY: ours, no longer in use.
+        unsafe { gl.delete_query(q) };
     }
     // SAFETY: unbinding our target.
     unsafe { renderer.gl().bind_framebuffer(glow::FRAMEBUFFER, None) };
