@@ -468,28 +468,21 @@ fn to_csv(rows: &[Row]) -> String {
     s
 }
 
-/// Speed score from the frame-time ratio to texture mapping (geometric mean over views
-/// and materials).
-pub fn speed_score(ratio: f64) -> u8 {
-    match ratio {
-        r if r < 1.5 => 5,
-        r if r < 3.0 => 4,
-        r if r < 6.0 => 3,
-        r if r < 12.0 => 2,
-        _ => 1,
-    }
+/// Upper bounds of the scores 5, 4, 3 and 2 (anything larger scores 1): for speed, the
+/// frame-time ratio to texture mapping (geometric mean over views and materials); for
+/// quality, the mean FLIP against the ground-truth picture (over views and materials).
+pub const SPEED_BOUNDS: [f64; 4] = [1.5, 3.0, 6.0, 12.0];
+pub const QUALITY_BOUNDS: [f64; 4] = [0.04, 0.07, 0.10, 0.14];
+
+/// The 1–5 score of `value` against `bounds`: 5 below the first, 4 below the second, …
+pub fn score(value: f64, bounds: [f64; 4]) -> u8 {
+    5 - bounds.iter().take_while(|&&b| value >= b).count() as u8
 }
 
-/// Quality score from the mean FLIP against the ground-truth picture (over views and
-/// materials).
-pub fn quality_score(flip: f64) -> u8 {
-    match flip {
-        f if f < 0.04 => 5,
-        f if f < 0.07 => 4,
-        f if f < 0.10 => 3,
-        f if f < 0.14 => 2,
-        _ => 1,
-    }
+/// "5 if x < 1.5, 4 if < 3, …, else 1".
+fn rule(name: &str, bounds: [f64; 4]) -> String {
+    let rest: Vec<String> = (1..4).map(|k| format!("{} if < {}", 5 - k, bounds[k])).collect();
+    format!("5 if {name} < {}, {}, else 1", bounds[0], rest.join(", "))
 }
 
 fn table1(effects: &[Effect], rows: &[Row], renderer: &str, quick: bool) -> String {
@@ -533,17 +526,19 @@ fn table1(effects: &[Effect], rows: &[Row], renderer: &str, quick: bool) -> Stri
             fmt(at(80.0, &|h| h.mean), 2),
             at(80.0, &|h| h.over_one * 100.0).map(|v| format!("{v:.0} %")).unwrap_or_else(|| "—".into()),
             flip,
-            speed_score(ratio),
-            quality_score(flip),
+            score(ratio, SPEED_BOUNDS),
+            score(flip, QUALITY_BOUNDS),
         ));
     }
-    s.push_str(
-        "\nMeasured scores: speed from the frame-time ratio r to texture mapping (geometric mean over views and materials): \
-         5 if r < 1.5, 4 if < 3, 3 if < 6, 2 if < 12, else 1. Quality from the mean FLIP f of the colour image against the \
-         ground-truth picture (over views and materials): 5 if f < 0.04, 4 if < 0.07, 3 if < 0.10, 2 if < 0.14, else 1. \
-         Hit errors are means over materials of the per-picture mean distance, in texels, between the texture coordinate a \
-         technique shades and the exact one; texture and bump mapping find no hit and are scored on the picture alone.\n",
-    );
+    s.push_str(&format!(
+        "\nMeasured scores: speed from the frame-time ratio r to texture mapping (geometric mean over views and \
+         materials): {}. Quality from the mean FLIP f of the colour image against the ground-truth picture (over \
+         views and materials): {}. Hit errors are means over materials of the per-picture mean distance, in texels, \
+         between the texture coordinate a technique shades and the exact one; texture and bump mapping find no hit \
+         and are scored on the picture alone.\n",
+        rule("r", SPEED_BOUNDS),
+        rule("f", QUALITY_BOUNDS)
+    ));
     s
 }
 
@@ -627,4 +622,20 @@ fn chart_image(rows: &[Row]) -> Result<RgbaImage> {
     }
     let rgb = image::RgbImage::from_raw(w, h, buffer).context("chart buffer")?;
     Ok(image::DynamicImage::ImageRgb8(rgb).to_rgba8())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scores_follow_their_bounds_and_the_rule_says_so() {
+        assert_eq!(score(1.0, SPEED_BOUNDS), 5);
+        assert_eq!(score(1.5, SPEED_BOUNDS), 4);
+        assert_eq!(score(5.9, SPEED_BOUNDS), 3);
+        assert_eq!(score(100.0, SPEED_BOUNDS), 1);
+        assert_eq!(score(0.033, QUALITY_BOUNDS), 5);
+        assert_eq!(score(0.12, QUALITY_BOUNDS), 2);
+        assert_eq!(rule("r", SPEED_BOUNDS), "5 if r < 1.5, 4 if < 3, 3 if < 6, 2 if < 12, else 1");
+    }
 }
