@@ -55,9 +55,10 @@ enum Command {
         #[arg(short, long, default_value = "normal.png")]
         output: PathBuf,
     },
-    /// Draw one of the thesis's figures (11, 24, 52) or all of them as labelled PNG panels.
+    /// Draw one of the thesis's figures (11, 24, 52), relieflab's `depth`, or all of them as
+    /// labelled PNG panels.
     Figure {
-        /// Figure number (11, 24, 52) or `all`.
+        /// Figure: 11, 24, 52, depth, or `all`.
         which: String,
         /// Folder for figure_<n>.png.
         #[arg(long, default_value = "out")]

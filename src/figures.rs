@@ -6,26 +6,38 @@
 //! | 11 | §2.4 | one polygon from one viewpoint: a) bump mapping, b) parallax mapping, c) relief mapping with self-shadowing |
 //! | 24 | §5.2 | parallax mapping with s = 0.06, b = −0.02 beside s = 0.116, b = 0: texture swimming |
 //! | 52 | §8.1 | relief mapping with 6 linear + 2 binary steps (stair steps) beside 11 + 5 |
+//! | depth | §6.1.2 | a real polygon crossing a relief plane, relief depth correction off and on (not a thesis figure) |
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
+use glam::Mat4;
 use image::RgbaImage;
 
 use crate::assets::{self, Material};
 use crate::effect::{manifest, Effect};
 use crate::files::{self, Format};
 use crate::offscreen::{self, figure_panel, glsl_dir, Shot};
-use crate::render::{Camera, Renderer, Scene, Values, View};
+use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 
-/// The figures relieflab can draw, by number.
-pub const FIGURES: [u32; 3] = [11, 24, 52];
+/// The figures relieflab can draw: the thesis's by number, relieflab's own by name.
+pub const FIGURES: [&str; 4] = ["11", "24", "52", "depth"];
 
-/// One panel: a technique with some variables set, seen by a camera.
+/// One panel: a technique with some variables set, seen by a camera, optionally with a
+/// real polygon drawn into the same frame.
 struct Panel {
     label: String,
     technique: &'static str,
     set: Vec<(&'static str, &'static str)>,
+    overlay: Option<Overlay>,
+}
+
+/// A second object in a panel: `technique` on `material`, the built-in plane turned
+/// `tilt` degrees about the x axis.
+struct Overlay {
+    technique: &'static str,
+    material: &'static str,
+    tilt: f32,
 }
 
 struct Figure {
@@ -38,12 +50,12 @@ struct Figure {
 }
 
 fn panel(label: &str, technique: &'static str, set: &[(&'static str, &'static str)]) -> Panel {
-    Panel { label: label.to_owned(), technique, set: set.to_vec() }
+    Panel { label: label.to_owned(), technique, set: set.to_vec(), overlay: None }
 }
 
-fn figure(number: u32) -> Option<Figure> {
-    Some(match number {
-        11 => Figure {
+fn figure(name: &str) -> Option<Figure> {
+    Some(match name {
+        "11" => Figure {
             title: "Fig. 11 (Sec. 2.4): one polygon, one viewpoint, three techniques",
             caption: vec![
                 "One polygon drawn from the same viewpoint with three techniques: a) bump mapping,".into(),
@@ -66,7 +78,7 @@ fn figure(number: u32) -> Option<Figure> {
                 ),
             ],
         },
-        24 => Figure {
+        "24" => Figure {
             title: "Fig. 24 (Sec. 5.2): parallax mapping, two scalings",
             caption: vec![
                 "h' = h*s + b (eq. 5.2.2). Left: s = 0.06, b = -0.02 - the approximation hardly".into(),
@@ -81,7 +93,7 @@ fn figure(number: u32) -> Option<Figure> {
                 panel("s = 0.116, b = 0", "parallax", &[("scale", "0.116"), ("bias", "0")]),
             ],
         },
-        52 => Figure {
+        "52" => Figure {
             title: "Fig. 52 (Sec. 8.1): relief mapping, too few steps",
             caption: vec![
                 "Left: 6 linear + 2 binary search steps - imprecise hits show as stair steps. Right:".into(),
@@ -96,14 +108,37 @@ fn figure(number: u32) -> Option<Figure> {
                 panel("11 linear + 5 binary", "relief", &[("linear_steps", "11"), ("binary_steps", "5")]),
             ],
         },
+        "depth" => {
+            let crossing = |label: &str, on: &'static str| Panel {
+                overlay: Some(Overlay { technique: "texture", material: "tiles", tilt: 30.0 }),
+                ..panel(label, "relief", &[("depth_correction", on), ("depth_scale", "0.12")])
+            };
+            Figure {
+                title: "Depth correction (Sec. 6.1.2): relief meets real geometry",
+                caption: vec![
+                    "A real polygon (tiles, tilted 30 degrees about x) crosses a relief plane (bricks,"
+                        .into(),
+                    "depth_scale 0.12). Left: the relief writes the polygon's depth - the tiles cut".into(),
+                    "through where the flat polygon is. Right: it writes its hit's depth - the tiles".into(),
+                    "vanish behind the bricks where they pass below the relief's surface.".into(),
+                ],
+                material: "bricks",
+                model: "plane",
+                camera: |_| Camera { pitch: 35.0, yaw: 25.0, distance: 3.0, ..Camera::default() },
+                panels: vec![
+                    crossing("depth_correction = false", "false"),
+                    crossing("depth_correction = true", "true"),
+                ],
+            }
+        }
         _ => return None,
     })
 }
 
-/// Draws figure `number` with panels of `size`² pixels.
-pub fn draw(renderer: &mut Renderer, number: u32, size: u32) -> Result<RgbaImage> {
-    let Some(fig) = figure(number) else {
-        bail!("there is no figure {number}; figures are: {}", list());
+/// Draws figure `name` with panels of `size`² pixels.
+pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage> {
+    let Some(fig) = figure(name) else {
+        bail!("there is no figure `{name}`; figures are: {}", list());
     };
     let glsl = glsl_dir()?;
     let material = Material::resolve(fig.material)?;
@@ -118,23 +153,51 @@ pub fn draw(renderer: &mut Renderer, number: u32, size: u32) -> Result<RgbaImage
                 effect.parse_assignment(&format!("{name}={value}")).map_err(anyhow::Error::msg)?;
             values.insert(name, value);
         }
-        let shot = Shot { effect: &effect, material: &material, model: &model, scene, values, size };
-        panels.push((p.label.clone(), offscreen::render(renderer, &shot)?));
+        let picture = match &p.overlay {
+            None => {
+                let shot = Shot { effect: &effect, material: &material, model: &model, scene, values, size };
+                offscreen::render(renderer, &shot)?
+            }
+            Some(o) => {
+                let other = manifest::find(&glsl, o.technique)?;
+                let other_material = Material::resolve(o.material)?;
+                let none = Values::new();
+                let layers = [
+                    Layer {
+                        effect: &effect,
+                        material: &material,
+                        mesh: &model,
+                        values: &values,
+                        world: Mat4::IDENTITY,
+                    },
+                    Layer {
+                        effect: &other,
+                        material: &other_material,
+                        mesh: &model,
+                        values: &none,
+                        world: Mat4::from_rotation_x(o.tilt.to_radians()),
+                    },
+                ];
+                renderer.render_layers(&layers, &scene, (size, size))?
+            }
+        };
+        panels.push((p.label.clone(), picture));
     }
     Ok(figure_panel(fig.title, &panels, &fig.caption))
 }
 
-/// "11, 24, 52".
+/// "11, 24, 52, depth".
 pub fn list() -> String {
-    FIGURES.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")
+    FIGURES.join(", ")
 }
 
-/// Writes figure `which` (a number or `all`) as `out/figure_<n>.png`; returns the paths.
+/// Writes figure `which` (one of [`FIGURES`] or `all`) as `out/figure_<name>.png`; returns
+/// the paths.
 pub fn write(which: &str, out: &Path, size: u32) -> Result<Vec<PathBuf>> {
-    let numbers: Vec<u32> = match which {
+    let numbers: Vec<&str> = match which {
         "all" => FIGURES.to_vec(),
-        n => match n.parse::<u32>().ok().filter(|n| FIGURES.contains(n)) {
-            Some(n) => vec![n],
+        n => match FIGURES.iter().find(|f| **f == n) {
+            Some(n) => vec![*n],
             None => bail!("there is no figure `{which}`; figures are: {}, or all", list()),
         },
     };
@@ -146,7 +209,7 @@ pub fn write(which: &str, out: &Path, size: u32) -> Result<Vec<PathBuf>> {
     let mut renderer = Renderer::new(context.gl.clone());
     let mut written = Vec::new();
     for (n, output) in numbers.iter().zip(outputs) {
-        output.write_png(&draw(&mut renderer, *n, size)?)?;
+        output.write_png(&draw(&mut renderer, n, size)?)?;
         written.push(output.path().to_owned());
     }
     Ok(written)

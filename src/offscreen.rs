@@ -41,7 +41,8 @@ pub fn render(renderer: &mut Renderer, shot: &Shot) -> Result<RgbaImage> {
     let background = shot.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
     if golden::only_background(&image, background) {
         let why = if shot.scene.sees(shot.model, 1.0) {
-            "the model is in view, so the technique's shaders drew nothing (or only the background colour)"
+            "the model is in view, so the technique's shaders drew nothing (or only the background colour), \
+             or the camera is nearer to it than the near plane (0.05)"
                 .to_owned()
         } else {
             unseen(shot.model)
