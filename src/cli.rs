@@ -43,17 +43,19 @@ enum Command {
         #[arg(long, default_value_t = 256)]
         size: u32,
     },
-    /// Bake a material's normal map (eq. 4.1.1, packed by eq. 4.1.2, depth 1 - h in alpha).
+    /// Run a baker on a height field: `normal` is the thesis's relief texture (eq. 4.1.1,
+    /// packed by eq. 4.1.2, depth 1 - h in alpha).
     Bake {
-        /// Built-in material name or a folder with height.png.
-        #[arg(short, long)]
-        material: String,
-        /// Relief depth in texture units (the techniques' `depth_scale`).
-        #[arg(long, default_value_t = 0.06, value_parser = finite, allow_negative_numbers = true)]
-        depth_scale: f32,
-        /// Output PNG (RGBA: normal in RGB, depth in alpha).
-        #[arg(short, long, default_value = "normal.png")]
-        output: PathBuf,
+        /// The baker (`relieflab list` shows them with their parameters).
+        baker: String,
+        /// A height-map image, a built-in material's name, or a material folder.
+        input: String,
+        /// Set a parameter: --set depth_scale=0.1 (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// The PNG to write [default: <baker>.png].
+        #[arg(short = 'o', long = "out")]
+        out: Option<PathBuf>,
     },
     /// Draw one of the thesis's figures (11, 24, 52), relieflab's `depth`, or all of them as
     /// labelled PNG panels.
@@ -170,7 +172,7 @@ pub fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Some(Command::Bake { material, depth_scale, output }) => bake(&material, depth_scale, &output),
+        Some(Command::Bake { baker, input, set, out }) => bake(&baker, &input, &set, out),
     }
 }
 
@@ -246,11 +248,17 @@ fn list() -> Result<()> {
                     TextureSource::Color => "material color.png".to_owned(),
                     TextureSource::Height => "material height.png".to_owned(),
                     TextureSource::Depth => "material depth, 1 - height.png".to_owned(),
-                    TextureSource::NormalDepth { depth_scale: Param::Value(v) } => {
-                        format!("normal map baked from height.png (depth_scale {v}), depth in alpha")
-                    }
-                    TextureSource::NormalDepth { depth_scale: Param::Variable(v) } => {
-                        format!("normal map baked from height.png (depth_scale = `{v}`), depth in alpha")
+                    TextureSource::Baked { baker, params } => {
+                        let params: Vec<String> = params
+                            .iter()
+                            .map(|(k, p)| match p {
+                                Param::Value(v) => format!("{k} {v}"),
+                                Param::Variable(v) => format!("{k} = `{v}`"),
+                            })
+                            .collect();
+                        let summary =
+                            assets::bakers::find(baker).map(|b| b.summary()).unwrap_or("unknown baker");
+                        format!("baked by `{baker}` from height.png ({}): {summary}", params.join(", "))
                     }
                     TextureSource::File(path) => path.display().to_string(),
                     TextureSource::Floats { width, height, .. } => {
@@ -265,6 +273,19 @@ fn list() -> Result<()> {
     for broken in &catalog.broken {
         println!("{:<10} BROKEN: {}", broken.id, broken.error);
         println!();
+    }
+    println!("bakers:");
+    for b in assets::bakers::BAKERS {
+        let params: Vec<String> = b
+            .params()
+            .iter()
+            .map(|p| format!("{} = {} in [{}, {}]: {}", p.name, p.default, p.min, p.max, p.doc))
+            .collect();
+        println!("    {:<22} {}", b.name(), b.summary());
+        println!("    {:<22} {}", "", b.encoding());
+        for p in params {
+            println!("    {:<22} {p}", "");
+        }
     }
     println!("materials: {}", material::builtin_names().join(", "));
     println!("models:    {}", shapes::BUILTIN.join(", "));
@@ -419,18 +440,38 @@ fn show(args: ShowArgs) -> Result<()> {
     })
 }
 
-fn bake(material: &str, depth_scale: f32, output: &std::path::Path) -> Result<()> {
-    if !(0.0..=10.0).contains(&depth_scale) {
-        bail!("--depth-scale must be in [0, 10], got {depth_scale}");
+fn bake(name: &str, input: &str, set: &[String], out: Option<PathBuf>) -> Result<()> {
+    let Some(baker) = assets::bakers::find(name) else {
+        bail!("unknown baker `{name}`; bakers are: {}", assets::bakers::names().join(", "));
+    };
+    let mut given = Vec::new();
+    for assignment in set {
+        let (key, text) =
+            assignment.split_once('=').ok_or_else(|| anyhow!("--set {assignment}: not name=value"))?;
+        let v = value::parse_number(text).map_err(|e| anyhow!("--set {assignment}: {e}"))?;
+        given.push((key.trim().to_owned(), v));
     }
-    let output_file = Output::check(output, &[Format::Png])?;
-    let material = Material::resolve(material).map_err(|e| anyhow!("--material: {e}"))?;
-    for w in &material.warnings {
-        warn(w);
-    }
-    let map = assets::bake::normal_depth_map(&material.height, depth_scale);
-    output_file.write_png(&map)?;
-    println!("wrote {} (normal map of {}, depth_scale {depth_scale})", output.display(), material.name);
+    let params = assets::bakers::resolve_params(baker, &given).map_err(|e| anyhow!("--set: {e}"))?;
+    let out = out.unwrap_or_else(|| PathBuf::from(format!("{name}.png")));
+    let output = Output::check(&out, &[Format::Png])?;
+    // A height-map image, a material folder, or a built-in material: paths first.
+    let (height, what) = match crate::files::lookup(input, std::path::Path::new("")) {
+        Ok(crate::files::Named::Path(path)) if path.is_file() => {
+            (assets::image_io::load_height(&path)?, path.display().to_string())
+        }
+        _ => {
+            let material =
+                Material::resolve(input).map_err(|e| anyhow!("{e} (or give a height-map image)"))?;
+            for w in &material.warnings {
+                warn(w);
+            }
+            (material.height, format!("material {}", material.name))
+        }
+    };
+    output.write_png(&baker.bake(&height, &params).into_rgba8())?;
+    let shown: Vec<String> =
+        baker.params().iter().zip(&params).map(|(p, v)| format!("{} {v}", p.name)).collect();
+    println!("wrote {} ({name} map of {what}; {}; {})", out.display(), shown.join(", "), baker.encoding());
     Ok(())
 }
 

@@ -195,7 +195,7 @@ fn output_paths_are_checked_before_rendering_and_nothing_is_destroyed() {
         case(
             "bake -o .jpg",
             Exit::Fails,
-            &["bake", "-m", "tiles", "-o", "normal.jpg"],
+            &["bake", "normal", "tiles", "-o", "normal.jpg"],
             &["normal.jpg", "`.jpg`"],
         ),
         case(
@@ -270,14 +270,14 @@ fn numbers_are_finite_and_in_range_everywhere() {
         case(
             "bake --depth-scale nan",
             Exit::Fails,
-            &["bake", "-m", "tiles", "--depth-scale", "nan", "-o", "n.png"],
-            &["--depth-scale", "not a finite number"],
+            &["bake", "normal", "tiles", "--set", "depth_scale=nan", "-o", "n.png"],
+            &["depth_scale=nan", "not a finite number"],
         ),
         case(
             "bake --depth-scale -1",
             Exit::Fails,
-            &["bake", "-m", "tiles", "--depth-scale", "-1", "-o", "n.png"],
-            &["--depth-scale must be in [0, 10]"],
+            &["bake", "normal", "tiles", "--set", "depth_scale=-1", "-o", "n.png"],
+            &["depth_scale must be in [0, 10]", "-1"],
         ),
     ];
     w.run(cases);
@@ -355,7 +355,7 @@ fn materials_and_images_say_which_file_and_what_is_wrong() {
         case(
             "bake a missing material",
             Exit::Fails,
-            &["bake", "-m", "nosuch/dir", "-o", "n.png"],
+            &["bake", "normal", "nosuch/dir", "-o", "n.png"],
             &["nosuch/dir", "no such file or folder"],
         ),
         {

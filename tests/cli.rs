@@ -142,14 +142,31 @@ fn bake_writes_the_normal_map_the_renderer_uses() {
     let dir = common::scratch("cli-bake");
     let out = dir.join("normal.png");
     let (ok, _, err) =
-        relieflab(&["bake", "-m", "tiles", "--depth-scale", "0.1", "-o", out.to_str().unwrap()]);
+        relieflab(&["bake", "normal", "tiles", "--set", "depth_scale=0.1", "-o", out.to_str().unwrap()]);
     assert!(ok, "{err}");
     let written = image::open(&out).unwrap().to_rgba8();
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
-    assert!(written == relieflab::assets::bake::normal_depth_map(&material.height, 0.1));
+    assert!(written == relieflab::assets::bakers::normal::normal_depth_map(&material.height, 0.1));
     // The middle of a glazed tile is flat and high: normal (0, 0, 1), depth near 0.
     let p = written.get_pixel(64, 64);
     assert!(p[0].abs_diff(128) <= 3 && p[1].abs_diff(128) <= 3 && p[2] >= 253 && p[3] < 40, "{p:?}");
+    // A height-map image works as input too, and gives the same map.
+    let image_out = dir.join("from_image.png");
+    let height = relieflab::assets::root().join("media/materials/tiles/height.png");
+    let (ok, _, err) = relieflab(&[
+        "bake",
+        "normal",
+        height.to_str().unwrap(),
+        "--set",
+        "depth_scale=0.1",
+        "-o",
+        image_out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(image::open(&image_out).unwrap().to_rgba8() == written);
+    // `list` shows the bakers with their parameters.
+    let (_, stdout, _) = relieflab(&["list"]);
+    assert!(stdout.contains("bakers:") && stdout.contains("depth_scale = 0.06 in [0, 10]"), "{stdout}");
 }
 
 /// GL's bilinear sample of the depth (alpha) of `map` at (u, v): texel centres at
@@ -194,7 +211,7 @@ fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
     let img = image::open(&out).unwrap().to_rgba32f();
     assert_eq!(img.dimensions(), (96, 96));
     let material = relieflab::assets::Material::resolve("bricks").unwrap();
-    let map = relieflab::assets::bake::normal_depth_map(&material.height, 0.06);
+    let map = relieflab::assets::bakers::normal::normal_depth_map(&material.height, 0.06);
     let mut gaps = Vec::new();
     let mut background = 0;
     for p in img.pixels() {

@@ -112,9 +112,27 @@ fn default_outside_its_range() {
 
 #[test]
 fn textures_need_a_known_map() {
+    // A map that is neither a material's nor a baker's: refused when the effect is
+    // prepared (and so by `relieflab list`), naming the manifest and the bakers.
+    let frag = "#version 110\nuniform vec4 tint;\nuniform sampler2D color_map;\nvoid main()\n{\n    gl_FragColor = tint * texture2D(color_map, vec2(0.5));\n}\n";
     let toml = format!("{GOOD}\n[textures.color_map]\nmap = \"albedo\"\n");
-    let text = load_error("map", &toml);
-    assert!(text.contains("textures.color_map: unknown map `albedo`"), "{text}");
+    let dir = technique("map", &toml, VERT, frag);
+    let text = prepare(&dir).unwrap_err().to_string();
+    assert!(
+        text.contains("technique.toml") && text.contains("unknown map `albedo`") && text.contains("normal"),
+        "{text}"
+    );
+    // A parameter the baker does not have, or out of its range.
+    let toml = format!("{GOOD}\n[textures.color_map]\nmap = \"normal\"\nsharpness = 2\n");
+    let text = prepare(&technique("baker-param", &toml, VERT, frag)).unwrap_err().to_string();
+    assert!(text.contains("map = \"normal\": baker `normal` has no parameter `sharpness`"), "{text}");
+    let toml = format!("{GOOD}\n[textures.color_map]\nmap = \"normal\"\ndepth_scale = 50\n");
+    let text = prepare(&technique("baker-range", &toml, VERT, frag)).unwrap_err().to_string();
+    assert!(text.contains("depth_scale must be in [0, 10], got 50"), "{text}");
+    // Parameters belong to baked maps only.
+    let toml = format!("{GOOD}\n[textures.color_map]\nmap = \"color\"\ndepth_scale = 0.1\n");
+    let text = load_error("color-param", &toml);
+    assert!(text.contains("textures.color_map: unknown key `depth_scale`"), "{text}");
     let toml = format!("{GOOD}\n[textures.normal_map]\nmap = \"normal\"\ndepth_scale = \"nope\"\n");
     let text = load_error("bake-param", &toml);
     assert!(text.contains("depth_scale = \"nope\" names no float variable"), "{text}");

@@ -4,7 +4,7 @@
 mod common;
 
 use glam::{DVec2, Vec3};
-use relieflab::assets::{self, bake, Material};
+use relieflab::assets::{self, bakers::normal as bake, Material};
 use relieflab::bench::truth::{self, DepthField};
 use relieflab::gl::texture::TexelData;
 use relieflab::gl::{

@@ -1,7 +1,7 @@
 //! Meshes, images and materials, the bakers that derive maps from a height map, and the
 //! procedural media the project ships. Knows nothing about OpenGL.
 
-pub mod bake;
+pub mod bakers;
 pub mod image_io;
 pub mod material;
 pub mod mesh;

@@ -51,7 +51,7 @@ use anyhow::{Context, Result};
 use glow::HasContext;
 use image::RgbaImage;
 
-use crate::assets::{self, bake, Material, Mesh};
+use crate::assets::{self, bakers::normal as bake, Material, Mesh};
 use crate::effect::{manifest, Effect, Semantic, TextureBinding, TextureSource, Variable, VariableKind};
 use crate::files::{Format, Output};
 use crate::gl::{ColorFormat, Filter, Framebuffer, SamplerState, ShaderSource, Wrap};

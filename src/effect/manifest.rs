@@ -105,7 +105,6 @@ struct VariableSpec {
 struct TextureSpec {
     map: Option<String>,
     file: Option<String>,
-    depth_scale: Option<toml::Value>,
     #[serde(default)]
     filter: Filter,
     #[serde(default)]
@@ -262,39 +261,38 @@ fn texture(
     variables: &[Variable],
     dir: &Path,
 ) -> Result<TextureBinding, String> {
-    let spec: TextureSpec = spec.clone().try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
-    let depth_scale = match &spec.depth_scale {
-        None => None,
-        Some(v @ (toml::Value::Float(_) | toml::Value::Integer(_))) => {
-            Some(Param::Value(toml_number(v).map_err(|e| format!("depth_scale: {e}"))?))
-        }
-        Some(toml::Value::String(var)) => {
-            let ok = variables.iter().any(|v| {
-                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Float)
-            });
-            if !ok {
-                return Err(format!("depth_scale = \"{var}\" names no float variable of this technique"));
-            }
-            Some(Param::Variable(var.clone()))
-        }
-        Some(v) => return Err(format!("depth_scale: expected a number or a variable name, found {v}")),
-    };
+    // The sampling keys and the source; every other key is a parameter of a baker.
+    const KEYS: [&str; 5] = ["map", "file", "filter", "wrap", "anisotropy"];
+    let table = spec.as_table().ok_or("expected a table")?;
+    let (known, params): (toml::Table, toml::Table) =
+        table.iter().map(|(k, v)| (k.clone(), v.clone())).partition(|(k, _)| KEYS.contains(&k.as_str()));
+    let spec: TextureSpec =
+        toml::Value::Table(known).try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
     let source = match (spec.map.as_deref(), &spec.file) {
         (Some(_), Some(_)) => return Err("give either `map` or `file`, not both".into()),
         (None, Some(file)) => TextureSource::File(dir.join(file)),
         (Some("color"), None) => TextureSource::Color,
         (Some("height"), None) => TextureSource::Height,
         (Some("depth"), None) => TextureSource::Depth,
-        (Some("normal"), None) => {
-            TextureSource::NormalDepth { depth_scale: depth_scale.clone().unwrap_or(Param::Value(0.06)) }
+        // Any other map is a baker's (checked against the bakers when the effect is
+        // prepared, where `relieflab list` reports it).
+        (Some(baker), None) => {
+            let params = params
+                .iter()
+                .map(|(key, v)| bake_param(key, v, variables).map(|p| (key.clone(), p)))
+                .collect::<Result<Vec<_>, String>>()?;
+            TextureSource::Baked { baker: baker.to_owned(), params }
         }
-        (Some(other), None) => {
-            return Err(format!("unknown map `{other}`; maps are: color, height, depth, normal"))
+        (None, None) => {
+            return Err("needs `map` (color, height, depth, or a baker: normal, …) or `file`".into())
         }
-        (None, None) => return Err("needs `map` (color, height, depth, normal) or `file`".into()),
     };
-    if depth_scale.is_some() && !matches!(source, TextureSource::NormalDepth { .. }) {
-        return Err("depth_scale applies to map = \"normal\" only".into());
+    if let (false, Some(key)) = (matches!(source, TextureSource::Baked { .. }), params.keys().next()) {
+        return Err(format!(
+            "unknown key `{key}`: a {} takes map/file, filter, wrap and anisotropy; parameters such as \
+             depth_scale belong to baked maps (map = \"normal\")",
+            if spec.file.is_some() { "file" } else { "material map" }
+        ));
     }
     if !(spec.anisotropy.is_finite() && (1.0..=16.0).contains(&spec.anisotropy)) {
         return Err(format!("anisotropy: {} is not a number in [1, 16]", spec.anisotropy));
@@ -305,6 +303,26 @@ fn texture(
         source,
         sampler: SamplerState { filter: spec.filter, wrap: spec.wrap, anisotropy: spec.anisotropy },
     })
+}
+
+/// A bake parameter: a finite number, or the name of a float variable whose current value
+/// it takes.
+fn bake_param(key: &str, v: &toml::Value, variables: &[Variable]) -> Result<Param, String> {
+    match v {
+        toml::Value::Float(_) | toml::Value::Integer(_) => {
+            Ok(Param::Value(toml_number(v).map_err(|e| format!("{key}: {e}"))?))
+        }
+        toml::Value::String(var) => {
+            let ok = variables.iter().any(|v| {
+                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Float)
+            });
+            if !ok {
+                return Err(format!("{key} = \"{var}\" names no float variable of this technique"));
+            }
+            Ok(Param::Variable(var.clone()))
+        }
+        v => Err(format!("{key}: expected a number or a variable name, found {v}")),
+    }
 }
 
 /// What `glsl/` holds: the techniques that load, in thesis order (by section number), and

@@ -142,9 +142,10 @@ pub enum TextureSource {
     /// The material's depth map, `1 − h` in every channel (what POM and LearnOpenGL-style
     /// shaders sample).
     Depth,
-    /// Baked from the material's height map: the normal map of eq. 4.1.1 packed by eq.
-    /// 4.1.2, depth `1 − h` in alpha (§5.1).
-    NormalDepth { depth_scale: Param },
+    /// Baked from the material's height map by the baker of that name (`normal`: the
+    /// normal map of eq. 4.1.1 packed by eq. 4.1.2, depth `1 − h` in alpha, §5.1), with
+    /// the parameters the manifest gives (the others take the baker's defaults).
+    Baked { baker: String, params: Vec<(String, Param)> },
     /// An image file, relative to the effect's folder.
     File(PathBuf),
     /// RGBA32F texels made by the program (top row first), such as the bench's reference

@@ -16,7 +16,7 @@ use image::RgbaImage;
 
 pub use camera::{Camera, View, DEFAULT_LIGHT};
 
-use crate::assets::{bake, image_io, AssetError, Material, Mesh};
+use crate::assets::{bakers, image_io, AssetError, Material, Mesh};
 use crate::effect::{Cull, Effect, EffectError, Param, Semantic, TextureSource, Value, VariableKind};
 use crate::gl::texture::TexelData;
 use crate::gl::{ColorFormat, Framebuffer, Gl, GlError, GpuMesh, Program, Texture};
@@ -149,7 +149,8 @@ enum TextureKey {
     Color(PathBuf),
     Height(PathBuf),
     Depth(PathBuf),
-    NormalDepth(PathBuf, u32),
+    /// Material folder, baker name, parameter values (bits).
+    Baked(PathBuf, &'static str, Vec<u32>),
     File(PathBuf),
 }
 
@@ -195,6 +196,11 @@ impl Renderer {
                 &program.attributes,
                 &crate::assets::mesh::STREAMS,
             )?;
+            for binding in &pass.textures {
+                if let TextureSource::Baked { baker, params } = &binding.source {
+                    baker_values(effect, &Values::new(), baker, params)?;
+                }
+            }
         }
         Ok(())
     }
@@ -253,8 +259,9 @@ impl Renderer {
             TextureSource::Color => TextureKey::Color(dir),
             TextureSource::Height => TextureKey::Height(dir),
             TextureSource::Depth => TextureKey::Depth(dir),
-            TextureSource::NormalDepth { depth_scale } => {
-                TextureKey::NormalDepth(dir, param(effect, values, depth_scale).to_bits())
+            TextureSource::Baked { baker, params } => {
+                let (baker, values) = baker_values(effect, values, baker, params)?;
+                TextureKey::Baked(dir, baker.name(), values.iter().map(|v| v.to_bits()).collect())
             }
             TextureSource::File(path) => TextureKey::File(path.clone()),
             TextureSource::Floats { .. } => unreachable!("uploaded above"),
@@ -266,7 +273,7 @@ impl Renderer {
         // Where the texels come from, for messages.
         let origin = match &key {
             TextureKey::Color(dir) => dir.join("color.png"),
-            TextureKey::Height(dir) | TextureKey::Depth(dir) | TextureKey::NormalDepth(dir, _) => {
+            TextureKey::Height(dir) | TextureKey::Depth(dir) | TextureKey::Baked(dir, ..) => {
                 dir.join("height.png")
             }
             TextureKey::File(path) => path.clone(),
@@ -283,8 +290,10 @@ impl Renderer {
                     image::Rgba([v, v, v, v])
                 })
             }
-            TextureKey::NormalDepth(_, bits) => {
-                bake::normal_depth_map(&material.height, f32::from_bits(*bits))
+            TextureKey::Baked(_, name, bits) => {
+                let values: Vec<f32> = bits.iter().map(|b| f32::from_bits(*b)).collect();
+                let baker = bakers::find(name).expect("found when the key was made");
+                baker.bake(&material.height, &values).into_rgba8()
             }
             TextureKey::File(path) => image_io::load_rgba(path)?,
         };
@@ -461,6 +470,24 @@ fn build(gl: &Gl, pass: &crate::effect::Pass, mode: OutputMode) -> Result<Progra
     let mut defines = pass.defines.clone();
     defines.push((OutputMode::DEFINE.to_owned(), mode.value().to_string()));
     Ok(Program::build(gl, &pass.vertex, &pass.fragment, &defines).map_err(EffectError::from)?)
+}
+
+/// The baker a texture source names and its parameter values (the manifest's, variables'
+/// current values, the baker's defaults), or an error naming the manifest.
+fn baker_values(
+    effect: &Effect,
+    values: &Values,
+    name: &str,
+    params: &[(String, Param)],
+) -> Result<(&'static dyn bakers::Baker, Vec<f32>), EffectError> {
+    let fail = |m: String| EffectError::manifest(&effect.source, m);
+    let baker = bakers::find(name).ok_or_else(|| {
+        fail(format!("unknown map `{name}`; maps are: color, height, depth, {}", bakers::names().join(", ")))
+    })?;
+    let given: Vec<(String, f32)> =
+        params.iter().map(|(k, p)| (k.clone(), param(effect, values, p))).collect();
+    let values = bakers::resolve_params(baker, &given).map_err(|e| fail(format!("map = \"{name}\": {e}")))?;
+    Ok((baker, values))
 }
 
 fn param(effect: &Effect, values: &Values, p: &Param) -> f32 {

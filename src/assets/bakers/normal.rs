@@ -1,4 +1,4 @@
-//! Maps derived from a height map (thesis §4.1, §5.1).
+//! The `normal` baker: the thesis's relief texture (§4.1, §5.1).
 //!
 //! **Normal map, eq. 4.1.1**: the normal at texel (i, j) is the cross product of the two
 //! forward differences `h(i,j)→h(i+1,j)` and `h(i,j)→h(i,j+1)`. With the surface point
@@ -17,7 +17,38 @@
 use glam::Vec3;
 use image::RgbaImage;
 
-use super::HeightMap;
+use super::{Baked, Baker, ParamSpec, TexelFormat};
+use crate::assets::HeightMap;
+
+/// `map = "normal"`: RGB = the normal of eq. 4.1.1 packed by eq. 4.1.2, A = depth `1 − h`.
+pub struct Normal;
+
+impl Baker for Normal {
+    fn name(&self) -> &'static str {
+        "normal"
+    }
+    fn summary(&self) -> &'static str {
+        "the relief texture: normal map from the height field (eq. 4.1.1-4.1.2), depth in alpha (Sec. 5.1)"
+    }
+    fn encoding(&self) -> &'static str {
+        "RGBA8: RGB = (n + 1) / 2 per component (eq. 4.1.2), A = depth 1 - h"
+    }
+    fn params(&self) -> &'static [ParamSpec] {
+        &[ParamSpec {
+            name: "depth_scale",
+            default: 0.06,
+            min: 0.0,
+            max: 10.0,
+            doc: "relief depth in texture units, the techniques' depth_scale (eq. 4.1.1)",
+        }]
+    }
+    fn format(&self) -> TexelFormat {
+        TexelFormat::Rgba8
+    }
+    fn bake(&self, height: &HeightMap, params: &[f32]) -> Baked {
+        Baked::Rgba8(normal_depth_map(height, params[0]))
+    }
+}
 
 /// Eq. 4.1.1 at column `i`, image row `row`.
 pub fn normal_at(height: &HeightMap, i: u32, row: u32, depth_scale: f32) -> Vec3 {
@@ -33,7 +64,7 @@ pub fn normal_at(height: &HeightMap, i: u32, row: u32, depth_scale: f32) -> Vec3
 /// Eq. 4.1.2: a unit vector in [−1, 1]³ to bytes in [0, 255].
 ///
 /// ```
-/// use relieflab::assets::bake::pack;
+/// use relieflab::assets::bakers::normal::pack;
 /// // The flat normal (0, 0, 1) is the familiar normal-map blue.
 /// assert_eq!(pack(glam::Vec3::Z), [128, 128, 255]);
 /// assert_eq!(pack(glam::Vec3::NEG_X), [0, 128, 128]);

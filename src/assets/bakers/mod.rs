@@ -1,0 +1,94 @@
+//! The bakers: maps derived from a material's height field, one unit each. A baker has a
+//! name (what a manifest's `map = "…"` and `relieflab bake <name>` say), parameters with
+//! defaults and ranges, an output texel format and a stated encoding; the renderer caches
+//! what it bakes by input and parameters. Adding a baker is adding a file here and a line
+//! to [`BAKERS`].
+
+pub mod normal;
+
+use image::RgbaImage;
+
+use super::HeightMap;
+
+/// A baker's parameter: its name (as a manifest key and `--set name=value`), default,
+/// range and meaning.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamSpec {
+    pub name: &'static str,
+    pub default: f32,
+    pub min: f32,
+    pub max: f32,
+    pub doc: &'static str,
+}
+
+/// The texels a baker produces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TexelFormat {
+    Rgba8,
+}
+
+/// A baked map.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Baked {
+    Rgba8(RgbaImage),
+}
+
+impl Baked {
+    /// As an 8-bit RGBA image (what PNG output and the GL upload take today).
+    pub fn into_rgba8(self) -> RgbaImage {
+        match self {
+            Baked::Rgba8(img) => img,
+        }
+    }
+}
+
+/// One baker.
+pub trait Baker: Sync {
+    fn name(&self) -> &'static str;
+    /// One line: what the map is, with the thesis section.
+    fn summary(&self) -> &'static str;
+    /// What each channel holds.
+    fn encoding(&self) -> &'static str;
+    fn params(&self) -> &'static [ParamSpec];
+    fn format(&self) -> TexelFormat;
+    /// Bakes `height` with `params` (one value per [`Baker::params`], in order, checked).
+    fn bake(&self, height: &HeightMap, params: &[f32]) -> Baked;
+}
+
+/// Every baker relieflab has.
+pub static BAKERS: &[&dyn Baker] = &[&normal::Normal];
+
+pub fn find(name: &str) -> Option<&'static dyn Baker> {
+    BAKERS.iter().copied().find(|b| b.name() == name)
+}
+
+pub fn names() -> Vec<&'static str> {
+    BAKERS.iter().map(|b| b.name()).collect()
+}
+
+/// Values for `baker`'s parameters from `given` (name → value; the rest take their
+/// defaults), each finite and in range, or an error naming the parameter.
+pub fn resolve_params(baker: &dyn Baker, given: &[(String, f32)]) -> Result<Vec<f32>, String> {
+    for (name, _) in given {
+        if !baker.params().iter().any(|p| p.name == name) {
+            let known: Vec<&str> = baker.params().iter().map(|p| p.name).collect();
+            return Err(format!(
+                "baker `{}` has no parameter `{name}`; its parameters are: {}",
+                baker.name(),
+                if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+            ));
+        }
+    }
+    baker
+        .params()
+        .iter()
+        .map(|p| {
+            let v = given.iter().rev().find(|(n, _)| n == p.name).map_or(p.default, |(_, v)| *v);
+            if v.is_finite() && (p.min..=p.max).contains(&v) {
+                Ok(v)
+            } else {
+                Err(format!("{} must be in [{}, {}], got {v}", p.name, p.min, p.max))
+            }
+        })
+        .collect()
+}
