@@ -471,7 +471,8 @@ fn bake(name: &str, input: &str, set: &[String], out: Option<PathBuf>) -> Result
     output.write_png(&baker.bake(&height, &params).into_rgba8())?;
     let shown: Vec<String> =
         baker.params().iter().zip(&params).map(|(p, v)| format!("{} {v}", p.name)).collect();
-    println!("wrote {} ({name} map of {what}; {}; {})", out.display(), shown.join(", "), baker.encoding());
+    let shown = if shown.is_empty() { String::new() } else { format!("; {}", shown.join(", ")) };
+    println!("wrote {} ({name} map of {what}{shown}; {})", out.display(), baker.encoding());
     Ok(())
 }
 

@@ -4,6 +4,7 @@
 //! what it bakes by input and parameters. Adding a baker is adding a file here and a line
 //! to [`BAKERS`].
 
+pub mod cone;
 pub mod normal;
 
 use image::RgbaImage;
@@ -56,7 +57,7 @@ pub trait Baker: Sync {
 }
 
 /// Every baker relieflab has.
-pub static BAKERS: &[&dyn Baker] = &[&normal::Normal];
+pub static BAKERS: &[&dyn Baker] = &[&normal::Normal, &cone::Cone];
 
 pub fn find(name: &str) -> Option<&'static dyn Baker> {
     BAKERS.iter().copied().find(|b| b.name() == name)
