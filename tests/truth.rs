@@ -140,3 +140,45 @@ fn the_cpu_rays_are_the_shaders_rays() {
     let far = relieflab::bench::rays_on_plane(&Camera { distance: 20.0, ..camera }, 64, 0.06);
     assert!(far[0].is_none() && far[32 * 64 + 32].is_some());
 }
+
+#[test]
+fn the_test_pattern_hemispheres_are_hit_where_the_analytic_ones_are() {
+    // `testpattern`: hemispheres of known shape (`testpattern_height`). The ground truth of
+    // its baked 512² map must land where the analytic surface is, to within what 8 bits and
+    // 512 texels allow.
+    let material = Material::resolve("testpattern").unwrap();
+    let field = DepthField::from_relief_map(&bake::normal_depth_map(&material.height, 0.06));
+    let exact =
+        |uv: DVec2| 1.0 - relieflab::assets::procedural::testpattern_height(uv.x as f32, uv.y as f32) as f64;
+    // Straight down onto the top of the hemisphere of cell (1, 2): depth 0.
+    let top = DVec2::new(1.5 / 4.0, 2.5 / 4.0);
+    assert!(field.first_hit(top, DVec2::ZERO).depth < 2.0 / 255.0);
+    // Oblique rays onto its cap, against the analytic surface (scan, then bisection).
+    for (a, r) in [
+        (DVec2::new(0.33, 0.625), DVec2::new(0.05, 0.0)),
+        (DVec2::new(0.375, 0.58), DVec2::new(0.0, 0.04)),
+        (DVec2::new(0.40, 0.66), DVec2::new(-0.03, -0.03)),
+    ] {
+        let g = |d: f64| d - exact(a + r * d);
+        let mut hi = 1.0;
+        for k in 1..=20_000 {
+            let d = k as f64 / 20_000.0;
+            if g(d) >= 0.0 {
+                hi = d;
+                break;
+            }
+        }
+        let mut lo = hi - 1.0 / 20_000.0;
+        for _ in 0..50 {
+            let m = 0.5 * (lo + hi);
+            if g(m) >= 0.0 {
+                hi = m
+            } else {
+                lo = m
+            }
+        }
+        let hit = field.first_hit(a, r);
+        assert!(hi < 0.5, "ray {a} {r} should meet the cap, not the ground: {hi}");
+        assert!((hit.depth - hi).abs() < 0.01, "ray {a} {r}: truth {} vs analytic {hi}", hit.depth);
+    }
+}
