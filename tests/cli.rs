@@ -169,23 +169,6 @@ fn bake_writes_the_normal_map_the_renderer_uses() {
     assert!(stdout.contains("bakers:") && stdout.contains("depth_scale = 0.06 in [0, 10]"), "{stdout}");
 }
 
-/// GL's bilinear sample of the depth (alpha) of `map` at (u, v): texel centres at
-/// (i + 1/2) / N, v = 0 at the image's bottom row, repeat wrap.
-fn bilinear_depth(map: &image::RgbaImage, u: f32, v: f32) -> f32 {
-    let (w, h) = (map.width() as i64, map.height() as i64);
-    let (x, y) = (u * w as f32 - 0.5, v * h as f32 - 0.5);
-    let (x0, y0) = (x.floor(), y.floor());
-    let (fx, fy) = (x - x0, y - y0);
-    let at = |i: i64, j: i64| {
-        let (i, j) = (i.rem_euclid(w), j.rem_euclid(h));
-        map.get_pixel(i as u32, (h - 1 - j) as u32)[3] as f32 / 255.0
-    };
-    let (i, j) = (x0 as i64, y0 as i64);
-    let top = at(i, j + 1) * (1.0 - fx) + at(i + 1, j + 1) * fx;
-    let bottom = at(i, j) * (1.0 - fx) + at(i + 1, j) * fx;
-    bottom * (1.0 - fy) + top * fy
-}
-
 #[test]
 fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
     let dir = common::scratch("cli-hit");
@@ -211,7 +194,8 @@ fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
     let img = image::open(&out).unwrap().to_rgba32f();
     assert_eq!(img.dimensions(), (96, 96));
     let material = relieflab::assets::Material::resolve("bricks").unwrap();
-    let map = relieflab::assets::bakers::normal::normal_depth_map(&material.height, 0.06);
+    // The depth field as the GPU samples it (bilinear, texel centres, v up, repeat).
+    let field = relieflab::assets::DepthField::from_height(&material.height);
     let mut gaps = Vec::new();
     let mut background = 0;
     for p in img.pixels() {
@@ -221,10 +205,11 @@ fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
             continue;
         }
         assert!((0.0..=1.0).contains(&p[2]) && p[3] >= 1.0, "{p:?}");
-        gaps.push((p[2] - bilinear_depth(&map, p[0], p[1])).abs());
+        let surface = field.sample(glam::DVec2::new(p[0] as f64, p[1] as f64));
+        gaps.push((p[2] as f64 - surface).abs());
     }
     assert!(background > 100 && gaps.len() > 3000, "{background} background, {} hits", gaps.len());
-    gaps.sort_by(f32::total_cmp);
+    gaps.sort_by(f64::total_cmp);
     let (median, p90) = (gaps[gaps.len() / 2], gaps[gaps.len() * 9 / 10]);
     eprintln!("|hit depth - height field depth|: median {median:.5}, p90 {p90:.5}");
     assert!(median < 0.005 && p90 < 0.03, "median {median}, p90 {p90}");

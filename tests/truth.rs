@@ -25,6 +25,8 @@ fn the_cpu_sampler_is_the_gpus() {
     let material = Material::resolve("bricks").unwrap();
     let map = bake::normal_depth_map(&material.height, 0.06);
     let field = DepthField::from_relief_map(&map);
+    // The field straight from the height map is the one in the uploaded texture's alpha.
+    assert_eq!(DepthField::from_height(&material.height).data, field.data);
     let sampler = SamplerState { filter: Filter::Linear, wrap: Wrap::Repeat, anisotropy: 1.0 };
     let texture =
         Texture::new(gl, map.width(), map.height(), TexelData::Rgba8(map.as_raw()), sampler).unwrap();
@@ -159,24 +161,7 @@ fn the_test_pattern_hemispheres_are_hit_where_the_analytic_ones_are() {
         (DVec2::new(0.375, 0.58), DVec2::new(0.0, 0.04)),
         (DVec2::new(0.40, 0.66), DVec2::new(-0.03, -0.03)),
     ] {
-        let g = |d: f64| d - exact(a + r * d);
-        let mut hi = 1.0;
-        for k in 1..=20_000 {
-            let d = k as f64 / 20_000.0;
-            if g(d) >= 0.0 {
-                hi = d;
-                break;
-            }
-        }
-        let mut lo = hi - 1.0 / 20_000.0;
-        for _ in 0..50 {
-            let m = 0.5 * (lo + hi);
-            if g(m) >= 0.0 {
-                hi = m
-            } else {
-                lo = m
-            }
-        }
+        let hi = truth::first_crossing(|d| d - exact(a + r * d), 20_000);
         let hit = field.first_hit(a, r);
         assert!(hi < 0.5, "ray {a} {r} should meet the cap, not the ground: {hi}");
         assert!((hit.depth - hi).abs() < 0.01, "ray {a} {r}: truth {} vs analytic {hi}", hit.depth);

@@ -2,6 +2,7 @@
 //! procedural media the project ships. Knows nothing about OpenGL.
 
 pub mod bakers;
+pub mod depth_field;
 pub mod image_io;
 pub mod material;
 pub mod mesh;
@@ -9,6 +10,7 @@ pub mod procedural;
 pub mod shapes;
 mod teapot;
 
+pub use depth_field::DepthField;
 pub use material::{HeightMap, Material};
 pub use mesh::Mesh;
 

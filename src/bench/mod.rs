@@ -51,7 +51,7 @@ use anyhow::{Context, Result};
 use glow::HasContext;
 use image::RgbaImage;
 
-use crate::assets::{self, bakers::normal as bake, Material, Mesh};
+use crate::assets::{self, Material, Mesh};
 use crate::effect::{manifest, Effect, Semantic, TextureBinding, TextureSource, Variable, VariableKind};
 use crate::files::{Format, Output};
 use crate::gl::{ColorFormat, Filter, Framebuffer, SamplerState, ShaderSource, Wrap};
@@ -257,7 +257,7 @@ fn reference(
     size: u32,
     depth_scale: f32,
 ) -> Result<Reference> {
-    let field = DepthField::from_relief_map(&bake::normal_depth_map(&material.height, depth_scale));
+    let field = DepthField::from_height(&material.height);
     let rays = rays_on_plane(&scene.camera, size, depth_scale);
     let light = (scene.world.inverse() * scene.light.extend(1.0)).truncate().as_dvec3();
     let mut hits = Vec::with_capacity(rays.len());

@@ -15,16 +15,8 @@
 //! of cells crossed, not a step count. Arithmetic is in f64.
 
 use glam::{DVec2, Vec2};
-use image::RgbaImage;
 
-/// The depth field a tracer sees, rows bottom-up (row 0 is v = 0).
-#[derive(Debug, Clone)]
-pub struct DepthField {
-    pub width: usize,
-    pub height: usize,
-    /// Depth in [0, 1] per texel, row-major, bottom row first.
-    pub data: Vec<f64>,
-}
+pub use crate::assets::DepthField;
 
 /// A hit: texture coordinate (not wrapped into the tile) and depth in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,65 +26,6 @@ pub struct Hit {
 }
 
 impl DepthField {
-    /// From the baked relief texture (alpha = depth), an image stored top row first.
-    pub fn from_relief_map(map: &RgbaImage) -> DepthField {
-        let (w, h) = (map.width() as usize, map.height() as usize);
-        let mut data = vec![0.0; w * h];
-        for (x, y, p) in map.enumerate_pixels() {
-            let j = h - 1 - y as usize;
-            data[j * w + x as usize] = p[3] as f64 / 255.0;
-        }
-        DepthField { width: w, height: h, data }
-    }
-
-    /// A field from a function of the texel's centre (u, v), for tests.
-    pub fn from_fn(width: usize, height: usize, f: impl Fn(f64, f64) -> f64) -> DepthField {
-        let mut data = Vec::with_capacity(width * height);
-        for j in 0..height {
-            for i in 0..width {
-                data.push(f((i as f64 + 0.5) / width as f64, (j as f64 + 0.5) / height as f64));
-            }
-        }
-        DepthField { width, height, data }
-    }
-
-    /// Texel (i, j), wrapped (GL_REPEAT).
-    pub fn texel(&self, i: i64, j: i64) -> f64 {
-        let i = i.rem_euclid(self.width as i64) as usize;
-        let j = j.rem_euclid(self.height as i64) as usize;
-        self.data[j * self.width + i]
-    }
-
-    /// GL_LINEAR at (u, v).
-    pub fn sample(&self, uv: DVec2) -> f64 {
-        let x = uv.x * self.width as f64 - 0.5;
-        let y = uv.y * self.height as f64 - 0.5;
-        let (i, j) = (x.floor(), y.floor());
-        let (fx, fy) = (x - i, y - j);
-        let (i, j) = (i as i64, j as i64);
-        let (t00, t10, t01, t11) =
-            (self.texel(i, j), self.texel(i + 1, j), self.texel(i, j + 1), self.texel(i + 1, j + 1));
-        t00 + (t10 - t00) * fx + (t01 - t00) * fy + (t00 - t10 - t01 + t11) * fx * fy
-    }
-
-    /// GL_LINEAR at (u, v) as Mesa's llvmpipe computes it for an 8-bit texture: weights
-    /// rounded to 1/256, each of the three lerps (two along x, one along y) done in
-    /// integers and rounded to 8 bits. `tests/truth.rs` shows it equals the GPU on every
-    /// sample; the exact patch of [`DepthField::sample`] (what [`DepthField::first_hit`]
-    /// intersects) differs from it by less than one 8-bit step.
-    pub fn sample_unorm8(&self, uv: DVec2) -> f64 {
-        let x = uv.x * self.width as f64 - 0.5;
-        let y = uv.y * self.height as f64 - 0.5;
-        let (i, j) = (x.floor() as i64, y.floor() as i64);
-        let wx = ((x - x.floor()) * 256.0).round() as i64;
-        let wy = ((y - y.floor()) * 256.0).round() as i64;
-        let t = |i: i64, j: i64| (self.texel(i, j) * 255.0).round() as i64;
-        let lerp = |a: i64, b: i64, w: i64| a + (((b - a) * w + 128) >> 8);
-        let bottom = lerp(t(i, j), t(i + 1, j), wx);
-        let top = lerp(t(i, j + 1), t(i + 1, j + 1), wx);
-        lerp(bottom, top, wy) as f64 / 255.0
-    }
-
     /// The first intersection of the ray entering at `a` (depth 0) and moving `r` per unit
     /// of depth with the bilinear field. Always some: at depth 1 the ray is at the bottom.
     pub fn first_hit(&self, a: DVec2, r: DVec2) -> Hit {
@@ -186,6 +119,25 @@ impl DepthField {
     }
 }
 
+/// The first d in [0, 1] where `g(d) ≥ 0`, for a continuous `g` with `g(0) < 0`: the first
+/// sign change on a scan of `steps` samples, then bisected to f64 precision. A reference for
+/// tests against analytic fields (it can miss a crossing narrower than a scan step).
+pub fn first_crossing(g: impl Fn(f64) -> f64, steps: u32) -> f64 {
+    let Some(k) = (1..=steps).find(|&k| g(k as f64 / steps as f64) >= 0.0) else {
+        return 1.0;
+    };
+    let (mut lo, mut hi) = ((k - 1) as f64 / steps as f64, k as f64 / steps as f64);
+    for _ in 0..60 {
+        let m = 0.5 * (lo + hi);
+        if g(m) >= 0.0 {
+            hi = m
+        } else {
+            lo = m
+        }
+    }
+    hi
+}
+
 /// What a shader computes as the ray's texture offset per unit of depth from the
 /// tangent-space vector toward the eye (`−V.xy / V.z · depth_scale`).
 pub fn ray_step(view_ts: glam::Vec3, depth_scale: f32) -> Vec2 {
@@ -267,24 +219,7 @@ mod tests {
         // An oblique ray: solve the analytic hit by bisection on the exact function.
         let (a, r) = (DVec2::new(0.3, 0.5), DVec2::new(0.3, 0.05));
         let g = |d: f64| d - depth(a.x + r.x * d, a.y + r.y * d);
-        let (mut lo, mut hi) = (0.0, 1.0);
-        // The first sign change, found on a fine scan, then bisected.
-        for k in 1..=10_000 {
-            let d = k as f64 / 10_000.0;
-            if g(d) >= 0.0 {
-                hi = d;
-                lo = d - 1e-4;
-                break;
-            }
-        }
-        for _ in 0..60 {
-            let m = 0.5 * (lo + hi);
-            if g(m) >= 0.0 {
-                hi = m
-            } else {
-                lo = m
-            }
-        }
+        let hi = first_crossing(g, 10_000);
         let hit = field.first_hit(a, r);
         assert!((hit.depth - hi).abs() < 2e-3, "{} vs analytic {hi}", hit.depth);
     }

@@ -29,7 +29,7 @@ use image::RgbaImage;
 use rayon::prelude::*;
 
 use super::{Baked, Baker, ParamSpec, TexelFormat};
-use crate::assets::HeightMap;
+use crate::assets::{DepthField, HeightMap};
 
 /// `map = "cone"`.
 pub struct Cone;
@@ -51,34 +51,7 @@ impl Baker for Cone {
         TexelFormat::Rgba8
     }
     fn bake(&self, height: &HeightMap, _params: &[f32]) -> Baked {
-        Baked::Rgba8(encode(&Depths::of(height), &cone_ratios(height)))
-    }
-}
-
-/// The depths the tracers see: `1 − h` in 8 bits (the normal map's alpha), bottom row first.
-pub struct Depths {
-    pub width: usize,
-    pub height: usize,
-    pub data: Vec<f64>,
-}
-
-impl Depths {
-    pub fn of(height: &HeightMap) -> Depths {
-        let (w, h) = (height.width as usize, height.height as usize);
-        let mut data = vec![0.0; w * h];
-        for row in 0..h {
-            for x in 0..w {
-                let d = (((1.0 - height.data[row * w + x]).clamp(0.0, 1.0) * 255.0).round()) / 255.0;
-                data[(h - 1 - row) * w + x] = d as f64;
-            }
-        }
-        Depths { width: w, height: h, data }
-    }
-
-    fn at(&self, i: i64, j: i64) -> f64 {
-        let i = i.rem_euclid(self.width as i64) as usize;
-        let j = j.rem_euclid(self.height as i64) as usize;
-        self.data[j * self.width + i]
+        Baked::Rgba8(encode(&DepthField::from_height(height), &cone_ratios(height)))
     }
 }
 
@@ -89,17 +62,17 @@ struct Cells {
     slope: Vec<f64>,
 }
 
-fn cells(d: &Depths) -> Cells {
+fn cells(d: &DepthField) -> Cells {
     let (w, h) = (d.width, d.height);
     let mut min = vec![0.0; w * h];
     let mut slope = vec![0.0; w * h];
     for j in 0..h {
         for i in 0..w {
             let (t00, t10, t01, t11) = (
-                d.at(i as i64, j as i64),
-                d.at(i as i64 + 1, j as i64),
-                d.at(i as i64, j as i64 + 1),
-                d.at(i as i64 + 1, j as i64 + 1),
+                d.texel(i as i64, j as i64),
+                d.texel(i as i64 + 1, j as i64),
+                d.texel(i as i64, j as i64 + 1),
+                d.texel(i as i64 + 1, j as i64 + 1),
             );
             min[j * w + i] = t00.min(t10).min(t01).min(t11);
             // D = t00 + A·x + B·y + C·x·y; ∇D = (A + C·y, B + C·x), largest at a corner.
@@ -129,7 +102,7 @@ fn gap(a: i64) -> f64 {
 }
 
 /// The bound cell (pi + a, pj + b) puts on the cone of texel (pi, pj) at depth dp.
-fn bound(cells: &Cells, d: &Depths, pi: usize, pj: usize, dp: f64, a: i64, b: i64) -> f64 {
+fn bound(cells: &Cells, d: &DepthField, pi: usize, pj: usize, dp: f64, a: i64, b: i64) -> f64 {
     let (w, h) = (d.width as i64, d.height as i64);
     let k = ((pj as i64 + b).rem_euclid(h) * w + (pi as i64 + a).rem_euclid(w)) as usize;
     let rise = dp - cells.min[k];
@@ -157,7 +130,7 @@ fn offsets(n: usize) -> std::ops::Range<i64> {
 
 /// Cone ratios, every cell for every texel: the reference.
 pub fn cone_map_brute_force(height: &HeightMap) -> Vec<f64> {
-    let d = Depths::of(height);
+    let d = DepthField::from_height(height);
     let cells = cells(&d);
     let mut out = vec![0.0; d.width * d.height];
     for pj in 0..d.height {
@@ -178,7 +151,7 @@ pub fn cone_map_brute_force(height: &HeightMap) -> Vec<f64> {
 /// Cone ratios by rings of cells around each texel, stopping when the nearest remaining
 /// ring is too far to narrow the cone: the same values as [`cone_map_brute_force`].
 pub fn cone_ratios(height: &HeightMap) -> Vec<f64> {
-    let d = Depths::of(height);
+    let d = DepthField::from_height(height);
     let cells = cells(&d);
     let shallowest = cells.min.iter().copied().fold(f64::INFINITY, f64::min);
     let (w, h) = (d.width, d.height);
@@ -224,7 +197,7 @@ pub fn cone_ratios(height: &HeightMap) -> Vec<f64> {
 }
 
 /// The RGBA8 cone map: depth in R, sqrt(ratio) rounded down in G (image rows top first).
-pub fn encode(d: &Depths, ratios: &[f64]) -> RgbaImage {
+pub fn encode(d: &DepthField, ratios: &[f64]) -> RgbaImage {
     let (w, h) = (d.width as u32, d.height as u32);
     RgbaImage::from_fn(w, h, |x, row| {
         let k = (h - 1 - row) as usize * d.width + x as usize;
@@ -290,24 +263,15 @@ mod tests {
             let fast = cone_ratios(&h);
             let brute = cone_map_brute_force(&h);
             assert_eq!(fast, brute, "{name}");
-            let d = Depths::of(&h);
+            let d = DepthField::from_height(&h);
             assert_eq!(encode(&d, &fast), encode(&d, &brute), "{name}");
         }
-    }
-
-    /// The bilinear depth the tracers see at (u, v), from the 8-bit depths.
-    fn bilinear(d: &Depths, u: f64, v: f64) -> f64 {
-        let (x, y) = (u * d.width as f64 - 0.5, v * d.height as f64 - 0.5);
-        let (i, j) = (x.floor() as i64, y.floor() as i64);
-        let (fx, fy) = (x - x.floor(), y - y.floor());
-        let (t00, t10, t01, t11) = (d.at(i, j), d.at(i + 1, j), d.at(i, j + 1), d.at(i + 1, j + 1));
-        t00 + (t10 - t00) * fx + (t01 - t00) * fy + (t00 - t10 - t01 + t11) * fx * fy
     }
 
     #[test]
     fn no_point_inside_a_stored_cone_is_below_the_surface() {
         for (name, h) in inputs() {
-            let d = Depths::of(&h);
+            let d = DepthField::from_height(&h);
             let map = Cone.bake(&h, &[]).into_rgba8();
             let mut samples = 0;
             for row in 0..d.height {
@@ -323,7 +287,7 @@ mod tests {
                         for a in 0..16 {
                             let t = a as f64 * std::f64::consts::TAU / 16.0;
                             let (u, v) = (pu + radius * t.cos(), pv + radius * t.sin());
-                            let surface = bilinear(&d, u, v);
+                            let surface = d.sample(glam::DVec2::new(u, v));
                             assert!(surface >= depth - 1e-9, "{name}: texel ({x}, {j}) cone {c}: at depth {depth} the surface is at {surface}");
                             samples += 1;
                         }
@@ -341,7 +305,7 @@ mod tests {
         // and by the cells a texel further on (c ≥ 1/(2·0.5) there): it stays open.
         let h = field(64, 4, |u, _| u * 0.5);
         let ratios = cone_ratios(&h);
-        let d = Depths::of(&h);
+        let d = DepthField::from_height(&h);
         assert!(ratios.iter().all(|&c| (0.0..=MAX_RATIO).contains(&c)));
         let mid = ratios[2 * d.width + 32];
         assert!(mid > 0.25, "a gentle slope keeps the cone open: {mid}");
