@@ -37,8 +37,9 @@ impl DepthField {
         let mut data = vec![0.0; w * h];
         for row in 0..h {
             for x in 0..w {
-                let d = ((1.0 - height.data[row * w + x]).clamp(0.0, 1.0) * 255.0).round() / 255.0;
-                data[(h - 1 - row) * w + x] = d as f64;
+                // The byte the baker stores, divided as the texture read divides it.
+                let byte = ((1.0 - height.data[row * w + x]).clamp(0.0, 1.0) * 255.0).round();
+                data[(h - 1 - row) * w + x] = byte as f64 / 255.0;
             }
         }
         DepthField { width: w, height: h, data }
