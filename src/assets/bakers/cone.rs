@@ -20,14 +20,14 @@
 //! `sqrt(c)` rounded *down* to 8 bits, so the cone read back is never wider than the one
 //! computed. Distances wrap, as the materials tile.
 //!
-//! Two implementations give the same map: [`cone_map_brute_force`] tries every cell for every
-//! texel (Θ(N⁴), the reference for tests); [`cone_map`] searches outward ring by ring and
-//! stops when no farther cell can narrow the cone — the minimum over the same candidates,
-//! so the same numbers — in parallel over rows (rayon).
+//! Two implementations give the same map (see [`super::cells`]): [`cone_map_brute_force`]
+//! tries every cell for every texel (Θ(N⁴), the reference for tests); [`cone_ratios`]
+//! searches a min-depth pyramid nearest first and skips blocks that cannot narrow the cone.
 
 use image::RgbaImage;
-use rayon::prelude::*;
 
+pub use super::cells::MAX_RATIO;
+use super::cells::{gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells};
 use super::{Baked, Baker, ParamSpec, TexelFormat};
 use crate::assets::{DepthField, HeightMap};
 
@@ -55,145 +55,43 @@ impl Baker for Cone {
     }
 }
 
-/// Per cell (i, j) — corners (i, j), (i+1, j), (i, j+1), (i+1, j+1) — its shallowest corner
-/// and the largest gradient of its patch, in depth per texture unit.
-struct Cells {
-    min: Vec<f64>,
-    slope: Vec<f64>,
-}
+/// The conservative bound: a cell reaching shallower than the apex bounds the cone by its
+/// distance over that rise; one of the four cells around the apex (distance 0) by the
+/// steepest gradient of its patch.
+pub struct Conservative;
 
-fn cells(d: &DepthField) -> Cells {
-    let (w, h) = (d.width, d.height);
-    let mut min = vec![0.0; w * h];
-    let mut slope = vec![0.0; w * h];
-    for j in 0..h {
-        for i in 0..w {
-            let (t00, t10, t01, t11) = (
-                d.texel(i as i64, j as i64),
-                d.texel(i as i64 + 1, j as i64),
-                d.texel(i as i64, j as i64 + 1),
-                d.texel(i as i64 + 1, j as i64 + 1),
-            );
-            min[j * w + i] = t00.min(t10).min(t01).min(t11);
-            // D = t00 + A·x + B·y + C·x·y; ∇D = (A + C·y, B + C·x), largest at a corner.
-            let (a, b, c) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
-            let g = [(a, b), (a, b + c), (a + c, b), (a + c, b + c)]
-                .iter()
-                .map(|(gx, gy)| ((gx * w as f64).powi(2) + (gy * h as f64).powi(2)).sqrt())
-                .fold(0.0, f64::max);
-            slope[j * w + i] = g;
+impl CellBound for Conservative {
+    fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, _best: f64) -> f64 {
+        let k = cells.index(p.i, p.j, a, b);
+        let dp = p.depth;
+        let rise = dp - cells.min[k];
+        if rise <= 0.0 {
+            return MAX_RATIO;
         }
-    }
-    Cells { min, slope }
-}
-
-/// The widest ratio stored: 45°.
-pub const MAX_RATIO: f64 = 1.0;
-
-/// Distance from 0 to the interval [a, a + 1] (texel units).
-fn gap(a: i64) -> f64 {
-    if a > 0 {
-        a as f64
-    } else if a < -1 {
-        (-(a + 1)) as f64
-    } else {
-        0.0
-    }
-}
-
-/// The bound cell (pi + a, pj + b) puts on the cone of texel (pi, pj) at depth dp.
-fn bound(cells: &Cells, d: &DepthField, pi: usize, pj: usize, dp: f64, a: i64, b: i64) -> f64 {
-    let (w, h) = (d.width as i64, d.height as i64);
-    let k = ((pj as i64 + b).rem_euclid(h) * w + (pi as i64 + a).rem_euclid(w)) as usize;
-    let rise = dp - cells.min[k];
-    if rise <= 0.0 {
-        return MAX_RATIO;
-    }
-    let (gx, gy) = (gap(a), gap(b));
-    if gx == 0.0 && gy == 0.0 {
-        if cells.slope[k] > 0.0 {
-            (1.0 / cells.slope[k]).min(MAX_RATIO)
+        let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
+        if gx == 0.0 && gy == 0.0 {
+            let steepest = (0..4).map(|c| cells.slope(cells.gradient(k, c))).fold(0.0, f64::max);
+            if steepest > 0.0 {
+                (1.0 / steepest).min(MAX_RATIO)
+            } else {
+                MAX_RATIO
+            }
         } else {
-            MAX_RATIO
+            (cells.distance(gx, gy) / rise).min(MAX_RATIO)
         }
-    } else {
-        let dist = ((gx / w as f64).powi(2) + (gy / h as f64).powi(2)).sqrt();
-        (dist / rise).min(MAX_RATIO)
     }
-}
-
-/// The nearest copy of each cell on the torus: offsets a in [−W/2, W/2), b in [−H/2, H/2).
-fn offsets(n: usize) -> std::ops::Range<i64> {
-    let n = n as i64;
-    -(n / 2)..(n - n / 2)
 }
 
 /// Cone ratios, every cell for every texel: the reference.
 pub fn cone_map_brute_force(height: &HeightMap) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    let cells = cells(&d);
-    let mut out = vec![0.0; d.width * d.height];
-    for pj in 0..d.height {
-        for pi in 0..d.width {
-            let dp = d.data[pj * d.width + pi];
-            let mut best = MAX_RATIO;
-            for b in offsets(d.height) {
-                for a in offsets(d.width) {
-                    best = best.min(bound(&cells, &d, pi, pj, dp, a, b));
-                }
-            }
-            out[pj * d.width + pi] = best;
-        }
-    }
-    out
+    min_over_all_cells(&d, &Cells::new(&d), &Conservative)
 }
 
-/// Cone ratios by rings of cells around each texel, stopping when the nearest remaining
-/// ring is too far to narrow the cone: the same values as [`cone_map_brute_force`].
+/// Cone ratios by the pyramid search: the same values as [`cone_map_brute_force`].
 pub fn cone_ratios(height: &HeightMap) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    let cells = cells(&d);
-    let shallowest = cells.min.iter().copied().fold(f64::INFINITY, f64::min);
-    let (w, h) = (d.width, d.height);
-    let (ax, bx) = (offsets(w).start, offsets(w).end);
-    let (ay, by) = (offsets(h).start, offsets(h).end);
-    let rings = (w.max(h) / 2 + 1) as i64;
-    let mut out = vec![0.0; w * h];
-    out.par_chunks_mut(w).enumerate().for_each(|(pj, row)| {
-        for (pi, slot) in row.iter_mut().enumerate() {
-            let dp = d.data[pj * w + pi];
-            let mut best = MAX_RATIO;
-            for r in 0..rings {
-                // Every cell of ring r lies at least r texels away along x or y.
-                let near = r as f64 / w.max(h) as f64;
-                if dp - shallowest <= 0.0 || near / (dp - shallowest) >= best {
-                    break;
-                }
-                // Ring r: the cells whose larger gap to p is exactly r texels - the border of
-                // the square a, b in [−r − 1, r] - within the nearest-copy offsets.
-                let (lo, hi) = (-r - 1, r);
-                let mut visit = |a: i64, b: i64| {
-                    if (ax..bx).contains(&a) && (ay..by).contains(&b) {
-                        best = best.min(bound(&cells, &d, pi, pj, dp, a, b));
-                    }
-                };
-                for a in lo..=hi {
-                    visit(a, lo);
-                    if hi != lo {
-                        visit(a, hi);
-                    }
-                }
-                for b in (lo + 1)..hi {
-                    visit(lo, b);
-                    if hi != lo {
-                        visit(hi, b);
-                    }
-                }
-            }
-            *slot = best;
-        }
-    });
-    out
+    min_by_search(&d, &Cells::new(&d), &Conservative)
 }
 
 /// The RGBA8 cone map: depth in R, sqrt(ratio) rounded down in G (image rows top first).
@@ -215,47 +113,7 @@ pub fn decode_ratio(g: u8) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn field(w: u32, h: u32, f: impl Fn(f64, f64) -> f64) -> HeightMap {
-        let mut data = Vec::new();
-        for row in 0..h {
-            for x in 0..w {
-                // Image rows top first: v = 1 at row 0.
-                let (u, v) = ((x as f64 + 0.5) / w as f64, 1.0 - (row as f64 + 0.5) / h as f64);
-                data.push(f(u, v).clamp(0.0, 1.0) as f32);
-            }
-        }
-        HeightMap { width: w, height: h, data }
-    }
-
-    fn random(w: u32, h: u32, seed: u64) -> HeightMap {
-        let mut state = seed;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % 1000) as f64 / 999.0
-        };
-        let values: Vec<f64> = (0..w * h).map(|_| next()).collect();
-        field(w, h, |u, v| values[((1.0 - v) * h as f64) as usize * w as usize + (u * w as f64) as usize])
-    }
-
-    fn inputs() -> Vec<(&'static str, HeightMap)> {
-        vec![
-            ("random 16²", random(16, 16, 7)),
-            ("random 24×12", random(24, 12, 99)),
-            ("steps", field(20, 20, |u, v| if (u * 4.0).floor() as i32 % 2 == 0 { 0.9 } else { 0.2 * v })),
-            (
-                "hemispheres",
-                field(32, 32, |u, v| {
-                    let (x, y) = ((u * 2.0).fract() - 0.5, (v * 2.0).fract() - 0.5);
-                    (0.16 - x * x - y * y).max(0.0).sqrt() / 0.4
-                }),
-            ),
-            ("flat", field(8, 8, |_, _| 0.5)),
-            ("one pixel wide", field(1, 9, |_, v| v)),
-        ]
-    }
+    use crate::assets::bakers::cells::samples::{field, inputs};
 
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {

@@ -4,8 +4,10 @@
 //! what it bakes by input and parameters. Adding a baker is adding a file here and a line
 //! to [`BAKERS`].
 
+mod cells;
 pub mod cone;
 pub mod normal;
+pub mod relaxed_cone;
 
 use image::RgbaImage;
 
@@ -57,7 +59,7 @@ pub trait Baker: Sync {
 }
 
 /// Every baker relieflab has.
-pub static BAKERS: &[&dyn Baker] = &[&normal::Normal, &cone::Cone];
+pub static BAKERS: &[&dyn Baker] = &[&normal::Normal, &cone::Cone, &relaxed_cone::RelaxedCone];
 
 pub fn find(name: &str) -> Option<&'static dyn Baker> {
     BAKERS.iter().copied().find(|b| b.name() == name)

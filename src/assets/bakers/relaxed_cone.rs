@@ -1,0 +1,296 @@
+//! The `relaxed_cone` baker: a relaxed cone map for relaxed cone stepping (thesis §6.4.1 and
+//! its reference [9]: F. Policarpo, M. M. Oliveira, "Relaxed Cone Stepping for Relief
+//! Mapping", GPU Gems 3 ch. 18, 2007), built as R. Bán, G. Valasek et al. ("Robust Cone Step
+//! Mapping", EGSR 2024) show it must be for the bilinear field.
+//!
+//! **Definition.** A relaxed cone may enter the surface, but a viewing ray inside it may
+//! cross the surface only once: once below, it must not come out again before leaving the
+//! cone. A tracer standing on the cone's axis above the apex steps to the cone's edge and
+//! knows it crossed at most once, so a binary search between its last two positions finds
+//! the hit. A ray comes out of the solid at a surface point y only where the surface falls
+//! away from the axis (its depth grows along the ray's horizontal direction, f(y) =
+//! ∇D(y)·(y − p) > 0); nearly horizontal rays from just above y's depth reach every such y
+//! shallower than the apex. So the relaxed ratio of texel p is the least of
+//! `|y − p| / (d_p − D(y))` over the points y where the surface falls away from p and lies
+//! above the apex — the conservative cone's minimum, over the falling part of the field only.
+//!
+//! **Where the original goes wrong.** GPU Gems 3's preprocessor considers only the rays from
+//! the top of the apex's column through each texel centre, and finds where they come out by
+//! stepping a fixed number of times: flatter rays from lower on the axis come out sooner,
+//! and steps skip thin walls, so its cones can be too wide (a test finds rays that enter the
+//! surface and come out again inside them).
+//!
+//! **Per cell**, exactly and conservatively: over a bilinear patch f is bilinear too, so a
+//! cell holds a falling point only if f > 0 at one of its corners; a falling cell bounds the
+//! cone by the least of `distance / (d_p − shallowest corner)` over those of its 8 × 8
+//! sub-squares that have a falling corner (f and D are bilinear, their extremes on a square
+//! lie at its corners). For a cell around the apex, on every line from p the patch is a
+//! quadratic D(t) = d_p + a·t + b·t²; falling and shallower at once needs b > 0 and gives a
+//! ratio above 2/|a| ≥ 2/|∇D(p)|, the bound used there. The result is never wider than the
+//! exact relaxed cone. Every copy of a cell within one texture unit of p counts (farther
+//! ones allow a ratio above 1): unlike the conservative bound, the falling test depends on
+//! which side of p a copy lies.
+
+use image::RgbaImage;
+
+use super::cells::{gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells, Member, MAX_RATIO};
+use super::cone::encode;
+use super::{Baked, Baker, ParamSpec, TexelFormat};
+use crate::assets::{DepthField, HeightMap};
+
+/// `map = "relaxed_cone"`.
+pub struct RelaxedCone;
+
+impl Baker for RelaxedCone {
+    fn name(&self) -> &'static str {
+        "relaxed_cone"
+    }
+    fn summary(&self) -> &'static str {
+        "relaxed cone map for relaxed cone stepping (Sec. 6.4.1, GPU Gems 3 ch. 18), corrected for the bilinear field (Ban et al. 2024)"
+    }
+    fn encoding(&self) -> &'static str {
+        "RGBA8: R = depth 1 - h (as the normal map's alpha), G = sqrt(relaxed cone ratio) rounded down, B = 0, A = 255"
+    }
+    fn params(&self) -> &'static [ParamSpec] {
+        &[]
+    }
+    fn format(&self) -> TexelFormat {
+        TexelFormat::Rgba8
+    }
+    fn bake(&self, height: &HeightMap, _params: &[f32]) -> Baked {
+        Baked::Rgba8(relaxed_cone_map(height))
+    }
+}
+
+/// The RGBA8 map (the `cone` baker's encoding).
+pub fn relaxed_cone_map(height: &HeightMap) -> RgbaImage {
+    encode(&DepthField::from_height(height), &relaxed_cone_ratios(height))
+}
+
+/// Sub-squares per cell side for the falling test.
+const SPLIT: usize = 8;
+
+/// The relaxed bound of [the module](self).
+pub struct Relaxed;
+
+/// Quadrant subsets: a cell can fall away from p toward (sx, sy) only if one of its corner
+/// gradients points that way along x or y (f = ∇D·(y − p) > 0 needs sx·∂D/∂x > 0 or
+/// sy·∂D/∂y > 0).
+const QUADRANTS: [(i8, i8); 4] = [(1, 1), (-1, 1), (1, -1), (-1, -1)];
+
+fn may_fall(cells: &Cells, k: usize, sx: i8, sy: i8) -> bool {
+    (0..4).any(|c| {
+        let (gx, gy) = cells.gradient(k, c);
+        sx as f64 * gx > 0.0 || sy as f64 * gy > 0.0
+    })
+}
+
+impl CellBound for Relaxed {
+    fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, best: f64) -> f64 {
+        let k = cells.index(p.i, p.j, a, b);
+        let dp = p.depth;
+        if cells.min[k] >= dp {
+            return MAX_RATIO;
+        }
+        let [t00, t10, t01, t11] = cells.corners[k];
+        let (ca, cb, cc) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
+        // p in the cell's local coordinates (texels): the cell is [0, 1]², p at (px, py).
+        let (px, py) = (-a as f64, -b as f64);
+        let f = |x: f64, y: f64| (ca + cc * y) * (x - px) + (cb + cc * x) * (y - py);
+        if [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().all(|&(x, y)| f(x, y) <= 0.0) {
+            return MAX_RATIO;
+        }
+        let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
+        if gx == 0.0 && gy == 0.0 {
+            // p is the corner (px, py) of this cell.
+            let g = cells.slope((ca + cc * py, cb + cc * px));
+            return if g > 0.0 { (2.0 / g).min(MAX_RATIO) } else { MAX_RATIO };
+        }
+        let coarse = (cells.distance(gx, gy) / (dp - cells.min[k])).min(MAX_RATIO);
+        if coarse >= best {
+            return coarse;
+        }
+        let depth = |x: f64, y: f64| t00 + ca * x + cb * y + cc * x * y;
+        let step = 1.0 / SPLIT as f64;
+        let mut least = MAX_RATIO;
+        for sj in 0..SPLIT {
+            let (y0, y1) = (sj as f64 * step, (sj + 1) as f64 * step);
+            for si in 0..SPLIT {
+                let (x0, x1) = (si as f64 * step, (si + 1) as f64 * step);
+                let corners = [(x0, y0), (x1, y0), (x0, y1), (x1, y1)];
+                let shallowest = corners.iter().map(|&(x, y)| depth(x, y)).fold(f64::INFINITY, f64::min);
+                if shallowest >= dp || corners.iter().all(|&(x, y)| f(x, y) <= 0.0) {
+                    continue;
+                }
+                let dist = cells.distance(gap(x0 - px, x1 - px), gap(y0 - py, y1 - py));
+                least = least.min(dist / (dp - shallowest));
+            }
+        }
+        // Never below the cell's own bound (sub-square depths may round a hair lower).
+        least.max(coarse).min(MAX_RATIO)
+    }
+
+    /// Every copy of a cell within one texture unit: the falling test depends on the side a
+    /// copy lies on, so the nearest copy alone is not enough (beyond one unit, ratio ≥ 1).
+    fn window(&self, n: usize) -> std::ops::Range<i64> {
+        -(n as i64)..n as i64
+    }
+
+    fn subset(&self, sx: i8, sy: i8) -> usize {
+        1 + QUADRANTS.iter().position(|&q| q == (sx, sy)).unwrap_or(0)
+    }
+
+    fn subsets(&self) -> Vec<Member<'_>> {
+        QUADRANTS
+            .iter()
+            .map(|&(sx, sy)| Box::new(move |cells: &Cells, k: usize| may_fall(cells, k, sx, sy)) as Box<_>)
+            .collect()
+    }
+}
+
+/// Relaxed ratios, every cell for every texel: the reference.
+pub fn relaxed_cone_brute_force(height: &HeightMap) -> Vec<f64> {
+    let d = DepthField::from_height(height);
+    min_over_all_cells(&d, &Cells::new(&d), &Relaxed)
+}
+
+/// Relaxed ratios by the pyramid search: the same values as [`relaxed_cone_brute_force`].
+pub fn relaxed_cone_ratios(height: &HeightMap) -> Vec<f64> {
+    let d = DepthField::from_height(height);
+    min_by_search(&d, &Cells::new(&d), &Relaxed)
+}
+
+/// GPU Gems 3's relaxed cone preprocessor (ch. 18, Listing 18-1), restated on the CPU for
+/// comparison: for each texel shallower than the apex, the ray from the top of the apex's
+/// column through it is stepped on (`steps` per unit depth) until it leaves the solid, and
+/// the cone may reach no farther than that exit. Kept to show where it goes wrong.
+pub fn relaxed_cone_original(height: &HeightMap, steps: usize) -> Vec<f64> {
+    let d = DepthField::from_height(height);
+    let (w, h) = (d.width, d.height);
+    let centre =
+        |i: usize, j: usize| glam::DVec2::new((i as f64 + 0.5) / w as f64, (j as f64 + 0.5) / h as f64);
+    let mut out = vec![MAX_RATIO; w * h];
+    for pj in 0..h {
+        for pi in 0..w {
+            let dp = d.data[pj * w + pi];
+            let p = centre(pi, pj);
+            let mut best = MAX_RATIO;
+            for j in 0..h {
+                for i in 0..w {
+                    let dd = d.data[j * w + i];
+                    if dd >= dp {
+                        continue;
+                    }
+                    // Nearest copy on the torus.
+                    let mut q = centre(i, j);
+                    q.x -= ((q.x - p.x) + 0.5).floor();
+                    q.y -= ((q.y - p.y) + 0.5).floor();
+                    // Ray from (p, depth 0) through (q, dd), on from q to depth 1 in `steps`.
+                    let step_z = (1.0 - dd) / steps as f64;
+                    let step_uv = (q - p) / dd.max(1e-9) * step_z;
+                    let (mut uv, mut z) = (q + step_uv, dd + step_z);
+                    for _ in 1..steps {
+                        if d.sample(uv) > z {
+                            break; // out of the solid
+                        }
+                        uv += step_uv;
+                        z += step_z;
+                    }
+                    if z < dp {
+                        best = best.min((uv - p).length() / (dp - z));
+                    }
+                }
+            }
+            out[pj * w + pi] = best;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assets::bakers::cells::samples::{field, inputs, random};
+    use crate::assets::bakers::cone::{cone_ratios, decode_ratio};
+    use glam::DVec2;
+
+    #[test]
+    fn the_fast_baker_equals_the_brute_force_one() {
+        for (name, h) in inputs() {
+            assert_eq!(relaxed_cone_ratios(&h), relaxed_cone_brute_force(&h), "{name}");
+        }
+    }
+
+    #[test]
+    fn relaxed_cones_are_never_narrower_than_conservative_ones() {
+        for (name, h) in inputs() {
+            let (relaxed, conservative) = (relaxed_cone_ratios(&h), cone_ratios(&h));
+            assert!(relaxed.iter().zip(&conservative).all(|(r, c)| r >= c), "{name}");
+        }
+        // …and on a relief with slopes facing the apex they are wider.
+        let h = field(32, 32, |u, v| ((u * 12.6).sin() * (v * 12.6).sin()) * 0.5 + 0.5);
+        let (relaxed, conservative) = (relaxed_cone_ratios(&h), cone_ratios(&h));
+        let wider = relaxed.iter().zip(&conservative).filter(|(r, c)| r > c).count();
+        assert!(wider * 2 > relaxed.len(), "only {wider} of {} cones are wider", relaxed.len());
+    }
+
+    /// Rays inside each texel's stored cone (read back from the 8-bit map as a tracer reads
+    /// it) that leave the solid after entering it: a crossing out of the surface, which a
+    /// relaxed cone forbids. Rays start on the cone's axis at five depths above the apex,
+    /// in 16 directions at 5 slopes, and are marched finely through the exact bilinear field.
+    fn rays_that_come_out(h: &HeightMap, ratios: &[f64]) -> Vec<String> {
+        let d = DepthField::from_height(h);
+        let map = encode(&d, ratios);
+        let mut bad = Vec::new();
+        for j in 0..d.height {
+            for i in 0..d.width {
+                let c = decode_ratio(map.get_pixel(i as u32, (d.height - 1 - j) as u32)[1]);
+                let dp = d.data[j * d.width + i];
+                let p = DVec2::new((i as f64 + 0.5) / d.width as f64, (j as f64 + 0.5) / d.height as f64);
+                for z0 in [0.0, 0.25, 0.5, 0.75, 0.95].map(|f| f * dp) {
+                    for k in 0..16 {
+                        let e = DVec2::from_angle(k as f64 * std::f64::consts::TAU / 16.0);
+                        for s in [0.05, 0.3, 1.0, 3.0, 10.0] {
+                            // Inside the cone while t ≤ c (dp − z0 − s t).
+                            let t_max = c * (dp - z0) / (1.0 + c * s);
+                            let (mut below, n) = (false, 400);
+                            for m in 0..=n {
+                                let t = t_max * m as f64 / n as f64;
+                                let gap = (z0 + s * t) - d.sample(p + e * t);
+                                if gap > 1e-9 {
+                                    below = true;
+                                } else if below && gap < -1e-9 {
+                                    bad.push(format!("texel ({i}, {j}) cone {c}: ray from depth {z0:.3} toward {k}/16 at slope {s} comes out at t = {t:.4}"));
+                                    break;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        bad
+    }
+
+    #[test]
+    fn no_ray_inside_a_relaxed_cone_comes_out_of_the_surface() {
+        for (name, h) in inputs() {
+            let bad = rays_that_come_out(&h, &relaxed_cone_ratios(&h));
+            assert!(bad.is_empty(), "{name}: {} rays, first: {}", bad.len(), bad[0]);
+        }
+    }
+
+    #[test]
+    fn the_original_preprocessor_makes_cones_that_rays_come_out_of() {
+        // Bán et al. 2024: GPU Gems 3's relaxed cones are not always relaxed cones on the
+        // bilinear field. With its 64-step search, random reliefs show rays entering and
+        // leaving the surface inside them; the cones built here have none (test above).
+        let h = random(16, 16, 7);
+        let original = relaxed_cone_original(&h, 64);
+        let bad = rays_that_come_out(&h, &original);
+        assert!(!bad.is_empty(), "the original cones held on this field");
+        let ours = relaxed_cone_ratios(&h);
+        let wider = original.iter().zip(&ours).filter(|(o, r)| o > r).count();
+        assert!(wider > 0, "the original cones are nowhere wider than the corrected ones");
+    }
+}
