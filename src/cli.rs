@@ -468,11 +468,19 @@ fn bake(name: &str, input: &str, set: &[String], out: Option<PathBuf>) -> Result
             (material.height, format!("material {}", material.name))
         }
     };
-    output.write_png(&baker.bake(&height, &params).into_rgba8())?;
+    let progress = assets::bakers::Progress::new(&format!("baking {name} for {what}"));
+    let cache = assets::bakers::cache::BakeCache::user();
+    let (baked, source) = cache.bake(baker, &height, &params, &progress);
+    drop(progress);
+    if source == assets::bakers::cache::Source::Rebuilt {
+        warn(&format!("the cached {name} map was damaged; baked it again"));
+    }
+    output.write_png(&baked.into_rgba8())?;
     let shown: Vec<String> =
         baker.params().iter().zip(&params).map(|(p, v)| format!("{} {v}", p.name)).collect();
     let shown = if shown.is_empty() { String::new() } else { format!("; {}", shown.join(", ")) };
-    println!("wrote {} ({name} map of {what}{shown}; {})", out.display(), baker.encoding());
+    let from = if source == assets::bakers::cache::Source::Cached { ", from the bake cache" } else { "" };
+    println!("wrote {} ({name} map of {what}{shown}{from}; {})", out.display(), baker.encoding());
     Ok(())
 }
 

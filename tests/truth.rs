@@ -30,6 +30,32 @@ fn the_cpu_sampler_is_the_gpus() {
     let sampler = SamplerState { filter: Filter::Linear, wrap: Wrap::Repeat, anisotropy: 1.0 };
     let texture =
         Texture::new(gl, map.width(), map.height(), TexelData::Rgba8(map.as_raw()), sampler).unwrap();
+    let pixels = probe(gl, &texture);
+    let mut worst = 0.0f64;
+    let mut exact = 0;
+    for (k, p) in pixels.chunks_exact(4).enumerate() {
+        // Read back top row first: row 0 is gl_FragCoord.y = h - 0.5.
+        let uv = DVec2::new(p[1] as f64, p[2] as f64);
+        let cpu = field.sample(uv);
+        worst = worst.max((cpu - p[0] as f64).abs());
+        if (field.sample_unorm8(uv) * 255.0).round() == (p[0] as f64 * 255.0).round() {
+            exact += 1;
+        }
+        let (x, y) = (k as u32 % W, H - 1 - k as u32 / W);
+        let expect = DVec2::new(x as f64 + 0.5, y as f64 + 0.5) * 0.01731 + 0.1234;
+        assert!((uv - expect).length() < 1e-4, "pixel {x},{y}: uv {uv} vs {expect}");
+    }
+    let samples = pixels.len() / 4;
+    eprintln!("{exact} of {samples} samples equal the 8-bit model; exact bilinear within {worst:.2e}");
+    // Same texels, same centres, same v direction, same wrap: the model of llvmpipe's 8-bit
+    // filtering reproduces every sample exactly ...
+    assert_eq!(exact, samples);
+    // ... and the exact bilinear patch the ground truth intersects is within one 8-bit step.
+    assert!(worst <= 1.0 / 255.0, "{worst}");
+}
+
+/// Draws FRAG over a 128 × 96 float target with `texture` bound: per pixel (depth, u, v).
+fn probe(gl: &relieflab::gl::Gl, texture: &Texture) -> Vec<f32> {
     let program = Program::build(
         gl,
         &ShaderSource::new("probe.vert", VERT),
@@ -39,7 +65,7 @@ fn the_cpu_sampler_is_the_gpus() {
     .unwrap();
     let quad: [f32; 12] = [-1.0, -1.0, 0.0, 3.0, -1.0, 0.0, -1.0, 3.0, 0.0, 0.0, 0.0, 0.0];
     let mesh = GpuMesh::new(gl, &[("rm_Vertex", 3, &quad)], &[0, 1, 2]).unwrap();
-    let (w, h) = (128u32, 96u32);
+    let (w, h) = (W, H);
     let target = Framebuffer::new(gl, w, h, ColorFormat::Rgba32F).unwrap();
     target.bind();
     program.bind();
@@ -51,28 +77,40 @@ fn the_cpu_sampler_is_the_gpus() {
         gl.uniform_1_i32(program.uniform_location("map").as_ref(), 0);
     }
     mesh.draw(&program, &[]).unwrap();
-    let pixels = target.read_rgba32f();
-    let mut worst = 0.0f64;
-    let mut exact = 0;
-    for (k, p) in pixels.chunks_exact(4).enumerate() {
-        // Read back top row first: row 0 is gl_FragCoord.y = h - 0.5.
-        let uv = DVec2::new(p[1] as f64, p[2] as f64);
-        let cpu = field.sample(uv);
-        worst = worst.max((cpu - p[0] as f64).abs());
-        if (field.sample_unorm8(uv) * 255.0).round() == (p[0] as f64 * 255.0).round() {
-            exact += 1;
-        }
-        let (x, y) = (k as u32 % w, h - 1 - k as u32 / w);
-        let expect = DVec2::new(x as f64 + 0.5, y as f64 + 0.5) * 0.01731 + 0.1234;
-        assert!((uv - expect).length() < 1e-4, "pixel {x},{y}: uv {uv} vs {expect}");
-    }
-    let samples = pixels.len() / 4;
-    eprintln!("{exact} of {samples} samples equal the 8-bit model; exact bilinear within {worst:.2e}");
-    // Same texels, same centres, same v direction, same wrap: the model of llvmpipe's 8-bit
-    // filtering reproduces every sample exactly ...
-    assert_eq!(exact, samples);
-    // ... and the exact bilinear patch the ground truth intersects is within one 8-bit step.
-    assert!(worst <= 1.0 / 255.0, "{worst}");
+    target.read_rgba32f()
+}
+
+const W: u32 = 128;
+const H: u32 = 96;
+
+#[test]
+fn a_texture_updated_in_place_samples_its_new_texels() {
+    let (context, _) = common::renderer();
+    let gl = &context.gl;
+    let first = bake::normal_depth_map(&Material::resolve("bricks").unwrap().height, 0.06);
+    let second = bake::normal_depth_map(&Material::resolve("emblem").unwrap().height, 0.06);
+    let sampler = SamplerState { filter: Filter::Linear, wrap: Wrap::Repeat, anisotropy: 1.0 };
+    let texture =
+        Texture::new(gl, first.width(), first.height(), TexelData::Rgba8(first.as_raw()), sampler).unwrap();
+    let raw = texture.raw;
+    texture.update(TexelData::Rgba8(second.as_raw())).unwrap();
+    assert_eq!(texture.raw, raw, "the same texture object");
+    let field = DepthField::from_relief_map(&second);
+    let pixels = probe(gl, &texture);
+    let same = pixels
+        .chunks_exact(4)
+        .filter(|p| {
+            let uv = DVec2::new(p[1] as f64, p[2] as f64);
+            (field.sample_unorm8(uv) * 255.0).round() == (p[0] as f64 * 255.0).round()
+        })
+        .count();
+    assert_eq!(same, pixels.len() / 4, "every sample comes from the new texels");
+    // A different size or format is refused, and the texture keeps its texels.
+    let small = image::RgbaImage::new(4, 4);
+    let err = texture.update(TexelData::Rgba8(small.as_raw())).unwrap_err().to_string();
+    assert!(err.contains("512x512") && err.contains("got 64"), "{err}");
+    assert!(texture.update(TexelData::Rgba32F(&vec![0.0; 512 * 512 * 4])).is_err());
+    assert_eq!(probe(gl, &texture), pixels);
 }
 
 #[test]

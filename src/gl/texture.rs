@@ -54,6 +54,9 @@ pub struct Texture {
     pub raw: glow::Texture,
     pub width: u32,
     pub height: u32,
+    /// Whether the texels are RGBA32F (else RGBA8).
+    float: bool,
+    sampler: SamplerState,
 }
 
 impl Texture {
@@ -113,11 +116,68 @@ impl Texture {
                     );
                 }
             }
-            let texture = Texture { gl: gl.clone(), raw, width, height };
+            let float = matches!(data, TexelData::Rgba32F(_));
+            let texture = Texture { gl: gl.clone(), raw, width, height, float, sampler };
             texture.apply(sampler);
             check_error(gl, "texture upload")?;
             Ok(texture)
         }
+    }
+
+    /// Replaces every texel in place (same size and format; top row first, as [`Texture::new`]
+    /// takes them) and rebuilds the mipmaps a trilinear texture needs: for maps that change
+    /// every frame without a new texture object.
+    pub fn update(&self, data: TexelData<'_>) -> Result<(), GlError> {
+        let row = self.width as usize * 4;
+        let (len, float) = match data {
+            TexelData::Rgba8(d) => (d.len(), false),
+            TexelData::Rgba32F(d) => (d.len(), true),
+        };
+        if len != row * self.height as usize || float != self.float {
+            return Err(GlError::Resource(format!(
+                "updating a {}x{} {} texture needs {} {} values, got {len} {}",
+                self.width,
+                self.height,
+                if self.float { "RGBA32F" } else { "RGBA8" },
+                row * self.height as usize,
+                if self.float { "float" } else { "byte" },
+                if float { "float" } else { "byte" }
+            )));
+        }
+        let gl = &self.gl;
+        // SAFETY: our texture; the upload is sized exactly as checked above.
+        unsafe {
+            gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
+            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
+            let (w, h) = (self.width as i32, self.height as i32);
+            match data {
+                TexelData::Rgba8(d) => {
+                    let flipped = flip_rows(d, row);
+                    let pixels = glow::PixelUnpackData::Slice(Some(&flipped));
+                    gl.tex_sub_image_2d(
+                        glow::TEXTURE_2D,
+                        0,
+                        0,
+                        0,
+                        w,
+                        h,
+                        glow::RGBA,
+                        glow::UNSIGNED_BYTE,
+                        pixels,
+                    );
+                }
+                TexelData::Rgba32F(d) => {
+                    let flipped = flip_rows(d, row);
+                    let bytes: Vec<u8> = flipped.iter().flat_map(|f| f.to_ne_bytes()).collect();
+                    let pixels = glow::PixelUnpackData::Slice(Some(&bytes));
+                    gl.tex_sub_image_2d(glow::TEXTURE_2D, 0, 0, 0, w, h, glow::RGBA, glow::FLOAT, pixels);
+                }
+            }
+            if self.sampler.filter == Filter::Trilinear {
+                gl.generate_mipmap(glow::TEXTURE_2D);
+            }
+        }
+        check_error(gl, "texture update")
     }
 
     /// Sets filter, wrap and anisotropy; builds mipmaps for trilinear filtering.

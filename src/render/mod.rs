@@ -174,11 +174,13 @@ pub struct Renderer {
     /// Keyed by what the texels are and how they are sampled: OpenGL 2 keeps the sampler
     /// state in the texture object, so two samplings of one image are two textures.
     textures: HashMap<(TextureKey, [u32; 3]), Rc<Texture>>,
+    /// Baked maps on disk, shared by every run.
+    bake_cache: bakers::cache::BakeCache,
 }
 
 impl Renderer {
     pub fn new(gl: Gl) -> Renderer {
-        Renderer { gl, textures: HashMap::new() }
+        Renderer { gl, textures: HashMap::new(), bake_cache: bakers::cache::BakeCache::user() }
     }
 
     pub fn gl(&self) -> &Gl {
@@ -293,7 +295,9 @@ impl Renderer {
             TextureKey::Baked(_, name, bits) => {
                 let values: Vec<f32> = bits.iter().map(|b| f32::from_bits(*b)).collect();
                 let baker = bakers::find(name).expect("found when the key was made");
-                baker.bake(&material.height, &values).into_rgba8()
+                let label = format!("baking {name} for {}", material.name);
+                let progress = bakers::Progress::new(&label);
+                self.bake_cache.bake(baker, &material.height, &values, &progress).0.into_rgba8()
             }
             TextureKey::File(path) => image_io::load_rgba(path)?,
         };

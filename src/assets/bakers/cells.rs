@@ -19,6 +19,7 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
+use super::Progress;
 use crate::assets::DepthField;
 
 /// The widest ratio stored: 45°, as Dummer's map.
@@ -128,10 +129,17 @@ pub trait CellBound: Sync {
 }
 
 /// Every cell for every texel: the reference.
-pub fn min_over_all_cells(d: &DepthField, cells: &Cells, rule: &dyn CellBound) -> Vec<f64> {
+pub fn min_over_all_cells(
+    d: &DepthField,
+    cells: &Cells,
+    rule: &dyn CellBound,
+    progress: &Progress,
+) -> Vec<f64> {
     let (w, h) = (d.width, d.height);
     let mut out = vec![0.0; w * h];
+    progress.start(h as u64);
     out.par_chunks_mut(w).enumerate().for_each(|(pj, row)| {
+        progress.advance(1);
         for (pi, slot) in row.iter_mut().enumerate() {
             let dp = d.data[pj * w + pi];
             let mut best = MAX_RATIO;
@@ -200,7 +208,7 @@ fn next_down(v: f64) -> f32 {
 }
 
 /// The search: the same values as [`min_over_all_cells`].
-pub fn min_by_search(d: &DepthField, cells: &Cells, rule: &dyn CellBound) -> Vec<f64> {
+pub fn min_by_search(d: &DepthField, cells: &Cells, rule: &dyn CellBound, progress: &Progress) -> Vec<f64> {
     let (w, h) = (d.width, d.height);
     let (wx, wy) = (rule.window(w), rule.window(h));
     let mut pyramids = vec![Pyramid::new(cells, (&wx, &wy), &|_| true)];
@@ -211,7 +219,9 @@ pub fn min_by_search(d: &DepthField, cells: &Cells, rule: &dyn CellBound) -> Vec
     let (hw, hh) = (-wx.start, -wy.start);
     let (lx, ly) = ((wx.end - wx.start) as usize, (wy.end - wy.start) as usize);
     let mut out = vec![0.0; w * h];
+    progress.start(h as u64);
     out.par_chunks_mut(w).enumerate().for_each(|(pj, row)| {
+        progress.advance(1);
         let mut stack: Vec<(usize, usize, usize)> = Vec::with_capacity(64);
         for (pi, slot) in row.iter_mut().enumerate() {
             let dp = d.data[pj * w + pi];

@@ -28,7 +28,7 @@ use image::RgbaImage;
 
 pub use super::cells::MAX_RATIO;
 use super::cells::{gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells};
-use super::{Baked, Baker, ParamSpec, TexelFormat};
+use super::{Baked, Baker, ParamSpec, Progress, TexelFormat};
 use crate::assets::{DepthField, HeightMap};
 
 /// `map = "cone"`.
@@ -50,8 +50,8 @@ impl Baker for Cone {
     fn format(&self) -> TexelFormat {
         TexelFormat::Rgba8
     }
-    fn bake(&self, height: &HeightMap, _params: &[f32]) -> Baked {
-        Baked::Rgba8(encode(&DepthField::from_height(height), &cone_ratios(height)))
+    fn bake(&self, height: &HeightMap, _params: &[f32], progress: &Progress) -> Baked {
+        Baked::Rgba8(encode(&DepthField::from_height(height), &cone_ratios(height, progress)))
     }
 }
 
@@ -85,13 +85,13 @@ impl CellBound for Conservative {
 /// Cone ratios, every cell for every texel: the reference.
 pub fn cone_map_brute_force(height: &HeightMap) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    min_over_all_cells(&d, &Cells::new(&d), &Conservative)
+    min_over_all_cells(&d, &Cells::new(&d), &Conservative, &Progress::quiet())
 }
 
 /// Cone ratios by the pyramid search: the same values as [`cone_map_brute_force`].
-pub fn cone_ratios(height: &HeightMap) -> Vec<f64> {
+pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    min_by_search(&d, &Cells::new(&d), &Conservative)
+    min_by_search(&d, &Cells::new(&d), &Conservative, progress)
 }
 
 /// The RGBA8 cone map: depth in R, sqrt(ratio) rounded down in G (image rows top first).
@@ -118,7 +118,7 @@ mod tests {
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {
         for (name, h) in inputs() {
-            let fast = cone_ratios(&h);
+            let fast = cone_ratios(&h, &Progress::quiet());
             let brute = cone_map_brute_force(&h);
             assert_eq!(fast, brute, "{name}");
             let d = DepthField::from_height(&h);
@@ -130,7 +130,7 @@ mod tests {
     fn no_point_inside_a_stored_cone_is_below_the_surface() {
         for (name, h) in inputs() {
             let d = DepthField::from_height(&h);
-            let map = Cone.bake(&h, &[]).into_rgba8();
+            let map = Cone.bake(&h, &[], &Progress::quiet()).into_rgba8();
             let mut samples = 0;
             for row in 0..d.height {
                 for x in 0..d.width {
@@ -162,15 +162,15 @@ mod tests {
         // the middle of the ramp the cone is bounded by that slope, c ≤ 1/0.5 (capped at 1),
         // and by the cells a texel further on (c ≥ 1/(2·0.5) there): it stays open.
         let h = field(64, 4, |u, _| u * 0.5);
-        let ratios = cone_ratios(&h);
+        let ratios = cone_ratios(&h, &Progress::quiet());
         let d = DepthField::from_height(&h);
         assert!(ratios.iter().all(|&c| (0.0..=MAX_RATIO).contains(&c)));
         let mid = ratios[2 * d.width + 32];
         assert!(mid > 0.25, "a gentle slope keeps the cone open: {mid}");
         // A steep rise closes it: height 0 → 1 across one texel gives c ≤ 1/64 there.
-        let cliff = cone_ratios(&field(64, 4, |u, _| if u < 0.5 { 0.0 } else { 1.0 }));
+        let cliff = cone_ratios(&field(64, 4, |u, _| if u < 0.5 { 0.0 } else { 1.0 }), &Progress::quiet());
         assert!(cliff[2 * 64 + 31] <= 1.0 / 64.0 + 1e-12, "{}", cliff[2 * 64 + 31]);
-        let flat = cone_ratios(&field(8, 8, |_, _| 0.5));
+        let flat = cone_ratios(&field(8, 8, |_, _| 0.5), &Progress::quiet());
         assert!(flat.iter().all(|&c| c == MAX_RATIO), "nothing rises above a flat field");
     }
 }

@@ -4,12 +4,17 @@
 //! what it bakes by input and parameters. Adding a baker is adding a file here and a line
 //! to [`BAKERS`].
 
+pub mod cache;
 mod cells;
 pub mod cone;
 pub mod normal;
 pub mod relaxed_cone;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
 use image::RgbaImage;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::HeightMap;
 
@@ -54,8 +59,62 @@ pub trait Baker: Sync {
     fn encoding(&self) -> &'static str;
     fn params(&self) -> &'static [ParamSpec];
     fn format(&self) -> TexelFormat;
-    /// Bakes `height` with `params` (one value per [`Baker::params`], in order, checked).
-    fn bake(&self, height: &HeightMap, params: &[f32]) -> Baked;
+    /// Raised whenever the baker's output changes, so cached maps from before are not used.
+    fn version(&self) -> u32 {
+        1
+    }
+    /// Bakes `height` with `params` (one value per [`Baker::params`], in order, checked),
+    /// reporting rows done to `progress`.
+    fn bake(&self, height: &HeightMap, params: &[f32], progress: &Progress) -> Baked;
+}
+
+/// A progress bar on stderr for a bake, drawn only once the bake has taken a second (and
+/// only on a terminal: indicatif stays quiet otherwise).
+pub struct Progress {
+    bar: Option<ProgressBar>,
+    start: Instant,
+    shown: AtomicBool,
+}
+
+impl Progress {
+    /// A bar labelled `label`, e.g. "baking cone for bricks".
+    pub fn new(label: &str) -> Progress {
+        let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+        if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] {percent}% ({eta} left)") {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_message(label.to_owned());
+        Progress { bar: Some(bar), start: Instant::now(), shown: AtomicBool::new(false) }
+    }
+
+    /// No bar (tests, benchmarks).
+    pub fn quiet() -> Progress {
+        Progress { bar: None, start: Instant::now(), shown: AtomicBool::new(false) }
+    }
+
+    /// The bake has `total` steps.
+    pub fn start(&self, total: u64) {
+        if let Some(bar) = &self.bar {
+            bar.set_length(total);
+        }
+    }
+
+    /// `n` more steps done.
+    pub fn advance(&self, n: u64) {
+        let Some(bar) = &self.bar else { return };
+        bar.inc(n);
+        if self.start.elapsed() > Duration::from_secs(1) && !self.shown.swap(true, Ordering::Relaxed) {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
 }
 
 /// Every baker relieflab has.

@@ -17,7 +17,7 @@
 use glam::Vec3;
 use image::RgbaImage;
 
-use super::{Baked, Baker, ParamSpec, TexelFormat};
+use super::{Baked, Baker, ParamSpec, Progress, TexelFormat};
 use crate::assets::HeightMap;
 
 /// `map = "normal"`: RGB = the normal of eq. 4.1.1 packed by eq. 4.1.2, A = depth `1 − h`.
@@ -45,7 +45,7 @@ impl Baker for Normal {
     fn format(&self) -> TexelFormat {
         TexelFormat::Rgba8
     }
-    fn bake(&self, height: &HeightMap, params: &[f32]) -> Baked {
+    fn bake(&self, height: &HeightMap, params: &[f32], _progress: &Progress) -> Baked {
         Baked::Rgba8(normal_depth_map(height, params[0]))
     }
 }

@@ -31,11 +31,9 @@
 //! ones allow a ratio above 1): unlike the conservative bound, the falling test depends on
 //! which side of p a copy lies.
 
-use image::RgbaImage;
-
 use super::cells::{gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells, Member, MAX_RATIO};
 use super::cone::encode;
-use super::{Baked, Baker, ParamSpec, TexelFormat};
+use super::{Baked, Baker, ParamSpec, Progress, TexelFormat};
 use crate::assets::{DepthField, HeightMap};
 
 /// `map = "relaxed_cone"`.
@@ -57,14 +55,9 @@ impl Baker for RelaxedCone {
     fn format(&self) -> TexelFormat {
         TexelFormat::Rgba8
     }
-    fn bake(&self, height: &HeightMap, _params: &[f32]) -> Baked {
-        Baked::Rgba8(relaxed_cone_map(height))
+    fn bake(&self, height: &HeightMap, _params: &[f32], progress: &Progress) -> Baked {
+        Baked::Rgba8(encode(&DepthField::from_height(height), &relaxed_cone_ratios(height, progress)))
     }
-}
-
-/// The RGBA8 map (the `cone` baker's encoding).
-pub fn relaxed_cone_map(height: &HeightMap) -> RgbaImage {
-    encode(&DepthField::from_height(height), &relaxed_cone_ratios(height))
 }
 
 /// Sub-squares per cell side for the falling test.
@@ -151,13 +144,13 @@ impl CellBound for Relaxed {
 /// Relaxed ratios, every cell for every texel: the reference.
 pub fn relaxed_cone_brute_force(height: &HeightMap) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    min_over_all_cells(&d, &Cells::new(&d), &Relaxed)
+    min_over_all_cells(&d, &Cells::new(&d), &Relaxed, &Progress::quiet())
 }
 
 /// Relaxed ratios by the pyramid search: the same values as [`relaxed_cone_brute_force`].
-pub fn relaxed_cone_ratios(height: &HeightMap) -> Vec<f64> {
+pub fn relaxed_cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    min_by_search(&d, &Cells::new(&d), &Relaxed)
+    min_by_search(&d, &Cells::new(&d), &Relaxed, progress)
 }
 
 /// GPU Gems 3's relaxed cone preprocessor (ch. 18, Listing 18-1), restated on the CPU for
@@ -217,19 +210,21 @@ mod tests {
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {
         for (name, h) in inputs() {
-            assert_eq!(relaxed_cone_ratios(&h), relaxed_cone_brute_force(&h), "{name}");
+            assert_eq!(relaxed_cone_ratios(&h, &Progress::quiet()), relaxed_cone_brute_force(&h), "{name}");
         }
     }
 
     #[test]
     fn relaxed_cones_are_never_narrower_than_conservative_ones() {
         for (name, h) in inputs() {
-            let (relaxed, conservative) = (relaxed_cone_ratios(&h), cone_ratios(&h));
+            let (relaxed, conservative) =
+                (relaxed_cone_ratios(&h, &Progress::quiet()), cone_ratios(&h, &Progress::quiet()));
             assert!(relaxed.iter().zip(&conservative).all(|(r, c)| r >= c), "{name}");
         }
         // …and on a relief with slopes facing the apex they are wider.
         let h = field(32, 32, |u, v| ((u * 12.6).sin() * (v * 12.6).sin()) * 0.5 + 0.5);
-        let (relaxed, conservative) = (relaxed_cone_ratios(&h), cone_ratios(&h));
+        let (relaxed, conservative) =
+            (relaxed_cone_ratios(&h, &Progress::quiet()), cone_ratios(&h, &Progress::quiet()));
         let wider = relaxed.iter().zip(&conservative).filter(|(r, c)| r > c).count();
         assert!(wider * 2 > relaxed.len(), "only {wider} of {} cones are wider", relaxed.len());
     }
@@ -275,7 +270,7 @@ mod tests {
     #[test]
     fn no_ray_inside_a_relaxed_cone_comes_out_of_the_surface() {
         for (name, h) in inputs() {
-            let bad = rays_that_come_out(&h, &relaxed_cone_ratios(&h));
+            let bad = rays_that_come_out(&h, &relaxed_cone_ratios(&h, &Progress::quiet()));
             assert!(bad.is_empty(), "{name}: {} rays, first: {}", bad.len(), bad[0]);
         }
     }
@@ -289,7 +284,7 @@ mod tests {
         let original = relaxed_cone_original(&h, 64);
         let bad = rays_that_come_out(&h, &original);
         assert!(!bad.is_empty(), "the original cones held on this field");
-        let ours = relaxed_cone_ratios(&h);
+        let ours = relaxed_cone_ratios(&h, &Progress::quiet());
         let wider = original.iter().zip(&ours).filter(|(o, r)| o > r).count();
         assert!(wider > 0, "the original cones are nowhere wider than the corrected ones");
     }
