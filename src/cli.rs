@@ -70,11 +70,18 @@ enum Command {
         size: u32,
     },
     /// Measure every technique against the exact ground truth: Table 1 as numbers, with a
-    /// CSV of every row, a chart of error against cost and hit-error heat-maps.
+    /// CSV of every row, a chart of error against cost and hit-error heat-maps. `bench bake`
+    /// times the cone bakers instead (fast against brute force).
     Bench {
-        /// A short run: two materials at 128², three timed frames.
+        /// What to measure: `techniques` (default) or `bake`.
+        #[arg(default_value = "techniques")]
+        suite: String,
+        /// A short run: two materials at 128², three timed frames (bake: small sizes).
         #[arg(long)]
         quick: bool,
+        /// The material `bench bake` resamples.
+        #[arg(long, default_value = "emblem")]
+        material: String,
         /// Folder for table1.md, bench.csv, chart.png and error_<technique>_80.png.
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
@@ -157,7 +164,14 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Media { check, dir }) => media(check, dir),
-        Some(Command::Bench { quick, out }) => {
+        Some(Command::Bench { suite, quick, out, material }) => {
+            if suite == "bake" {
+                println!("{}", crate::bench::bake::run(&material, quick)?.1);
+                return Ok(());
+            }
+            if suite != "techniques" {
+                bail!("unknown bench `{suite}`; there are: techniques, bake");
+            }
             let (_, table) = crate::bench::run(&crate::bench::Options { quick, out: out.clone() })?;
             println!("{table}");
             println!("wrote {}/table1.md, bench.csv, chart.png and error_<technique>_80.png", out.display());
@@ -258,7 +272,12 @@ fn list() -> Result<()> {
                             .collect();
                         let summary =
                             assets::bakers::find(baker).map(|b| b.summary()).unwrap_or("unknown baker");
-                        format!("baked by `{baker}` from height.png ({}): {summary}", params.join(", "))
+                        let params = if params.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" ({})", params.join(", "))
+                        };
+                        format!("baked by `{baker}` from height.png{params}: {summary}")
                     }
                     TextureSource::File(path) => path.display().to_string(),
                     TextureSource::Floats { width, height, .. } => {

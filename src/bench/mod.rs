@@ -1,5 +1,6 @@
 //! Measurement against ground truth: the thesis's Table 1 as numbers (`relieflab bench`).
 
+pub mod bake;
 pub mod truth;
 
 use glam::{DVec2, DVec4};

@@ -6,10 +6,12 @@
 //! differ only in that bound ([`CellBound`]). The answer is a minimum over every cell, so
 //! two ways of computing it must agree exactly:
 //! - [`min_over_all_cells`] tries every cell for every texel (Θ(N⁴)), the reference;
-//! - [`min_by_search`] descends a min-depth pyramid over the cells nearest first and skips
-//!   any block whose lower bound (its distance over the rise of its shallowest corner)
-//!   cannot narrow the cone found so far — the minimum over the same candidates, hence the
-//!   same numbers — in parallel over rows (rayon).
+//! - [`min_by_search`] descends a min-depth pyramid over the cells best first and skips any
+//!   block whose lower bound (its distance over the rise of its shallowest corner) cannot
+//!   change the *stored* map: once the cone found so far is stored as byte k, only a cell
+//!   bounding it below the least ratio stored as k matters. So it returns, per texel, a
+//!   ratio of one of the cells, never below the exact minimum and stored as the same byte —
+//!   the same map — in parallel over bands of rows (rayon).
 //!
 //! Distances wrap, as the materials tile: the cells a texel p sees are a window of offsets
 //! from it, by default each cell once at its nearest copy (a ∈ [−W/2, W/2), b ∈ [−H/2, H/2)),
@@ -24,6 +26,25 @@ use crate::assets::DepthField;
 
 /// The widest ratio stored: 45°, as Dummer's map.
 pub const MAX_RATIO: f64 = 1.0;
+
+/// The byte a ratio is stored as: sqrt(c) in 8 bits, rounded down (Dummer 2006 stores the
+/// square root; rounding down means the cone read back is never wider than the one found).
+pub fn stored(c: f64) -> u8 {
+    (c.clamp(0.0, MAX_RATIO).sqrt() * 255.0).floor() as u8
+}
+
+/// The least ratio stored as the same byte as `c`: below it the map would change.
+pub fn bucket_floor(c: f64) -> f64 {
+    let k = stored(c);
+    let mut t = (k as f64 / 255.0).powi(2).min(c);
+    while stored(t) < k {
+        t = f64::from_bits(t.to_bits() + 1);
+    }
+    while t > 0.0 && stored(f64::from_bits(t.to_bits() - 1)) == k {
+        t = f64::from_bits(t.to_bits() - 1);
+    }
+    t
+}
 
 /// Per cell: its corners' depths, its shallowest corner and the gradient of its patch at
 /// each corner (depth per texel along x and y).
@@ -49,9 +70,10 @@ impl Cells {
     }
 
     /// Index of the cell at offset (a, b) from texel (pi, pj), wrapped.
+    #[inline]
     pub fn index(&self, pi: usize, pj: usize, a: i64, b: i64) -> usize {
         let (w, h) = (self.width as i64, self.height as i64);
-        ((pj as i64 + b).rem_euclid(h) * w + (pi as i64 + a).rem_euclid(w)) as usize
+        wrap(pj as i64 + b, h) as usize * self.width + wrap(pi as i64 + a, w) as usize
     }
 
     /// The patch's gradient (∂D/∂x, ∂D/∂y per texel) at corner k (0: (0,0), 1: (1,0),
@@ -71,6 +93,20 @@ impl Cells {
     /// Distance in texture units of an offset of (gx, gy) texels.
     pub fn distance(&self, gx: f64, gy: f64) -> f64 {
         ((gx / self.width as f64).powi(2) + (gy / self.height as f64).powi(2)).sqrt()
+    }
+}
+
+/// `i` mod `n`, for i within a few tile widths (no division on the common paths).
+#[inline]
+fn wrap(i: i64, n: i64) -> i64 {
+    if (0..n).contains(&i) {
+        i
+    } else if (n..2 * n).contains(&i) {
+        i - n
+    } else if (-n..0).contains(&i) {
+        i + n
+    } else {
+        i.rem_euclid(n)
     }
 }
 
@@ -107,8 +143,8 @@ pub trait CellBound: Sync {
     /// The ratio cell (p.i + a, p.j + b) allows the cone of texel p
     /// ([`MAX_RATIO`] when it does not constrain it); it must be at least
     /// `distance(cell) / (p.depth − min depth of cell)` for a cell away from p, which is what the
-    /// search prunes with. `best` is the least ratio found so far: a bound may return any
-    /// value ≥ `best` when its own is ≥ `best`.
+    /// search prunes with. A bound whose own value is ≥ `best` (a threshold no smaller cone
+    /// matters above) may return [`MAX_RATIO`] instead of computing it.
     fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, best: f64) -> f64;
 
     /// The offsets (along a side of n cells) of the cells a texel sees.
@@ -195,9 +231,16 @@ impl Pyramid {
         }
         Pyramid { levels }
     }
+
+    /// The minimum of block (x, y) of `level` (extended indices).
+    #[inline]
+    fn min_at(&self, level: usize, x: usize, y: usize) -> f32 {
+        let (lw, _, mins) = &self.levels[level];
+        mins[y * lw + x]
+    }
 }
 
-/// The largest f32 not above `v`.
+/// The largest f32 not above `v` (a block's bound must never exceed its cells').
 fn next_down(v: f64) -> f32 {
     let f = v as f32;
     if f as f64 > v {
@@ -207,92 +250,206 @@ fn next_down(v: f64) -> f32 {
     }
 }
 
-/// The search: the same values as [`min_over_all_cells`].
-pub fn min_by_search(d: &DepthField, cells: &Cells, rule: &dyn CellBound, progress: &Progress) -> Vec<f64> {
+/// A block waiting in the search: the square of its lower bound on the ratio, its level
+/// and position.
+#[derive(Clone, Copy)]
+struct Pending {
+    key: f64,
+    level: u32,
+    x: u32,
+    y: u32,
+}
+
+impl PartialEq for Pending {
+    fn eq(&self, other: &Self) -> bool {
+        self.key.total_cmp(&other.key).is_eq()
+    }
+}
+impl Eq for Pending {}
+impl PartialOrd for Pending {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Pending {
+    /// Reversed: the heap pops the smallest bound first.
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other.key.total_cmp(&self.key)
+    }
+}
+
+/// Pruning compares squares, with this much slack, so rounding never drops a block whose
+/// exact bound is below the best ratio (keeping a few more costs nothing but time).
+const SLACK: f64 = 1.0 + 1e-9;
+
+/// Blocks at this level or below (4 × 4 cells) are searched cell by cell.
+const DIRECT: usize = 1;
+
+/// The search, best first: blocks come off a heap in order of their lower bound, so the
+/// search stops as soon as the smallest remaining bound cannot narrow the cone. The same
+/// values as [`min_over_all_cells`].
+pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, progress: &Progress) -> Vec<f64> {
     let (w, h) = (d.width, d.height);
     let (wx, wy) = (rule.window(w), rule.window(h));
     let mut pyramids = vec![Pyramid::new(cells, (&wx, &wy), &|_| true)];
     for member in rule.subsets() {
         pyramids.push(Pyramid::new(cells, (&wx, &wy), &|k| member(cells, k)));
     }
-    let top = pyramids[0].levels.len() - 1;
+    let levels = &pyramids[0].levels;
+    let (ew, eh) = (levels[0].0, levels[0].1);
+    // Cells per block side, per level.
+    let spans: Vec<(usize, usize)> = levels.iter().map(|(lw, lh, _)| (ew / lw, eh / lh)).collect();
+    let top = levels.len() - 1;
+    let shallowest_cell = levels[top].2[0] as f64;
     let (hw, hh) = (-wx.start, -wy.start);
     let (lx, ly) = ((wx.end - wx.start) as usize, (wy.end - wy.start) as usize);
+    let (iw2, ih2) = (1.0 / (w * w) as f64, 1.0 / (h * h) as f64);
+    // The pyramid for a block by the side of p it lies on along x and y (−1, 0, +1).
+    let subset_of: Vec<&Pyramid> = (0..9)
+        .map(|k| {
+            let (qx, qy) = ((k / 3) as i8 - 1, (k % 3) as i8 - 1);
+            &pyramids[if qx != 0 && qy != 0 { rule.subset(qx, qy) } else { 0 }]
+        })
+        .collect();
     let mut out = vec![0.0; w * h];
     progress.start(h as u64);
-    out.par_chunks_mut(w).enumerate().for_each(|(pj, row)| {
-        progress.advance(1);
-        let mut stack: Vec<(usize, usize, usize)> = Vec::with_capacity(64);
-        for (pi, slot) in row.iter_mut().enumerate() {
-            let dp = d.data[pj * w + pi];
-            let mut best = MAX_RATIO;
-            // Window of extended indices this texel sees.
-            let (wx0, wx1, wy0, wy1) = (pi, pi + lx, pj, pj + ly);
-            stack.clear();
-            stack.push((top, 0, 0));
-            while let Some((level, nx, ny)) = stack.pop() {
-                let (lw, lh, _) = &pyramids[0].levels[level];
-                let (ew, eh) = (pyramids[0].levels[0].0, pyramids[0].levels[0].1);
-                let (sx, sy) = ((ew / lw), (eh / lh));
-                let (x0, x1) = ((nx * sx).max(wx0), ((nx + 1) * sx).min(wx1));
-                let (y0, y1) = ((ny * sy).max(wy0), ((ny + 1) * sy).min(wy1));
-                if x0 >= x1 || y0 >= y1 {
-                    continue;
-                }
-                // Offsets of the block's cells from p: a in [a0, a1), b in [b0, b1).
-                let (a0, a1) = (x0 as i64 - hw - pi as i64, x1 as i64 - hw - pi as i64);
-                let (b0, b1) = (y0 as i64 - hh - pj as i64, y1 as i64 - hh - pj as i64);
-                if level == 0 {
-                    best = best.min(rule.bound(cells, Apex { i: pi, j: pj, depth: dp }, a0, b0, best));
-                    continue;
-                }
-                let side = |lo: i64, hi: i64| {
-                    if lo >= 0 {
-                        1
-                    } else if hi <= 0 {
-                        -1
-                    } else {
-                        0
-                    }
-                };
-                let (qx, qy) = (side(a0, a1), side(b0, b1));
-                let subset = if qx != 0 && qy != 0 { rule.subset(qx, qy) } else { 0 };
-                let shallowest = pyramids[subset].levels[level].2[ny * lw + nx] as f64;
-                if shallowest >= dp {
-                    continue;
-                }
-                let dist = cells.distance(gap(a0 as f64, a1 as f64), gap(b0 as f64, b1 as f64));
-                if dist / (dp - shallowest) >= best {
-                    continue;
-                }
-                // Children, the nearest pushed last (searched first).
-                let (cw, ch, _) = &pyramids[0].levels[level - 1];
-                let mut kids: [(f64, usize, usize); 4] = [(f64::INFINITY, 0, 0); 4];
-                let mut n = 0;
-                for cy in [2 * ny, 2 * ny + 1] {
-                    for cx in [2 * nx, 2 * nx + 1] {
-                        if cx < *cw && cy < *ch && (cw / lw > 1 || cx == nx) && (ch / lh > 1 || cy == ny) {
-                            let (csx, csy) = (ew / cw, eh / ch);
-                            let ga = gap(
-                                (cx * csx) as f64 - (hw + pi as i64) as f64,
-                                ((cx + 1) * csx) as f64 - (hw + pi as i64) as f64,
-                            );
-                            let gb = gap(
-                                (cy * csy) as f64 - (hh + pj as i64) as f64,
-                                ((cy + 1) * csy) as f64 - (hh + pj as i64) as f64,
-                            );
-                            kids[n] = (ga * ga + gb * gb, cx, cy);
-                            n += 1;
+    // Bands of rows, each searched in order so texels can start from their neighbours'.
+    const BAND: usize = 8;
+    out.par_chunks_mut(w * BAND).enumerate().for_each(|(band, rows)| {
+        let mut heap = std::collections::BinaryHeap::with_capacity(256);
+        // Per column, the cell that bounded the cone of the texel in the row below.
+        let mut below: Vec<Option<(i64, i64)>> = vec![None; w];
+        for (r, row) in rows.chunks_mut(w).enumerate() {
+            let pj = band * BAND + r;
+            progress.advance(1);
+            let (oy, wy1) = (hh + pj as i64, pj + ly);
+            // The cell that bounded the previous texel's cone, as an offset from that texel.
+            let mut witness: Option<(i64, i64)> = None;
+            for (pi, slot) in row.iter_mut().enumerate() {
+                let dp = d.data[pj * w + pi];
+                let apex = Apex { i: pi, j: pj, depth: dp };
+                let (ox, wx1) = (hw + pi as i64, pi + lx);
+                // A head start: neighbouring texels are mostly bounded by the same cell, so its
+                // bound here (one of the candidates, so never below the answer) lets the search
+                // prune from the first block on.
+                let mut best = MAX_RATIO;
+                let mut bounded_by = None;
+                // Blocks are searched only for cells bounding the cone below `bar`, the least
+                // ratio stored as the byte `best` is stored as.
+                let mut bar = bucket_floor(best);
+                let left = witness.map(|(a, b)| (a - 1, b));
+                let down = below[pi].map(|(a, b)| (a, b - 1));
+                for (a, b) in [left, down].into_iter().flatten() {
+                    if wx.contains(&a) && wy.contains(&b) {
+                        let v = rule.bound(cells, apex, a, b, bar);
+                        if v < best {
+                            best = v;
+                            bar = bucket_floor(best);
+                            bounded_by = Some((a, b));
                         }
                     }
                 }
-                let kids = &mut kids[..n];
-                kids.sort_by(|p, q| q.0.total_cmp(&p.0));
-                for &(_, cx, cy) in kids.iter() {
-                    stack.push((level - 1, cx, cy));
+                // Block (level, x, y) clipped to this texel's window, as offsets of its cells
+                // from the texel, a in [a0, a1), b in [b0, b1); the square of its lower bound
+                // (distance over the rise of its shallowest cell among those of the subset that
+                // can constrain p from where it lies), None when it cannot narrow `best`.
+                let lower = |level: usize, x: usize, y: usize, best: f64| -> Option<(f64, i64, i64)> {
+                    let (sx, sy) = spans[level];
+                    let (x0, x1) = ((x * sx).max(pi), ((x + 1) * sx).min(wx1));
+                    let (y0, y1) = ((y * sy).max(pj), ((y + 1) * sy).min(wy1));
+                    if x0 >= x1 || y0 >= y1 {
+                        return None;
+                    }
+                    let (a0, a1) = (x0 as i64 - ox, x1 as i64 - ox);
+                    let (b0, b1) = (y0 as i64 - oy, y1 as i64 - oy);
+                    let side = |lo: i64, hi: i64| {
+                        if lo >= 0 {
+                            2
+                        } else if hi <= 0 {
+                            0
+                        } else {
+                            1
+                        }
+                    };
+                    let rise = dp - subset_of[side(a0, a1) * 3 + side(b0, b1)].min_at(level, x, y) as f64;
+                    if rise <= 0.0 {
+                        return None;
+                    }
+                    // Gaps in whole texels: max(a0, −a1, 0) is gap() without branches.
+                    let (ga, gb) = (a0.max(-a1).max(0) as f64, b0.max(-b1).max(0) as f64);
+                    let dist2 = ga * ga * iw2 + gb * gb * ih2;
+                    let limit = best * rise;
+                    (dist2 < limit * limit * SLACK).then(|| (dist2 / (rise * rise), a0, b0))
+                };
+                heap.clear();
+                // Only cells within best · (dp − shallowest anywhere) of p can narrow the cone:
+                // start from the blocks of the level whose blocks are about half that reach,
+                // rather than from the top of the pyramid.
+                let reach = bar * (dp - shallowest_cell);
+                if reach <= 0.0 {
+                    *slot = best;
+                    witness = None;
+                    below[pi] = None;
+                    continue;
                 }
+                let (rx, ry) = ((reach * w as f64).ceil() as i64 + 1, (reach * h as f64).ceil() as i64 + 1);
+                let level = (0..=top)
+                    .find(|&l| spans[l].0 as i64 * 2 >= rx && spans[l].1 as i64 * 2 >= ry)
+                    .unwrap_or(top);
+                let (sx, sy) = spans[level];
+                let clamp_x = |a: i64| (a + ox).clamp(pi as i64, wx1 as i64 - 1) as usize / sx;
+                let clamp_y = |b: i64| (b + oy).clamp(pj as i64, wy1 as i64 - 1) as usize / sy;
+                for y in clamp_y(-ry - 1)..=clamp_y(ry) {
+                    for x in clamp_x(-rx - 1)..=clamp_x(rx) {
+                        if let Some((key, ..)) = lower(level, x, y, bar) {
+                            heap.push(Pending { key, level: level as u32, x: x as u32, y: y as u32 });
+                        }
+                    }
+                }
+                while let Some(node) = heap.pop() {
+                    if node.key >= bar * bar * SLACK {
+                        break;
+                    }
+                    let (level, x, y) = (node.level as usize, node.x as usize, node.y as usize);
+                    // Small blocks: every cell directly (cheaper than two more levels of heap).
+                    if level <= DIRECT {
+                        let (sx, sy) = spans[level];
+                        let (x0, x1) = ((x * sx).max(pi), ((x + 1) * sx).min(wx1));
+                        let (y0, y1) = ((y * sy).max(pj), ((y + 1) * sy).min(wy1));
+                        for ey in y0..y1 {
+                            for ex in x0..x1 {
+                                let (a, b) = (ex as i64 - ox, ey as i64 - oy);
+                                let v = rule.bound(cells, apex, a, b, bar);
+                                if v < best {
+                                    best = v;
+                                    bar = bucket_floor(best);
+                                    bounded_by = Some((a, b));
+                                }
+                            }
+                        }
+                        continue;
+                    }
+                    let (lw, lh, _) = &levels[level];
+                    let (cw, ch, _) = &levels[level - 1];
+                    let xs = if cw > lw { 2 } else { 1 };
+                    let ys = if ch > lh { 2 } else { 1 };
+                    for cy in (y * ys)..(y * ys + ys) {
+                        for cx in (x * xs)..(x * xs + xs) {
+                            if let Some((key, ..)) = lower(level - 1, cx, cy, bar) {
+                                heap.push(Pending {
+                                    key,
+                                    level: level as u32 - 1,
+                                    x: cx as u32,
+                                    y: cy as u32,
+                                });
+                            }
+                        }
+                    }
+                }
+                witness = bounded_by;
+                below[pi] = bounded_by;
+                *slot = best;
             }
-            *slot = best;
         }
     });
     out
@@ -325,6 +482,16 @@ pub mod samples {
         };
         let values: Vec<f64> = (0..w * h).map(|_| next()).collect();
         field(w, h, |u, v| values[((1.0 - v) * h as f64) as usize * w as usize + (u * w as f64) as usize])
+    }
+
+    /// The search's ratios against the brute force's: each is a real candidate (never below
+    /// the exact minimum) and stored as the same byte.
+    pub fn assert_same_map(fast: &[f64], brute: &[f64], name: &str) {
+        assert_eq!(fast.len(), brute.len());
+        for (k, (f, b)) in fast.iter().zip(brute).enumerate() {
+            assert!(f >= b, "{name}: texel {k}: {f} below the exact {b}");
+            assert_eq!(super::stored(*f), super::stored(*b), "{name}: texel {k}: {f} vs exact {b}");
+        }
     }
 
     pub fn inputs() -> Vec<(&'static str, HeightMap)> {

@@ -27,7 +27,7 @@
 use image::RgbaImage;
 
 pub use super::cells::MAX_RATIO;
-use super::cells::{gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells};
+use super::cells::{gap, min_by_search, min_over_all_cells, stored, Apex, CellBound, Cells};
 use super::{Baked, Baker, ParamSpec, Progress, TexelFormat};
 use crate::assets::{DepthField, HeightMap};
 
@@ -100,7 +100,7 @@ pub fn encode(d: &DepthField, ratios: &[f64]) -> RgbaImage {
     RgbaImage::from_fn(w, h, |x, row| {
         let k = (h - 1 - row) as usize * d.width + x as usize;
         let depth = (d.data[k] * 255.0).round() as u8;
-        let cone = (ratios[k].clamp(0.0, 1.0).sqrt() * 255.0).floor() as u8;
+        let cone = stored(ratios[k]);
         image::Rgba([depth, cone, 0, 255])
     })
 }
@@ -113,14 +113,14 @@ pub fn decode_ratio(g: u8) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assets::bakers::cells::samples::{field, inputs};
+    use crate::assets::bakers::cells::samples::{assert_same_map, field, inputs};
 
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {
         for (name, h) in inputs() {
             let fast = cone_ratios(&h, &Progress::quiet());
             let brute = cone_map_brute_force(&h);
-            assert_eq!(fast, brute, "{name}");
+            assert_same_map(&fast, &brute, name);
             let d = DepthField::from_height(&h);
             assert_eq!(encode(&d, &fast), encode(&d, &brute), "{name}");
         }

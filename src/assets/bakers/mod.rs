@@ -5,7 +5,7 @@
 //! to [`BAKERS`].
 
 pub mod cache;
-mod cells;
+pub mod cells;
 pub mod cone;
 pub mod normal;
 pub mod relaxed_cone;

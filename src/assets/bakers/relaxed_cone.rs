@@ -101,7 +101,7 @@ impl CellBound for Relaxed {
         }
         let coarse = (cells.distance(gx, gy) / (dp - cells.min[k])).min(MAX_RATIO);
         if coarse >= best {
-            return coarse;
+            return MAX_RATIO; // cannot narrow the cone below `best`
         }
         let depth = |x: f64, y: f64| t00 + ca * x + cb * y + cc * x * y;
         let step = 1.0 / SPLIT as f64;
@@ -203,14 +203,19 @@ pub fn relaxed_cone_original(height: &HeightMap, steps: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assets::bakers::cells::samples::{field, inputs, random};
+    use crate::assets::bakers::cells::samples::{assert_same_map, field, inputs, random};
+    use crate::assets::bakers::cells::stored;
     use crate::assets::bakers::cone::{cone_ratios, decode_ratio};
     use glam::DVec2;
 
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {
         for (name, h) in inputs() {
-            assert_eq!(relaxed_cone_ratios(&h, &Progress::quiet()), relaxed_cone_brute_force(&h), "{name}");
+            assert_same_map(
+                &relaxed_cone_ratios(&h, &Progress::quiet()),
+                &relaxed_cone_brute_force(&h),
+                name,
+            );
         }
     }
 
@@ -219,13 +224,13 @@ mod tests {
         for (name, h) in inputs() {
             let (relaxed, conservative) =
                 (relaxed_cone_ratios(&h, &Progress::quiet()), cone_ratios(&h, &Progress::quiet()));
-            assert!(relaxed.iter().zip(&conservative).all(|(r, c)| r >= c), "{name}");
+            assert!(relaxed.iter().zip(&conservative).all(|(r, c)| stored(*r) >= stored(*c)), "{name}");
         }
         // …and on a relief with slopes facing the apex they are wider.
         let h = field(32, 32, |u, v| ((u * 12.6).sin() * (v * 12.6).sin()) * 0.5 + 0.5);
         let (relaxed, conservative) =
             (relaxed_cone_ratios(&h, &Progress::quiet()), cone_ratios(&h, &Progress::quiet()));
-        let wider = relaxed.iter().zip(&conservative).filter(|(r, c)| r > c).count();
+        let wider = relaxed.iter().zip(&conservative).filter(|(r, c)| stored(**r) > stored(**c)).count();
         assert!(wider * 2 > relaxed.len(), "only {wider} of {} cones are wider", relaxed.len());
     }
 
@@ -285,7 +290,7 @@ mod tests {
         let bad = rays_that_come_out(&h, &original);
         assert!(!bad.is_empty(), "the original cones held on this field");
         let ours = relaxed_cone_ratios(&h, &Progress::quiet());
-        let wider = original.iter().zip(&ours).filter(|(o, r)| o > r).count();
+        let wider = original.iter().zip(&ours).filter(|(o, r)| stored(**o) > stored(**r)).count();
         assert!(wider > 0, "the original cones are nowhere wider than the corrected ones");
     }
 }
