@@ -57,10 +57,10 @@ enum Command {
         #[arg(short = 'o', long = "out")]
         out: Option<PathBuf>,
     },
-    /// Draw one of the thesis's figures (11, 24, 52), relieflab's `depth`, or all of them as
+    /// Draw one of the thesis's figures (11, 24, 52, 53), relieflab's `depth`, or all of them as
     /// labelled PNG panels.
     Figure {
-        /// Figure: 11, 24, 52, depth, or `all`.
+        /// Figure: 11, 24, 52, 53, depth, or `all`.
         which: String,
         /// Folder for figure_<n>.png.
         #[arg(long, default_value = "out")]

@@ -6,6 +6,7 @@
 //! | 11 | §2.4 | one polygon from one viewpoint: a) bump mapping, b) parallax mapping, c) relief mapping with self-shadowing |
 //! | 24 | §5.2 | parallax mapping with s = 0.06, b = −0.02 beside s = 0.116, b = 0: texture swimming |
 //! | 52 | §8.1 | relief mapping with 6 linear + 2 binary steps (stair steps) beside 11 + 5 |
+//! | 53 | §8.1 | relief mapping with 11 + 5 steps at a grazing angle beside cone step mapping and relaxed cone stepping |
 //! | depth | §6.1.2 | a real polygon crossing a relief plane, relief depth correction off and on (not a thesis figure) |
 
 use std::path::{Path, PathBuf};
@@ -21,7 +22,7 @@ use crate::offscreen::{self, figure_panel, glsl_dir, Shot};
 use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 
 /// The figures relieflab can draw: the thesis's by number, relieflab's own by name.
-pub const FIGURES: [&str; 4] = ["11", "24", "52", "depth"];
+pub const FIGURES: [&str; 5] = ["11", "24", "52", "53", "depth"];
 
 /// One panel: a technique with some variables set, seen by a camera, optionally with a
 /// real polygon drawn into the same frame.
@@ -108,6 +109,28 @@ fn figure(name: &str) -> Option<Figure> {
                 panel("11 linear + 5 binary", "relief", &[("linear_steps", "11"), ("binary_steps", "5")]),
             ],
         },
+        "53" => Figure {
+            title: "Fig. 53 (Sec. 8.1): a grazing view, relief mapping and the cone map",
+            caption: vec![
+                "a) Relief mapping, 11 linear + 5 binary steps: at a low angle the linear search".into(),
+                "steps over thin features and the hits come out wrong. b) Cone step mapping and".into(),
+                "c) relaxed cone stepping (15 cone + 6 binary steps) step by the precomputed cone map".into(),
+                "(Sec. 6.4.1) and find them. Bricks, plane, 78 degrees from the normal, depth_scale 0.06."
+                    .into(),
+            ],
+            material: "bricks",
+            model: "plane",
+            camera: |_| Camera { pitch: 78.0, distance: 1.0, ..Camera::default() },
+            panels: vec![
+                panel("a) relief 11 + 5", "relief", &[("linear_steps", "11"), ("binary_steps", "5")]),
+                panel("b) cone step 15 + 6", "cone_step", &[("cone_steps", "15"), ("binary_steps", "6")]),
+                panel(
+                    "c) relaxed cone 15 + 6",
+                    "relaxed_cone",
+                    &[("cone_steps", "15"), ("binary_steps", "6")],
+                ),
+            ],
+        },
         "depth" => {
             let crossing = |label: &str, on: &'static str| Panel {
                 overlay: Some(Overlay { technique: "texture", material: "tiles", tilt: 30.0 }),
@@ -186,7 +209,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
     Ok(figure_panel(fig.title, &panels, &fig.caption))
 }
 
-/// "11, 24, 52, depth".
+/// "11, 24, 52, 53, depth".
 pub fn list() -> String {
     FIGURES.join(", ")
 }

@@ -78,16 +78,21 @@ vec2 cone_at(vec2 uv)
     return vec2(t.r, t.g * t.g);
 }
 
-// Cone steps along the ray start + dir * d (d = depth, dir in texture units per unit of
-// depth) from d = 0 down to at most `stop`: returns (last depth above the surface, first
-// depth below it), the second -1.0 when cone_steps ran out above the surface.
-vec2 cone_march(vec2 start, vec2 dir, float stop)
+// Cone steps along the ray start + dir * d (d = depth, dir in texture units per unit
+// of depth) from d = 0 down to `stop` at most: returns (last depth above the surface, first
+// depth below it). Reaching `stop` counts as below when `floor` is true (depth 1 is below
+// every surface), else as no crossing; the second component is -1.0 when there was none
+// (or cone_steps ran out first).
+vec2 cone_march(vec2 start, vec2 dir, float stop, bool floor)
 {
     float ray_ratio = length(dir);
     float d = 0.0;
     float above = 0.0;
     for (int i = 0; i < MAX_CONE; i++) {
         if (i >= cone_steps) break;
+        if (d >= stop) {
+            return vec2(above, floor ? stop : -1.0);
+        }
         vec2 cone = cone_at(start + dir * d);
         if (d >= cone.x) {
             return vec2(above, d);
@@ -161,7 +166,7 @@ void main()
 
     // ---- Step 2-3: cone steps, then the binary search ------------------------------------
     // Depth 1 is below every surface, so a search that reaches it has crossed.
-    vec2 bracket = cone_march(tex_coord, a_to_b, 1.0);
+    vec2 bracket = cone_march(tex_coord, a_to_b, 1.0, true);
     float hit = bracket.y < 0.0 ? bracket.x : refine(tex_coord, a_to_b, bracket.x, bracket.y);
     vec2 uv = tex_coord + a_to_b * hit;
 
@@ -171,16 +176,15 @@ void main()
     }
 
     // ---- Self-shadowing, Sec. 6.1.3 --------------------------------------------------------
-    // Cone-step the light's ray from where it enters the relief (depth 0) down to the hit:
-    // crossing the surface well above the hit's depth means something blocks the light.
+    // Cone-step the light's ray from where it enters the relief (depth 0) down to just above
+    // the hit: crossing the surface on the way means something blocks the light. (Addition:
+    // stopping 1/32 of the depth short keeps a point from shadowing itself.)
     float lit = 1.0;
     if (self_shadow) {
         vec3 l = normalize(light_ts);
         vec2 down_light = -l.xy / max(l.z, MIN_COS) * depth_scale;  // per unit of depth
         vec2 entry = uv - down_light * hit;
-        vec2 blocked = cone_march(entry, down_light, hit);
-        // (Addition: a margin of 1/32 of the depth keeps a point from shadowing itself.)
-        if (blocked.y >= 0.0 && blocked.y < hit - 1.0 / 32.0) {
+        if (cone_march(entry, down_light, hit - 1.0 / 32.0, false).y >= 0.0) {
             lit = 0.0;
         }
     }

@@ -78,6 +78,25 @@ pub struct Options {
     pub out: PathBuf,
 }
 
+/// Techniques measured again with other settings: (technique, label, assignments).
+/// `relief 64+8` is the accuracy `relaxed_cone` is held to (issue 8); `relaxed_cone 60+8`
+/// is relaxed cone stepping given the steps to reach it.
+pub const VARIANTS: &[(&str, &str, &[&str])] = &[
+    ("relief", "relief 64+8", &["linear_steps=64", "binary_steps=8"]),
+    ("relaxed_cone", "relaxed_cone 60+8", &["cone_steps=60", "binary_steps=8"]),
+];
+
+/// Pairs (fast, reference) whose hit error and fetches the table compares at 80°.
+pub const COMPARISONS: &[(&str, &str)] =
+    &[("relaxed_cone", "relief 64+8"), ("relaxed_cone 60+8", "relief 64+8"), ("cone_step", "relief 64+8")];
+
+/// What the bench runs: a technique with settings, under a label.
+struct Entry<'a> {
+    effect: &'a Effect,
+    label: String,
+    values: Values,
+}
+
 /// The measurements of one technique at one view on one material.
 #[derive(Debug, Clone)]
 pub struct Row {
@@ -131,6 +150,18 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
         .iter()
         .find(|e| e.id == "bump")
         .context("the bench shades its ground truth with `bump`'s vertex shader")?;
+    // Every technique at its defaults, then the variants.
+    let mut entries: Vec<Entry> =
+        effects.iter().map(|e| Entry { effect: e, label: e.id.clone(), values: Values::new() }).collect();
+    for (id, label, set) in VARIANTS {
+        let Some(effect) = effects.iter().find(|e| e.id == *id) else { continue };
+        let mut values = Values::new();
+        for assignment in *set {
+            let (name, value) = effect.parse_assignment(assignment).map_err(anyhow::Error::msg)?;
+            values.insert(name, value);
+        }
+        entries.push(Entry { effect, label: label.to_string(), values });
+    }
     let context = crate::gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
     let (size, frames, material_names): (u32, usize, Vec<&str>) = if options.quick {
@@ -140,7 +171,7 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
     };
     let plane = assets::resolve_model("plane")?;
     let clock = Clock::for_context(&context.info, &context.gl);
-    let total = (material_names.len() * VIEWS.len() * effects.len()) as u64;
+    let total = (material_names.len() * VIEWS.len() * entries.len()) as u64;
     let progress = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
@@ -148,8 +179,8 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
     );
     progress.set_prefix("bench");
     eprintln!(
-        "bench: {} techniques × {} views × {} materials at {size}² on {}",
-        effects.len(),
+        "bench: {} techniques and variants × {} views × {} materials at {size}² on {}",
+        entries.len(),
         VIEWS.len(),
         material_names.len(),
         context.info
@@ -164,10 +195,11 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
             let scene = Scene { camera: camera_at(view), ..Scene::default() };
             let mut references: HashMap<u32, Reference> = HashMap::new();
             let times =
-                median_frame_ms(&mut renderer, &effects, &material, &plane, &scene, size, frames, clock)?;
+                median_frame_ms(&mut renderer, &entries, &material, &plane, &scene, size, frames, clock)?;
             let base_time = times[texture];
-            for (effect, time_ms) in effects.iter().zip(times) {
-                progress.set_message(format!("{} {view}° {name}", effect.id));
+            for (entry, time_ms) in entries.iter().zip(times) {
+                let effect = entry.effect;
+                progress.set_message(format!("{} {view}° {name}", entry.label));
                 let depth_scale = default_f32(effect, "depth_scale").unwrap_or(0.06);
                 let reference = match references.entry(depth_scale.to_bits()) {
                     std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
@@ -181,19 +213,18 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
                         depth_scale,
                     )?),
                 };
-                if effect.id == "relief" && *name == material_names[0] {
+                if entry.label == "relief" && *name == material_names[0] {
                     truths.push((view, reference.color.clone()));
                 }
-                let values = Values::new();
-                let color =
-                    renderer.render_image(effect, &material, &plane, &scene, &values, (size, size))?;
+                let values = &entry.values;
+                let color = renderer.render_image(effect, &material, &plane, &scene, values, (size, size))?;
                 let (flip, _) = crate::golden::flip(&reference.color, &color);
                 let hit = renderer.render_float(
                     effect,
                     &material,
                     &plane,
                     &scene,
-                    &values,
+                    values,
                     (size, size),
                     OutputMode::Hit,
                 )?;
@@ -206,10 +237,10 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
                     (None, None, None)
                 };
                 if let (Some(errors), true, true) = (errors, view == 80.0, *name == material_names[0]) {
-                    heat_maps.push((effect.id.clone(), errors));
+                    heat_maps.push((entry.label.replace(' ', "_"), errors));
                 }
                 rows.push(Row {
-                    technique: effect.id.clone(),
+                    technique: entry.label.clone(),
                     view,
                     material: name.to_string(),
                     hit: hit_error,
@@ -226,7 +257,7 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
 
     csv.write(to_csv(&rows).as_bytes())?;
     let device = format!("{}, timed by {}", context.info, clock.describe());
-    let table = table1(&effects, &rows, &device, options.quick);
+    let table = table1(&entries, &rows, &device, options.quick);
     md.write(table.as_bytes())?;
     chart.write_png(&chart_image(&rows)?)?;
     for (view, picture) in truths {
@@ -382,7 +413,7 @@ impl Clock {
 #[allow(clippy::too_many_arguments)]
 fn median_frame_ms(
     renderer: &mut Renderer,
-    effects: &[Effect],
+    entries: &[Entry],
     material: &Material,
     mesh: &Mesh,
     scene: &Scene,
@@ -390,14 +421,13 @@ fn median_frame_ms(
     frames: usize,
     clock: Clock,
 ) -> Result<Vec<f64>> {
-    let values = Values::new();
-    let prepared = effects
+    let prepared = entries
         .iter()
-        .map(|e| renderer.prepare(e, material, mesh, &values))
+        .map(|e| renderer.prepare(e.effect, material, mesh, &e.values))
         .collect::<Result<Vec<_>, _>>()?;
     let target = Framebuffer::new(renderer.gl(), size, size, ColorFormat::Rgba8)?;
     target.bind();
-    let mut times = vec![Vec::with_capacity(frames); effects.len()];
+    let mut times = vec![Vec::with_capacity(frames); entries.len()];
     let gl = renderer.gl().clone();
     // SAFETY: a query object of the current context, deleted below.
     let query = match clock {
@@ -405,14 +435,14 @@ fn median_frame_ms(
         Clock::WallClock => None,
     };
     for round in 0..=frames {
-        for (k, (effect, prepared)) in effects.iter().zip(&prepared).enumerate() {
+        for (k, (entry, prepared)) in entries.iter().zip(&prepared).enumerate() {
             let start = Instant::now();
             // SAFETY: a query around one frame's commands, then waiting for its result.
             let ms = unsafe {
                 if let Some(q) = query {
                     gl.begin_query(glow::TIME_ELAPSED, q);
                 }
-                renderer.draw(effect, prepared, scene, &values, size, size);
+                renderer.draw(entry.effect, prepared, scene, &entry.values, size, size);
                 match query {
                     Some(q) => {
                         gl.end_query(glow::TIME_ELAPSED);
@@ -486,7 +516,7 @@ fn rule(name: &str, bounds: [f64; 4]) -> String {
     format!("5 if {name} < {}, {}, else 1", bounds[0], rest.join(", "))
 }
 
-fn table1(effects: &[Effect], rows: &[Row], renderer: &str, quick: bool) -> String {
+fn table1(entries: &[Entry], rows: &[Row], renderer: &str, quick: bool) -> String {
     let yes = |b: bool| if b { "yes" } else { "no" };
     let mut s = String::new();
     s.push_str(&format!(
@@ -495,8 +525,9 @@ fn table1(effects: &[Effect], rows: &[Row], renderer: &str, quick: bool) -> Stri
     ));
     s.push_str("| technique | per-fragment lighting | speed (thesis) | single pass | quality (thesis) | correct parallax | frame time ÷ texture | fetches / pixel | hit error 45° (texels) | hit error 80° (texels) | > 1 texel at 80° | FLIP vs truth | speed (measured) | quality (measured) |\n");
     s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-    for effect in effects {
-        let mine: Vec<&Row> = rows.iter().filter(|r| r.technique == effect.id).collect();
+    for entry in entries {
+        let effect = entry.effect;
+        let mine: Vec<&Row> = rows.iter().filter(|r| r.technique == entry.label).collect();
         if mine.is_empty() {
             continue;
         }
@@ -513,8 +544,9 @@ fn table1(effects: &[Effect], rows: &[Row], renderer: &str, quick: bool) -> Stri
             |v: Option<f64>, digits: usize| v.map(|v| format!("{v:.digits$}")).unwrap_or_else(|| "—".into());
         let thesis = effect.table1;
         s.push_str(&format!(
-            "| {} (§{}) | {} | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} | {:.4} | {} | {} |\n",
+            "| {}{} (§{}) | {} | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} | {:.4} | {} | {} |\n",
             effect.name,
+            entry.label.strip_prefix(effect.id.as_str()).unwrap_or(""),
             effect.section,
             thesis.map(|t| yes(t.lighting)).unwrap_or("—"),
             thesis.map(|t| t.speed.to_string()).unwrap_or_else(|| "—".into()),
@@ -540,7 +572,31 @@ fn table1(effects: &[Effect], rows: &[Row], renderer: &str, quick: bool) -> Stri
         rule("r", SPEED_BOUNDS),
         rule("f", QUALITY_BOUNDS)
     ));
+    for (fast, reference) in COMPARISONS {
+        if let Some(line) = compare(rows, fast, reference, 80.0) {
+            s.push_str(&format!("\n{line}\n"));
+        }
+    }
     s
+}
+
+/// One technique against another at `view`, from the rows: mean hit error and mean fetches
+/// per pixel (means over materials), and the fetch ratio.
+pub fn compare(rows: &[Row], fast: &str, reference: &str, view: f32) -> Option<String> {
+    let stats = |label: &str| -> Option<(f64, f64)> {
+        let mine: Vec<&Row> = rows.iter().filter(|r| r.technique == label && r.view == view).collect();
+        let n = mine.len() as f64;
+        let hit = mine.iter().map(|r| r.hit.map(|h| h.mean)).sum::<Option<f64>>()? / n;
+        let fetches = mine.iter().map(|r| r.fetches.map(|f| f.0)).sum::<Option<f64>>()? / n;
+        (!mine.is_empty()).then_some((hit, fetches))
+    };
+    let ((fh, ff), (rh, rf)) = (stats(fast)?, stats(reference)?);
+    Some(format!(
+        "`{fast}` against `{reference}` at {view}°: hit error {fh:.2} vs {rh:.2} texels ({}), {ff:.1} vs {rf:.1} \
+         fetches per pixel (ratio {:.2}).",
+        if fh <= rh { "as accurate or better" } else { "less accurate" },
+        ff / rf
+    ))
 }
 
 /// Error against cost: one point per technique and view (mean over materials), log scales.
