@@ -8,7 +8,7 @@
 //! other llvmpipe builds, whose rasterisation and filtering differ in the last bits.
 //! - `SHADED` (texture, bump, the parallax pair: one fetch, smooth images): FLIP mean ≤
 //!   0.01, 99th percentile ≤ 0.15.
-//! - `TRACED` (steep parallax, POM, relief): FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most
+//! - `TRACED` (steep parallax, POM, relief, the cone tracers): FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most
 //!   64 of the 65 536 pixels differ at all, by at most 48 per channel. One binary step more
 //!   or fewer in relief changes thousands of pixels (`an_off_by_one_in_the_search_fails_
 //!   the_golden` in tests/tracers.rs checks that this bound catches it).
@@ -55,4 +55,6 @@ golden_tests! {
     steep_parallax: TRACED;
     pom: TRACED;
     relief: TRACED;
+    cone_step: TRACED;
+    relaxed_cone: TRACED;
 }

@@ -1,4 +1,4 @@
-//! The ray tracers (parallax, steep parallax, POM, relief) checked by relations that hold
+//! The ray tracers (parallax, steep parallax, POM, relief, cone step, relaxed cone) checked by relations that hold
 //! on any driver, mostly through the `hit` and `steps` outputs: parallax with s = b = 0 is
 //! bump mapping; more steps converge; a flat relief is hit where geometry says; the step
 //! counts are what the loops make; shadows fall where the light says; depth correction
@@ -174,7 +174,15 @@ fn a_flat_relief_is_hit_at_its_depth_by_every_tracer() {
     let depth = 1.0 - 128.0 / 255.0;
     let scene = oblique();
     let relief = hit(&mut renderer, "relief", &flat, "plane", &scene, &[], OutputMode::Hit);
-    let cases = [("relief", 1.0 / (11.0 * 32.0)), ("pom", 1e-3), ("steep_parallax", 1.0 / 32.0)];
+    // The cone tracers: over a flat field every cone is the widest (nothing rises), each step
+    // closes most of the gap, the binary search the rest.
+    let cases = [
+        ("relief", 1.0 / (11.0 * 32.0)),
+        ("pom", 1e-3),
+        ("steep_parallax", 1.0 / 32.0),
+        ("cone_step", 1.0 / 32.0 / 64.0),
+        ("relaxed_cone", 1.0 / 64.0),
+    ];
     for (id, tolerance) in cases {
         let h = hit(&mut renderer, id, &flat, "plane", &scene, &[], OutputMode::Hit);
         let mut drawn = 0;
@@ -220,6 +228,21 @@ fn the_steps_output_counts_linear_then_binary_fetches() {
     // The hit output carries the same count in its alpha.
     let h = hit(&mut renderer, "relief", &half, "plane", &scene, &no_shadow, OutputMode::Hit);
     assert!(h.pixels().filter(|p| p[0] != NO_HIT).all(|p| p[3] == 11.0));
+    // The cone tracers count their cone-map reads the same way: at the top the first read
+    // is already inside, then the binary search: 1 + 6, or 1 + 3.
+    for id in ["cone_step", "relaxed_cone"] {
+        for (b, want) in [("6", 7.0), ("3", 4.0)] {
+            let set = [("binary_steps", b), no_shadow[0]];
+            let s = hit(&mut renderer, id, &top, "plane", &scene, &set, OutputMode::Steps);
+            let counts: Vec<f32> = s.pixels().filter(|p| p[0] != NO_HIT).map(|p| p[0]).collect();
+            assert!(counts.len() > 4000 && counts.iter().all(|&c| c == want), "{id} {b}: {:?}", &counts[..4]);
+        }
+        // With the shadow ray on, its reads are counted too.
+        let s = hit(&mut renderer, id, &half, "plane", &scene, &[], OutputMode::Steps);
+        let n = hit(&mut renderer, id, &half, "plane", &scene, &no_shadow, OutputMode::Steps);
+        let more = s.pixels().zip(n.pixels()).filter(|(a, b)| a[0] != NO_HIT && a[0] > b[0]).count();
+        assert!(more > 4000, "{id}: the shadow ray's reads are not counted ({more} pixels)");
+    }
 }
 
 #[test]
@@ -227,7 +250,7 @@ fn a_grazing_light_shadows_the_bricks_and_an_overhead_light_shadows_nothing_flat
     let (_c, mut renderer) = common::renderer();
     let front = Scene { camera: View::Front.camera(), ..Scene::default() };
     let bricks = "bricks";
-    for id in ["relief", "pom"] {
+    for id in ["relief", "pom", "cone_step", "relaxed_cone"] {
         let effect = common::technique(id);
         let shadow = values(&effect, &[("self_shadow", "true")]);
         let open = values(&effect, &[("self_shadow", "false")]);
@@ -263,55 +286,57 @@ fn depth_correction_puts_the_occlusion_boundary_where_the_geometry_is() {
     // With depth correction the polygon disappears behind the relief where its z < -0.2;
     // without, where z < 0. Seen from the front, the boundary is a row of the picture.
     let (_c, mut renderer) = common::renderer();
-    let relief = common::technique("relief");
-    let texture = common::technique("texture");
-    let red = flat_material("depth-red", [220, 20, 20], 0.0);
-    let blue = flat_material("depth-blue", [20, 20, 220], 0.0);
-    let plane = assets::resolve_model("plane").unwrap();
-    let camera = Camera { distance: 3.0, ..View::Front.camera() };
-    let scene = Scene { camera, light: Vec3::new(0.0, 0.0, 5.0), ..Scene::default() };
-    let tilt = Mat4::from_rotation_x(30f32.to_radians());
-    let size = 256u32;
-    let boundary_row = |renderer: &mut Renderer, correct: &str| -> i32 {
-        let v = values(
-            &relief,
-            &[("depth_scale", "0.1"), ("depth_correction", correct), ("self_shadow", "false")],
+    for id in ["relief", "cone_step", "relaxed_cone"] {
+        let relief = common::technique(id);
+        let texture = common::technique("texture");
+        let red = flat_material("depth-red", [220, 20, 20], 0.0);
+        let blue = flat_material("depth-blue", [20, 20, 220], 0.0);
+        let plane = assets::resolve_model("plane").unwrap();
+        let camera = Camera { distance: 3.0, ..View::Front.camera() };
+        let scene = Scene { camera, light: Vec3::new(0.0, 0.0, 5.0), ..Scene::default() };
+        let tilt = Mat4::from_rotation_x(30f32.to_radians());
+        let size = 256u32;
+        let boundary_row = |renderer: &mut Renderer, correct: &str| -> i32 {
+            let v = values(
+                &relief,
+                &[("depth_scale", "0.1"), ("depth_correction", correct), ("self_shadow", "false")],
+            );
+            let none = Values::new();
+            let layers = [
+                Layer { effect: &relief, material: &red, mesh: &plane, values: &v, world: Mat4::IDENTITY },
+                Layer { effect: &texture, material: &blue, mesh: &plane, values: &none, world: tilt },
+            ];
+            let img = renderer.render_layers(&layers, &scene, (size, size)).unwrap();
+            // Down the middle column: blue (polygon in front) above, red (relief) below.
+            let column: Vec<bool> = (0..size)
+                .map(|y| {
+                    let p = img.get_pixel(size / 2, y);
+                    p[2] > p[0]
+                })
+                .collect();
+            let first_red = column.iter().position(|&blue| !blue).expect("no relief visible");
+            assert!(column[..first_red].iter().all(|&b| b) && first_red > 10, "not one boundary");
+            first_red as i32
+        };
+        // Where geometry puts the boundary: the point of the tilted polygon at z = z0, x = 0.
+        let row_of = |z0: f32| -> i32 {
+            let y_local = z0 / 30f32.to_radians().sin();
+            let p = tilt.transform_point3(Vec3::new(0.0, y_local, 0.0));
+            let clip = camera.projection(1.0) * camera.view() * p.extend(1.0);
+            let ndc_y = clip.y / clip.w;
+            ((1.0 - ndc_y) * 0.5 * size as f32) as i32
+        };
+        let on = boundary_row(&mut renderer, "true");
+        let off = boundary_row(&mut renderer, "false");
+        eprintln!(
+            "{id}: boundary row: correction on {on} (geometry {}), off {off} (geometry {})",
+            row_of(-0.2),
+            row_of(0.0)
         );
-        let none = Values::new();
-        let layers = [
-            Layer { effect: &relief, material: &red, mesh: &plane, values: &v, world: Mat4::IDENTITY },
-            Layer { effect: &texture, material: &blue, mesh: &plane, values: &none, world: tilt },
-        ];
-        let img = renderer.render_layers(&layers, &scene, (size, size)).unwrap();
-        // Down the middle column: blue (polygon in front) above, red (relief) below.
-        let column: Vec<bool> = (0..size)
-            .map(|y| {
-                let p = img.get_pixel(size / 2, y);
-                p[2] > p[0]
-            })
-            .collect();
-        let first_red = column.iter().position(|&blue| !blue).expect("no relief visible");
-        assert!(column[..first_red].iter().all(|&b| b) && first_red > 10, "not one boundary");
-        first_red as i32
-    };
-    // Where geometry puts the boundary: the point of the tilted polygon at z = z0, x = 0.
-    let row_of = |z0: f32| -> i32 {
-        let y_local = z0 / 30f32.to_radians().sin();
-        let p = tilt.transform_point3(Vec3::new(0.0, y_local, 0.0));
-        let clip = camera.projection(1.0) * camera.view() * p.extend(1.0);
-        let ndc_y = clip.y / clip.w;
-        ((1.0 - ndc_y) * 0.5 * size as f32) as i32
-    };
-    let on = boundary_row(&mut renderer, "true");
-    let off = boundary_row(&mut renderer, "false");
-    eprintln!(
-        "boundary row: correction on {on} (geometry {}), off {off} (geometry {})",
-        row_of(-0.2),
-        row_of(0.0)
-    );
-    assert!((on - row_of(-0.2)).abs() <= 2, "on: {on} vs {}", row_of(-0.2));
-    assert!((off - row_of(0.0)).abs() <= 2, "off: {off} vs {}", row_of(0.0));
-    assert!((on - off).abs() > 10, "depth correction should move the boundary");
+        assert!((on - row_of(-0.2)).abs() <= 2, "{id}: on: {on} vs {}", row_of(-0.2));
+        assert!((off - row_of(0.0)).abs() <= 2, "{id}: off: {off} vs {}", row_of(0.0));
+        assert!((on - off).abs() > 10, "{id}: depth correction should move the boundary");
+    }
 }
 
 #[test]

@@ -113,51 +113,99 @@ fn a_texture_updated_in_place_samples_its_new_texels() {
     assert_eq!(probe(gl, &texture), pixels);
 }
 
-#[test]
-fn relief_converges_on_the_ground_truth_and_parallax_does_not() {
-    let (_c, mut renderer) = common::renderer();
+/// Per-pixel distance in texels between the (u, v) technique `id` (with `set`) shades on
+/// bricks on the plane and the exact first hit, sorted; and the mean fetches per pixel.
+fn hit_errors(
+    renderer: &mut relieflab::render::Renderer,
+    id: &str,
+    set: &[&str],
+    camera: Camera,
+) -> (Vec<f64>, f64) {
     let material = Material::resolve("bricks").unwrap();
     let mesh = assets::resolve_model("plane").unwrap();
     let depth_scale = 0.06;
     let field = DepthField::from_relief_map(&bake::normal_depth_map(&material.height, depth_scale));
     let size = 128u32;
     let texels = material.height.width as f64;
-    let errors =
-        |renderer: &mut relieflab::render::Renderer, id: &str, set: &[&str], camera: Camera| -> Vec<f64> {
-            let effect = common::technique(id);
-            let values: Values = set.iter().map(|a| effect.parse_assignment(a).unwrap()).collect();
-            let scene = Scene { camera, ..Scene::default() };
-            let gpu = renderer
-                .render_float(&effect, &material, &mesh, &scene, &values, (size, size), OutputMode::Hit)
-                .unwrap();
-            let rays = relieflab::bench::rays_on_plane(&camera, size, depth_scale);
-            let mut e: Vec<f64> = gpu
-                .pixels()
-                .zip(&rays)
-                .filter_map(|(p, ray)| {
-                    let (a, r) = (*ray)?;
-                    if p[0] == NO_HIT {
-                        return None;
-                    }
-                    let truth = field.first_hit(a, r);
-                    Some((DVec2::new(p[0] as f64, p[1] as f64) - truth.uv).length() * texels)
-                })
-                .collect();
-            e.sort_by(f64::total_cmp);
-            assert!(e.len() > 2000, "{id}: {} pixels", e.len());
-            e
-        };
+    let effect = common::technique(id);
+    let values: Values = set.iter().map(|a| effect.parse_assignment(a).unwrap()).collect();
+    let scene = Scene { camera, ..Scene::default() };
+    let gpu = renderer
+        .render_float(&effect, &material, &mesh, &scene, &values, (size, size), OutputMode::Hit)
+        .unwrap();
+    let rays = relieflab::bench::rays_on_plane(&camera, size, depth_scale);
+    let mut fetches = Vec::new();
+    let mut e: Vec<f64> = gpu
+        .pixels()
+        .zip(&rays)
+        .filter_map(|(p, ray)| {
+            let (a, r) = (*ray)?;
+            if p[0] == NO_HIT {
+                return None;
+            }
+            fetches.push(p[3] as f64);
+            let truth = field.first_hit(a, r);
+            Some((DVec2::new(p[0] as f64, p[1] as f64) - truth.uv).length() * texels)
+        })
+        .collect();
+    e.sort_by(f64::total_cmp);
+    assert!(e.len() > 2000, "{id}: {} pixels", e.len());
+    (e, fetches.iter().sum::<f64>() / fetches.len() as f64)
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn relief_converges_on_the_ground_truth_and_parallax_does_not() {
+    let (_c, mut renderer) = common::renderer();
     let at45 = Camera { pitch: 45.0, ..Camera::default() };
-    let relief =
-        errors(&mut renderer, "relief", &["linear_steps=64", "binary_steps=8", "self_shadow=false"], at45);
+    let (relief, _) = hit_errors(
+        &mut renderer,
+        "relief",
+        &["linear_steps=64", "binary_steps=8", "self_shadow=false"],
+        at45,
+    );
     let (median, p95) = (relief[relief.len() / 2], relief[relief.len() * 95 / 100]);
     eprintln!("relief 64 + 8 at 45°: median {median:.4} texels, p95 {p95:.4}");
     assert!(median < 0.1 && p95 < 0.5, "median {median}, p95 {p95}");
     let at80 = Camera { pitch: 80.0, distance: 1.2, ..Camera::default() };
-    let parallax = errors(&mut renderer, "parallax", &[], at80);
-    let mean = parallax.iter().sum::<f64>() / parallax.len() as f64;
+    let (parallax, _) = hit_errors(&mut renderer, "parallax", &[], at80);
+    let mean = mean(&parallax);
     eprintln!("parallax at 80°: mean {mean:.2} texels");
     assert!(mean > 5.0, "parallax should be off by many texels at 80°: {mean}");
+}
+
+#[test]
+fn the_cone_tracers_find_the_ground_truth_hits() {
+    // Tolerances: at 45° both cone tracers at their defaults hit within 0.1 texel for half
+    // the pixels and 0.5 for 95 %; at 80° cone_step (32 + 6) stays under a texel on average.
+    // And the claim: relaxed_cone given 60 + 8 steps is as accurate at 80° as relief
+    // 64 + 8 (to 10 %) with at most a third of its fetches, shadow rays included.
+    let (_c, mut renderer) = common::renderer();
+    let at45 = Camera { pitch: 45.0, ..Camera::default() };
+    for id in ["cone_step", "relaxed_cone"] {
+        let (e, fetches) = hit_errors(&mut renderer, id, &[], at45);
+        let (median, p95) = (e[e.len() / 2], e[e.len() * 95 / 100]);
+        eprintln!("{id} at 45°: median {median:.4} texels, p95 {p95:.4}, {fetches:.1} fetches");
+        assert!(median < 0.1 && p95 < 0.5, "{id}: median {median}, p95 {p95}");
+    }
+    let at80 = Camera { pitch: 80.0, distance: 1.2, ..Camera::default() };
+    let (cone, _) = hit_errors(&mut renderer, "cone_step", &[], at80);
+    eprintln!("cone_step at 80°: mean {:.3} texels", mean(&cone));
+    assert!(mean(&cone) < 1.0, "{}", mean(&cone));
+    let (relief, relief_fetches) =
+        hit_errors(&mut renderer, "relief", &["linear_steps=64", "binary_steps=8"], at80);
+    let (relaxed, relaxed_fetches) =
+        hit_errors(&mut renderer, "relaxed_cone", &["cone_steps=60", "binary_steps=8"], at80);
+    eprintln!(
+        "80°: relief 64 + 8 {:.3} texels, {relief_fetches:.1} fetches; relaxed_cone 60 + 8 {:.3} texels, {relaxed_fetches:.1} fetches",
+        mean(&relief),
+        mean(&relaxed)
+    );
+    assert!(mean(&relaxed) <= mean(&relief) * 1.1, "{} vs {}", mean(&relaxed), mean(&relief));
+    assert!(relaxed_fetches * 3.0 <= relief_fetches, "{relaxed_fetches} vs {relief_fetches}");
 }
 
 #[test]
