@@ -5,7 +5,15 @@ mod common;
 use std::process::Command;
 
 fn relieflab(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_relieflab")).args(args).output().unwrap();
+    relieflab_with(args, &[])
+}
+
+fn relieflab_with(args: &[&str], env: &[(&str, &std::path::Path)]) -> (bool, String, String) {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_relieflab"));
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    let out = command.args(args).output().unwrap();
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -167,6 +175,82 @@ fn bake_writes_the_normal_map_the_renderer_uses() {
     // `list` shows the bakers with their parameters.
     let (_, stdout, _) = relieflab(&["list"]);
     assert!(stdout.contains("bakers:") && stdout.contains("depth_scale = 0.06 in [0, 10]"), "{stdout}");
+}
+
+#[test]
+fn the_cone_bakers_take_16_bit_non_square_and_one_pixel_wide_maps_and_cache_them() {
+    let dir = common::scratch("cli-cone-bake");
+    let cache = dir.join("cache");
+    let env = [("RELIEFLAB_CACHE", cache.as_path())];
+    // A 16-bit, non-square height map (two bumps), a one-pixel-wide and a one-pixel-tall one.
+    let bumps = image::ImageBuffer::from_fn(40, 24, |x, y| {
+        let (u, v) = (x as f32 / 40.0, y as f32 / 24.0);
+        let h = ((u * 12.566).sin() * (v * 6.283).sin()).max(0.0);
+        image::Luma([(h * 65535.0) as u16])
+    });
+    let wide = dir.join("bumps16.png");
+    bumps.save(&wide).unwrap();
+    let column = dir.join("column.png");
+    image::GrayImage::from_fn(1, 9, |_, y| image::Luma([(y * 28) as u8])).save(&column).unwrap();
+    let row = dir.join("row.png");
+    image::GrayImage::from_fn(9, 1, |x, _| image::Luma([(x * 28) as u8])).save(&row).unwrap();
+    for baker in ["cone", "relaxed_cone"] {
+        for (input, (w, h)) in [(&wide, (40, 24)), (&column, (1, 9)), (&row, (9, 1))] {
+            let out = dir.join(format!("{baker}_{w}x{h}.png"));
+            let args = ["bake", baker, input.to_str().unwrap(), "-o", out.to_str().unwrap()];
+            let (ok, stdout, err) = relieflab_with(&args, &env);
+            assert!(ok, "{baker} {w}x{h}: {err}");
+            assert!(!stdout.contains("from the bake cache"), "{stdout}");
+            let map = image::open(&out).unwrap().to_rgba8();
+            assert_eq!(map.dimensions(), (w, h), "{baker}");
+            // R is the depth the normal map stores in alpha (16-bit input rounded to 8 bits).
+            let height = relieflab::assets::image_io::load_height(input).unwrap();
+            let normal = relieflab::assets::bakers::normal::normal_depth_map(&height, 0.06);
+            assert!(map.pixels().zip(normal.pixels()).all(|(c, n)| c[0] == n[3]), "{baker} {w}x{h}: depth");
+            // The shallowest texel has nothing above it: the widest cone.
+            let top = map.pixels().min_by_key(|p| p[0]).unwrap();
+            assert_eq!(top[1], 255, "{baker} {w}x{h}: {top:?}");
+            // Baked again: from the cache, the same bytes.
+            let again = dir.join(format!("{baker}_{w}x{h}_again.png"));
+            let args = ["bake", baker, input.to_str().unwrap(), "-o", again.to_str().unwrap()];
+            let (ok, stdout, err) = relieflab_with(&args, &env);
+            assert!(ok && stdout.contains("from the bake cache"), "{stdout} {err}");
+            assert!(image::open(&again).unwrap().to_rgba8() == map);
+        }
+    }
+    // A damaged cache entry is baked again (with a warning), not trusted.
+    for entry in std::fs::read_dir(&cache).unwrap() {
+        std::fs::write(entry.unwrap().path(), b"garbage").unwrap();
+    }
+    let out = dir.join("rebuilt.png");
+    let (ok, stdout, err) =
+        relieflab_with(&["bake", "cone", wide.to_str().unwrap(), "-o", out.to_str().unwrap()], &env);
+    assert!(ok && err.contains("damaged") && !stdout.contains("from the bake cache"), "{stdout} {err}");
+    assert!(
+        image::open(&out).unwrap().to_rgba8() == image::open(dir.join("cone_40x24.png")).unwrap().to_rgba8()
+    );
+    // A technique bakes its cone map from a one-pixel-wide material too.
+    let material = dir.join("thin");
+    std::fs::create_dir_all(&material).unwrap();
+    std::fs::copy(&column, material.join("height.png")).unwrap();
+    image::RgbaImage::from_pixel(1, 9, image::Rgba([200, 120, 80, 255]))
+        .save(material.join("color.png"))
+        .unwrap();
+    let picture = dir.join("thin.png");
+    let args = [
+        "render",
+        "-t",
+        "relaxed_cone",
+        "-m",
+        material.to_str().unwrap(),
+        "--size",
+        "64",
+        "-o",
+        picture.to_str().unwrap(),
+    ];
+    let (ok, _, err) = relieflab_with(&args, &env);
+    assert!(ok, "{err}");
+    assert_eq!(image::open(&picture).unwrap().to_rgba8().dimensions(), (64, 64));
 }
 
 #[test]
