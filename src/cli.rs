@@ -35,6 +35,9 @@ enum Command {
     Render(RenderArgs),
     /// Show one technique in a window (drag to orbit, scroll to zoom, Esc to close).
     Show(ShowArgs),
+    /// Two techniques (or one with two parameter sets) in the same scene, side by side with
+    /// their FLIP error map, as one PNG; prints the FLIP mean and 99th percentile.
+    Compare(CompareArgs),
     /// The main job: every technique from the three views into a folder, plus sheet.png.
     Sheet {
         #[arg(short, long, default_value = "out")]
@@ -94,6 +97,47 @@ enum Command {
         #[arg(long)]
         dir: Option<PathBuf>,
     },
+}
+
+#[derive(clap::Args)]
+struct CompareArgs {
+    /// Technique of picture A; given twice, the second is picture B's (once: B is A again,
+    /// with --set-b).
+    #[arg(short = 't', long = "technique", required = true)]
+    techniques: Vec<String>,
+    /// Set a variable of A: --set-a name=value (repeatable).
+    #[arg(long = "set-a", value_name = "NAME=VALUE")]
+    set_a: Vec<String>,
+    /// Set a variable of B: --set-b name=value (repeatable).
+    #[arg(long = "set-b", value_name = "NAME=VALUE")]
+    set_b: Vec<String>,
+    /// Built-in material name or a folder [default: A's].
+    #[arg(short, long)]
+    material: Option<String>,
+    /// Built-in model name or an OBJ file [default: A's].
+    #[arg(long)]
+    model: Option<String>,
+    /// View preset: front (0°), oblique (45°), grazing (80°).
+    #[arg(long, default_value = "oblique")]
+    view: String,
+    /// Camera yaw about Y in degrees.
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    yaw: Option<f32>,
+    /// Camera pitch over the surface in degrees, -90 to 90.
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    pitch: Option<f32>,
+    /// Camera distance from the target (positive).
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    distance: Option<f32>,
+    /// Light position x,y,z in world space.
+    #[arg(long, allow_hyphen_values = true)]
+    light: Option<String>,
+    /// Edge of each picture in pixels.
+    #[arg(long, default_value_t = 256)]
+    size: u32,
+    /// The PNG to write.
+    #[arg(short = 'o', long = "out", default_value = "compare.png")]
+    out: PathBuf,
 }
 
 #[derive(clap::Args)]
@@ -163,6 +207,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::List) => list(),
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
+        Some(Command::Compare(args)) => compare(args),
         Some(Command::Media { check, dir }) => media(check, dir),
         Some(Command::Bench { suite, quick, out, material }) => {
             if suite == "bake" {
@@ -435,6 +480,73 @@ fn render(args: RenderArgs) -> Result<()> {
         r.model.name,
         context.info
     );
+    Ok(())
+}
+
+fn compare(args: CompareArgs) -> Result<()> {
+    let (a_id, b_id) = match args.techniques.as_slice() {
+        [a] => (a.clone(), a.clone()),
+        [a, b] => (a.clone(), b.clone()),
+        more => bail!("compare takes one or two --technique, got {}", more.len()),
+    };
+    let output = Output::check(&args.out, &[Format::Png])?;
+    let shot_args = ShotArgs {
+        technique: a_id,
+        material: args.material.clone(),
+        model: args.model.clone(),
+        view: args.view.clone(),
+        yaw: args.yaw,
+        pitch: args.pitch,
+        distance: args.distance,
+        light: args.light.clone(),
+        set: args.set_a.clone(),
+        size: args.size,
+    };
+    let a = resolve(&shot_args)?;
+    // B sees A's scene: the same material, model, camera and light.
+    let b_effect = manifest::find(&glsl_dir()?, &b_id)?;
+    let mut b_values = Values::new();
+    for assignment in &args.set_b {
+        let (name, value) =
+            b_effect.parse_assignment(assignment).map_err(|e| anyhow!("--set-b {assignment}: {e}"))?;
+        b_values.insert(name, value);
+    }
+    let context = gl::headless()?;
+    let mut renderer = Renderer::new(context.gl.clone());
+    let size = args.size;
+    let shot = |effect, values| Shot {
+        effect,
+        material: &a.material,
+        model: &a.model,
+        scene: a.scene,
+        values,
+        size,
+    };
+    let picture_a = offscreen::render(&mut renderer, &shot(&a.effect, a.values.clone()))?;
+    let picture_b = offscreen::render(&mut renderer, &shot(&b_effect, b_values))?;
+    let (stats, error) = crate::golden::flip(&picture_a, &picture_b);
+    let error = image::DynamicImage::ImageRgb8(error).to_rgba8();
+    let label = |id: &str, set: &[String]| {
+        if set.is_empty() {
+            id.to_owned()
+        } else {
+            format!("{id} {}", set.join(" "))
+        }
+    };
+    let (la, lb) = (
+        format!("A: {}", label(&a.effect.id, &args.set_a)),
+        format!("B: {}", label(&b_effect.id, &args.set_b)),
+    );
+    let flip_line = format!("FLIP mean {:.4}, p99 {:.4} (0 = identical)", stats.mean, stats.p99);
+    let caption = vec![
+        la.clone(),
+        lb.clone(),
+        format!("{} / {}, {} view, {size}x{size}; {flip_line}", a.material.name, a.model.name, args.view),
+    ];
+    let panels = [(la, picture_a), (lb, picture_b), ("FLIP error A vs B".to_owned(), error)];
+    output.write_png(&offscreen::figure_panel("relieflab compare", &panels, &caption))?;
+    println!("{flip_line}");
+    println!("wrote {}", output.path().display());
     Ok(())
 }
 

@@ -254,6 +254,47 @@ fn the_cone_bakers_take_16_bit_non_square_and_one_pixel_wide_maps_and_cache_them
 }
 
 #[test]
+fn compare_writes_a_and_b_and_their_flip_map_and_a_technique_matches_itself() {
+    let dir = common::scratch("cli-compare");
+    let same = dir.join("same.png");
+    let (ok, stdout, err) =
+        relieflab(&["compare", "-t", "relief", "--size", "64", "-o", same.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("FLIP mean 0.0000, p99 0.0000"), "{stdout}");
+    let img = image::open(&same).unwrap().to_rgba8();
+    assert!(img.width() >= 3 * 64 && img.height() > 64, "{:?}", img.dimensions());
+    // Two parameter sets of one technique, and two techniques, differ.
+    let steps = dir.join("steps.png");
+    let args =
+        ["compare", "-t", "relief", "--set-b", "linear_steps=4", "--view", "grazing", "--size", "64", "-o"];
+    let (ok, stdout, err) = relieflab(&[&args[..], &[steps.to_str().unwrap()]].concat());
+    assert!(ok, "{err}");
+    let mean: f32 =
+        stdout.split("FLIP mean ").nth(1).and_then(|r| r.split(',').next()).unwrap().parse().unwrap();
+    assert!(mean > 0.005, "{stdout}");
+    let two = dir.join("two.png");
+    let (ok, stdout, err) =
+        relieflab(&["compare", "-t", "bump", "-t", "relief", "--size", "64", "-o", two.to_str().unwrap()]);
+    assert!(ok && !stdout.contains("FLIP mean 0.0000"), "{stdout} {err}");
+    // Three techniques, or a variable B lacks, are errors that say so.
+    let (ok, _, err) =
+        relieflab(&["compare", "-t", "bump", "-t", "relief", "-t", "pom", "-o", two.to_str().unwrap()]);
+    assert!(!ok && err.contains("one or two --technique"), "{err}");
+    let (ok, _, err) = relieflab(&[
+        "compare",
+        "-t",
+        "bump",
+        "-t",
+        "relief",
+        "--set-b",
+        "shine=3",
+        "-o",
+        two.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("--set-b shine=3"), "{err}");
+}
+
+#[test]
 fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
     let dir = common::scratch("cli-hit");
     let out = dir.join("hit.exr");
