@@ -185,7 +185,7 @@ fn the_cone_bakers_take_16_bit_non_square_and_one_pixel_wide_maps_and_cache_them
     // A 16-bit, non-square height map (two bumps), a one-pixel-wide and a one-pixel-tall one.
     let bumps = image::ImageBuffer::from_fn(40, 24, |x, y| {
         let (u, v) = (x as f32 / 40.0, y as f32 / 24.0);
-        let h = ((u * 12.566).sin() * (v * 6.283).sin()).max(0.0);
+        let h = ((u * 4.0 * std::f32::consts::PI).sin() * (v * std::f32::consts::TAU).sin()).max(0.0);
         image::Luma([(h * 65535.0) as u16])
     });
     let wide = dir.join("bumps16.png");
