@@ -91,8 +91,11 @@ impl Cells {
     }
 
     /// Distance in texture units of an offset of (gx, gy) texels.
+    /// Computed as sqrt(H²·gx² + W²·gy²) / (W·H): exact inside the root for whole texels,
+    /// the form the distance-transform baker computes too (`cone_distance.rs`).
     pub fn distance(&self, gx: f64, gy: f64) -> f64 {
-        ((gx / self.width as f64).powi(2) + (gy / self.height as f64).powi(2)).sqrt()
+        let (w, h) = (self.width as f64, self.height as f64);
+        ((h * h) * (gx * gx) + (w * w) * (gy * gy)).sqrt() / (w * h)
     }
 }
 

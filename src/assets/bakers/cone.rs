@@ -20,9 +20,11 @@
 //! `sqrt(c)` rounded *down* to 8 bits, so the cone read back is never wider than the one
 //! computed. Distances wrap, as the materials tile.
 //!
-//! Two implementations give the same map (see [`super::cells`]): [`cone_map_brute_force`]
-//! tries every cell for every texel (Θ(N⁴), the reference for tests); [`cone_ratios`]
-//! searches a min-depth pyramid nearest first and skips blocks that cannot narrow the cone.
+//! Three implementations give the same map: [`cone_map_brute_force`] tries every cell for
+//! every texel (Θ(N⁴), the reference for tests); [`cone_ratios_by_search`] searches a
+//! min-depth pyramid best first ([`super::cells`]); [`cone_ratios_by_distance`] runs one
+//! pair of distance transforms per depth level (`cone_distance.rs`). [`cone_ratios`] picks
+//! the transforms for terraced fields and the search otherwise.
 
 use image::RgbaImage;
 
@@ -88,8 +90,29 @@ pub fn cone_map_brute_force(height: &HeightMap) -> Vec<f64> {
     min_over_all_cells(&d, &Cells::new(&d), &Conservative, &Progress::quiet())
 }
 
-/// Cone ratios by the pyramid search: the same values as [`cone_map_brute_force`].
+/// Fields with at most this many depth levels are baked by distance transforms.
+pub const DISTANCE_LEVELS: usize = 48;
+
+/// The fast cone ratios: by distance transforms for terraced fields (at most
+/// [`DISTANCE_LEVELS`] levels), else by the pyramid search; the same stored map as
+/// [`cone_map_brute_force`] either way.
 pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
+    let d = DepthField::from_height(height);
+    if super::cone_distance::level_count(&d) <= DISTANCE_LEVELS {
+        super::cone_distance::cone_ratios_by_distance(&d, progress)
+    } else {
+        min_by_search(&d, &Cells::new(&d), &Conservative, progress)
+    }
+}
+
+/// Cone ratios by distance transforms (`cone_distance.rs`): the brute force's, bit for bit.
+pub fn cone_ratios_by_distance(height: &HeightMap, progress: &Progress) -> Vec<f64> {
+    super::cone_distance::cone_ratios_by_distance(&DepthField::from_height(height), progress)
+}
+
+/// Cone ratios by the pyramid search of [`super::cells`] (what `relaxed_cone` uses): per
+/// texel a ratio stored as the same byte as the brute force's.
+pub fn cone_ratios_by_search(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
     min_by_search(&d, &Cells::new(&d), &Conservative, progress)
 }
@@ -118,11 +141,29 @@ mod tests {
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {
         for (name, h) in inputs() {
-            let fast = cone_ratios(&h, &Progress::quiet());
             let brute = cone_map_brute_force(&h);
+            // The distance transforms give the brute force's ratios exactly; the search the
+            // same stored bytes.
+            assert_eq!(cone_ratios_by_distance(&h, &Progress::quiet()), brute, "{name}");
+            assert_same_map(&cone_ratios_by_search(&h, &Progress::quiet()), &brute, name);
+            let fast = cone_ratios(&h, &Progress::quiet());
             assert_same_map(&fast, &brute, name);
             let d = DepthField::from_height(&h);
             assert_eq!(encode(&d, &fast), encode(&d, &brute), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_distance_transforms_equal_the_brute_force_on_random_fields_of_many_shapes() {
+        for (k, (w, h)) in
+            [(2, 2), (3, 3), (2, 7), (13, 5), (31, 17), (4, 40), (20, 20)].into_iter().enumerate()
+        {
+            for seed in 1..4u64 {
+                let f = crate::assets::bakers::cells::samples::random(w, h, seed * 31 + k as u64);
+                let brute = cone_map_brute_force(&f);
+                assert_eq!(cone_ratios_by_distance(&f, &Progress::quiet()), brute, "{w}x{h} seed {seed}");
+                assert_same_map(&cone_ratios_by_search(&f, &Progress::quiet()), &brute, "random");
+            }
         }
     }
 

@@ -7,6 +7,7 @@
 pub mod cache;
 pub mod cells;
 pub mod cone;
+mod cone_distance;
 pub mod normal;
 pub mod relaxed_cone;
 
