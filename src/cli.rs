@@ -56,8 +56,8 @@ enum Command {
         /// Set a parameter: --set depth_scale=0.1 (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
-        /// The PNG to write [default: <baker>.png].
-        #[arg(short = 'o', long = "out")]
+        /// The PNG to write [default: <baker>.png] (also --output).
+        #[arg(short = 'o', long = "out", visible_alias = "output")]
         out: Option<PathBuf>,
     },
     /// Draw one of the thesis's figures (11, 24, 52, 53), relieflab's `depth`, or all of them as

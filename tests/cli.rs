@@ -212,7 +212,7 @@ fn the_cone_bakers_take_16_bit_non_square_and_one_pixel_wide_maps_and_cache_them
             assert_eq!(top[1], 255, "{baker} {w}x{h}: {top:?}");
             // Baked again: from the cache, the same bytes.
             let again = dir.join(format!("{baker}_{w}x{h}_again.png"));
-            let args = ["bake", baker, input.to_str().unwrap(), "-o", again.to_str().unwrap()];
+            let args = ["bake", baker, input.to_str().unwrap(), "--output", again.to_str().unwrap()];
             let (ok, stdout, err) = relieflab_with(&args, &env);
             assert!(ok && stdout.contains("from the bake cache"), "{stdout} {err}");
             assert!(image::open(&again).unwrap().to_rgba8() == map);
