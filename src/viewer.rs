@@ -96,7 +96,9 @@ impl App {
             live.windowed.gl.viewport(0, 0, w as i32, h as i32);
         }
         let s = &self.show;
-        live.renderer.draw(&s.effect, &live.prepared, &s.scene, &s.values, w, h);
+        if let Err(e) = live.renderer.draw(&s.effect, &live.prepared, &s.scene, &s.values, w, h) {
+            eprintln!("relieflab show: drawing failed: {e}");
+        }
         self.frames += 1;
         let last = s.frames > 0 && self.frames >= s.frames;
         if last {

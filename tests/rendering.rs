@@ -97,7 +97,7 @@ fn a_float_target_holds_the_same_picture_as_an_rgba8_one() {
     let prepared = renderer.prepare(&effect, &material, &mesh, &Values::new()).unwrap();
     let float = Framebuffer::new(&context.gl, 64, 48, ColorFormat::Rgba32F).unwrap();
     float.bind();
-    renderer.draw(&effect, &prepared, &scene, &Values::new(), 64, 48);
+    renderer.draw(&effect, &prepared, &scene, &Values::new(), 64, 48).unwrap();
     let floats = float.read_rgba32f();
     assert_eq!(floats.len(), 64 * 48 * 4);
     let reference =
@@ -142,4 +142,52 @@ fn a_bump_mapped_hemisphere_is_lit_on_the_side_facing_the_light() {
         let dark = lum(&img, centre - toward * offset);
         assert!(lit > dark + 20.0, "light toward {toward}: lit side {lit}, far side {dark}");
     }
+}
+
+#[test]
+fn a_changed_bake_parameter_rebakes_on_refresh_and_nothing_else_is_uploaded() {
+    // The normal map is baked with `depth_scale`; a prepared effect whose variable changes
+    // must get the map baked with the new value, as a fresh prepare would.
+    let (context, mut renderer) = common::renderer();
+    let effect = common::technique("relief");
+    let material = relieflab::assets::Material::resolve("bricks").unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
+    let deep: Values = [effect.parse_assignment("depth_scale=0.15").unwrap()].into_iter().collect();
+    let draw = |renderer: &mut relieflab::render::Renderer, prepared: &relieflab::render::Prepared| {
+        let target =
+            relieflab::gl::Framebuffer::new(&context.gl, 96, 96, relieflab::gl::ColorFormat::Rgba8).unwrap();
+        target.bind();
+        renderer.draw(&effect, prepared, &scene, &deep, 96, 96).unwrap();
+        target.read_rgba8()
+    };
+    let mut prepared = renderer.prepare(&effect, &material, &mesh, &Values::new()).unwrap();
+    let stale = draw(&mut renderer, &prepared);
+    assert_eq!(renderer.refresh(&effect, &mut prepared, &material, &deep).unwrap(), 1, "the normal map only");
+    let refreshed = draw(&mut renderer, &prepared);
+    let fresh = renderer.prepare(&effect, &material, &mesh, &deep).unwrap();
+    let expected = draw(&mut renderer, &fresh);
+    assert_eq!(refreshed, expected, "refresh gives what a fresh prepare gives");
+    assert_ne!(stale, expected, "the stale normal map shades differently");
+    // Unchanged values replace nothing.
+    assert_eq!(renderer.refresh(&effect, &mut prepared, &material, &deep).unwrap(), 0);
+}
+
+#[test]
+fn the_texture_cache_is_bounded() {
+    let (_context, mut renderer) = common::renderer();
+    let effect = common::technique("bump");
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let mut prepared = renderer.prepare(&effect, &material, &mesh, &Values::new()).unwrap();
+    // A slider dragged through 80 depths: 80 bakes, but the cache keeps at most its bound.
+    for k in 0..80 {
+        let values: Values =
+            [effect.parse_assignment(&format!("depth_scale={}", 0.01 + k as f32 * 0.001)).unwrap()]
+                .into_iter()
+                .collect();
+        renderer.refresh(&effect, &mut prepared, &material, &values).unwrap();
+        assert!(renderer.cached_textures() <= relieflab::render::TEXTURE_CACHE);
+    }
+    assert_eq!(renderer.cached_textures(), relieflab::render::TEXTURE_CACHE);
 }

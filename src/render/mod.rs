@@ -168,19 +168,26 @@ pub struct Prepared {
     mode: OutputMode,
 }
 
+/// The most textures the renderer keeps cached.
+pub const TEXTURE_CACHE: usize = 64;
+
 /// Owns the GL handle and caches textures (material maps and bakes) between frames.
 pub struct Renderer {
     gl: Gl,
     /// Keyed by what the texels are and how they are sampled: OpenGL 2 keeps the sampler
     /// state in the texture object, so two samplings of one image are two textures.
-    textures: HashMap<(TextureKey, [u32; 3]), Rc<Texture>>,
+    /// Each entry remembers when it was last used; past [`TEXTURE_CACHE`] entries the least
+    /// recently used goes (a prepared effect keeps its own textures alive).
+    textures: HashMap<(TextureKey, [u32; 3]), (Rc<Texture>, u64)>,
+    /// Counts texture lookups, for the cache's "last used".
+    uses: u64,
     /// Baked maps on disk, shared by every run.
     bake_cache: bakers::cache::BakeCache,
 }
 
 impl Renderer {
     pub fn new(gl: Gl) -> Renderer {
-        Renderer { gl, textures: HashMap::new(), bake_cache: bakers::cache::BakeCache::user() }
+        Renderer { gl, textures: HashMap::new(), uses: 0, bake_cache: bakers::cache::BakeCache::user() }
     }
 
     pub fn gl(&self) -> &Gl {
@@ -269,7 +276,9 @@ impl Renderer {
             TextureSource::Floats { .. } => unreachable!("uploaded above"),
         };
         let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
-        if let Some(t) = self.textures.get(&(key.clone(), sampling)) {
+        self.uses += 1;
+        if let Some((t, used)) = self.textures.get_mut(&(key.clone(), sampling)) {
+            *used = self.uses;
             return Ok(t.clone());
         }
         // Where the texels come from, for messages.
@@ -317,8 +326,44 @@ impl Renderer {
             Texture::new(&self.gl, image.width(), image.height(), TexelData::Rgba8(image.as_raw()), sampler)
                 .map_err(|e| AssetError::file(&origin, e.to_string()))?;
         let texture = Rc::new(texture);
-        self.textures.insert((key, sampling), texture.clone());
+        if self.textures.len() >= TEXTURE_CACHE {
+            if let Some(oldest) =
+                self.textures.iter().min_by_key(|(_, (_, used))| *used).map(|(k, _)| k.clone())
+            {
+                self.textures.remove(&oldest);
+            }
+        }
+        self.textures.insert((key, sampling), (texture.clone(), self.uses));
         Ok(texture)
+    }
+
+    /// Brings `prepared`'s textures up to date with `values`: a baked map whose parameters
+    /// follow a variable (the normal map's `depth_scale`) is rebaked — or found in the cache —
+    /// when the variable changed; nothing is uploaded when nothing changed. Returns how many
+    /// textures were replaced.
+    pub fn refresh(
+        &mut self,
+        effect: &Effect,
+        prepared: &mut Prepared,
+        material: &Material,
+        values: &Values,
+    ) -> Result<usize, RenderError> {
+        let mut replaced = 0;
+        for (pass, ready) in effect.passes.iter().zip(&mut prepared.passes) {
+            for (binding, slot) in pass.textures.iter().zip(&mut ready.textures) {
+                let texture = self.texture(effect, values, material, &binding.source, binding.sampler)?;
+                if !Rc::ptr_eq(&texture, &slot.2) {
+                    slot.2 = texture;
+                    replaced += 1;
+                }
+            }
+        }
+        Ok(replaced)
+    }
+
+    /// How many textures the cache holds (at most [`TEXTURE_CACHE`]).
+    pub fn cached_textures(&self) -> usize {
+        self.textures.len()
     }
 
     /// Clears the bound target of `width` × `height` and draws `prepared` into it.
@@ -330,7 +375,7 @@ impl Renderer {
         values: &Values,
         width: u32,
         height: u32,
-    ) {
+    ) -> Result<(), RenderError> {
         let clear = match prepared.mode {
             OutputMode::Color => effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]),
             OutputMode::Hit | OutputMode::Steps => [NO_HIT; 4],
@@ -340,7 +385,7 @@ impl Renderer {
             self.gl.clear_color(clear[0], clear[1], clear[2], clear[3]);
             self.gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
         }
-        self.draw_over(effect, prepared, scene, values, width, height);
+        self.draw_over(effect, prepared, scene, values, width, height)
     }
 
     /// Draws `prepared` into the bound target without clearing it (a later layer of a
@@ -353,7 +398,7 @@ impl Renderer {
         values: &Values,
         width: u32,
         height: u32,
-    ) {
+    ) -> Result<(), RenderError> {
         let gl = &self.gl;
         let frame = Frame::new(scene, width, height);
         // SAFETY: state changes and draws on objects owned by `prepared`.
@@ -391,11 +436,16 @@ impl Renderer {
                     };
                     set_uniform(gl, &loc, u.gl_type, &data);
                 }
-                // The interface was checked in `prepare`, so every attribute has a stream.
-                let _ = prepared.mesh.draw(&ready.program, &pass.streams);
+                // The interface was checked in `prepare`, so every attribute has a stream;
+                // an error here is the driver's, and is passed on.
+                if let Err(e) = prepared.mesh.draw(&ready.program, &pass.streams) {
+                    gl.use_program(None);
+                    return Err(GlError::Resource(format!("drawing the mesh: {e}")).into());
+                }
             }
             gl.use_program(None);
         }
+        Ok(())
     }
 
     /// Renders one frame offscreen and reads it back (top row first).
@@ -458,9 +508,9 @@ impl Renderer {
         for (k, (layer, prepared)) in layers.iter().zip(&prepared).enumerate() {
             let scene = Scene { world: layer.world, ..*scene };
             if k == 0 {
-                self.draw(layer.effect, prepared, &scene, layer.values, width, height);
+                self.draw(layer.effect, prepared, &scene, layer.values, width, height)?;
             } else {
-                self.draw_over(layer.effect, prepared, &scene, layer.values, width, height);
+                self.draw_over(layer.effect, prepared, &scene, layer.values, width, height)?;
             }
         }
         // SAFETY: unbinding.

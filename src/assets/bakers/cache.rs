@@ -1,7 +1,8 @@
 //! Baked maps kept on disk, so that a technique needing a map bakes it once per height
 //! field and parameters, not once per run.
 //!
-//! The cache lives outside the source tree: `$RELIEFLAB_CACHE` if set (empty: off), else
+//! Bakers that are about as quick as reading an entry back (`normal`) are not cached on
+//! disk (`Baker::cached_on_disk`). The cache lives outside the source tree: `$RELIEFLAB_CACHE` if set (empty: off), else
 //! `$XDG_CACHE_HOME/relieflab`, else `~/.cache/relieflab`. An entry is named by the BLAKE3
 //! hash of the baker's name and version, its parameters, and the height field's size and
 //! values, and holds a header, the texels and a BLAKE3 checksum of both. An entry that is
@@ -59,7 +60,7 @@ impl BakeCache {
 
     /// The entry for `baker` on `height` with `params`.
     pub fn entry(&self, baker: &dyn Baker, height: &HeightMap, params: &[f32]) -> Option<PathBuf> {
-        let dir = self.dir.as_ref()?;
+        let dir = self.dir.as_ref().filter(|_| baker.cached_on_disk())?;
         let mut key = blake3::Hasher::new();
         key.update(baker.name().as_bytes());
         key.update(&baker.version().to_le_bytes());
@@ -165,8 +166,11 @@ mod tests {
         // Another height field or other parameters are other entries.
         let other = random(12, 10, 4);
         assert_ne!(cache.entry(&Cone, &h, &[]), cache.entry(&Cone, &other, &[]));
+        let relaxed = crate::assets::bakers::relaxed_cone::RelaxedCone;
+        assert_ne!(cache.entry(&Cone, &h, &[]), cache.entry(&relaxed, &h, &[]));
+        // The normal map is quicker to bake than to read back: not kept on disk.
         let normal = crate::assets::bakers::normal::Normal;
-        assert_ne!(cache.entry(&normal, &h, &[0.05]), cache.entry(&normal, &h, &[0.06]));
+        assert_eq!(cache.entry(&normal, &h, &[0.05]), None);
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -64,6 +64,11 @@ pub trait Baker: Sync {
     fn version(&self) -> u32 {
         1
     }
+    /// Whether its maps go to the bake cache on disk: yes unless baking is about as quick as
+    /// reading the entry back.
+    fn cached_on_disk(&self) -> bool {
+        true
+    }
     /// Bakes `height` with `params` (one value per [`Baker::params`], in order, checked),
     /// reporting rows done to `progress`.
     fn bake(&self, height: &HeightMap, params: &[f32], progress: &Progress) -> Baked;

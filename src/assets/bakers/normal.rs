@@ -45,6 +45,10 @@ impl Baker for Normal {
     fn format(&self) -> TexelFormat {
         TexelFormat::Rgba8
     }
+    /// Forward differences over the field: as quick as reading a cache entry back.
+    fn cached_on_disk(&self) -> bool {
+        false
+    }
     fn bake(&self, height: &HeightMap, params: &[f32], _progress: &Progress) -> Baked {
         Baked::Rgba8(normal_depth_map(height, params[0]))
     }
