@@ -163,7 +163,7 @@ mod tests {
         let (second, s2) = cache.bake(&Cone, &h, &[], &Progress::quiet());
         assert_eq!((s1, s2), (Source::Baked, Source::Cached));
         assert_eq!(first, second);
-        // Another height field or other parameters are other entries.
+        // Another height field or another baker is another entry.
         let other = random(12, 10, 4);
         assert_ne!(cache.entry(&Cone, &h, &[]), cache.entry(&Cone, &other, &[]));
         let relaxed = crate::assets::bakers::relaxed_cone::RelaxedCone;
