@@ -3,7 +3,10 @@
 //! button to orbit, scroll to zoom, Esc to close. `--frames N` closes after N frames and
 //! `--screenshot` saves the last one (what CI uses under Xvfb).
 //!
-//! The full viewer, with sliders for the variables and hot reload, is built on this.
+//! Hot reload: the technique's manifest and shaders are watched (read every quarter second);
+//! a save rebuilds the effect, and one that fails prints its error (file, stage, line) and
+//! leaves the last good program drawing (`render::live`). The panel with sliders for the
+//! variables is built on this.
 
 use anyhow::{anyhow, Result};
 use image::RgbaImage;
@@ -19,7 +22,8 @@ use crate::effect::Effect;
 use crate::files::Output;
 use crate::gl::context::Windowed;
 use crate::gl::framebuffer::read_default_rgba8;
-use crate::render::{Prepared, Renderer, Scene, Values};
+use crate::render::live::LiveEffect;
+use crate::render::{Renderer, Scene, Values};
 
 /// What to show.
 pub struct Show {
@@ -37,10 +41,13 @@ pub struct Show {
 
 struct Live {
     // Field order is drop order: GL objects before the context that owns them.
-    prepared: Prepared,
+    effect: LiveEffect,
     renderer: Renderer,
     windowed: Windowed,
 }
+
+/// How often the watched files are read.
+const WATCH: std::time::Duration = std::time::Duration::from_millis(250);
 
 struct App {
     show: Show,
@@ -70,23 +77,35 @@ impl App {
     }
 
     fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
-        let title = format!("relieflab — {} (§{})", self.show.effect.name, self.show.effect.section);
         let attributes = Window::default_attributes()
-            .with_title(title)
+            .with_title(title(&self.show.effect))
             .with_inner_size(PhysicalSize::new(self.show.size, self.show.size));
         let windowed = Windowed::open(event_loop, attributes)?;
         let mut renderer = Renderer::new(windowed.gl.clone());
         let s = &self.show;
-        let prepared = renderer.prepare(&s.effect, &s.material, &s.mesh, &s.values)?;
+        let effect = LiveEffect::open(&mut renderer, &s.effect.dir(), &s.material, &s.mesh, &s.values)?;
         windowed.window.request_redraw();
-        self.live = Some(Live { prepared, renderer, windowed });
+        self.live = Some(Live { effect, renderer, windowed });
         Ok(())
     }
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
-        let Some(live) = &self.live else {
+        let Some(live) = &mut self.live else {
             return Ok(());
         };
+        let s = &self.show;
+        match live.effect.poll(&mut live.renderer, &s.material, &s.mesh, &s.values) {
+            Some(Ok(())) => {
+                eprintln!("relieflab show: reloaded {}", live.effect.effect.source.display());
+                live.windowed.window.set_title(&title(&live.effect.effect));
+            }
+            Some(Err(message)) => {
+                eprintln!("relieflab show: {message}\n(the last good program keeps drawing)");
+                let t = format!("{} — error, see the terminal", title(&live.effect.effect));
+                live.windowed.window.set_title(&t);
+            }
+            None => {}
+        }
         let size = live.windowed.window.inner_size();
         let (w, h) = (size.width.max(1), size.height.max(1));
         // SAFETY: drawing into the window's own framebuffer.
@@ -95,8 +114,8 @@ impl App {
             live.windowed.gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             live.windowed.gl.viewport(0, 0, w as i32, h as i32);
         }
-        let s = &self.show;
-        if let Err(e) = live.renderer.draw(&s.effect, &live.prepared, &s.scene, &s.values, w, h) {
+        let l = &live.effect;
+        if let Err(e) = live.renderer.draw(&l.effect, &l.prepared, &s.scene, &s.values, w, h) {
             eprintln!("relieflab show: drawing failed: {e}");
         }
         self.frames += 1;
@@ -119,7 +138,22 @@ impl App {
     }
 }
 
+fn title(effect: &crate::effect::Effect) -> String {
+    format!("relieflab — {} (§{})", effect.name, effect.section)
+}
+
 impl ApplicationHandler for App {
+    /// Wakes every [`WATCH`] to look at the technique's files.
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if let Some(live) = &self.live {
+            if live.effect.changed() {
+                live.windowed.window.request_redraw();
+            }
+        }
+        event_loop
+            .set_control_flow(winit::event_loop::ControlFlow::WaitUntil(std::time::Instant::now() + WATCH));
+    }
+
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.live.is_none() {
             if let Err(e) = self.start(event_loop) {

@@ -191,3 +191,56 @@ fn the_texture_cache_is_bounded() {
     }
     assert_eq!(renderer.cached_textures(), relieflab::render::TEXTURE_CACHE);
 }
+
+#[test]
+fn a_live_effect_keeps_the_last_good_program_through_a_broken_save_and_takes_the_fixed_one() {
+    // The viewer's hot reload, offscreen: a copy of `bump` whose fragment shader is broken,
+    // then fixed to paint everything red.
+    let (context, mut renderer) = common::renderer();
+    let dir = common::scratch("live").join("bump");
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in ["technique.toml", "bump.vert", "bump.frag"] {
+        std::fs::copy(common::root().join("glsl/bump").join(f), dir.join(f)).unwrap();
+    }
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = Scene { camera: View::Front.camera(), ..Scene::default() };
+    let values: Values = [("shininess".to_owned(), Value::Float(64.0))].into_iter().collect();
+    let mut live =
+        relieflab::render::live::LiveEffect::open(&mut renderer, &dir, &material, &mesh, &values).unwrap();
+    let draw = |renderer: &mut relieflab::render::Renderer, live: &relieflab::render::live::LiveEffect| {
+        let target =
+            relieflab::gl::Framebuffer::new(&context.gl, 64, 64, relieflab::gl::ColorFormat::Rgba8).unwrap();
+        target.bind();
+        renderer.draw(&live.effect, &live.prepared, &scene, &values, 64, 64).unwrap();
+        target.read_rgba8()
+    };
+    let good = draw(&mut renderer, &live);
+    assert!(live.poll(&mut renderer, &material, &mesh, &values).is_none(), "nothing changed yet");
+    // A broken save: the error names the file, the stage and the line; the old program draws.
+    let frag = dir.join("bump.frag");
+    let text = std::fs::read_to_string(&frag).unwrap();
+    let broken = text.replacen("void main()", "void main()\n{ this is not glsl; }\nvoid unused()", 1);
+    std::fs::write(&frag, &broken).unwrap();
+    let err = live.poll(&mut renderer, &material, &mesh, &values).expect("a change").unwrap_err();
+    let line = broken.lines().position(|l| l.contains("this is not glsl")).unwrap() + 1;
+    assert!(err.contains(&format!("bump.frag:{line}: fragment shader")), "line {line}: {err}");
+    assert!(live.error.is_some());
+    assert_eq!(draw(&mut renderer, &live), good, "the last good program keeps drawing");
+    assert!(live.poll(&mut renderer, &material, &mesh, &values).is_none(), "not retried until the next save");
+    // Fixed: everything red; the new program is used and the error clears.
+    let red = text.replace("gl_FragColor = vec4(", "gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0) + 0.0 * vec4(");
+    assert_ne!(red, text, "the shader writes gl_FragColor = vec4(...)");
+    std::fs::write(&frag, &red).unwrap();
+    live.poll(&mut renderer, &material, &mesh, &values).expect("a change").unwrap();
+    assert!(live.error.is_none());
+    let now = draw(&mut renderer, &live);
+    assert!(now.chunks(4).filter(|p| p[0] == 255 && p[1] == 0 && p[2] == 0).count() > 64 * 64 / 2);
+    // The panel's values survive a reload when the manifest still has them, and not otherwise.
+    let kept = relieflab::render::live::LiveEffect::keep_values(&live.effect, &values);
+    assert_eq!(kept.get("shininess"), Some(&Value::Float(64.0)));
+    let wrong: Values = [("shininess".to_owned(), Value::Bool(true)), ("gone".to_owned(), Value::Float(1.0))]
+        .into_iter()
+        .collect();
+    assert!(relieflab::render::live::LiveEffect::keep_values(&live.effect, &wrong).is_empty());
+}

@@ -5,6 +5,7 @@
 //! caller's overrides, binds uniforms by exact name and attributes by stream name.
 
 pub mod camera;
+pub mod live;
 
 use std::collections::HashMap;
 use std::path::PathBuf;
