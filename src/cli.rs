@@ -160,9 +160,13 @@ struct ShowArgs {
     /// Close after this many frames (0: when the window is closed).
     #[arg(long, default_value_t = 0)]
     frames: u32,
-    /// Save the last frame as a PNG (with --frames).
+    /// Save the last frame's 3D view as a PNG (with --frames): what an offscreen render of
+    /// the same camera gives.
     #[arg(long)]
     screenshot: Option<PathBuf>,
+    /// Save the last frame's whole window, panel included, as a PNG (with --frames).
+    #[arg(long)]
+    window_screenshot: Option<PathBuf>,
 }
 
 /// What to draw, shared by `render` and `show`.
@@ -551,10 +555,12 @@ fn compare(args: CompareArgs) -> Result<()> {
 }
 
 fn show(args: ShowArgs) -> Result<()> {
-    if args.screenshot.is_some() && args.frames == 0 {
-        bail!("--screenshot needs --frames N (the frame to save)");
+    if (args.screenshot.is_some() || args.window_screenshot.is_some()) && args.frames == 0 {
+        bail!("--screenshot and --window-screenshot need --frames N (the frame to save)");
     }
     let screenshot = args.screenshot.as_deref().map(|p| Output::check(p, &[Format::Png])).transpose()?;
+    let window_screenshot =
+        args.window_screenshot.as_deref().map(|p| Output::check(p, &[Format::Png])).transpose()?;
     let r = resolve(&args.shot)?;
     if !r.scene.sees(&r.model, 1.0) {
         warn(&offscreen::unseen(&r.model));
@@ -568,6 +574,7 @@ fn show(args: ShowArgs) -> Result<()> {
         size: args.shot.size,
         frames: args.frames,
         screenshot,
+        window_screenshot,
     })
 }
 

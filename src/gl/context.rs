@@ -4,7 +4,7 @@
 //! out the same [`Gl`].
 
 use std::num::NonZeroU32;
-use std::rc::Rc;
+use std::sync::Arc;
 
 use glow::HasContext;
 use glutin::api::egl;
@@ -154,7 +154,7 @@ fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
         .map_err(|e| e.to_string())?;
     let gl = load_gl(&display);
     let info = GlInfo::query(&gl);
-    Ok(Headless { gl: Rc::new(gl), info, _context: context, _display: display })
+    Ok(Headless { gl: Arc::new(gl), info, _context: context, _display: display })
 }
 
 /// A window with a current context on its surface.
@@ -196,7 +196,7 @@ impl Windowed {
         let _ = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN));
         let gl = load_gl(&display);
         let info = GlInfo::query(&gl);
-        Ok(Windowed { gl: Rc::new(gl), info, surface, context, window })
+        Ok(Windowed { gl: Arc::new(gl), info, surface, context, window })
     }
 
     pub fn resize(&self, width: u32, height: u32) {

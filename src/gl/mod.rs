@@ -16,8 +16,8 @@ pub use program::{Program, ShaderError, ShaderSource, Stage};
 pub use texture::{Filter, SamplerState, Texture, Wrap};
 
 /// The one OpenGL handle every wrapper shares. Resources keep a clone so that `Drop`
-/// can delete them.
-pub type Gl = std::rc::Rc<glow::Context>;
+/// can delete them. An `Arc` because egui_glow's painter takes one.
+pub type Gl = std::sync::Arc<glow::Context>;
 
 /// Errors of the GL layer that are not shader errors.
 #[derive(Debug, thiserror::Error)]
