@@ -167,6 +167,9 @@ struct ShowArgs {
     /// Save the last frame's whole window, panel included, as a PNG (with --frames).
     #[arg(long)]
     window_screenshot: Option<PathBuf>,
+    /// Open in split view with this technique as B (the same as A for two parameter sets).
+    #[arg(long, value_name = "TECHNIQUE")]
+    split: Option<String>,
 }
 
 /// What to draw, shared by `render` and `show`.
@@ -565,6 +568,10 @@ fn show(args: ShowArgs) -> Result<()> {
     if !r.scene.sees(&r.model, 1.0) {
         warn(&offscreen::unseen(&r.model));
     }
+    let split = match args.split.as_deref() {
+        Some(t) => Some(manifest::find(&glsl_dir()?, t).map_err(|e| anyhow!("--split: {e}"))?.dir()),
+        None => None,
+    };
     viewer::run(viewer::Show {
         effect: r.effect,
         material: r.material,
@@ -575,6 +582,7 @@ fn show(args: ShowArgs) -> Result<()> {
         frames: args.frames,
         screenshot,
         window_screenshot,
+        split,
     })
 }
 

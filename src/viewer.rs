@@ -7,6 +7,8 @@
 //! - an error pane: the technique's manifest and shaders are watched (read every quarter
 //!   second); a save rebuilds the effect, one that fails shows its error (file, stage, line)
 //!   and leaves the last good program drawing (`render::live`); the panel's values survive;
+//! - side by side: A | B with one camera and light — two techniques, or one with two
+//!   parameter sets — and their FLIP difference map with its mean and 99th percentile;
 //! - the frame time; F12 writes a screenshot (`screenshot-<n>.png`).
 //!
 //! Drag with the left button to orbit, with Shift to move the light (drawn as a marker);
@@ -49,11 +51,15 @@ pub struct Show {
     pub screenshot: Option<Output>,
     /// Where the last frame's whole window (panel included) goes.
     pub window_screenshot: Option<Output>,
+    /// Start in split view with this technique folder as B.
+    pub split: Option<PathBuf>,
 }
 
 struct Live {
     // Field order is drop order: GL objects before the context that owns them.
     effect: LiveEffect,
+    /// The split view's second picture (same camera and light).
+    other: Option<LiveEffect>,
     egui: egui_glow::EguiGlow,
     renderer: Renderer,
     windowed: Windowed,
@@ -80,6 +86,9 @@ struct Menu {
 #[derive(Default)]
 struct Requests {
     technique: Option<PathBuf>,
+    /// Split view: turn on (with B's technique) or off.
+    split: Option<Option<PathBuf>>,
+    other_values: bool,
     material: Option<String>,
     model: Option<String>,
     values: bool,
@@ -101,6 +110,14 @@ struct App {
     frame_ms: f32,
     screenshots: u32,
     requests: Requests,
+    /// The 3D view's rectangle in window pixels (x, y from the bottom, width, height): what
+    /// the panels left free last frame.
+    view_rect: Option<(u32, u32, u32, u32)>,
+    /// B's variables in the split view.
+    other_values: Values,
+    /// Show the FLIP difference of A and B, and its last result.
+    difference: bool,
+    flip: Option<(crate::golden::FlipStats, egui::TextureHandle)>,
 }
 
 /// Opens the window and runs until it is closed (or `frames` have been drawn).
@@ -122,6 +139,10 @@ pub fn run(show: Show) -> Result<()> {
         frame_ms: 0.0,
         screenshots: 0,
         requests: Requests::default(),
+        view_rect: None,
+        other_values: Values::new(),
+        difference: false,
+        flip: None,
     };
     event_loop.run_app(&mut app)?;
     match app.error {
@@ -170,7 +191,11 @@ impl App {
         let effect = LiveEffect::open(&mut renderer, &s.effect.dir(), &s.material, &s.mesh, &s.values)?;
         let egui = egui_glow::EguiGlow::new(event_loop, windowed.gl.clone(), None, None, true);
         windowed.window.request_redraw();
-        self.live = Some(Live { effect, egui, renderer, windowed });
+        let other = match &s.split {
+            Some(dir) => Some(LiveEffect::open(&mut renderer, dir, &s.material, &s.mesh, &Values::new())?),
+            None => None,
+        };
+        self.live = Some(Live { effect, other, egui, renderer, windowed });
         Ok(())
     }
 
@@ -195,9 +220,58 @@ impl App {
             live.windowed.gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             live.windowed.gl.viewport(0, 0, w as i32, h as i32);
         }
-        let l = &live.effect;
-        if let Err(e) = live.renderer.draw(&l.effect, &l.prepared, &s.scene, &s.values, w, h) {
-            self.status = format!("drawing failed: {e}");
+        // The 3D view fills what the panels leave (last frame's measure; the whole window
+        // until then): one view, or A | B side by side with one camera and light.
+        let (rx, ry, rw, rh) =
+            self.view_rect.filter(|r| r.0 + r.2 <= w && r.1 + r.3 <= h).unwrap_or((0, 0, w, h));
+        let halves: Vec<(&LiveEffect, &Values, i32, u32)> = match &live.other {
+            None => vec![(&live.effect, &s.values, rx as i32, rw)],
+            Some(b) => vec![
+                (&live.effect, &s.values, rx as i32, rw / 2),
+                (b, &self.other_values, (rx + rw / 2) as i32, rw - rw / 2),
+            ],
+        };
+        let gl = live.windowed.gl.clone();
+        // SAFETY: clearing the window's framebuffer.
+        unsafe {
+            use glow::HasContext;
+            gl.clear_color(0.1, 0.1, 0.11, 1.0);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+        let mut pictures = Vec::new();
+        for (l, values, x, vw) in &halves {
+            // SAFETY: viewport and scissor on the window's framebuffer.
+            unsafe {
+                use glow::HasContext;
+                gl.viewport(*x, ry as i32, *vw as i32, rh as i32);
+                gl.scissor(*x, ry as i32, *vw as i32, rh as i32);
+                gl.enable(glow::SCISSOR_TEST);
+            }
+            if let Err(e) = live.renderer.draw(&l.effect, &l.prepared, &s.scene, values, (*vw).max(1), rh) {
+                self.status = format!("drawing failed: {e}");
+            }
+            if self.difference && halves.len() == 2 {
+                let pixels = crate::gl::framebuffer::read_default_rgba8(&gl, w, h);
+                let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
+                let top = h - (ry + rh);
+                let half = image::imageops::crop_imm(&full, *x as u32, top, rw / 2, rh).to_image();
+                pictures.push(half);
+            }
+        }
+        // SAFETY: back to the whole window.
+        unsafe {
+            use glow::HasContext;
+            gl.disable(glow::SCISSOR_TEST);
+            gl.viewport(0, 0, w as i32, h as i32);
+        }
+        if let [a, b] = pictures.as_slice() {
+            let (stats, map) = crate::golden::flip(a, b);
+            let size = [map.width() as usize, map.height() as usize];
+            let image = egui::ColorImage::from_rgb(size, map.as_raw());
+            let texture = live.egui.egui_ctx.load_texture("flip", image, egui::TextureOptions::LINEAR);
+            self.flip = Some((stats, texture));
+        } else if !self.difference || live.other.is_none() {
+            self.flip = None;
         }
         self.frames += 1;
         let now = Instant::now();
@@ -210,7 +284,8 @@ impl App {
         let wanted = std::mem::take(&mut self.requests.screenshot);
         if (last && s.screenshot.is_some()) || wanted {
             let pixels = read_default_rgba8(&live.windowed.gl, w, h);
-            let image = RgbaImage::from_raw(w, h, pixels).expect("size matches");
+            let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
+            let image = image::imageops::crop_imm(&full, rx, h - (ry + rh), rw, rh).to_image();
             let output = match (&s.screenshot, last) {
                 (Some(o), true) => Ok(o.clone()),
                 _ => {
@@ -234,12 +309,29 @@ impl App {
         let mut requests = Requests::default();
         let (menu, status, frame_ms) = (&self.menu, &self.status, self.frame_ms);
         let window = &live.windowed.window;
-        let error = live.effect.error.clone();
+        let error = live.effect.error.clone().or_else(|| live.other.as_ref().and_then(|o| o.error.clone()));
         let effect = &live.effect.effect;
+        let other = live.other.as_ref().map(|o| &o.effect);
+        let (other_values, difference, flip) = (&mut self.other_values, &mut self.difference, &self.flip);
+        let mut central = egui::Rect::NOTHING;
+        let mut ppp = 1.0;
         live.egui.run(window, |ui| {
-            panel(ui, menu, effect, s, &mut requests, status, frame_ms, error.as_deref(), (w, h));
+            panel(ui, menu, effect, s, &mut requests, status, frame_ms, error.as_deref(), (rw, rh));
+            split_panel(ui, menu, effect, other, other_values, difference, flip, &mut requests);
+            central = ui.available_rect_before_wrap();
+            ppp = ui.ctx().pixels_per_point();
+            light_marker(ui, &s.scene, central);
         });
         live.egui.paint(window);
+        if central.is_positive() {
+            let x0 = (central.min.x * ppp).round().max(0.0) as u32;
+            let x1 = ((central.max.x * ppp).round() as u32).min(w);
+            let y0 = (central.min.y * ppp).round().max(0.0) as u32;
+            let y1 = ((central.max.y * ppp).round() as u32).min(h);
+            if x1 > x0 + 16 && y1 > y0 + 16 {
+                self.view_rect = Some((x0, h - y1, x1 - x0, y1 - y0));
+            }
+        }
         if let (true, Some(o)) = (last, &s.window_screenshot) {
             let pixels = read_default_rgba8(&live.windowed.gl, w, h);
             o.write_png(&RgbaImage::from_raw(w, h, pixels).expect("size matches"))?;
@@ -264,6 +356,7 @@ impl App {
         let r = std::mem::take(&mut self.requests);
         self.requests.screenshot = r.screenshot;
         let mut reopen = None;
+        let scene_changed = r.material.is_some() || r.model.is_some();
         if let Some(name) = r.material {
             match Material::resolve(&name) {
                 Ok(m) => {
@@ -282,9 +375,10 @@ impl App {
                 Err(e) => self.status = e.to_string(),
             }
         }
-        if let Some(dir) = r.technique {
+        if let Some(dir) = r.technique.clone() {
             reopen = Some(dir);
         }
+        let reopen_b = scene_changed;
         if let Some(dir) = reopen {
             match LiveEffect::open(&mut live.renderer, &dir, &s.material, &s.mesh, &s.values) {
                 Ok(new) => {
@@ -297,6 +391,38 @@ impl App {
             let l = &mut live.effect;
             if let Err(e) = live.renderer.refresh(&l.effect, &mut l.prepared, &s.material, &s.values) {
                 self.status = e.to_string();
+            }
+        }
+        // The split view's B: opened on request, and again when the scene's material or
+        // model changed; its values refreshed like A's.
+        let b_dir = match r.split {
+            Some(Some(dir)) => Some(dir),
+            Some(None) => {
+                live.other = None;
+                None
+            }
+            None => live.other.as_ref().filter(|_| reopen_b).map(|o| o.effect.dir()),
+        };
+        if let Some(dir) = b_dir {
+            match LiveEffect::open(&mut live.renderer, &dir, &s.material, &s.mesh, &self.other_values) {
+                Ok(b) => {
+                    self.other_values = LiveEffect::keep_values(&b.effect, &self.other_values);
+                    live.other = Some(b);
+                }
+                Err(e) => self.status = e.to_string(),
+            }
+        } else if r.other_values {
+            if let Some(b) = &mut live.other {
+                if let Err(e) =
+                    live.renderer.refresh(&b.effect, &mut b.prepared, &s.material, &self.other_values)
+                {
+                    self.status = e.to_string();
+                }
+            }
+        }
+        if let Some(b) = &mut live.other {
+            if let Some(Err(m)) = b.poll(&mut live.renderer, &s.material, &s.mesh, &self.other_values) {
+                eprintln!("relieflab show (B): {m}");
             }
         }
         Ok(())
@@ -400,21 +526,79 @@ fn panel(
             ui.small("Drag: orbit · Shift+drag: light · wheel: zoom · 1–4: views · Esc: close");
         });
     });
-    // The light's marker, where it projects.
-    let ctx = ui.ctx().clone();
-    let aspect = w as f32 / h as f32;
-    let clip = show.scene.camera.projection(aspect) * show.scene.camera.view() * show.scene.light.extend(1.0);
-    if clip.w > 0.0 {
-        let ndc = clip.truncate() / clip.w;
-        let screen = ctx.content_rect();
-        let pos = egui::pos2(
-            screen.min.x + (ndc.x + 1.0) * 0.5 * screen.width(),
-            screen.min.y + (1.0 - ndc.y) * 0.5 * screen.height(),
-        );
-        let painter = ctx.debug_painter();
+}
+
+/// The light's marker, where it projects in the 3D view's rectangle `view` (points).
+fn light_marker(ui: &egui::Ui, scene: &Scene, view: egui::Rect) {
+    let aspect = view.width() / view.height().max(1.0);
+    let clip = scene.camera.projection(aspect) * scene.camera.view() * scene.light.extend(1.0);
+    if clip.w <= 0.0 {
+        return;
+    }
+    let ndc = clip.truncate() / clip.w;
+    let pos = egui::pos2(
+        view.min.x + (ndc.x + 1.0) * 0.5 * view.width(),
+        view.min.y + (1.0 - ndc.y) * 0.5 * view.height(),
+    );
+    if view.contains(pos) {
+        let painter = ui.ctx().debug_painter();
         painter.circle_filled(pos, 6.0, egui::Color32::from_rgb(255, 230, 90));
         painter.circle_stroke(pos, 9.0, egui::Stroke::new(1.5, egui::Color32::BLACK));
     }
+}
+
+/// The split view: B's technique (or A's again) with its own variables, and the FLIP
+/// difference of the two halves.
+#[allow(clippy::too_many_arguments)]
+fn split_panel(
+    ui: &mut egui::Ui,
+    menu: &Menu,
+    a: &Effect,
+    b: Option<&Effect>,
+    values: &mut Values,
+    difference: &mut bool,
+    flip: &Option<(crate::golden::FlipStats, egui::TextureHandle)>,
+    requests: &mut Requests,
+) {
+    egui::Panel::right("split").default_size(260.0).show(ui, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.strong("Side by side");
+            let mut on = b.is_some();
+            if ui.checkbox(&mut on, "split view: A | B, one camera and light").changed() {
+                requests.split = Some(on.then(|| a.dir()));
+            }
+            let Some(b) = b else {
+                ui.small("B starts as A's technique with its own variables: two parameter sets, or pick another technique.");
+                return;
+            };
+            egui::ComboBox::from_label("B").selected_text(&b.id).show_ui(ui, |ui| {
+                for (label, dir) in &menu.techniques {
+                    if ui.selectable_label(*dir == b.dir(), label).clicked() && *dir != b.dir() {
+                        requests.split = Some(Some(dir.clone()));
+                    }
+                }
+            });
+            for (name, editable) in b.editable() {
+                let mut value = values.get(name).cloned().unwrap_or_else(|| editable.default.clone());
+                if variable(ui, name, editable, &mut value).on_hover_text(&editable.doc).changed() {
+                    values.insert(name.to_owned(), value);
+                    requests.other_values = true;
+                }
+            }
+            if ui.button("Reset B to defaults").clicked() {
+                values.clear();
+                requests.other_values = true;
+            }
+            ui.separator();
+            ui.checkbox(difference, "difference (FLIP, A vs B)");
+            if let (true, Some((stats, texture))) = (*difference, flip) {
+                ui.label(format!("FLIP mean {:.4}, p99 {:.4}", stats.mean, stats.p99));
+                let width = ui.available_width();
+                let size = texture.size_vec2();
+                ui.image((texture.id(), egui::vec2(width, width * size.y / size.x.max(1.0))));
+            }
+        });
+    });
 }
 
 /// One editable variable's widget, by its type, within its manifest range.

@@ -6,7 +6,7 @@ mod common;
 
 use std::process::Command;
 
-use relieflab::golden::{flip, Tolerance};
+use relieflab::golden::{self, flip, Tolerance};
 use relieflab::render::{Scene, Values, View};
 
 /// Runs `relieflab show` with `args` under the display or Xvfb; None when neither exists
@@ -43,9 +43,9 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
         "--view",
         "oblique",
         "--size",
-        "128",
+        "720",
         "--frames",
-        "2",
+        "3",
         "--screenshot",
         shot.to_str().unwrap(),
         "--window-screenshot",
@@ -54,21 +54,31 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     if show(&args).is_none() {
         return;
     }
+    // The screenshot is the 3D view: what the panels leave of the window.
     let window = image::open(&shot).unwrap().to_rgba8();
-    assert_eq!(window.dimensions(), (128, 128));
+    let (w, h) = window.dimensions();
+    assert!(w > 100 && w < 720 && h == 720, "{w}x{h}");
 
     let (_context, mut renderer) = common::renderer();
     let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
-    let offscreen = common::render(&mut renderer, "bump", "tiles", "plane", scene, &Values::new(), 128);
+    let effect = common::technique("bump");
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let offscreen = renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), (w, h)).unwrap();
     let (stats, _) = flip(&offscreen, &window);
     eprintln!("window vs offscreen: {stats:?}");
     // The same driver draws both; allow for a different default-framebuffer format.
     let tolerance = Tolerance::flip(0.01, 0.1);
     assert!(stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99, "window vs offscreen: {stats:?}");
-    // The whole window has the workspace panel over the left of the view.
+    // The whole window holds the workspace panels beside the view, and the view itself.
     let whole = image::open(&whole).unwrap().to_rgba8();
-    let differs = (0..128).filter(|&y| whole.get_pixel(8, y) != window.get_pixel(8, y)).count();
-    assert!(differs > 64, "no panel on the left of the window ({differs} rows differ)");
+    assert_eq!(whole.dimensions(), (720, 720));
+    let x0 = (0..720 - w)
+        .find(|&x| (0..h).all(|y| whole.get_pixel(x, y) == window.get_pixel(0, y)))
+        .expect("the view is in the window");
+    assert!(x0 > 100, "no panel to the left of the view ({x0})");
+    let inside = image::imageops::crop_imm(&whole, x0, 0, w, h).to_image();
+    assert_eq!(golden::pixel_difference(&inside, &window).0, 0, "the view in the window is the screenshot");
 }
 
 #[test]
@@ -95,5 +105,43 @@ fn every_technique_draws_in_the_window() {
         let img = image::open(&shot).unwrap().to_rgba8();
         let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 96);
         assert!(spread > 5.0, "{}: the window shows a blank picture", effect.id);
+    }
+}
+
+#[test]
+fn the_split_view_shows_two_techniques_with_one_camera() {
+    let dir = common::scratch("window-split");
+    let shot = dir.join("split.png");
+    let args = [
+        "show",
+        "-t",
+        "relief",
+        "--split",
+        "pom",
+        "--view",
+        "grazing",
+        "--size",
+        "900",
+        "--frames",
+        "3",
+        "--screenshot",
+        shot.to_str().unwrap(),
+    ];
+    if show(&args).is_none() {
+        return;
+    }
+    let view = image::open(&shot).unwrap().to_rgba8();
+    let (w, h) = view.dimensions();
+    let (_context, mut renderer) = common::renderer();
+    let material = relieflab::assets::Material::resolve("bricks").unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = Scene { camera: View::Grazing.framing(&mesh), ..Scene::default() };
+    for (id, x, hw) in [("relief", 0, w / 2), ("pom", w / 2, w - w / 2)] {
+        let half = image::imageops::crop_imm(&view, x, 0, hw, h).to_image();
+        let effect = common::technique(id);
+        let offscreen =
+            renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), (hw, h)).unwrap();
+        let (stats, _) = flip(&offscreen, &half);
+        assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "{id} half vs offscreen: {stats:?}");
     }
 }
