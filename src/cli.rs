@@ -111,27 +111,9 @@ struct CompareArgs {
     /// Set a variable of B: --set-b name=value (repeatable).
     #[arg(long = "set-b", value_name = "NAME=VALUE")]
     set_b: Vec<String>,
-    /// Built-in material name or a folder [default: A's].
-    #[arg(short, long)]
-    material: Option<String>,
-    /// Built-in model name or an OBJ file [default: A's].
-    #[arg(long)]
-    model: Option<String>,
-    /// View preset: front (0°), oblique (45°), grazing (80°).
-    #[arg(long, default_value = "oblique")]
-    view: String,
-    /// Camera yaw about Y in degrees.
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
-    yaw: Option<f32>,
-    /// Camera pitch over the surface in degrees, -90 to 90.
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
-    pitch: Option<f32>,
-    /// Camera distance from the target (positive).
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
-    distance: Option<f32>,
-    /// Light position x,y,z in world space.
-    #[arg(long, allow_hyphen_values = true)]
-    light: Option<String>,
+    /// Material and model default to A's.
+    #[command(flatten)]
+    scene: SceneArgs,
     /// Edge of each picture in pixels.
     #[arg(long, default_value_t = 256)]
     size: u32,
@@ -172,12 +154,9 @@ struct ShowArgs {
     split: Option<String>,
 }
 
-/// What to draw, shared by `render` and `show`.
-#[derive(clap::Args)]
-struct ShotArgs {
-    /// Technique id (a folder under glsl/).
-    #[arg(short, long)]
-    technique: String,
+/// Where and how to look, shared by `render`, `show` and `compare`.
+#[derive(clap::Args, Clone)]
+struct SceneArgs {
     /// Built-in material name or a folder with color.png and height.png [default: the technique's].
     #[arg(short, long)]
     material: Option<String>,
@@ -199,6 +178,16 @@ struct ShotArgs {
     /// Light position x,y,z in world space, e.g. --light -3,1,2 (left) or 3,1,2 (right).
     #[arg(long, allow_hyphen_values = true)]
     light: Option<String>,
+}
+
+/// What to draw, shared by `render` and `show`.
+#[derive(clap::Args)]
+struct ShotArgs {
+    /// Technique id (a folder under glsl/).
+    #[arg(short, long)]
+    technique: String,
+    #[command(flatten)]
+    scene: SceneArgs,
     /// Set a variable: --set name=value (repeatable); vectors as 0.1,0.2,0.3.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
@@ -399,8 +388,8 @@ struct Resolved {
 
 fn resolve(args: &ShotArgs) -> Result<Resolved> {
     let effect = manifest::find(&glsl_dir()?, &args.technique)?;
-    let Some(view) = View::parse(&args.view) else {
-        bail!("unknown view `{}`; views are: front, oblique, grazing", args.view);
+    let Some(view) = View::parse(&args.scene.view) else {
+        bail!("unknown view `{}`; views are: front, oblique, grazing", args.scene.view);
     };
     if !(16..=8192).contains(&args.size) {
         bail!("--size must be between 16 and 8192, got {}", args.size);
@@ -411,30 +400,31 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
             effect.parse_assignment(assignment).map_err(|e| anyhow!("--set {assignment}: {e}"))?;
         values.insert(name, value);
     }
-    let light = args.light.as_deref().map(|l| parse_vec3("--light", l)).transpose()?.unwrap_or(DEFAULT_LIGHT);
+    let light =
+        args.scene.light.as_deref().map(|l| parse_vec3("--light", l)).transpose()?.unwrap_or(DEFAULT_LIGHT);
     // The command line's paths start in the working folder; the manifest's defaults in the
     // technique's folder, and their errors name the manifest.
-    let material = match &args.material {
+    let material = match &args.scene.material {
         Some(m) => Material::resolve(m).map_err(|e| anyhow!("--material: {e}"))?,
         None => Material::resolve_in(&effect.material, &effect.dir())
             .map_err(|e| offscreen::default_error(&effect, "material", e))?,
     };
-    let model = match &args.model {
+    let model = match &args.scene.model {
         Some(m) => assets::resolve_model(m).map_err(|e| anyhow!("--model: {e}"))?,
         None => assets::resolve_model_in(&effect.model, &effect.dir())
             .map_err(|e| offscreen::default_error(&effect, "model", e))?,
     };
     let mut camera = view.framing(&model);
-    if let Some(yaw) = args.yaw {
+    if let Some(yaw) = args.scene.yaw {
         camera.yaw = yaw;
     }
-    if let Some(pitch) = args.pitch {
+    if let Some(pitch) = args.scene.pitch {
         if !(-90.0..=90.0).contains(&pitch) {
             bail!("--pitch must be between -90 and 90 degrees, got {pitch}");
         }
         camera.pitch = pitch;
     }
-    if let Some(distance) = args.distance {
+    if let Some(distance) = args.scene.distance {
         if !(distance > 0.0 && distance <= 1000.0) {
             bail!("--distance must be positive (at most 1000), got {distance}");
         }
@@ -497,18 +487,8 @@ fn compare(args: CompareArgs) -> Result<()> {
         more => bail!("compare takes one or two --technique, got {}", more.len()),
     };
     let output = Output::check(&args.out, &[Format::Png])?;
-    let shot_args = ShotArgs {
-        technique: a_id,
-        material: args.material.clone(),
-        model: args.model.clone(),
-        view: args.view.clone(),
-        yaw: args.yaw,
-        pitch: args.pitch,
-        distance: args.distance,
-        light: args.light.clone(),
-        set: args.set_a.clone(),
-        size: args.size,
-    };
+    let shot_args =
+        ShotArgs { technique: a_id, scene: args.scene.clone(), set: args.set_a.clone(), size: args.size };
     let a = resolve(&shot_args)?;
     // B sees A's scene: the same material, model, camera and light.
     let b_effect = manifest::find(&glsl_dir()?, &b_id)?;
@@ -548,7 +528,10 @@ fn compare(args: CompareArgs) -> Result<()> {
     let caption = vec![
         la.clone(),
         lb.clone(),
-        format!("{} / {}, {} view, {size}x{size}; {flip_line}", a.material.name, a.model.name, args.view),
+        format!(
+            "{} / {}, {} view, {size}x{size}; {flip_line}",
+            a.material.name, a.model.name, args.scene.view
+        ),
     ];
     let panels = [(la, picture_a), (lb, picture_b), ("FLIP error A vs B".to_owned(), error)];
     output.write_png(&offscreen::figure_panel("relieflab compare", &panels, &caption))?;
