@@ -250,12 +250,14 @@ impl App {
             if let Err(e) = live.renderer.draw(&l.effect, &l.prepared, &s.scene, values, (*vw).max(1), rh) {
                 self.status = format!("drawing failed: {e}");
             }
-            if self.difference && halves.len() == 2 {
-                let pixels = crate::gl::framebuffer::read_default_rgba8(&gl, w, h);
-                let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
-                let top = h - (ry + rh);
-                let half = image::imageops::crop_imm(&full, *x as u32, top, rw / 2, rh).to_image();
-                pictures.push(half);
+        }
+        // The difference: both halves from one read of the window.
+        if self.difference && halves.len() == 2 {
+            let pixels = read_default_rgba8(&gl, w, h);
+            let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
+            let top = h - (ry + rh);
+            for (_, _, x, _) in &halves {
+                pictures.push(image::imageops::crop_imm(&full, *x as u32, top, rw / 2, rh).to_image());
             }
         }
         // SAFETY: back to the whole window.

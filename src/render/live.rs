@@ -31,6 +31,11 @@ fn fingerprint(path: &Path) -> Option<blake3::Hash> {
     std::fs::read(path).ok().map(|bytes| blake3::hash(&bytes))
 }
 
+/// Every watched file with its fingerprint now.
+fn seen(effect: &Effect) -> Vec<(PathBuf, Option<blake3::Hash>)> {
+    watched(effect).into_iter().map(|p| (p.clone(), fingerprint(&p))).collect()
+}
+
 /// The manifest and every shader the effect reads.
 fn watched(effect: &Effect) -> Vec<PathBuf> {
     let mut files = vec![effect.source.clone()];
@@ -55,8 +60,7 @@ impl LiveEffect {
     ) -> Result<LiveEffect, RenderError> {
         let effect = manifest::find(Path::new(""), &dir.to_string_lossy())?;
         let prepared = renderer.prepare(&effect, material, mesh, values)?;
-        let seen = watched(&effect).into_iter().map(|p| (p.clone(), fingerprint(&p))).collect();
-        Ok(LiveEffect { dir: dir.to_owned(), effect, prepared, seen, error: None })
+        Ok(LiveEffect { dir: dir.to_owned(), seen: seen(&effect), effect, prepared, error: None })
     }
 
     /// Whether a watched file differs from when it was last read.
@@ -95,7 +99,7 @@ impl LiveEffect {
             });
         match attempt {
             Ok((effect, prepared)) => {
-                self.seen = watched(&effect).into_iter().map(|p| (p.clone(), fingerprint(&p))).collect();
+                self.seen = seen(&effect);
                 self.effect = effect;
                 self.prepared = prepared;
                 self.error = None;

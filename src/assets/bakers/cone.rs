@@ -98,16 +98,18 @@ pub const DISTANCE_LEVELS: usize = 48;
 /// [`cone_map_brute_force`] either way.
 pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    if super::cone_distance::level_count(&d) <= DISTANCE_LEVELS {
-        super::cone_distance::cone_ratios_by_distance(&d, progress)
+    let cells = Cells::new(&d);
+    if super::cone_distance::level_count(&d, &cells) <= DISTANCE_LEVELS {
+        super::cone_distance::cone_ratios_by_distance(&d, &cells, progress)
     } else {
-        min_by_search(&d, &Cells::new(&d), &Conservative, progress)
+        min_by_search(&d, &cells, &Conservative, progress)
     }
 }
 
 /// Cone ratios by distance transforms (`cone_distance.rs`): the brute force's, bit for bit.
 pub fn cone_ratios_by_distance(height: &HeightMap, progress: &Progress) -> Vec<f64> {
-    super::cone_distance::cone_ratios_by_distance(&DepthField::from_height(height), progress)
+    let d = DepthField::from_height(height);
+    super::cone_distance::cone_ratios_by_distance(&d, &Cells::new(&d), progress)
 }
 
 /// Cone ratios by the pyramid search of [`super::cells`] (what `relaxed_cone` uses): per

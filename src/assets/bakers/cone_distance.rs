@@ -147,15 +147,14 @@ fn levels(d: &DepthField, reach: &[f64]) -> Vec<f64> {
 }
 
 /// How many distance transforms [`cone_ratios_by_distance`] would run on `d`.
-pub fn level_count(d: &DepthField) -> usize {
-    levels(d, &reach(d, &Cells::new(d))).len()
+pub fn level_count(d: &DepthField, cells: &Cells) -> usize {
+    levels(d, &reach(d, cells)).len()
 }
 
-/// The cone ratios of the brute force, by distance transforms.
-pub fn cone_ratios_by_distance(d: &DepthField, progress: &Progress) -> Vec<f64> {
+/// The cone ratios of the brute force, by distance transforms (`cells` = `Cells::new(d)`).
+pub fn cone_ratios_by_distance(d: &DepthField, cells: &Cells, progress: &Progress) -> Vec<f64> {
     let (w, h) = (d.width, d.height);
-    let cells = Cells::new(d);
-    let reach = reach(d, &cells);
+    let reach = reach(d, cells);
     let levels = levels(d, &reach);
     // Distances in texture units · W·H, squared: H²·dx² + W²·dy².
     let (wx, wy) = ((h * h) as i64, (w * w) as i64);
@@ -217,7 +216,7 @@ pub fn cone_ratios_by_distance(d: &DepthField, progress: &Progress) -> Vec<f64> 
             let apex = Apex { i, j, depth: d.data[j * w + i] };
             for b in (-2..=1).filter(|b| ay.contains(b)) {
                 for a in (-2..=1).filter(|a| ax.contains(a)) {
-                    *slot = slot.min(Conservative.bound(&cells, apex, a, b, *slot));
+                    *slot = slot.min(Conservative.bound(cells, apex, a, b, *slot));
                 }
             }
         }
