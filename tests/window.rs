@@ -29,6 +29,16 @@ fn show(args: &[&str]) -> Option<std::process::Output> {
     Some(output)
 }
 
+/// `id` on `material` on the plane from `view` (framed as `show` frames it), offscreen.
+fn offscreen(id: &str, material: &str, view: View, size: (u32, u32)) -> image::RgbaImage {
+    let (_context, mut renderer) = common::renderer();
+    let effect = common::technique(id);
+    let material = relieflab::assets::Material::resolve(material).unwrap();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = Scene { camera: view.framing(&mesh), ..Scene::default() };
+    renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), size).unwrap()
+}
+
 #[test]
 fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     let dir = common::scratch("window");
@@ -59,12 +69,7 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     let (w, h) = window.dimensions();
     assert!(w > 100 && w < 720 && h == 720, "{w}x{h}");
 
-    let (_context, mut renderer) = common::renderer();
-    let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
-    let effect = common::technique("bump");
-    let material = relieflab::assets::Material::resolve("tiles").unwrap();
-    let mesh = relieflab::assets::resolve_model("plane").unwrap();
-    let offscreen = renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), (w, h)).unwrap();
+    let offscreen = offscreen("bump", "tiles", View::Oblique, (w, h));
     let (stats, _) = flip(&offscreen, &window);
     eprintln!("window vs offscreen: {stats:?}");
     // The same driver draws both; allow for a different default-framebuffer format.
@@ -132,15 +137,9 @@ fn the_split_view_shows_two_techniques_with_one_camera() {
     }
     let view = image::open(&shot).unwrap().to_rgba8();
     let (w, h) = view.dimensions();
-    let (_context, mut renderer) = common::renderer();
-    let material = relieflab::assets::Material::resolve("bricks").unwrap();
-    let mesh = relieflab::assets::resolve_model("plane").unwrap();
-    let scene = Scene { camera: View::Grazing.framing(&mesh), ..Scene::default() };
     for (id, x, hw) in [("relief", 0, w / 2), ("pom", w / 2, w - w / 2)] {
         let half = image::imageops::crop_imm(&view, x, 0, hw, h).to_image();
-        let effect = common::technique(id);
-        let offscreen =
-            renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), (hw, h)).unwrap();
+        let offscreen = offscreen(id, "bricks", View::Grazing, (hw, h));
         let (stats, _) = flip(&offscreen, &half);
         assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "{id} half vs offscreen: {stats:?}");
     }
