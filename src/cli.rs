@@ -127,7 +127,9 @@ struct RenderArgs {
     #[command(flatten)]
     shot: ShotArgs,
     /// What to write: color (the picture, PNG), hit (u, v, depth, fetches per pixel as
-    /// OpenEXR, -1 where nothing was drawn), steps (height-map fetches as a heat-map PNG).
+    /// OpenEXR, -1 where nothing was drawn), steps (height-map fetches as a heat-map PNG),
+    /// normal (the shading normal at the hit, tangent space, packed as a normal map), shadow
+    /// (the light reaching the hit: white lit, black in shadow).
     #[arg(long = "output", default_value = "color", value_name = "MODE")]
     mode: String,
     /// The file to write [default: out.png, or out.exr for --output hit].
@@ -152,6 +154,14 @@ struct ShowArgs {
     /// Open in split view with this technique as B (the same as A for two parameter sets).
     #[arg(long, value_name = "TECHNIQUE")]
     split: Option<String>,
+    /// What the 3D view shows: color (the picture), steps (heat map of height-map fetches),
+    /// hit (the hit's depth), normal (the shading normals), shadow (the shadow mask).
+    #[arg(long, default_value = "color", value_name = "MODE")]
+    debug: String,
+    /// Run the commands in FILE (one per line: frames, set, debug, split, screenshot,
+    /// wait, ...; see `src/viewer/script.rs`), then close.
+    #[arg(long, value_name = "FILE")]
+    script: Option<PathBuf>,
 }
 
 /// Where and how to look, shared by `render`, `show` and `compare`.
@@ -439,7 +449,8 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
 
 fn render(args: RenderArgs) -> Result<()> {
     let Some(mode) = OutputMode::parse(&args.mode) else {
-        bail!("--output {}: unknown output; outputs are: color, hit, steps", args.mode);
+        let names: Vec<&str> = OutputMode::ALL.iter().map(|m| m.name()).collect();
+        bail!("--output {}: unknown output; outputs are: {}", args.mode, names.join(", "));
     };
     let format = if mode == OutputMode::Hit { Format::Exr } else { Format::Png };
     let default = PathBuf::from(format!("out.{}", format.extension()));
@@ -462,10 +473,10 @@ fn render(args: RenderArgs) -> Result<()> {
             let hit = offscreen::render_float(&mut renderer, &shot, mode)?;
             output.write_exr(hit.width, hit.height, &hit.data)?;
         }
-        OutputMode::Steps => {
-            let steps = offscreen::render_float(&mut renderer, &shot, mode)?;
+        OutputMode::Steps | OutputMode::Normal | OutputMode::Shadow => {
+            let image = offscreen::render_float(&mut renderer, &shot, mode)?;
             let title = format!("{}: height-map fetches per pixel", r.effect.id);
-            output.write_png(&offscreen::heat_map(&steps, None, "fetches", &title))?;
+            output.write_png(&offscreen::picture(mode, &image, &title))?;
         }
     }
     println!(
@@ -544,6 +555,14 @@ fn show(args: ShowArgs) -> Result<()> {
     if (args.screenshot.is_some() || args.window_screenshot.is_some()) && args.frames == 0 {
         bail!("--screenshot and --window-screenshot need --frames N (the frame to save)");
     }
+    if args.script.is_some() && args.frames > 0 {
+        bail!("--script and --frames both say when to close; use `frames N` in the script");
+    }
+    let Some(debug) = OutputMode::parse(&args.debug) else {
+        let names: Vec<&str> = OutputMode::ALL.iter().map(|m| m.name()).collect();
+        bail!("--debug {}: unknown output mode; modes are: {}", args.debug, names.join(", "));
+    };
+    let script = args.script.as_deref().map(viewer::script::load).transpose()?;
     let screenshot = args.screenshot.as_deref().map(|p| Output::check(p, &[Format::Png])).transpose()?;
     let window_screenshot =
         args.window_screenshot.as_deref().map(|p| Output::check(p, &[Format::Png])).transpose()?;
@@ -566,6 +585,8 @@ fn show(args: ShowArgs) -> Result<()> {
         screenshot,
         window_screenshot,
         split,
+        debug,
+        script,
     })
 }
 

@@ -235,6 +235,83 @@ pub fn lookup<'a>(arg: &'a str, base: &Path) -> Result<Named<'a>, String> {
     Ok(Named::Name(arg))
 }
 
+/// Files followed for changes with `notify` (inotify on Linux): the viewer's hot reload.
+///
+/// Each file's folder is watched, not the file itself, so that editors which save by writing
+/// a new file and renaming it over the old one are followed too. An event on a followed file
+/// marks the watch dirty until [`Watch::clear`]; `wake` (if any) is called from notify's
+/// thread on each such event, to wake an event loop. Where the system refuses a watch (no
+/// inotify, its limit reached), [`Watch::dirty`] is always true and the caller compares
+/// contents every time it asks — polling, as a fallback.
+pub struct Watch {
+    watcher: Option<notify::RecommendedWatcher>,
+    dirty: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    /// Why watching failed, when it did.
+    pub error: Option<String>,
+}
+
+/// Called on notify's thread when a followed file changes.
+pub type Wake = std::sync::Arc<dyn Fn() + Send + Sync>;
+
+impl Watch {
+    pub fn new(files: &[PathBuf], wake: Option<Wake>) -> Watch {
+        use notify::Watcher;
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let dirty = std::sync::Arc::new(AtomicBool::new(false));
+        // Compared by folder (canonical) and file name: the file itself may be gone (a rename
+        // in progress) when its event arrives.
+        let key = |p: &Path| -> Option<(PathBuf, std::ffi::OsString)> {
+            let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            Some((std::fs::canonicalize(dir).ok()?, p.file_name()?.to_owned()))
+        };
+        let followed: Vec<_> = files.iter().filter_map(|f| key(f)).collect();
+        let mut folders: Vec<PathBuf> = followed.iter().map(|(d, _)| d.clone()).collect();
+        folders.sort();
+        folders.dedup();
+        let flag = dirty.clone();
+        let handler = move |event: notify::Result<notify::Event>| {
+            let Ok(event) = event else { return };
+            if event.kind.is_access() {
+                return;
+            }
+            if event.paths.iter().filter_map(|p| key(p)).any(|k| followed.contains(&k)) {
+                flag.store(true, Ordering::SeqCst);
+                if let Some(wake) = &wake {
+                    wake();
+                }
+            }
+        };
+        let watcher = notify::recommended_watcher(handler).and_then(|mut w| {
+            for dir in &folders {
+                w.watch(dir, notify::RecursiveMode::NonRecursive)?;
+            }
+            Ok(w)
+        });
+        match watcher {
+            Ok(w) => Watch { watcher: Some(w), dirty, error: None },
+            Err(e) => Watch {
+                watcher: None,
+                dirty,
+                error: Some(format!("cannot watch files ({e}); polling instead")),
+            },
+        }
+    }
+
+    /// Whether a followed file may have changed since [`Watch::clear`].
+    pub fn dirty(&self) -> bool {
+        self.watcher.is_none() || self.dirty.load(std::sync::atomic::Ordering::SeqCst)
+    }
+
+    /// Whether notify is doing the watching (false: polling).
+    pub fn is_watching(&self) -> bool {
+        self.watcher.is_some()
+    }
+
+    pub fn clear(&self) {
+        self.dirty.store(false, std::sync::atomic::Ordering::SeqCst);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

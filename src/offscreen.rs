@@ -52,7 +52,8 @@ pub fn render(renderer: &mut Renderer, shot: &Shot) -> Result<RgbaImage> {
     Ok(image)
 }
 
-/// Renders one frame in `hit` or `steps` mode (RGBA32F, [`NO_HIT`] where nothing was drawn).
+/// Renders one frame in a debug output mode as floats (`hit` and `steps`: RGBA32F, [`NO_HIT`]
+/// where nothing was drawn; the others in [0, 1] on the background colour).
 pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> Result<FloatImage> {
     let image = renderer.render_float(
         shot.effect,
@@ -63,11 +64,43 @@ pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> R
         (shot.size, shot.size),
         mode,
     )?;
-    if image.pixels().all(|p| p[0] == NO_HIT) {
+    // Float targets are cleared to NO_HIT, the others to the background colour.
+    let empty = if mode.is_float() {
+        image.pixels().all(|p| p[0] == NO_HIT)
+    } else {
+        let background = shot.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
+        golden::only_background(&picture(mode, &image, ""), background)
+    };
+    if empty {
         bail!("nothing was drawn: no pixel of the {} output holds a value", mode.name());
     }
     Ok(image)
 }
+
+/// A debug output as a picture: `steps` as a heat map of fetches, `hit` as a heat map of
+/// the hit's depth (0 at the polygon, 1 at the deepest), each with its scale underneath
+/// (so `legend` rows taller than the image); `normal` and `shadow` (and `color`) as they are.
+pub fn picture(mode: OutputMode, image: &FloatImage, title: &str) -> RgbaImage {
+    match mode {
+        OutputMode::Steps => heat_map(image, None, "fetches", title),
+        OutputMode::Hit => {
+            // Channel 2 is the depth; pixels nothing drew keep their negative mark.
+            let data = image
+                .pixels()
+                .flat_map(|p| [if p[0] == NO_HIT { NO_HIT } else { p[2] }, 0.0, 0.0, 1.0])
+                .collect();
+            let depth = FloatImage { width: image.width, height: image.height, data };
+            heat_map(&depth, Some(1.0), "depth", title)
+        }
+        OutputMode::Color | OutputMode::Normal | OutputMode::Shadow => {
+            let bytes = image.data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+            RgbaImage::from_raw(image.width, image.height, bytes).expect("size matches")
+        }
+    }
+}
+
+/// The rows [`heat_map`] adds under the image for its scale.
+pub const LEGEND: u32 = 44;
 
 /// A per-pixel quantity (channel 0 of `values`: the `steps` output's fetches, the bench's
 /// hit error) as a picture on a colour scale from 0 to `top` (None: the largest value;
@@ -78,7 +111,7 @@ pub fn heat_map(values: &FloatImage, top: Option<f32>, unit: &str, title: &str) 
     let largest = steps.pixels().map(|p| p[0]).fold(0.0f32, f32::max).max(1.0);
     let max = top.unwrap_or(largest);
     let (w, h) = (steps.width, steps.height);
-    let legend = 44u32;
+    let legend = LEGEND;
     let mut img = RgbaImage::from_pixel(w, h + legend, Rgba([24, 24, 28, 255]));
     for (i, p) in steps.pixels().enumerate() {
         let (x, y) = (i as u32 % w, i as u32 / w);

@@ -358,6 +358,23 @@ fn the_steps_output_is_a_heat_map_with_its_scale() {
 }
 
 #[test]
+fn the_normal_and_shadow_outputs_are_pictures_and_an_unknown_output_lists_them() {
+    let dir = common::scratch("cli-debug-outputs");
+    for mode in ["normal", "shadow"] {
+        let out = dir.join(format!("{mode}.png"));
+        let args = ["render", "-t", "relief", "--output", mode, "--size", "64", "-o", out.to_str().unwrap()];
+        let (ok, _, err) = relieflab(&args);
+        assert!(ok, "{mode}: {err}");
+        let img = image::open(&out).unwrap().to_rgba8();
+        assert_eq!(img.dimensions(), (64, 64));
+        let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 64);
+        assert!(spread > 5.0, "{mode} looks blank");
+    }
+    let (ok, _, err) = relieflab(&["render", "-t", "relief", "--output", "depth", "-o", "x.png"]);
+    assert!(!ok && err.contains("outputs are: color, hit, steps, normal, shadow"), "{err}");
+}
+
+#[test]
 fn the_readme_figures_are_what_figure_draws() {
     // docs/figure_<n>.png, shown in the README, must be today's output of `relieflab figure`
     // (regenerate with `cargo run --release -- figure all --out docs`).

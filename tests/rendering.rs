@@ -97,7 +97,7 @@ fn a_float_target_holds_the_same_picture_as_an_rgba8_one() {
     let prepared = renderer.prepare(&effect, &material, &mesh, &Values::new()).unwrap();
     let float = Framebuffer::new(&context.gl, 64, 48, ColorFormat::Rgba32F).unwrap();
     float.bind();
-    renderer.draw(&effect, &prepared, &scene, &Values::new(), 64, 48).unwrap();
+    renderer.draw(&prepared, &scene, &Values::new(), 64, 48).unwrap();
     let floats = float.read_rgba32f();
     assert_eq!(floats.len(), 64 * 48 * 4);
     let reference =
@@ -158,19 +158,19 @@ fn a_changed_bake_parameter_rebakes_on_refresh_and_nothing_else_is_uploaded() {
         let target =
             relieflab::gl::Framebuffer::new(&context.gl, 96, 96, relieflab::gl::ColorFormat::Rgba8).unwrap();
         target.bind();
-        renderer.draw(&effect, prepared, &scene, &deep, 96, 96).unwrap();
+        renderer.draw(prepared, &scene, &deep, 96, 96).unwrap();
         target.read_rgba8()
     };
     let mut prepared = renderer.prepare(&effect, &material, &mesh, &Values::new()).unwrap();
     let stale = draw(&mut renderer, &prepared);
-    assert_eq!(renderer.refresh(&effect, &mut prepared, &material, &deep).unwrap(), 1, "the normal map only");
+    assert_eq!(renderer.refresh(&mut prepared, &material, &deep).unwrap(), 1, "the normal map only");
     let refreshed = draw(&mut renderer, &prepared);
     let fresh = renderer.prepare(&effect, &material, &mesh, &deep).unwrap();
     let expected = draw(&mut renderer, &fresh);
     assert_eq!(refreshed, expected, "refresh gives what a fresh prepare gives");
     assert_ne!(stale, expected, "the stale normal map shades differently");
     // Unchanged values replace nothing.
-    assert_eq!(renderer.refresh(&effect, &mut prepared, &material, &deep).unwrap(), 0);
+    assert_eq!(renderer.refresh(&mut prepared, &material, &deep).unwrap(), 0);
 }
 
 #[test]
@@ -186,7 +186,7 @@ fn the_texture_cache_is_bounded() {
             [effect.parse_assignment(&format!("depth_scale={}", 0.01 + k as f32 * 0.001)).unwrap()]
                 .into_iter()
                 .collect();
-        renderer.refresh(&effect, &mut prepared, &material, &values).unwrap();
+        renderer.refresh(&mut prepared, &material, &values).unwrap();
         assert!(renderer.cached_textures() <= relieflab::render::TEXTURE_CACHE);
     }
     assert_eq!(renderer.cached_textures(), relieflab::render::TEXTURE_CACHE);
@@ -212,17 +212,34 @@ fn a_live_effect_keeps_the_last_good_program_through_a_broken_save_and_takes_the
         let target =
             relieflab::gl::Framebuffer::new(&context.gl, 64, 64, relieflab::gl::ColorFormat::Rgba8).unwrap();
         target.bind();
-        renderer.draw(&live.effect, &live.prepared, &scene, &values, 64, 64).unwrap();
+        renderer.draw(&live.prepared, &scene, &values, 64, 64).unwrap();
         target.read_rgba8()
     };
+    // notify reports a save from its own thread: wait for it (at most 10 s).
+    let wait = |renderer: &mut relieflab::render::Renderer,
+                live: &mut relieflab::render::live::LiveEffect| {
+        let start = std::time::Instant::now();
+        loop {
+            if let Some(result) = live.poll(renderer, &material, &mesh, &values) {
+                return result;
+            }
+            assert!(start.elapsed().as_secs() < 10, "no change reported 10 s after a save");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+    };
+    assert!(live.watch_error().is_none(), "notify watches the files: {:?}", live.watch_error());
     let good = draw(&mut renderer, &live);
     assert!(live.poll(&mut renderer, &material, &mesh, &values).is_none(), "nothing changed yet");
+    // A save of the same text (a touch) is an event but not a change: nothing is rebuilt.
+    std::fs::write(dir.join("bump.vert"), std::fs::read(dir.join("bump.vert")).unwrap()).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    assert!(live.poll(&mut renderer, &material, &mesh, &values).is_none(), "same text, no reload");
     // A broken save: the error names the file, the stage and the line; the old program draws.
     let frag = dir.join("bump.frag");
     let text = std::fs::read_to_string(&frag).unwrap();
     let broken = text.replacen("void main()", "void main()\n{ this is not glsl; }\nvoid unused()", 1);
     std::fs::write(&frag, &broken).unwrap();
-    let err = live.poll(&mut renderer, &material, &mesh, &values).expect("a change").unwrap_err();
+    let err = wait(&mut renderer, &mut live).unwrap_err();
     let line = broken.lines().position(|l| l.contains("this is not glsl")).unwrap() + 1;
     assert!(err.contains(&format!("bump.frag:{line}: fragment shader")), "line {line}: {err}");
     assert!(live.error.is_some());
@@ -231,16 +248,108 @@ fn a_live_effect_keeps_the_last_good_program_through_a_broken_save_and_takes_the
     // Fixed: everything red; the new program is used and the error clears.
     let red = text.replace("gl_FragColor = vec4(", "gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0) + 0.0 * vec4(");
     assert_ne!(red, text, "the shader writes gl_FragColor = vec4(...)");
-    std::fs::write(&frag, &red).unwrap();
-    live.poll(&mut renderer, &material, &mesh, &values).expect("a change").unwrap();
+    // Saved as editors often do: a new file renamed over the old one.
+    std::fs::write(dir.join("bump.frag.tmp"), &red).unwrap();
+    std::fs::rename(dir.join("bump.frag.tmp"), &frag).unwrap();
+    wait(&mut renderer, &mut live).unwrap();
     assert!(live.error.is_none());
     let now = draw(&mut renderer, &live);
     assert!(now.chunks(4).filter(|p| p[0] == 255 && p[1] == 0 && p[2] == 0).count() > 64 * 64 / 2);
     // The panel's values survive a reload when the manifest still has them, and not otherwise.
-    let kept = relieflab::render::live::LiveEffect::keep_values(&live.effect, &values);
+    let kept = relieflab::render::live::LiveEffect::keep_values(live.effect(), &values);
     assert_eq!(kept.get("shininess"), Some(&Value::Float(64.0)));
     let wrong: Values = [("shininess".to_owned(), Value::Bool(true)), ("gone".to_owned(), Value::Float(1.0))]
         .into_iter()
         .collect();
-    assert!(relieflab::render::live::LiveEffect::keep_values(&live.effect, &wrong).is_empty());
+    assert!(relieflab::render::live::LiveEffect::keep_values(live.effect(), &wrong).is_empty());
+}
+
+#[test]
+fn a_material_changed_on_disk_is_uploaded_again_and_an_unchanged_one_is_not() {
+    // The texture cache keys on the material's texels: loading a folder again after its
+    // color.png changed gives another revision, and the renderer uploads the new texels.
+    let (_context, mut renderer) = common::renderer();
+    let dir = common::scratch("material-change").join("m");
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in ["color.png", "height.png"] {
+        std::fs::copy(common::root().join("media/materials/tiles").join(f), dir.join(f)).unwrap();
+    }
+    let effect = common::technique("texture");
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = Scene { camera: View::Front.camera(), ..Scene::default() };
+    let render = |renderer: &mut relieflab::render::Renderer, m: &relieflab::assets::Material| {
+        renderer.render_image(&effect, m, &mesh, &scene, &Values::new(), (48, 48)).unwrap()
+    };
+    let before = relieflab::assets::Material::load(&dir).unwrap();
+    let first = render(&mut renderer, &before);
+    let cached = renderer.cached_textures();
+    let again = relieflab::assets::Material::load(&dir).unwrap();
+    assert_eq!(again.revision, before.revision, "same files, same revision");
+    assert_eq!(render(&mut renderer, &again), first);
+    assert_eq!(renderer.cached_textures(), cached, "nothing uploaded for unchanged files");
+    // Paint the colour map pure red, as an artist saving over it would.
+    let (w, h) = before.color.dimensions();
+    image::RgbaImage::from_pixel(w, h, image::Rgba([255, 0, 0, 255])).save(dir.join("color.png")).unwrap();
+    let after = relieflab::assets::Material::load(&dir).unwrap();
+    assert_ne!(after.revision, before.revision);
+    let red = render(&mut renderer, &after);
+    let centre = red.get_pixel(24, 24).0;
+    assert!(centre[0] > 200 && centre[1] < 30 && centre[2] < 30, "the new colour map is drawn: {centre:?}");
+    assert_ne!(red, first);
+}
+
+#[test]
+fn preparing_again_on_the_same_mesh_uploads_no_new_mesh() {
+    let (_context, mut renderer) = common::renderer();
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    let plane = relieflab::assets::resolve_model("plane").unwrap();
+    let sphere = relieflab::assets::resolve_model("sphere").unwrap();
+    for id in ["texture", "bump", "relief"] {
+        renderer.prepare(&common::technique(id), &material, &plane, &Values::new()).unwrap();
+    }
+    assert_eq!(renderer.cached_meshes(), 1, "three prepares, one upload");
+    renderer.prepare(&common::technique("bump"), &material, &sphere, &Values::new()).unwrap();
+    assert_eq!(renderer.cached_meshes(), 2);
+}
+
+#[test]
+fn the_normal_and_shadow_outputs_show_the_shading_normal_and_the_light_that_arrives() {
+    use relieflab::render::OutputMode;
+    let (_context, mut renderer) = common::renderer();
+    let mesh = relieflab::assets::resolve_model("plane").unwrap();
+    let scene = Scene { camera: View::Front.camera(), ..Scene::default() };
+    // A flat height field: every shading normal is the polygon's, (0, 0, 1) → (128, 128, 255).
+    let flat = common::scratch("normal-output").join("flat");
+    std::fs::create_dir_all(&flat).unwrap();
+    image::RgbaImage::from_pixel(8, 8, image::Rgba([200, 120, 60, 255]))
+        .save(flat.join("color.png"))
+        .unwrap();
+    image::GrayImage::from_pixel(8, 8, image::Luma([255])).save(flat.join("height.png")).unwrap();
+    let flat = relieflab::assets::Material::load(&flat).unwrap();
+    for id in ["bump", "relief", "pom", "cone_step"] {
+        let effect = common::technique(id);
+        let n = renderer
+            .render_float(&effect, &flat, &mesh, &scene, &Values::new(), (32, 32), OutputMode::Normal)
+            .unwrap();
+        let p = n.pixel(16, 16);
+        assert!((p[0] - 0.5).abs() < 0.01 && (p[1] - 0.5).abs() < 0.01 && p[2] > 0.99, "{id}: {p:?}");
+    }
+    // Bricks from a low light: relief's shadow mask has shadowed pixels, and none without
+    // self-shadowing; bump mapping never shadows.
+    let bricks = relieflab::assets::Material::resolve("bricks").unwrap();
+    let low = Scene { light: glam::Vec3::new(-3.0, 0.3, 0.6), ..scene };
+    let effect = common::technique("relief");
+    let dark =
+        |values: &Values, effect: &relieflab::effect::Effect, renderer: &mut relieflab::render::Renderer| {
+            let s = renderer
+                .render_float(effect, &bricks, &mesh, &low, values, (64, 64), OutputMode::Shadow)
+                .unwrap();
+            // Shadowed pixels are black; the background is not.
+            s.pixels().filter(|p| p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0).count()
+        };
+    let shadowed = dark(&Values::new(), &effect, &mut renderer);
+    assert!(shadowed > 64 * 64 / 50, "relief from a low light shadows: {shadowed} pixels");
+    let off: Values = [effect.parse_assignment("self_shadow=false").unwrap()].into_iter().collect();
+    assert_eq!(dark(&off, &effect, &mut renderer), 0);
+    assert_eq!(dark(&Values::new(), &common::technique("bump"), &mut renderer), 0);
 }

@@ -7,36 +7,92 @@ mod common;
 use std::process::Command;
 
 use relieflab::golden::{self, flip, Tolerance};
-use relieflab::render::{Scene, Values, View};
+use relieflab::render::{OutputMode, Scene, Values, View};
 
-/// Runs `relieflab show` with `args` under the display or Xvfb; None when neither exists
+/// `relieflab show` with `args`, under the display or Xvfb; None when neither exists
 /// outside CI (a skip).
-fn show(args: &[&str]) -> Option<std::process::Output> {
+fn show_command(args: &[&str]) -> Option<Command> {
     let exe = env!("CARGO_BIN_EXE_relieflab");
     let has_display = std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
-    let output = if has_display {
-        Command::new(exe).args(args).output().unwrap()
+    if has_display {
+        let mut c = Command::new(exe);
+        c.args(args);
+        Some(c)
     } else if Command::new("xvfb-run").arg("--help").output().is_ok() {
-        Command::new("xvfb-run").args(["-a", "-s", "-screen 0 640x480x24", exe]).args(args).output().unwrap()
+        let mut c = Command::new("xvfb-run");
+        c.args(["-a", "-s", "-screen 0 640x480x24", exe]).args(args);
+        Some(c)
     } else if std::env::var_os("CI").is_some() {
         // .ci/run installs Xvfb: a skip there would hide a broken window path.
         panic!("CI is set but there is no display and no xvfb-run: the window test cannot run");
     } else {
         eprintln!("SKIPPED: no display and no xvfb-run (apt-get install xvfb); .ci/run installs it");
-        return None;
-    };
+        None
+    }
+}
+
+/// Runs `relieflab show` with `args` to the end (see [`show_command`]).
+fn show(args: &[&str]) -> Option<std::process::Output> {
+    let output = show_command(args)?.output().unwrap();
     assert!(output.status.success(), "show failed: {}", String::from_utf8_lossy(&output.stderr));
     Some(output)
 }
 
+/// Runs `relieflab show` with `args`, calling `on_line` with each line it prints as it
+/// prints it (the viewer's script echoes each command when done); returns its stdout and
+/// stderr once it has exited successfully.
+fn show_following(args: &[&str], mut on_line: impl FnMut(&str)) -> Option<(String, String)> {
+    use std::io::{BufRead, Read};
+    let mut child = show_command(args)?
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = child.stderr.take().unwrap();
+    let errors = std::thread::spawn(move || {
+        let mut text = String::new();
+        stderr.read_to_string(&mut text).unwrap();
+        text
+    });
+    let mut out = String::new();
+    for line in std::io::BufReader::new(child.stdout.take().unwrap()).lines() {
+        let line = line.unwrap();
+        on_line(&line);
+        out.push_str(&line);
+        out.push('\n');
+    }
+    let status = child.wait().unwrap();
+    let err = errors.join().unwrap();
+    assert!(status.success(), "show failed:\n{out}\n{err}");
+    Some((out, err))
+}
+
 /// `id` on `material` on the plane from `view` (framed as `show` frames it), offscreen.
 fn offscreen(id: &str, material: &str, view: View, size: (u32, u32)) -> image::RgbaImage {
+    offscreen_with(id, material, view, size, &Values::new(), OutputMode::Color)
+}
+
+/// [`offscreen`] with variables set and in an output mode, as the viewer shows it.
+fn offscreen_with(
+    id: &str,
+    material: &str,
+    view: View,
+    (w, h): (u32, u32),
+    values: &Values,
+    mode: OutputMode,
+) -> image::RgbaImage {
     let (_context, mut renderer) = common::renderer();
     let effect = common::technique(id);
     let material = relieflab::assets::Material::resolve(material).unwrap();
     let mesh = relieflab::assets::resolve_model("plane").unwrap();
     let scene = Scene { camera: view.framing(&mesh), ..Scene::default() };
-    renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), size).unwrap()
+    if mode == OutputMode::Color {
+        return renderer.render_image(&effect, &material, &mesh, &scene, values, (w, h)).unwrap();
+    }
+    let height = if mode.is_float() { h - relieflab::offscreen::LEGEND } else { h };
+    let image = renderer.render_float(&effect, &material, &mesh, &scene, values, (w, height), mode).unwrap();
+    let what = if mode == OutputMode::Steps { "height-map fetches" } else { "hit depth" };
+    relieflab::offscreen::picture(mode, &image, &format!("{id}: {what}"))
 }
 
 #[test]
@@ -142,5 +198,114 @@ fn the_split_view_shows_two_techniques_with_one_camera() {
         let offscreen = offscreen(id, "bricks", View::Grazing, (hw, h));
         let (stats, _) = flip(&offscreen, &half);
         assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "{id} half vs offscreen: {stats:?}");
+    }
+}
+
+#[test]
+fn hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values() {
+    // A copy of `bump`, driven by a script: a slider moved, then the fragment shader broken
+    // on disk (the error is reported with its line, the last good program keeps drawing),
+    // then fixed (the new program draws; the slider's value survived both reloads).
+    let dir = common::scratch("window-reload");
+    let tech = dir.join("bump");
+    std::fs::create_dir_all(&tech).unwrap();
+    for f in ["technique.toml", "bump.vert", "bump.frag"] {
+        std::fs::copy(common::root().join("glsl/bump").join(f), tech.join(f)).unwrap();
+    }
+    let [good, broken, fixed] = ["good", "broken", "fixed"].map(|n| dir.join(format!("{n}.png")));
+    let script = dir.join("session.txt");
+    let text = format!(
+        "frames 2\nset depth_scale=0.2\nframes 1\nscreenshot {}\nwait error 60\nframes 1\nscreenshot {}\n\
+         wait reload 60\nframes 1\nscreenshot {}\nprint values\n",
+        good.display(),
+        broken.display(),
+        fixed.display()
+    );
+    std::fs::write(&script, text).unwrap();
+    let frag = tech.join("bump.frag");
+    let source = std::fs::read_to_string(&frag).unwrap();
+    let bad = source.replacen("void main()", "void main()\n{ this is not glsl; }\nvoid unused()", 1);
+    let line = bad.lines().position(|l| l.contains("this is not glsl")).unwrap() + 1;
+    let red = source.replace("gl_FragColor = vec4(", "gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0) + 0.0 * vec4(");
+    let args = [
+        "show",
+        "-t",
+        tech.to_str().unwrap(),
+        "--material",
+        "tiles",
+        "--view",
+        "oblique",
+        "--size",
+        "720",
+        "--script",
+        script.to_str().unwrap(),
+    ];
+    let (good_done, broken_done) = (
+        format!("script: screenshot {}", good.display()),
+        format!("script: screenshot {}", broken.display()),
+    );
+    let followed = show_following(&args, |l| {
+        if l == good_done {
+            std::fs::write(&frag, &bad).unwrap();
+        } else if l == broken_done {
+            std::fs::write(&frag, &red).unwrap();
+        }
+    });
+    let Some((out, err)) = followed else { return };
+    assert!(
+        err.contains(&format!("bump.frag:{line}: fragment shader")),
+        "the error names file, line, stage:\n{err}"
+    );
+    assert!(out.contains("values: depth_scale=0.2"), "the slider's value survived:\n{out}");
+    let [good, broken, fixed] = [good, broken, fixed].map(|p| image::open(p).unwrap().to_rgba8());
+    // The slider changed the picture: it is the offscreen render with that value.
+    let effect = common::technique("bump");
+    let deep: Values = [effect.parse_assignment("depth_scale=0.2").unwrap()].into_iter().collect();
+    let expected =
+        offscreen_with("bump", "tiles", View::Oblique, good.dimensions(), &deep, OutputMode::Color);
+    let (stats, _) = flip(&expected, &good);
+    assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "window vs offscreen at depth_scale 0.2: {stats:?}");
+    let (moved, _) = flip(&offscreen("bump", "tiles", View::Oblique, good.dimensions()), &good);
+    assert!(moved.mean > 0.02, "depth_scale 0.2 differs from the default: {moved:?}");
+    // Broken: the last good program still draws, with the slider's value (the error pane
+    // under the view makes it shorter).
+    let expected =
+        offscreen_with("bump", "tiles", View::Oblique, broken.dimensions(), &deep, OutputMode::Color);
+    let (stats, _) = flip(&expected, &broken);
+    assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "the last good program keeps drawing: {stats:?}");
+    // Fixed: the new program (everything red) is used.
+    let reds = fixed.pixels().filter(|p| p[0] == 255 && p[1] == 0 && p[2] == 0).count();
+    assert!(reds > fixed.pixels().count() / 3, "the fixed shader draws: {reds} red pixels");
+}
+
+#[test]
+fn the_debug_views_in_the_window_are_the_offscreen_debug_outputs() {
+    let dir = common::scratch("window-debug");
+    let modes = [OutputMode::Normal, OutputMode::Steps, OutputMode::Shadow, OutputMode::Hit];
+    let mut text = String::new();
+    for mode in modes {
+        text += &format!(
+            "debug {}\nframes 2\nscreenshot {}\n",
+            mode.name(),
+            dir.join(format!("{}.png", mode.name())).display()
+        );
+    }
+    let script = dir.join("debug.txt");
+    std::fs::write(&script, text).unwrap();
+    let args =
+        ["show", "-t", "relief", "--view", "oblique", "--size", "720", "--script", script.to_str().unwrap()];
+    if show(&args).is_none() {
+        return;
+    }
+    let picture = offscreen("relief", "bricks", View::Oblique, (64, 64));
+    for mode in modes {
+        let shot = image::open(dir.join(format!("{}.png", mode.name()))).unwrap().to_rgba8();
+        let expected =
+            offscreen_with("relief", "bricks", View::Oblique, shot.dimensions(), &Values::new(), mode);
+        let (stats, _) = flip(&expected, &shot);
+        assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "{}: window vs offscreen {stats:?}", mode.name());
+        let small = image::imageops::resize(&shot, 64, 64, image::imageops::FilterType::Triangle);
+        let (differs, _) = flip(&picture, &small);
+        assert!(differs.mean > 0.05, "{}: the debug view is not the picture: {differs:?}", mode.name());
     }
 }

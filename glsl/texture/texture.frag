@@ -11,7 +11,9 @@
 
 // ---- Output mode (inserted by the harness; DESIGN.md Sec. 3) -----------------------------
 // 0 = colour; 1 = hit: (u, v, depth of the hit, height-map fetches); 2 = steps: (fetches,
-// 0, 0, 1). Standalone (glslangValidator, other hosts) the file compiles as colour.
+// 0, 0, 1); 3 = normal: the shading normal N' at the hit, packed N'/2 + 1/2; 4 = shadow:
+// the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator, other
+// hosts) the file compiles as colour.
 #ifndef RELIEFLAB_OUTPUT
 #define RELIEFLAB_OUTPUT 0
 #endif
@@ -27,6 +29,10 @@ void main()
     gl_FragColor = vec4(tex_coord, 0.0, 0.0);
 #elif RELIEFLAB_OUTPUT == 2
     gl_FragColor = vec4(0.0, 0.0, 0.0, 1.0);
+#elif RELIEFLAB_OUTPUT == 3
+    gl_FragColor = vec4(vec3(0.5, 0.5, 1.0)  /* no normal map: the polygon's own normal */, 1.0);
+#elif RELIEFLAB_OUTPUT == 4
+    gl_FragColor = vec4(vec3(1.0), 1.0);
 #else
     gl_FragColor = vec4(texture2D(color_map, tex_coord).rgb, 1.0);
 #endif

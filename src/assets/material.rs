@@ -33,9 +33,17 @@ pub struct Material {
     pub height: HeightMap,
     /// Things worth telling the user that do not stop rendering (printed on stderr).
     pub warnings: Vec<String>,
+    /// BLAKE3 of the texels: the renderer's texture cache keys on it, so a material whose
+    /// files changed on disk and were loaded again is uploaded again.
+    pub revision: blake3::Hash,
 }
 
 impl Material {
+    /// The files a material is loaded from.
+    pub fn files(&self) -> [PathBuf; 2] {
+        [self.dir.join("color.png"), self.dir.join("height.png")]
+    }
+
     /// Loads `dir/color.png` and `dir/height.png`.
     pub fn load(dir: &Path) -> Result<Material, AssetError> {
         if !dir.is_dir() {
@@ -61,7 +69,15 @@ impl Material {
                 height.height
             ));
         }
-        Ok(Material { name, dir: dir.to_owned(), color, height, warnings })
+        let mut hasher = blake3::Hasher::new();
+        hasher.update(&color.width().to_le_bytes()).update(&color.height().to_le_bytes());
+        hasher.update(color.as_raw());
+        hasher.update(&height.width.to_le_bytes()).update(&height.height.to_le_bytes());
+        for h in &height.data {
+            hasher.update(&h.to_bits().to_le_bytes());
+        }
+        let revision = hasher.finalize();
+        Ok(Material { name, dir: dir.to_owned(), color, height, warnings, revision })
     }
 
     /// A folder path (relative to the working folder) or a built-in name (`bricks`).

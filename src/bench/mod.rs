@@ -442,7 +442,7 @@ fn median_frame_ms(
                 if let Some(q) = query {
                     gl.begin_query(glow::TIME_ELAPSED, q);
                 }
-                renderer.draw(entry.effect, prepared, scene, &entry.values, size, size)?;
+                renderer.draw(prepared, scene, &entry.values, size, size)?;
                 match query {
                     Some(q) => {
                         gl.end_query(glow::TIME_ELAPSED);

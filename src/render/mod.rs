@@ -8,7 +8,7 @@ pub mod camera;
 pub mod live;
 
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use glam::{Mat4, Vec3, Vec4};
@@ -78,6 +78,8 @@ impl Scene {
 /// | `color` | 0 | RGBA8 | the shaded colour |
 /// | `hit` | 1 | RGBA32F | (u, v, depth, height-map fetches) of the surface point the ray hit |
 /// | `steps` | 2 | RGBA32F | (height-map fetches, 0, 0, 1) |
+/// | `normal` | 3 | RGBA8 | the shading normal N' at the hit, tangent space, packed as N'·½ + ½ |
+/// | `shadow` | 4 | RGBA8 | the light that reaches the hit: 1 lit, 0 in shadow (grey) |
 ///
 /// Float targets are cleared to [`NO_HIT`], which no hit can produce (depth is in [0, 1]
 /// and fetches are never negative).
@@ -86,13 +88,16 @@ pub enum OutputMode {
     Color,
     Hit,
     Steps,
+    Normal,
+    Shadow,
 }
 
 /// The clear value of `hit` and `steps` targets: a pixel no fragment wrote.
 pub const NO_HIT: f32 = -1.0;
 
 impl OutputMode {
-    pub const ALL: [OutputMode; 3] = [OutputMode::Color, OutputMode::Hit, OutputMode::Steps];
+    pub const ALL: [OutputMode; 5] =
+        [OutputMode::Color, OutputMode::Hit, OutputMode::Steps, OutputMode::Normal, OutputMode::Shadow];
     pub const DEFINE: &'static str = "RELIEFLAB_OUTPUT";
 
     pub fn name(self) -> &'static str {
@@ -100,7 +105,14 @@ impl OutputMode {
             OutputMode::Color => "color",
             OutputMode::Hit => "hit",
             OutputMode::Steps => "steps",
+            OutputMode::Normal => "normal",
+            OutputMode::Shadow => "shadow",
         }
+    }
+
+    /// Whether the mode's pixels are floats beyond [0, 1] (an RGBA32F target).
+    pub fn is_float(self) -> bool {
+        matches!(self, OutputMode::Hit | OutputMode::Steps)
     }
 
     pub fn parse(name: &str) -> Option<OutputMode> {
@@ -155,6 +167,10 @@ enum TextureKey {
     File(PathBuf),
 }
 
+/// A cached texture's key: what the texels are, how they are sampled (filter, wrap,
+/// anisotropy bits), and their revision.
+type CacheKey = (TextureKey, [u32; 3], [u8; 32]);
+
 /// A pass made ready to draw: its program and its textures by unit.
 struct ReadyPass {
     program: Program,
@@ -162,12 +178,29 @@ struct ReadyPass {
 }
 
 /// An effect compiled (in one output mode) and checked against a mesh, with its textures
-/// uploaded.
+/// uploaded. It owns the effect it was prepared from, so a draw cannot pair a program with
+/// another effect's variables.
 pub struct Prepared {
+    effect: Effect,
     passes: Vec<ReadyPass>,
-    mesh: GpuMesh,
+    mesh: Rc<GpuMesh>,
     mode: OutputMode,
 }
+
+impl Prepared {
+    /// The effect this was prepared from.
+    pub fn effect(&self) -> &Effect {
+        &self.effect
+    }
+
+    /// The output mode its programs were compiled in.
+    pub fn mode(&self) -> OutputMode {
+        self.mode
+    }
+}
+
+/// How many uploaded meshes the renderer keeps for re-prepares.
+const MESH_CACHE: usize = 8;
 
 /// The most textures the renderer keeps cached.
 pub const TEXTURE_CACHE: usize = 64;
@@ -179,16 +212,27 @@ pub struct Renderer {
     /// state in the texture object, so two samplings of one image are two textures.
     /// Each entry remembers when it was last used; past [`TEXTURE_CACHE`] entries the least
     /// recently used goes (a prepared effect keeps its own textures alive).
-    textures: HashMap<(TextureKey, [u32; 3]), (Rc<Texture>, u64)>,
+    /// The third part of the key is the texels' revision: the material's hash, or a file's
+    /// size and modification time, so a changed file is read again.
+    textures: HashMap<CacheKey, (Rc<Texture>, u64)>,
     /// Counts texture lookups, for the cache's "last used".
     uses: u64,
     /// Baked maps on disk, shared by every run.
     bake_cache: bakers::cache::BakeCache,
+    /// Meshes uploaded lately, by a hash of their streams: a re-prepare (a reload, another
+    /// technique, a debug view) on the same mesh uploads nothing. Most recent last.
+    meshes: Vec<(blake3::Hash, Rc<GpuMesh>)>,
 }
 
 impl Renderer {
     pub fn new(gl: Gl) -> Renderer {
-        Renderer { gl, textures: HashMap::new(), uses: 0, bake_cache: bakers::cache::BakeCache::user() }
+        Renderer {
+            gl,
+            textures: HashMap::new(),
+            uses: 0,
+            bake_cache: bakers::cache::BakeCache::user(),
+            meshes: Vec::new(),
+        }
     }
 
     pub fn gl(&self) -> &Gl {
@@ -236,7 +280,7 @@ impl Renderer {
         values: &Values,
         mode: OutputMode,
     ) -> Result<Prepared, RenderError> {
-        let gpu_mesh = GpuMesh::new(&self.gl, &mesh.streams(), &mesh.indices)?;
+        let gpu_mesh = self.gpu_mesh(mesh)?;
         let streams = gpu_mesh.stream_names();
         let mut passes = Vec::new();
         for pass in &effect.passes {
@@ -249,7 +293,41 @@ impl Renderer {
             }
             passes.push(ReadyPass { program, textures });
         }
-        Ok(Prepared { passes, mesh: gpu_mesh, mode })
+        Ok(Prepared { effect: effect.clone(), passes, mesh: gpu_mesh, mode })
+    }
+
+    /// The mesh uploaded, or found among the last few uploads.
+    fn gpu_mesh(&mut self, mesh: &Mesh) -> Result<Rc<GpuMesh>, RenderError> {
+        let streams = mesh.streams();
+        let mut hasher = blake3::Hasher::new();
+        for (name, components, data) in &streams {
+            hasher.update(name.as_bytes());
+            hasher.update(&(*components as u64).to_le_bytes());
+            for v in *data {
+                hasher.update(&v.to_bits().to_le_bytes());
+            }
+        }
+        for i in &mesh.indices {
+            hasher.update(&i.to_le_bytes());
+        }
+        let key = hasher.finalize();
+        if let Some(k) = self.meshes.iter().position(|(h, _)| *h == key) {
+            let entry = self.meshes.remove(k);
+            let gpu = entry.1.clone();
+            self.meshes.push(entry);
+            return Ok(gpu);
+        }
+        let gpu = Rc::new(GpuMesh::new(&self.gl, &streams, &mesh.indices)?);
+        if self.meshes.len() >= MESH_CACHE {
+            self.meshes.remove(0);
+        }
+        self.meshes.push((key, gpu.clone()));
+        Ok(gpu)
+    }
+
+    /// How many meshes are uploaded and kept (at most 8).
+    pub fn cached_meshes(&self) -> usize {
+        self.meshes.len()
     }
 
     fn texture(
@@ -277,8 +355,12 @@ impl Renderer {
             TextureSource::Floats { .. } => unreachable!("uploaded above"),
         };
         let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
+        let revision = match &key {
+            TextureKey::File(path) => file_stamp(path),
+            _ => *material.revision.as_bytes(),
+        };
         self.uses += 1;
-        if let Some((t, used)) = self.textures.get_mut(&(key.clone(), sampling)) {
+        if let Some((t, used)) = self.textures.get_mut(&(key.clone(), sampling, revision)) {
             *used = self.uses;
             return Ok(t.clone());
         }
@@ -334,7 +416,7 @@ impl Renderer {
                 self.textures.remove(&oldest);
             }
         }
-        self.textures.insert((key, sampling), (texture.clone(), self.uses));
+        self.textures.insert((key, sampling, revision), (texture.clone(), self.uses));
         Ok(texture)
     }
 
@@ -344,12 +426,12 @@ impl Renderer {
     /// textures were replaced.
     pub fn refresh(
         &mut self,
-        effect: &Effect,
         prepared: &mut Prepared,
         material: &Material,
         values: &Values,
     ) -> Result<usize, RenderError> {
         let mut replaced = 0;
+        let effect = &prepared.effect;
         for (pass, ready) in effect.passes.iter().zip(&mut prepared.passes) {
             for (binding, slot) in pass.textures.iter().zip(&mut ready.textures) {
                 let texture = self.texture(effect, values, material, &binding.source, binding.sampler)?;
@@ -370,7 +452,6 @@ impl Renderer {
     /// Clears the bound target of `width` × `height` and draws `prepared` into it.
     pub fn draw(
         &self,
-        effect: &Effect,
         prepared: &Prepared,
         scene: &Scene,
         values: &Values,
@@ -378,7 +459,9 @@ impl Renderer {
         height: u32,
     ) -> Result<(), RenderError> {
         let clear = match prepared.mode {
-            OutputMode::Color => effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]),
+            OutputMode::Color | OutputMode::Normal | OutputMode::Shadow => {
+                prepared.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4])
+            }
             OutputMode::Hit | OutputMode::Steps => [NO_HIT; 4],
         };
         // SAFETY: clearing the bound target.
@@ -386,14 +469,13 @@ impl Renderer {
             self.gl.clear_color(clear[0], clear[1], clear[2], clear[3]);
             self.gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
         }
-        self.draw_over(effect, prepared, scene, values, width, height)
+        self.draw_over(prepared, scene, values, width, height)
     }
 
     /// Draws `prepared` into the bound target without clearing it (a later layer of a
     /// frame); `scene.world` places the mesh.
     pub fn draw_over(
         &self,
-        effect: &Effect,
         prepared: &Prepared,
         scene: &Scene,
         values: &Values,
@@ -401,10 +483,18 @@ impl Renderer {
         height: u32,
     ) -> Result<(), RenderError> {
         let gl = &self.gl;
+        let effect = &prepared.effect;
         let frame = Frame::new(scene, width, height);
         // SAFETY: state changes and draws on objects owned by `prepared`.
         unsafe {
             for (pass, ready) in effect.passes.iter().zip(&prepared.passes) {
+                // States the manifest does not set take OpenGL's defaults, whatever the host
+                // left bound: egui leaves blending on, which would blend the `hit` output
+                // (alpha = fetches) with the background.
+                gl.disable(glow::BLEND);
+                gl.depth_mask(true);
+                gl.depth_func(glow::LESS);
+                gl.color_mask(true, true, true, true);
                 if pass.states.depth_test {
                     gl.enable(glow::DEPTH_TEST);
                 } else {
@@ -492,6 +582,31 @@ impl Renderer {
         Ok(FloatImage { width, height, data: target.read_rgba32f() })
     }
 
+    /// Draws an already prepared effect into a target of its own and reads it back as
+    /// floats (RGBA32F for `hit` and `steps`, RGBA8 scaled to [0, 1] otherwise): the debug
+    /// views of the viewer, without compiling anything per frame. The default framebuffer
+    /// is bound again afterwards.
+    pub fn draw_float(
+        &self,
+        prepared: &Prepared,
+        scene: &Scene,
+        values: &Values,
+        (width, height): (u32, u32),
+    ) -> Result<FloatImage, RenderError> {
+        let format = if prepared.mode.is_float() { ColorFormat::Rgba32F } else { ColorFormat::Rgba8 };
+        let target = Framebuffer::new(&self.gl, width, height, format)?;
+        target.bind();
+        let drawn = self.draw(prepared, scene, values, width, height);
+        let data = match format {
+            ColorFormat::Rgba32F => target.read_rgba32f(),
+            _ => target.read_rgba8().into_iter().map(|b| b as f32 / 255.0).collect(),
+        };
+        // SAFETY: unbinding.
+        unsafe { self.gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
+        drawn?;
+        Ok(FloatImage { width, height, data })
+    }
+
     fn render_target(
         &mut self,
         layers: &[Layer],
@@ -499,7 +614,7 @@ impl Renderer {
         (width, height): (u32, u32),
         mode: OutputMode,
     ) -> Result<Framebuffer, RenderError> {
-        let format = if mode == OutputMode::Color { ColorFormat::Rgba8 } else { ColorFormat::Rgba32F };
+        let format = if mode.is_float() { ColorFormat::Rgba32F } else { ColorFormat::Rgba8 };
         let prepared = layers
             .iter()
             .map(|l| self.prepare_mode(l.effect, l.material, l.mesh, l.values, mode))
@@ -509,15 +624,26 @@ impl Renderer {
         for (k, (layer, prepared)) in layers.iter().zip(&prepared).enumerate() {
             let scene = Scene { world: layer.world, ..*scene };
             if k == 0 {
-                self.draw(layer.effect, prepared, &scene, layer.values, width, height)?;
+                self.draw(prepared, &scene, layer.values, width, height)?;
             } else {
-                self.draw_over(layer.effect, prepared, &scene, layer.values, width, height)?;
+                self.draw_over(prepared, &scene, layer.values, width, height)?;
             }
         }
         // SAFETY: unbinding.
         unsafe { self.gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
         Ok(target)
     }
+}
+
+/// A file's size and modification time, hashed (zeros when it cannot be read: the load
+/// that follows reports why).
+fn file_stamp(path: &Path) -> [u8; 32] {
+    let Ok(meta) = std::fs::metadata(path) else { return [0; 32] };
+    let modified = meta.modified().ok().and_then(|t| t.duration_since(std::time::UNIX_EPOCH).ok());
+    let mut hasher = blake3::Hasher::new();
+    hasher.update(&meta.len().to_le_bytes());
+    hasher.update(&modified.map(|d| d.as_nanos()).unwrap_or(0).to_le_bytes());
+    *hasher.finalize().as_bytes()
 }
 
 /// Compiles a pass in an output mode: its own defines plus `RELIEFLAB_OUTPUT`.

@@ -4,9 +4,12 @@
 //! - the techniques in the thesis's order, material and model pickers;
 //! - each editable variable as a slider, checkbox or colour picker with its range and doc
 //!   (hover), "reset to defaults"; predefined variables listed with the live camera and light;
-//! - an error pane: the technique's manifest and shaders are watched (read every quarter
-//!   second); a save rebuilds the effect, one that fails shows its error (file, stage, line)
-//!   and leaves the last good program drawing (`render::live`); the panel's values survive;
+//! - an error pane: the technique's manifest and shaders are watched (notify); a save
+//!   rebuilds the effect, one that fails shows its error (file, stage, line) and leaves the
+//!   last good program drawing (`render::live`); the panel's values survive; a material's
+//!   files are watched too, and a changed texture is loaded and uploaded again;
+//! - debug views from the output modes: the step-count heat map, the hit depth, the shading
+//!   normals, the shadow mask (`--debug MODE`);
 //! - side by side: A | B with one camera and light — two techniques, or one with two
 //!   parameter sets — and their FLIP difference map with its mean and 99th percentile;
 //! - the frame time; F12 writes a screenshot (`screenshot-<n>.png`).
@@ -15,8 +18,14 @@
 //! scroll to zoom; keys 1–4 are the views at 0°, 45°, 70° and 80°; Esc closes.
 //! `--frames N` closes after N frames and `--screenshot` saves the last one — the 3D view
 //! alone, read before the panel is painted, so it matches an offscreen render (CI, Xvfb).
+//! `--script FILE` replays a session ([`script`]).
 
+pub mod script;
+
+use std::collections::VecDeque;
+use std::io::Write;
 use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, Result};
@@ -31,11 +40,12 @@ use winit::window::{Window, WindowId};
 
 use crate::assets::{self, Material, Mesh};
 use crate::effect::{manifest, Effect, Value, ValueType, VariableKind};
-use crate::files::{Format, Output};
+use crate::files::{Format, Output, Wake, Watch};
 use crate::gl::context::Windowed;
 use crate::gl::framebuffer::read_default_rgba8;
 use crate::render::live::LiveEffect;
-use crate::render::{Renderer, Scene, Values, View};
+use crate::render::{OutputMode, Renderer, Scene, Values, View};
+use script::{Command, Step, WaitFor};
 
 /// What to show.
 pub struct Show {
@@ -53,6 +63,10 @@ pub struct Show {
     pub window_screenshot: Option<Output>,
     /// Start in split view with this technique folder as B.
     pub split: Option<PathBuf>,
+    /// What the 3D view shows: the picture or a debug view.
+    pub debug: OutputMode,
+    /// Commands to run, one per frame at most; the window closes after the last.
+    pub script: Option<Vec<Step>>,
 }
 
 struct Live {
@@ -60,6 +74,8 @@ struct Live {
     effect: LiveEffect,
     /// The split view's second picture (same camera and light).
     other: Option<LiveEffect>,
+    /// notify's watch on the material's color.png and height.png.
+    material_watch: Watch,
     egui: egui_glow::EguiGlow,
     renderer: Renderer,
     windowed: Windowed,
@@ -71,8 +87,8 @@ impl Drop for Live {
     }
 }
 
-/// How often the watched files are read.
-const WATCH: Duration = Duration::from_millis(250);
+/// How often the files are read where notify cannot watch them.
+const POLL: Duration = Duration::from_millis(250);
 
 /// What the panel offers: the catalog in the thesis's order, the built-in media.
 struct Menu {
@@ -93,6 +109,10 @@ struct Requests {
     model: Option<String>,
     values: bool,
     screenshot: bool,
+    /// Another output mode for the 3D view.
+    mode: Option<OutputMode>,
+    /// The material's files changed on disk and it was loaded again.
+    material_reloaded: bool,
 }
 
 struct App {
@@ -118,6 +138,24 @@ struct App {
     /// Show the FLIP difference of A and B, and its last result.
     difference: bool,
     flip: Option<(crate::golden::FlipStats, egui::TextureHandle)>,
+    /// What the 3D view shows.
+    mode: OutputMode,
+    /// The debug pictures of this frame (float modes), painted by egui in the view.
+    debug_pictures: Vec<(egui::Rect, egui::TextureHandle)>,
+    /// Wakes the event loop from notify's thread.
+    wake: Wake,
+    /// The script's commands still to run, and whether there was a script.
+    script: VecDeque<Step>,
+    scripted: bool,
+    /// Frames drawn for the script's current `frames` command.
+    script_frames: u32,
+    /// When the current `wait` began.
+    wait_started: Option<Instant>,
+    /// A screenshot the script asked for: taken this frame, then the command is done.
+    script_shot: Option<(Output, bool)>,
+    /// Successful reloads of A, and their count when the last script command finished.
+    reloads: u32,
+    reload_mark: u32,
 }
 
 /// Opens the window and runs until it is closed (or `frames` have been drawn).
@@ -125,7 +163,25 @@ pub fn run(show: Show) -> Result<()> {
     let event_loop =
         EventLoop::new().map_err(|e| anyhow!("cannot open a window (is there a display?): {e}"))?;
     let menu = menu();
+    let proxy = Mutex::new(event_loop.create_proxy());
+    let wake: Wake = Arc::new(move || {
+        if let Ok(p) = proxy.lock() {
+            let _ = p.send_event(());
+        }
+    });
+    let mut show = show;
+    let script: VecDeque<Step> = show.script.take().map(VecDeque::from).unwrap_or_default();
     let mut app = App {
+        mode: show.debug,
+        scripted: !script.is_empty(),
+        script,
+        debug_pictures: Vec::new(),
+        wake,
+        script_frames: 0,
+        wait_started: None,
+        script_shot: None,
+        reloads: 0,
+        reload_mark: 0,
         show,
         live: None,
         menu,
@@ -171,6 +227,12 @@ fn menu() -> Menu {
     }
 }
 
+/// A technique's folder by name or path, as `--technique` takes it.
+fn technique_dir(name: &str) -> Result<PathBuf, String> {
+    let glsl = crate::offscreen::glsl_dir().map_err(|e| e.to_string())?;
+    manifest::find(&glsl, name).map(|e| e.dir()).map_err(|e| e.to_string())
+}
+
 fn title(effect: &Effect) -> String {
     format!("relieflab — {} (§{})", effect.name, effect.section)
 }
@@ -188,30 +250,158 @@ impl App {
         let windowed = Windowed::open(event_loop, attributes)?;
         let mut renderer = Renderer::new(windowed.gl.clone());
         let s = &self.show;
-        let effect = LiveEffect::open(&mut renderer, &s.effect.dir(), &s.material, &s.mesh, &s.values)?;
+        let mut effect = LiveEffect::open_mode(
+            &mut renderer,
+            &s.effect.dir(),
+            &s.material,
+            &s.mesh,
+            &s.values,
+            self.mode,
+        )?;
+        effect.on_change(self.wake.clone());
+        if let Some(e) = effect.watch_error() {
+            eprintln!("relieflab show: {e}");
+        }
         let egui = egui_glow::EguiGlow::new(event_loop, windowed.gl.clone(), None, None, true);
         windowed.window.request_redraw();
         let other = match &s.split {
-            Some(dir) => Some(LiveEffect::open(&mut renderer, dir, &s.material, &s.mesh, &Values::new())?),
+            Some(dir) => Some(self.open(&mut renderer, dir, &Values::new())?),
             None => None,
         };
-        self.live = Some(Live { effect, other, egui, renderer, windowed });
+        let material_watch = Watch::new(&s.material.files(), Some(self.wake.clone()));
+        self.live = Some(Live { effect, other, material_watch, egui, renderer, windowed });
         Ok(())
     }
 
+    /// Opens a technique folder in the current output mode, following its files.
+    fn open(&self, renderer: &mut Renderer, dir: &std::path::Path, values: &Values) -> Result<LiveEffect> {
+        let s = &self.show;
+        let mut live = LiveEffect::open_mode(renderer, dir, &s.material, &s.mesh, values, self.mode)?;
+        live.on_change(self.wake.clone());
+        Ok(live)
+    }
+
+    /// Runs the script's commands up to the next that needs a frame drawn.
+    fn step_script(&mut self) -> Result<()> {
+        while let Some(step) = self.script.front().cloned() {
+            let at = |e: String| anyhow!("{}: {e}", step.at);
+            match &step.command {
+                Command::Frames(n) => {
+                    if self.script_frames < *n {
+                        self.script_frames += 1;
+                        return Ok(());
+                    }
+                    self.script_frames = 0;
+                }
+                Command::Set { b, assignment } => {
+                    // A technique or split asked for by an earlier line comes first.
+                    self.apply()?;
+                    let Some(live) = &self.live else { return Ok(()) };
+                    let effect = match (b, &live.other) {
+                        (false, _) => live.effect.effect(),
+                        (true, Some(o)) => o.effect(),
+                        (true, None) => {
+                            return Err(at("set-b needs the split view (split TECHNIQUE first)".into()))
+                        }
+                    };
+                    let (name, value) = effect.parse_assignment(assignment).map_err(at)?;
+                    if *b {
+                        self.other_values.insert(name, value);
+                        self.requests.other_values = true;
+                    } else {
+                        self.show.values.insert(name, value);
+                        self.requests.values = true;
+                    }
+                }
+                Command::Technique(t) => self.requests.technique = Some(technique_dir(t).map_err(at)?),
+                Command::Split(t) => {
+                    self.requests.split = Some(t.as_deref().map(technique_dir).transpose().map_err(at)?)
+                }
+                Command::Material(m) => self.requests.material = Some(m.clone()),
+                Command::Model(m) => self.requests.model = Some(m.clone()),
+                Command::View(v) => self.show.scene.camera = v.framing(&self.show.mesh),
+                Command::Debug(m) => self.requests.mode = Some(*m),
+                Command::Difference(on) => self.difference = *on,
+                Command::Screenshot(path) | Command::WindowScreenshot(path) => {
+                    let output = Output::check(path, &[Format::Png]).map_err(|e| at(e.to_string()))?;
+                    let whole = matches!(step.command, Command::WindowScreenshot(_));
+                    // Taken while this frame is drawn; the command is done when it is written.
+                    self.script_shot = Some((output, whole));
+                    return Ok(());
+                }
+                Command::Wait { until, timeout } => {
+                    let started = *self.wait_started.get_or_insert_with(Instant::now);
+                    let Some(live) = &self.live else { return Ok(()) };
+                    let done = match until {
+                        WaitFor::Error => {
+                            live.effect.error.is_some()
+                                || live.other.as_ref().is_some_and(|o| o.error.is_some())
+                        }
+                        WaitFor::Reload => self.reloads > self.reload_mark,
+                    };
+                    if !done {
+                        if started.elapsed() > *timeout {
+                            return Err(at(format!(
+                                "waited {:.0} s and it did not happen",
+                                timeout.as_secs_f64()
+                            )));
+                        }
+                        return Ok(());
+                    }
+                    self.wait_started = None;
+                }
+                Command::PrintValues => {
+                    let mut values: Vec<String> =
+                        self.show.values.iter().map(|(k, v)| format!("{k}={}", v)).collect();
+                    values.sort();
+                    println!("values: {}", values.join(" "));
+                }
+            }
+            self.finish_step();
+        }
+        Ok(())
+    }
+
+    /// The script's current command is done: say so, and go on to the next.
+    fn finish_step(&mut self) {
+        if let Some(step) = self.script.pop_front() {
+            println!("script: {}", step.text);
+            let _ = std::io::stdout().flush();
+            self.reload_mark = self.reloads;
+        }
+    }
+
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        // The script's commands for this frame, carried out before it is drawn.
+        self.step_script()?;
+        self.apply()?;
         let Some(live) = &mut self.live else {
             return Ok(());
         };
         let s = &mut self.show;
+        // A material whose files changed on disk is loaded again; its new revision makes
+        // the renderer upload its textures (and rebake its maps) again.
+        if live.material_watch.dirty() {
+            live.material_watch.clear();
+            if let Ok(m) = Material::load(&s.material.dir) {
+                if m.revision != s.material.revision {
+                    s.material = m;
+                    self.requests.material_reloaded = true;
+                }
+            }
+        }
         match live.effect.poll(&mut live.renderer, &s.material, &s.mesh, &s.values) {
-            Some(Ok(())) => self.status = format!("reloaded {}", live.effect.effect.source.display()),
+            Some(Ok(())) => {
+                self.reloads += 1;
+                self.status = format!("reloaded {}", live.effect.effect().source.display());
+                println!("relieflab show: {}", self.status);
+            }
             Some(Err(message)) => {
                 eprintln!("relieflab show: {message}\n(the last good program keeps drawing)")
             }
             None => {}
         }
-        live.windowed.window.set_title(&title(&live.effect.effect));
+        live.windowed.window.set_title(&title(live.effect.effect()));
         let size = live.windowed.window.inner_size();
         let (w, h) = (size.width.max(1), size.height.max(1));
         // SAFETY: drawing into the window's own framebuffer.
@@ -224,12 +414,11 @@ impl App {
         // until then): one view, or A | B side by side with one camera and light.
         let (rx, ry, rw, rh) =
             self.view_rect.filter(|r| r.0 + r.2 <= w && r.1 + r.3 <= h).unwrap_or((0, 0, w, h));
-        let halves: Vec<(&LiveEffect, &Values, i32, u32)> = match &live.other {
-            None => vec![(&live.effect, &s.values, rx as i32, rw)],
-            Some(b) => vec![
-                (&live.effect, &s.values, rx as i32, rw / 2),
-                (b, &self.other_values, (rx + rw / 2) as i32, rw - rw / 2),
-            ],
+        let halves: Vec<(&LiveEffect, &Values, u32, u32)> = match &live.other {
+            None => vec![(&live.effect, &s.values, rx, rw)],
+            Some(b) => {
+                vec![(&live.effect, &s.values, rx, rw / 2), (b, &self.other_values, rx + rw / 2, rw - rw / 2)]
+            }
         };
         let gl = live.windowed.gl.clone();
         // SAFETY: clearing the window's framebuffer.
@@ -238,42 +427,39 @@ impl App {
             gl.clear_color(0.1, 0.1, 0.11, 1.0);
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
         }
-        let mut pictures = Vec::new();
+        // Float debug views (steps, hit depth) are drawn offscreen and shown as pictures
+        // with their scale; the others draw straight into the window.
+        let mut debug = Vec::new();
         for (l, values, x, vw) in &halves {
-            // SAFETY: viewport and scissor on the window's framebuffer.
-            unsafe {
-                use glow::HasContext;
-                gl.viewport(*x, ry as i32, *vw as i32, rh as i32);
-                gl.scissor(*x, ry as i32, *vw as i32, rh as i32);
-                gl.enable(glow::SCISSOR_TEST);
-            }
-            if let Err(e) = live.renderer.draw(&l.effect, &l.prepared, &s.scene, values, (*vw).max(1), rh) {
+            let vw = (*vw).max(1);
+            let drawn = if self.mode.is_float() {
+                let height = rh.saturating_sub(crate::offscreen::LEGEND).max(1);
+                live.renderer.draw_float(&l.prepared, &s.scene, values, (vw, height)).map(|image| {
+                    let what =
+                        if self.mode == OutputMode::Steps { "height-map fetches" } else { "hit depth" };
+                    let title = format!("{}: {what}", l.effect().id);
+                    debug.push(crate::offscreen::picture(self.mode, &image, &title));
+                })
+            } else {
+                // SAFETY: viewport and scissor on the window's framebuffer.
+                unsafe {
+                    use glow::HasContext;
+                    gl.viewport(*x as i32, ry as i32, vw as i32, rh as i32);
+                    gl.scissor(*x as i32, ry as i32, vw as i32, rh as i32);
+                    gl.enable(glow::SCISSOR_TEST);
+                }
+                live.renderer.draw(&l.prepared, &s.scene, values, vw, rh)
+            };
+            if let Err(e) = drawn {
                 self.status = format!("drawing failed: {e}");
-            }
-        }
-        // The difference: both halves from one read of the window.
-        if self.difference && halves.len() == 2 {
-            let pixels = read_default_rgba8(&gl, w, h);
-            let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
-            let top = h - (ry + rh);
-            for (_, _, x, _) in &halves {
-                pictures.push(image::imageops::crop_imm(&full, *x as u32, top, rw / 2, rh).to_image());
             }
         }
         // SAFETY: back to the whole window.
         unsafe {
             use glow::HasContext;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             gl.disable(glow::SCISSOR_TEST);
             gl.viewport(0, 0, w as i32, h as i32);
-        }
-        if let [a, b] = pictures.as_slice() {
-            let (stats, map) = crate::golden::flip(a, b);
-            let size = [map.width() as usize, map.height() as usize];
-            let image = egui::ColorImage::from_rgb(size, map.as_raw());
-            let texture = live.egui.egui_ctx.load_texture("flip", image, egui::TextureOptions::LINEAR);
-            self.flip = Some((stats, texture));
-        } else if !self.difference || live.other.is_none() {
-            self.flip = None;
         }
         self.frames += 1;
         let now = Instant::now();
@@ -281,15 +467,47 @@ impl App {
             self.frame_ms = 0.9 * self.frame_ms + 0.1 * (now - t).as_secs_f32() * 1000.0;
         }
         self.last_frame = Some(now);
-        let last = s.frames > 0 && self.frames >= s.frames;
-        // Screenshots are the 3D view alone: read before the panel is painted.
+        let last = (s.frames > 0 && self.frames >= s.frames) || (self.scripted && self.script.is_empty());
         let wanted = std::mem::take(&mut self.requests.screenshot);
-        if (last && s.screenshot.is_some()) || wanted {
-            let pixels = read_default_rgba8(&live.windowed.gl, w, h);
-            let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
-            let image = image::imageops::crop_imm(&full, rx, h - (ry + rh), rw, rh).to_image();
-            let output = match (&s.screenshot, last) {
-                (Some(o), true) => Ok(o.clone()),
+        let script_view = matches!(self.script_shot, Some((_, false)));
+        let shot = (last && s.screenshot.is_some()) || wanted || script_view;
+        // What each half shows, as images: for the difference map and the screenshots
+        // (the 3D view alone: read before the panel is painted).
+        let mut pictures: Vec<RgbaImage> = Vec::new();
+        if (self.difference && halves.len() == 2) || shot {
+            if debug.len() == halves.len() {
+                pictures = debug.clone();
+            } else {
+                let pixels = read_default_rgba8(&gl, w, h);
+                let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
+                let top = h - (ry + rh);
+                for (_, _, x, vw) in &halves {
+                    pictures.push(image::imageops::crop_imm(&full, *x, top, *vw, rh).to_image());
+                }
+            }
+        }
+        if let ([a, b], true) = (pictures.as_slice(), self.difference) {
+            let b = if b.dimensions() == a.dimensions() {
+                b.clone()
+            } else {
+                image::imageops::resize(b, a.width(), a.height(), image::imageops::FilterType::Nearest)
+            };
+            let (stats, map) = crate::golden::flip(a, &b);
+            let size = [map.width() as usize, map.height() as usize];
+            let image = egui::ColorImage::from_rgb(size, map.as_raw());
+            let texture = live.egui.egui_ctx.load_texture("flip", image, egui::TextureOptions::LINEAR);
+            self.flip = Some((stats, texture));
+        } else if !self.difference || live.other.is_none() {
+            self.flip = None;
+        }
+        if shot {
+            let mut view = RgbaImage::new(rw, rh);
+            for (picture, (_, _, x, _)) in pictures.iter().zip(&halves) {
+                image::imageops::replace(&mut view, picture, (*x - rx) as i64, 0);
+            }
+            let output = match (&s.screenshot, last, &self.script_shot) {
+                (_, _, Some((o, false))) => Ok(o.clone()),
+                (Some(o), true, _) => Ok(o.clone()),
                 _ => {
                     self.screenshots += 1;
                     Output::check(
@@ -298,30 +516,54 @@ impl App {
                     )
                 }
             };
-            match output.and_then(|o| o.write_png(&image).map(|_| o)) {
+            match output.and_then(|o| o.write_png(&view).map(|_| o)) {
                 Ok(o) => {
                     println!("wrote {}", o.path().display());
                     self.status = format!("wrote {}", o.path().display());
                 }
-                Err(e) if last => return Err(e.into()),
+                Err(e) if last || script_view => return Err(e.into()),
                 Err(e) => self.status = format!("screenshot failed: {e}"),
             }
         }
+        // Debug pictures go to egui, painted in the view's place.
+        let ppp = live.egui.egui_ctx.pixels_per_point();
+        self.debug_pictures = debug
+            .iter()
+            .zip(&halves)
+            .enumerate()
+            .map(|(k, (picture, (_, _, x, vw)))| {
+                let size = [picture.width() as usize, picture.height() as usize];
+                let image = egui::ColorImage::from_rgba_unmultiplied(size, picture.as_raw());
+                let texture = live.egui.egui_ctx.load_texture(
+                    format!("debug-{k}"),
+                    image,
+                    egui::TextureOptions::NEAREST,
+                );
+                let min = egui::pos2(*x as f32 / ppp, (h - (ry + rh)) as f32 / ppp);
+                (egui::Rect::from_min_size(min, egui::vec2(*vw as f32 / ppp, rh as f32 / ppp)), texture)
+            })
+            .collect();
         // The panel.
         let mut requests = Requests::default();
-        let (menu, status, frame_ms) = (&self.menu, &self.status, self.frame_ms);
+        let (menu, status, frame_ms, mode) = (&self.menu, &self.status, self.frame_ms, self.mode);
         let window = &live.windowed.window;
         let error = live.effect.error.clone().or_else(|| live.other.as_ref().and_then(|o| o.error.clone()));
-        let effect = &live.effect.effect;
-        let other = live.other.as_ref().map(|o| &o.effect);
+        let effect = live.effect.effect();
+        let other = live.other.as_ref().map(|o| o.effect());
         let (other_values, difference, flip) = (&mut self.other_values, &mut self.difference, &self.flip);
+        let debug_pictures = &self.debug_pictures;
         let mut central = egui::Rect::NOTHING;
         let mut ppp = 1.0;
         live.egui.run(window, |ui| {
-            panel(ui, menu, effect, s, &mut requests, status, frame_ms, error.as_deref(), (rw, rh));
+            panel(ui, menu, effect, s, &mut requests, status, frame_ms, error.as_deref(), (rw, rh), mode);
             split_panel(ui, menu, effect, other, other_values, difference, flip, &mut requests);
             central = ui.available_rect_before_wrap();
             ppp = ui.ctx().pixels_per_point();
+            let painter = ui.ctx().layer_painter(egui::LayerId::background());
+            for (rect, texture) in debug_pictures {
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                painter.image(texture.id(), *rect, uv, egui::Color32::WHITE);
+            }
             light_marker(ui, &s.scene, central);
         });
         live.egui.paint(window);
@@ -334,81 +576,107 @@ impl App {
                 self.view_rect = Some((x0, h - y1, x1 - x0, y1 - y0));
             }
         }
-        if let (true, Some(o)) = (last, &s.window_screenshot) {
+        let whole = match (&self.script_shot, last, &s.window_screenshot) {
+            (Some((o, true)), _, _) => Some(o.clone()),
+            (_, true, Some(o)) => Some(o.clone()),
+            _ => None,
+        };
+        if let Some(o) = whole {
             let pixels = read_default_rgba8(&live.windowed.gl, w, h);
             o.write_png(&RgbaImage::from_raw(w, h, pixels).expect("size matches"))?;
             println!("wrote {}", o.path().display());
         }
         live.windowed.swap()?;
+        if self.script_shot.take().is_some() {
+            self.finish_step();
+        }
+        requests.material_reloaded = self.requests.material_reloaded;
+        requests.screenshot |= self.requests.screenshot;
         self.requests = requests;
         self.apply()?;
         let live = self.live.as_ref().expect("live");
         if last {
             event_loop.exit();
-        } else if self.show.frames > 0 || live.egui.egui_ctx.has_requested_repaint() {
+        } else if self.show.frames > 0 || self.scripted || live.egui.egui_ctx.has_requested_repaint() {
             live.windowed.window.request_redraw();
         }
         Ok(())
     }
 
-    /// Carries out what the panel asked for.
+    /// Carries out what the panel (or the script) asked for.
     fn apply(&mut self) -> Result<()> {
-        let Some(live) = &mut self.live else { return Ok(()) };
-        let s = &mut self.show;
+        if self.live.is_none() {
+            return Ok(());
+        }
         let r = std::mem::take(&mut self.requests);
         self.requests.screenshot = r.screenshot;
         let mut reopen = None;
-        let scene_changed = r.material.is_some() || r.model.is_some();
-        if let Some(name) = r.material {
-            match Material::resolve(&name) {
+        let mut scene_changed = r.material.is_some() || r.model.is_some() || r.material_reloaded;
+        let current = self.live.as_ref().map(|l| l.effect.dir().to_owned()).expect("live");
+        if let Some(name) = &r.material {
+            match Material::resolve(name) {
                 Ok(m) => {
-                    s.material = m;
-                    reopen = Some(live.effect.effect.dir());
+                    self.show.material = m;
+                    let live = self.live.as_mut().expect("live");
+                    live.material_watch = Watch::new(&self.show.material.files(), Some(self.wake.clone()));
+                    reopen = Some(current.clone());
+                }
+                Err(e) => {
+                    self.status = e.to_string();
+                    scene_changed = false;
+                }
+            }
+        }
+        if r.material_reloaded {
+            reopen = Some(current.clone());
+            self.status = format!("reloaded material {}", self.show.material.dir.display());
+        }
+        if let Some(name) = &r.model {
+            match assets::resolve_model(name) {
+                Ok(m) => {
+                    self.show.mesh = m;
+                    reopen = Some(current.clone());
                 }
                 Err(e) => self.status = e.to_string(),
             }
         }
-        if let Some(name) = r.model {
-            match assets::resolve_model(&name) {
-                Ok(m) => {
-                    s.mesh = m;
-                    reopen = Some(live.effect.effect.dir());
-                }
-                Err(e) => self.status = e.to_string(),
-            }
+        if let Some(mode) = r.mode {
+            self.mode = mode;
+            reopen = reopen.or(Some(current.clone()));
+            scene_changed = true;
         }
         if let Some(dir) = r.technique.clone() {
             reopen = Some(dir);
         }
-        let reopen_b = scene_changed;
+        let mut live = self.live.take().expect("live");
         if let Some(dir) = reopen {
-            match LiveEffect::open(&mut live.renderer, &dir, &s.material, &s.mesh, &s.values) {
+            match self.open(&mut live.renderer, &dir, &self.show.values) {
                 Ok(new) => {
-                    s.values = LiveEffect::keep_values(&new.effect, &s.values);
+                    self.show.values = LiveEffect::keep_values(new.effect(), &self.show.values);
                     live.effect = new;
                 }
                 Err(e) => self.status = e.to_string(),
             }
         } else if r.values {
-            let l = &mut live.effect;
-            if let Err(e) = live.renderer.refresh(&l.effect, &mut l.prepared, &s.material, &s.values) {
+            let s = &self.show;
+            if let Err(e) = live.renderer.refresh(&mut live.effect.prepared, &s.material, &s.values) {
                 self.status = e.to_string();
             }
         }
-        // The split view's B: opened on request, and again when the scene's material or
-        // model changed; its values refreshed like A's.
+        // The split view's B: opened on request, and again when the scene's material, model
+        // or output mode changed; its values refreshed like A's.
         let b_dir = match r.split {
             Some(Some(dir)) => Some(dir),
             Some(None) => {
                 live.other = None;
                 None
             }
-            None => live.other.as_ref().filter(|_| reopen_b).map(|o| o.effect.dir()),
+            None => live.other.as_ref().filter(|_| scene_changed).map(|o| o.dir().to_owned()),
         };
         if let Some(dir) = b_dir {
-            match LiveEffect::open(&mut live.renderer, &dir, &s.material, &s.mesh, &self.other_values) {
+            match self.open(&mut live.renderer, &dir, &self.other_values) {
                 Ok(b) => {
-                    self.other_values = LiveEffect::keep_values(&b.effect, &self.other_values);
+                    self.other_values = LiveEffect::keep_values(b.effect(), &self.other_values);
                     live.other = Some(b);
                 }
                 Err(e) => self.status = e.to_string(),
@@ -416,17 +684,19 @@ impl App {
         } else if r.other_values {
             if let Some(b) = &mut live.other {
                 if let Err(e) =
-                    live.renderer.refresh(&b.effect, &mut b.prepared, &s.material, &self.other_values)
+                    live.renderer.refresh(&mut b.prepared, &self.show.material, &self.other_values)
                 {
                     self.status = e.to_string();
                 }
             }
         }
         if let Some(b) = &mut live.other {
+            let s = &self.show;
             if let Some(Err(m)) = b.poll(&mut live.renderer, &s.material, &s.mesh, &self.other_values) {
                 eprintln!("relieflab show (B): {m}");
             }
         }
+        self.live = Some(live);
         Ok(())
     }
 
@@ -449,6 +719,7 @@ fn panel(
     frame_ms: f32,
     error: Option<&str>,
     (w, h): (u32, u32),
+    mode: OutputMode,
 ) {
     if let Some(message) = error {
         egui::Panel::bottom("errors").show(ui, |ui| {
@@ -485,6 +756,20 @@ fn panel(
                 for name in &menu.models {
                     if ui.selectable_label(*name == show.mesh.name, name).clicked() {
                         requests.model = Some(name.clone());
+                    }
+                }
+            });
+            let label = |m: OutputMode| match m {
+                OutputMode::Color => "picture",
+                OutputMode::Steps => "steps: heat map of height-map fetches",
+                OutputMode::Hit => "hit depth",
+                OutputMode::Normal => "normals at the hit",
+                OutputMode::Shadow => "shadow mask",
+            };
+            egui::ComboBox::from_label("view").selected_text(label(mode)).show_ui(ui, |ui| {
+                for m in OutputMode::ALL {
+                    if ui.selectable_label(m == mode, label(m)).clicked() && m != mode {
+                        requests.mode = Some(m);
                     }
                 }
             });
@@ -648,14 +933,24 @@ impl ApplicationHandler for App {
         }
     }
 
-    /// Wakes every [`WATCH`] to look at the technique's files.
+    /// notify wakes the loop when a followed file changes; where it cannot watch, the
+    /// loop wakes every [`POLL`] to read the files.
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        if let Some(live) = &self.live {
-            if live.effect.changed() {
-                live.windowed.window.request_redraw();
-            }
+        let Some(live) = &self.live else { return };
+        if live.effect.changed() || live.material_watch.dirty() {
+            live.windowed.window.request_redraw();
         }
-        event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + WATCH));
+        let polling = live.effect.watch_error().is_some() || !live.material_watch.is_watching();
+        event_loop.set_control_flow(if polling {
+            ControlFlow::WaitUntil(Instant::now() + POLL)
+        } else {
+            ControlFlow::Wait
+        });
+    }
+
+    /// A followed file changed (sent from notify's thread).
+    fn user_event(&mut self, _event_loop: &ActiveEventLoop, _event: ()) {
+        self.redraw_soon();
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {

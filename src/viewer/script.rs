@@ -1,0 +1,205 @@
+//! Viewer scripts (`relieflab show --script FILE`): the workspace driven from a file, one
+//! command per line, so that CI and teachers can replay a session — move a slider, switch a
+//! debug view, split, wait for a hot reload — and keep screenshots of it. Each command is
+//! echoed to stdout as `script: <line>` once it is done, so a program that drives the
+//! viewer (the window test edits a shader on disk) knows where it stands.
+//!
+//! ```text
+//! # comments and blank lines are skipped
+//! frames 3                  # draw three frames
+//! set depth_scale=0.1       # as if the slider moved (A); set-b for B in the split view
+//! debug steps               # color, hit, steps, normal, shadow
+//! split relief              # B = relief; `split off` closes it; `difference on|off`
+//! technique pom | material bricks | model sphere | view grazing
+//! screenshot out/a.png      # the 3D view after the next frame; window-screenshot: all
+//! wait error 30             # until the error pane shows an error (at most 30 s)
+//! wait reload 30            # until a reload succeeds after the previous command finished
+//! print values              # "values: name=value ..." of A
+//! ```
+//! The window closes after the last command.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use anyhow::{anyhow, bail, Result};
+
+use crate::render::{OutputMode, View};
+
+/// What a `wait` waits for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WaitFor {
+    /// The effect (A or B) reports an error.
+    Error,
+    /// A reload of A succeeded after the previous command finished.
+    Reload,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    Frames(u32),
+    /// `name=value` for A (false) or B (true), checked against the effect when it runs.
+    Set {
+        b: bool,
+        assignment: String,
+    },
+    Technique(String),
+    Split(Option<String>),
+    Material(String),
+    Model(String),
+    View(View),
+    Debug(OutputMode),
+    Difference(bool),
+    Screenshot(PathBuf),
+    WindowScreenshot(PathBuf),
+    Wait {
+        until: WaitFor,
+        timeout: Duration,
+    },
+    PrintValues,
+}
+
+/// One line of a script.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// `file:line`, for messages.
+    pub at: String,
+    /// The line as written, echoed when done.
+    pub text: String,
+    pub command: Command,
+}
+
+/// Reads a script; an unknown command or a bad argument names the file and line.
+pub fn load(path: &Path) -> Result<Vec<Step>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow!("{}: cannot read the script: {}", path.display(), crate::files::describe(&e)))?;
+    parse(&path.display().to_string(), &text)
+}
+
+pub fn parse(name: &str, text: &str) -> Result<Vec<Step>> {
+    let mut steps = Vec::new();
+    for (k, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let at = format!("{name}:{}", k + 1);
+        let command = command(line).map_err(|e| anyhow!("{at}: {e}"))?;
+        steps.push(Step { at, text: line.to_owned(), command });
+    }
+    Ok(steps)
+}
+
+fn command(line: &str) -> Result<Command> {
+    let (word, rest) = line.split_once(char::is_whitespace).unwrap_or((line, ""));
+    let rest = rest.trim();
+    let need = |what: &str| -> Result<String> {
+        if rest.is_empty() {
+            bail!("`{word}` needs {what}");
+        }
+        Ok(rest.to_owned())
+    };
+    let on_off = |s: &str| match s {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(anyhow!("`{word}` takes on or off, not `{s}`")),
+    };
+    Ok(match word {
+        "frames" => Command::Frames(
+            need("a count")?.parse().map_err(|_| anyhow!("`frames` takes a whole number, not `{rest}`"))?,
+        ),
+        "set" | "set-b" => {
+            let assignment = need("name=value")?;
+            if !assignment.contains('=') {
+                bail!("`{word} {assignment}`: not name=value");
+            }
+            Command::Set { b: word == "set-b", assignment }
+        }
+        "technique" => Command::Technique(need("a technique")?),
+        "split" => match need("a technique or off")?.as_str() {
+            "off" => Command::Split(None),
+            t => Command::Split(Some(t.to_owned())),
+        },
+        "material" => Command::Material(need("a material")?),
+        "model" => Command::Model(need("a model")?),
+        "view" => {
+            let name = need("a view")?;
+            Command::View(
+                View::parse(&name)
+                    .ok_or_else(|| anyhow!("unknown view `{name}`; views are: front, oblique, grazing"))?,
+            )
+        }
+        "debug" => {
+            let name = need("an output mode")?;
+            Command::Debug(OutputMode::parse(&name).ok_or_else(|| {
+                let names: Vec<&str> = OutputMode::ALL.iter().map(|m| m.name()).collect();
+                anyhow!("unknown output mode `{name}`; modes are: {}", names.join(", "))
+            })?)
+        }
+        "difference" => Command::Difference(on_off(&need("on or off")?)?),
+        "screenshot" => Command::Screenshot(PathBuf::from(need("a file")?)),
+        "window-screenshot" => Command::WindowScreenshot(PathBuf::from(need("a file")?)),
+        "wait" => {
+            let mut parts =
+                need("error or reload")?.split_whitespace().map(str::to_owned).collect::<Vec<_>>();
+            let seconds = match parts.len() {
+                1 => 30.0,
+                2 => parts
+                    .pop()
+                    .and_then(|s| s.parse::<f64>().ok())
+                    .filter(|s| *s > 0.0 && *s <= 3600.0)
+                    .ok_or_else(|| anyhow!("`wait`: the timeout is seconds, between 0 and 3600"))?,
+                _ => bail!("`wait` takes what to wait for and a timeout in seconds"),
+            };
+            let until = match parts[0].as_str() {
+                "error" => WaitFor::Error,
+                "reload" => WaitFor::Reload,
+                other => bail!("`wait {other}`: wait for error or reload"),
+            };
+            Command::Wait { until, timeout: Duration::from_secs_f64(seconds) }
+        }
+        "print" => match rest {
+            "values" => Command::PrintValues,
+            _ => bail!("`print` prints values, not `{rest}`"),
+        },
+        _ => bail!(
+            "unknown command `{word}`; commands are: frames, set, set-b, technique, split, material, model, \
+             view, debug, difference, screenshot, window-screenshot, wait, print"
+        ),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_script_parses_and_a_bad_line_is_named() {
+        let steps = parse(
+            "s.txt",
+            "# a session\nframes 3\nset depth_scale=0.1 # deeper\n\nwait reload 5\ndebug steps\nsplit off\n",
+        )
+        .unwrap();
+        assert_eq!(steps.len(), 5);
+        assert_eq!(steps[0].command, Command::Frames(3));
+        assert_eq!(steps[1].command, Command::Set { b: false, assignment: "depth_scale=0.1".into() });
+        assert_eq!(steps[1].at, "s.txt:3");
+        assert_eq!(
+            steps[2].command,
+            Command::Wait { until: WaitFor::Reload, timeout: Duration::from_secs(5) }
+        );
+        assert_eq!(steps[3].command, Command::Debug(OutputMode::Steps));
+        assert_eq!(steps[4].command, Command::Split(None));
+        for (bad, says) in [
+            ("frames x", "whole number"),
+            ("debug heat", "modes are: color, hit, steps, normal, shadow"),
+            ("wait forever", "wait for error or reload"),
+            ("wait reload -1", "timeout"),
+            ("jump", "unknown command `jump`"),
+            ("set depth", "name=value"),
+            ("view top", "views are"),
+        ] {
+            let e = parse("s.txt", &format!("frames 1\n{bad}")).unwrap_err().to_string();
+            assert!(e.starts_with("s.txt:2: ") && e.contains(says), "{bad}: {e}");
+        }
+    }
+}
