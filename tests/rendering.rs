@@ -353,3 +353,30 @@ fn the_normal_and_shadow_outputs_show_the_shading_normal_and_the_light_that_arri
     assert_eq!(dark(&off, &effect, &mut renderer), 0);
     assert_eq!(dark(&Values::new(), &common::technique("bump"), &mut renderer), 0);
 }
+
+#[test]
+fn gl_objects_delete_into_their_own_context_and_keep_it_alive() {
+    use relieflab::gl::{headless, texture::TexelData, SamplerState, Texture};
+    let texels = [255u8; 4 * 4 * 4];
+    let a = headless().unwrap();
+    let from_a = Texture::new(&a.gl, 4, 4, TexelData::Rgba8(&texels), SamplerState::default()).unwrap();
+    // A second context on this thread, current now; it draws the same before and after A's
+    // texture is deleted (the delete goes to A, and B is current again afterwards).
+    let b = headless().unwrap();
+    let mut renderer = relieflab::render::Renderer::new(b.gl.clone());
+    let scene = Scene { camera: View::Oblique.camera(), ..Scene::default() };
+    let draw = |renderer: &mut relieflab::render::Renderer| {
+        let material = relieflab::assets::Material::resolve("tiles").unwrap();
+        let mesh = relieflab::assets::resolve_model("plane").unwrap();
+        let effect = common::technique("bump");
+        renderer.render_image(&effect, &material, &mesh, &scene, &Values::new(), (32, 32)).unwrap()
+    };
+    let before = draw(&mut renderer);
+    drop(from_a);
+    assert_eq!(draw(&mut renderer,), before, "B is current again after a delete in A");
+    // A texture that outlives the context it came from keeps it alive and deletes into it.
+    let late = Texture::new(&a.gl, 4, 4, TexelData::Rgba8(&texels), SamplerState::default()).unwrap();
+    drop(a);
+    drop(late);
+    assert_eq!(draw(&mut renderer), before);
+}

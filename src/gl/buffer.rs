@@ -92,12 +92,12 @@ impl GpuMesh {
 
 impl Drop for GpuMesh {
     fn drop(&mut self) {
-        // SAFETY: we own the buffers.
-        unsafe {
+        // SAFETY: we own the buffers; their context is current in the closure.
+        self.gl.with_current(|gl| unsafe {
             for s in &self.streams {
-                self.gl.delete_buffer(s.buffer);
+                gl.delete_buffer(s.buffer);
             }
-            self.gl.delete_buffer(self.indices);
-        }
+            gl.delete_buffer(self.indices);
+        });
     }
 }

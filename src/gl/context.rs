@@ -4,13 +4,15 @@
 //! out the same [`Gl`].
 
 use std::num::NonZeroU32;
+use std::rc::Rc;
 use std::sync::Arc;
 
 use glow::HasContext;
 use glutin::api::egl;
 use glutin::config::{Config, ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
-    ContextApi, ContextAttributesBuilder, GlProfile, NotCurrentGlContext, PossiblyCurrentContext, Version,
+    ContextApi, ContextAttributesBuilder, GlProfile, NotCurrentGlContext, PossiblyCurrentContext,
+    PossiblyCurrentGlContext, Version,
 };
 use glutin::display::{GetGlDisplay, GlDisplay};
 use glutin::surface::{GlSurface, Surface, SwapInterval, WindowSurface};
@@ -50,9 +52,59 @@ impl std::fmt::Display for GlInfo {
 pub struct Headless {
     pub gl: Gl,
     pub info: GlInfo,
-    // Dropped after `gl`: the context, then the display.
-    _context: egl::context::PossiblyCurrentContext,
+}
+
+/// What a [`Gl`] keeps alive, and how it makes its context current again.
+pub(crate) trait Owner {
+    fn make_current(&self);
+}
+
+thread_local! {
+    /// The owner of the context last made current on this thread by this module.
+    static CURRENT: std::cell::RefCell<Option<std::rc::Weak<dyn Owner>>> = const { std::cell::RefCell::new(None) };
+}
+
+pub(crate) fn set_current(owner: &Rc<dyn Owner>) {
+    CURRENT.with(|c| *c.borrow_mut() = Some(Rc::downgrade(owner)));
+}
+
+/// The context current on this thread, while it lives.
+pub(crate) fn current() -> Option<Rc<dyn Owner>> {
+    CURRENT.with(|c| c.borrow().as_ref().and_then(std::rc::Weak::upgrade))
+}
+
+/// Whether two owners are the same context.
+pub(crate) fn same(a: &Rc<dyn Owner>, b: &Rc<dyn Owner>) -> bool {
+    std::ptr::addr_eq(Rc::as_ptr(a), Rc::as_ptr(b))
+}
+
+/// A surfaceless EGL context and its display (dropped in that order).
+struct HeadlessOwner {
+    context: egl::context::PossiblyCurrentContext,
     _display: egl::display::Display,
+}
+
+impl Owner for HeadlessOwner {
+    fn make_current(&self) {
+        if !self.context.is_current() {
+            let _ = self.context.make_current_surfaceless();
+        }
+    }
+}
+
+/// A window's surface, its context and the window (dropped in that order).
+pub struct WindowOwner {
+    surface: Surface<WindowSurface>,
+    context: PossiblyCurrentContext,
+    window: winit::window::Window,
+}
+
+impl Owner for WindowOwner {
+    fn make_current(&self) {
+        if !self.context.is_current() {
+            let _ = self.context.make_current(&self.surface);
+        }
+    }
 }
 
 /// The attributes both paths ask for: a compatibility profile, OpenGL 2.1 or later, so
@@ -154,16 +206,16 @@ fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
         .map_err(|e| e.to_string())?;
     let gl = load_gl(&display);
     let info = GlInfo::query(&gl);
-    Ok(Headless { gl: Arc::new(gl), info, _context: context, _display: display })
+    let owner: Rc<dyn Owner> = Rc::new(HeadlessOwner { context, _display: display });
+    set_current(&owner);
+    Ok(Headless { gl: Gl { glow: Arc::new(gl), owner }, info })
 }
 
 /// A window with a current context on its surface.
 pub struct Windowed {
     pub gl: Gl,
     pub info: GlInfo,
-    pub surface: Surface<WindowSurface>,
-    pub context: PossiblyCurrentContext,
-    pub window: winit::window::Window,
+    parts: Rc<WindowOwner>,
 }
 
 impl Windowed {
@@ -196,17 +248,24 @@ impl Windowed {
         let _ = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN));
         let gl = load_gl(&display);
         let info = GlInfo::query(&gl);
-        Ok(Windowed { gl: Arc::new(gl), info, surface, context, window })
+        let parts = Rc::new(WindowOwner { surface, context, window });
+        let owner: Rc<dyn Owner> = parts.clone();
+        set_current(&owner);
+        Ok(Windowed { gl: Gl { glow: Arc::new(gl), owner }, info, parts })
+    }
+
+    pub fn window(&self) -> &winit::window::Window {
+        &self.parts.window
     }
 
     pub fn resize(&self, width: u32, height: u32) {
         if let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) {
-            self.surface.resize(&self.context, w, h);
+            self.parts.surface.resize(&self.parts.context, w, h);
         }
     }
 
     pub fn swap(&self) -> Result<(), GlError> {
-        self.surface.swap_buffers(&self.context).map_err(|e| GlError::Context(e.to_string()))
+        self.parts.surface.swap_buffers(&self.parts.context).map_err(|e| GlError::Context(e.to_string()))
     }
 }
 

@@ -114,12 +114,12 @@ impl Framebuffer {
 
 impl Drop for Framebuffer {
     fn drop(&mut self) {
-        // SAFETY: we own these objects.
-        unsafe {
-            self.gl.delete_framebuffer(self.raw);
-            self.gl.delete_texture(self.color);
-            self.gl.delete_renderbuffer(self.depth);
-        }
+        // SAFETY: we own these objects; their context is current in the closure.
+        self.gl.with_current(|gl| unsafe {
+            gl.delete_framebuffer(self.raw);
+            gl.delete_texture(self.color);
+            gl.delete_renderbuffer(self.depth);
+        });
     }
 }
 

@@ -15,9 +15,51 @@ pub use framebuffer::{ColorFormat, Framebuffer};
 pub use program::{Program, ShaderError, ShaderSource, Stage};
 pub use texture::{Filter, SamplerState, Texture, Wrap};
 
-/// The one OpenGL handle every wrapper shares. Resources keep a clone so that `Drop`
-/// can delete them. An `Arc` because egui_glow's painter takes one.
-pub type Gl = std::sync::Arc<glow::Context>;
+/// The one OpenGL handle every wrapper shares. Resources keep a clone so that `Drop` can
+/// delete them, and the clone keeps the context itself alive (the glutin context, its
+/// display, a window's surface): a resource that outlives the `Headless` or `Windowed` it
+/// came from still deletes into a live context. A thread may hold several contexts (tests
+/// do): every `Drop` here runs [`Gl::with_current`], which makes the object's context
+/// current for the delete and the one current before it current again.
+#[derive(Clone)]
+pub struct Gl {
+    glow: std::sync::Arc<glow::Context>,
+    owner: std::rc::Rc<dyn context::Owner>,
+}
+
+impl Gl {
+    /// The glow handle itself, for libraries that take one (egui_glow).
+    pub fn glow(&self) -> std::sync::Arc<glow::Context> {
+        self.glow.clone()
+    }
+
+    /// Makes this handle's context current on this thread, if it is not.
+    pub fn make_current(&self) {
+        self.owner.make_current();
+        context::set_current(&self.owner);
+    }
+
+    /// Runs `f` with this handle's context current, then makes current again the context
+    /// that was (a delete from a `Drop` must not leave another context current).
+    pub fn with_current(&self, f: impl FnOnce(&glow::Context)) {
+        let previous = context::current();
+        let same = previous.as_ref().is_some_and(|p| context::same(p, &self.owner));
+        if !same {
+            self.owner.make_current();
+        }
+        f(&self.glow);
+        if let (false, Some(p)) = (same, previous) {
+            p.make_current();
+        }
+    }
+}
+
+impl std::ops::Deref for Gl {
+    type Target = glow::Context;
+    fn deref(&self) -> &glow::Context {
+        &self.glow
+    }
+}
 
 /// Errors of the GL layer that are not shader errors.
 #[derive(Debug, thiserror::Error)]

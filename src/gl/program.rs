@@ -278,8 +278,8 @@ impl Program {
 
 impl Drop for Program {
     fn drop(&mut self) {
-        // SAFETY: we own the program.
-        unsafe { self.gl.delete_program(self.raw) }
+        // SAFETY: we own the program; its context is current in the closure.
+        self.gl.with_current(|gl| unsafe { gl.delete_program(self.raw) });
     }
 }
 

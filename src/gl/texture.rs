@@ -223,8 +223,8 @@ impl Texture {
 
 impl Drop for Texture {
     fn drop(&mut self) {
-        // SAFETY: we own the texture.
-        unsafe { self.gl.delete_texture(self.raw) }
+        // SAFETY: we own the texture; its context is current in the closure.
+        self.gl.with_current(|gl| unsafe { gl.delete_texture(self.raw) });
     }
 }
 

@@ -262,8 +262,8 @@ impl App {
         if let Some(e) = effect.watch_error() {
             eprintln!("relieflab show: {e}");
         }
-        let egui = egui_glow::EguiGlow::new(event_loop, windowed.gl.clone(), None, None, true);
-        windowed.window.request_redraw();
+        let egui = egui_glow::EguiGlow::new(event_loop, windowed.gl.glow(), None, None, true);
+        windowed.window().request_redraw();
         let other = match &s.split {
             Some(dir) => Some(self.open(&mut renderer, dir, &Values::new())?),
             None => None,
@@ -401,8 +401,8 @@ impl App {
             }
             None => {}
         }
-        live.windowed.window.set_title(&title(live.effect.effect()));
-        let size = live.windowed.window.inner_size();
+        live.windowed.window().set_title(&title(live.effect.effect()));
+        let size = live.windowed.window().inner_size();
         let (w, h) = (size.width.max(1), size.height.max(1));
         // SAFETY: drawing into the window's own framebuffer.
         unsafe {
@@ -546,7 +546,7 @@ impl App {
         // The panel.
         let mut requests = Requests::default();
         let (menu, status, frame_ms, mode) = (&self.menu, &self.status, self.frame_ms, self.mode);
-        let window = &live.windowed.window;
+        let window = live.windowed.window();
         let error = live.effect.error.clone().or_else(|| live.other.as_ref().and_then(|o| o.error.clone()));
         let effect = live.effect.effect();
         let other = live.other.as_ref().map(|o| o.effect());
@@ -598,7 +598,7 @@ impl App {
         if last {
             event_loop.exit();
         } else if self.show.frames > 0 || self.scripted || live.egui.egui_ctx.has_requested_repaint() {
-            live.windowed.window.request_redraw();
+            live.windowed.window().request_redraw();
         }
         Ok(())
     }
@@ -702,7 +702,7 @@ impl App {
 
     fn redraw_soon(&self) {
         if let Some(live) = &self.live {
-            live.windowed.window.request_redraw();
+            live.windowed.window().request_redraw();
         }
     }
 }
@@ -938,7 +938,7 @@ impl ApplicationHandler for App {
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         let Some(live) = &self.live else { return };
         if live.effect.changed() || live.material_watch.dirty() {
-            live.windowed.window.request_redraw();
+            live.windowed.window().request_redraw();
         }
         let polling = live.effect.watch_error().is_some() || !live.material_watch.is_watching();
         event_loop.set_control_flow(if polling {
@@ -956,9 +956,9 @@ impl ApplicationHandler for App {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         // The panel first: what it takes (a click on a slider) does not orbit the camera.
         if let Some(live) = &mut self.live {
-            let response = live.egui.on_window_event(&live.windowed.window, &event);
+            let response = live.egui.on_window_event(live.windowed.window(), &event);
             if response.repaint {
-                live.windowed.window.request_redraw();
+                live.windowed.window().request_redraw();
             }
             if response.consumed {
                 return;
