@@ -313,7 +313,7 @@ fn list() -> Result<()> {
                     TextureSource::Color => "material color.png".to_owned(),
                     TextureSource::Height => "material height.png".to_owned(),
                     TextureSource::Depth => "material depth, 1 - height.png".to_owned(),
-                    TextureSource::Baked { baker, params } => {
+                    TextureSource::Baked { baker, params, model } => {
                         let params: Vec<String> = params
                             .iter()
                             .map(|(k, p)| match p {
@@ -328,7 +328,11 @@ fn list() -> Result<()> {
                         } else {
                             format!(" ({})", params.join(", "))
                         };
-                        format!("baked by `{baker}` from height.png{params}: {summary}")
+                        let from = match model {
+                            Some(m) => format!("model {m}"),
+                            None => "height.png".to_owned(),
+                        };
+                        format!("baked by `{baker}` from {from}{params}: {summary}")
                     }
                     TextureSource::File(path) => path.display().to_string(),
                     TextureSource::Floats { width, height, .. } => {
@@ -604,6 +608,30 @@ fn bake(name: &str, input: &str, set: &[String], out: Option<PathBuf>) -> Result
     let params = assets::bakers::resolve_params(baker, &given).map_err(|e| anyhow!("--set: {e}"))?;
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{name}.png")));
     let output = Output::check(&out, &[Format::Png])?;
+    // A model (an OBJ, or a built-in model's name) for bakers that read models.
+    let is_obj = input.to_ascii_lowercase().ends_with(".obj");
+    if baker.reads_models() && (is_obj || assets::shapes::BUILTIN.contains(&input)) {
+        let mesh = assets::resolve_model(input).map_err(|e| anyhow!("{e}"))?;
+        for w in &mesh.warnings {
+            warn(w);
+        }
+        let progress = assets::bakers::Progress::new(&format!("baking {name} for model {}", mesh.name));
+        let baked = baker.bake_model(&mesh, &params, &progress).expect("reads models");
+        drop(progress);
+        output.write_png(&baked.into_rgba8())?;
+        let framing = assets::bakers::dual_depth::framing(&mesh, params[1]);
+        println!(
+            "wrote {} ({name} map of model {}; depth_scale {:.3} shows it in proportion; {})",
+            out.display(),
+            mesh.name,
+            framing.depth_scale,
+            baker.encoding()
+        );
+        return Ok(());
+    }
+    if is_obj {
+        bail!("baker `{name}` bakes height maps, not models; bakers of models: dual_depth");
+    }
     // A height-map image, a material folder, or a built-in material: paths first.
     let (height, what) = match crate::files::lookup(input, std::path::Path::new("")) {
         Ok(crate::files::Named::Path(path)) if path.is_file() => {

@@ -22,7 +22,7 @@ use crate::offscreen::{self, figure_panel, glsl_dir, Shot};
 use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 
 /// The figures relieflab can draw: the thesis's by number, relieflab's own by name.
-pub const FIGURES: [&str; 5] = ["11", "24", "52", "53", "depth"];
+pub const FIGURES: [&str; 6] = ["11", "24", "44", "52", "53", "depth"];
 
 /// One panel: a technique with some variables set, seen by a camera, optionally with a
 /// real polygon drawn into the same frame.
@@ -31,6 +31,8 @@ struct Panel {
     technique: &'static str,
     set: Vec<(&'static str, &'static str)>,
     overlay: Option<Overlay>,
+    /// A material made for the panel instead of the figure's.
+    material: Option<fn() -> Result<Material>>,
 }
 
 /// A second object in a panel: `technique` on `material`, the built-in plane turned
@@ -51,7 +53,7 @@ struct Figure {
 }
 
 fn panel(label: &str, technique: &'static str, set: &[(&'static str, &'static str)]) -> Panel {
-    Panel { label: label.to_owned(), technique, set: set.to_vec(), overlay: None }
+    Panel { label: label.to_owned(), technique, set: set.to_vec(), overlay: None, material: None }
 }
 
 fn figure(name: &str) -> Option<Figure> {
@@ -92,6 +94,39 @@ fn figure(name: &str) -> Option<Figure> {
             panels: vec![
                 panel("s = 0.06, b = -0.02", "parallax", &[("scale", "0.06"), ("bias", "-0.02")]),
                 panel("s = 0.116, b = 0", "parallax", &[("scale", "0.116"), ("bias", "0")]),
+            ],
+        },
+        "44" => Figure {
+            title: "Fig. 44 (Sec. 6.1.4.1): a non-height-field object, one layer and two",
+            caption: vec![
+                "The teapot as a relief on one polygon. a) Relief mapping of its front layer alone: a".into(),
+                "height field is solid below its surface, so the background never shows - the handle's".into(),
+                "hole and the space around the outline are filled down to the floor. b) Dual-depth relief".into(),
+                "(Policarpo & Oliveira 2006): a point is inside iff front <= depth <= back, so rays pass".into(),
+                "behind the front layer; the hole and the outline are right. Both 48 + 6 steps, depth 0.25, 35°."
+                    .into(),
+            ],
+            material: "bricks",
+            model: "plane",
+            camera: |_| Camera { pitch: 35.0, distance: 2.6, ..Camera::default() },
+            panels: vec![
+                Panel {
+                    material: Some(|| {
+                        let teapot = assets::resolve_model("teapot")?;
+                        Ok(assets::bakers::dual_depth::front_material(&teapot, 512, 0.05, [204, 158, 82]))
+                    }),
+                    ..panel(
+                        "a) relief, front layer only",
+                        "relief",
+                        &[
+                            ("depth_scale", "0.25"),
+                            ("linear_steps", "48"),
+                            ("binary_steps", "6"),
+                            ("self_shadow", "false"),
+                        ],
+                    )
+                },
+                panel("b) dual-depth relief", "dual_depth", &[("depth_scale", "0.25")]),
             ],
         },
         "52" => Figure {
@@ -176,9 +211,11 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
                 effect.parse_assignment(&format!("{name}={value}")).map_err(anyhow::Error::msg)?;
             values.insert(name, value);
         }
+        let own = p.material.map(|make| make()).transpose()?;
+        let material = own.as_ref().unwrap_or(&material);
         let picture = match &p.overlay {
             None => {
-                let shot = Shot { effect: &effect, material: &material, model: &model, scene, values, size };
+                let shot = Shot { effect: &effect, material, model: &model, scene, values, size };
                 offscreen::render(renderer, &shot)?
             }
             Some(o) => {
@@ -186,13 +223,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
                 let other_material = Material::resolve(o.material)?;
                 let none = Values::new();
                 let layers = [
-                    Layer {
-                        effect: &effect,
-                        material: &material,
-                        mesh: &model,
-                        values: &values,
-                        world: Mat4::IDENTITY,
-                    },
+                    Layer { effect: &effect, material, mesh: &model, values: &values, world: Mat4::IDENTITY },
                     Layer {
                         effect: &other,
                         material: &other_material,

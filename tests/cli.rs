@@ -390,3 +390,30 @@ fn the_readme_figures_are_what_figure_draws() {
         assert!(spread > 10.0, "figure {n} looks blank");
     }
 }
+
+#[test]
+fn bake_dual_depth_renders_an_obj_front_and_back_and_a_height_baker_refuses_one() {
+    let dir = common::scratch("cli-dual-depth");
+    // A cube seen face-on: a square of constant front and back depth in the middle.
+    let obj = common::root().join("media/models/cube.obj");
+    let out = dir.join("layers.png");
+    let args = ["bake", "dual_depth", obj.to_str().unwrap(), "--set", "size=64", "-o", out.to_str().unwrap()];
+    let (ok, stdout, err) = relieflab(&args);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("depth_scale"), "it says the depth scale that keeps proportions: {stdout}");
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (64, 64));
+    let depth = |x: u32, y: u32| {
+        let p = img.get_pixel(x, y).0;
+        (
+            relieflab::assets::bakers::dual_depth::join(p[0], p[1]),
+            relieflab::assets::bakers::dual_depth::join(p[2], p[3]),
+        )
+    };
+    let (front, back) = depth(32, 32);
+    assert!(front < 0.01 && back > 0.99, "the cube's front face at depth 0, back at 1: {front}, {back}");
+    let (front, back) = depth(0, 0);
+    assert!(front > back, "outside the cube nothing is inside: {front}, {back}");
+    let (ok, _, err) = relieflab(&["bake", "cone", obj.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(!ok && err.contains("bakes height maps, not models"), "{err}");
+}

@@ -6,9 +6,9 @@
 //! Tolerances, each stated with its test. Set on Mesa 22.3 llvmpipe (LLVM 15, 256 bits),
 //! where repeated runs are bit-identical (FLIP 0, no pixel differs); the margins are for
 //! other llvmpipe builds, whose rasterisation and filtering differ in the last bits.
-//! - `SHADED` (texture, bump, the parallax pair: one fetch, smooth images): FLIP mean ≤
+//! - `SHADED` (texture, bump, the parallax pair, displacement: one fetch, smooth images): FLIP mean ≤
 //!   0.01, 99th percentile ≤ 0.15.
-//! - `TRACED` (steep parallax, POM, relief, the cone tracers): FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most
+//! - `TRACED` (steep parallax, POM, relief, the cone tracers, dual-depth relief): FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most
 //!   64 of the 65 536 pixels differ at all, by at most 48 per channel. One binary step more
 //!   or fewer in relief changes thousands of pixels (`an_off_by_one_in_the_search_fails_
 //!   the_golden` in tests/tracers.rs checks that this bound catches it).
@@ -57,4 +57,6 @@ golden_tests! {
     relief: TRACED;
     cone_step: TRACED;
     relaxed_cone: TRACED;
+    displacement: SHADED;
+    dual_depth: TRACED;
 }

@@ -241,3 +241,29 @@ fn a_shader_with_other_attribute_names_renders_through_streams() {
     let e = manifest::load(&bad).unwrap_err().to_string();
     assert!(e.contains("streams.aPos: unknown stream `colour`") && e.contains("texcoord0"), "{e}");
 }
+
+#[test]
+fn subdivide_and_a_model_for_a_baker_are_checked() {
+    let e = load_error("subdivide-var", &format!("subdivide = \"tint\"\n{GOOD}"));
+    assert!(e.contains("subdivide = \"tint\" names no int variable"), "{e}");
+    let e = load_error("subdivide-count", &format!("subdivide = 0\n{GOOD}"));
+    assert!(e.contains("subdivide: expected a count from 1 to 512"), "{e}");
+    let e =
+        load_error("model-on-color", &format!("{GOOD}\n[textures.t]\nmap = \"color\"\nmodel = \"teapot\"\n"));
+    assert!(e.contains("`model` belongs to maps baked from a model"), "{e}");
+    // A height-map baker given a model: the manifest loads, preparing it names the mistake.
+    let dir = technique(
+        "model-on-cone",
+        &format!("{GOOD}\n[textures.t]\nmap = \"cone\"\nmodel = \"teapot\"\n"),
+        VERT,
+        FRAG,
+    );
+    let e = prepare(&dir).unwrap_err().to_string();
+    assert!(e.contains("map = \"cone\" bakes the material's height map; it takes no model"), "{e}");
+    // A subdivided model: 2 triangles cut 8 times are 128 (the prepare succeeds and draws).
+    let toml = format!("subdivide = 8\n{GOOD}");
+    let dir = technique("subdivided", &toml, VERT, FRAG);
+    prepare(&dir).unwrap();
+    let plane = relieflab::assets::resolve_model("plane").unwrap();
+    assert_eq!(plane.subdivided(8).triangle_count(), plane.triangle_count() * 64);
+}

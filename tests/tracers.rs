@@ -355,3 +355,89 @@ fn an_off_by_one_in_the_search_fails_the_golden() {
     let fuzzy = common::TRACED.fuzzy.unwrap();
     assert!(worst > fuzzy.max_diff || differing > fuzzy.pixels, "the golden bound would not notice");
 }
+
+#[test]
+fn dual_depth_shows_the_background_through_the_teapot_where_single_layer_relief_cannot() {
+    // Front view, a shallow relief (little parallax), so a pixel's ray stays near the texel
+    // its polygon point has: where the teapot covers that texel (well inside its outline)
+    // the ray must hit; where it does not (well outside, or in the handle's hole) it must
+    // pass through to the background. Single-layer relief of the front layer hits everywhere.
+    let (_context, mut renderer) = common::renderer();
+    let scene = Scene { camera: View::Front.camera(), ..Scene::default() };
+    let tiles = Material::resolve("tiles").unwrap();
+    let where_uv = hit(&mut renderer, "texture", &tiles, "plane", &scene, &[], OutputMode::Hit);
+    let shallow = [("depth_scale", "0.04")];
+    let dual = hit(&mut renderer, "dual_depth", &tiles, "plane", &scene, &shallow, OutputMode::Hit);
+    let teapot = assets::resolve_model("teapot").unwrap();
+    let front = assets::bakers::dual_depth::front_material(&teapot, 512, 0.05, [200, 150, 80]);
+    let single = hit(
+        &mut renderer,
+        "relief",
+        &front,
+        "plane",
+        &scene,
+        &[("depth_scale", "0.04"), ("linear_steps", "48")],
+        OutputMode::Hit,
+    );
+    // The CPU's layers at 128², with a margin of 4 texels around the outline left out.
+    let n = 128i64;
+    let cover = assets::bakers::dual_depth::layers(&teapot, n as u32, 0.05);
+    let covered =
+        |x: i64, y: i64| x >= 0 && y >= 0 && x < n && y < n && cover[(y * n + x) as usize].is_some();
+    let sure = |u: f32, v: f32, inside: bool| {
+        let (x, y) = ((u * n as f32) as i64, ((1.0 - v) * n as f32) as i64);
+        (-4..=4).all(|dy| (-4..=4).all(|dx| covered(x + dx, y + dy) == inside))
+    };
+    let (mut hits_inside, mut misses_outside, mut inside, mut outside, mut single_misses) = (0, 0, 0, 0, 0);
+    for ((p, d), s) in where_uv.pixels().zip(dual.pixels()).zip(single.pixels()) {
+        if p[0] == NO_HIT {
+            continue; // not on the plane
+        }
+        single_misses += (s[0] == NO_HIT) as u32;
+        if sure(p[0], p[1], true) {
+            inside += 1;
+            hits_inside += (d[0] != NO_HIT) as u32;
+        } else if sure(p[0], p[1], false) {
+            outside += 1;
+            misses_outside += (d[0] == NO_HIT) as u32;
+        }
+    }
+    assert!(inside > 1000 && outside > 1000, "{inside} inside, {outside} outside");
+    assert_eq!(hits_inside, inside, "every ray into the teapot hits it");
+    assert_eq!(misses_outside, outside, "every ray past it (outline, handle's hole) reaches the background");
+    assert_eq!(single_misses, 0, "single-layer relief draws every pixel of the plane");
+}
+
+#[test]
+fn displacement_of_a_flat_height_map_is_bump_mapping_and_of_bricks_has_a_silhouette() {
+    let (_context, mut renderer) = common::renderer();
+    let mesh = assets::resolve_model("plane").unwrap();
+    let scene = oblique();
+    let render = |renderer: &mut Renderer, id: &str, material: &Material| {
+        let effect = common::technique(id);
+        renderer.render_image(&effect, material, &mesh, &scene, &Values::new(), (SIZE, SIZE)).unwrap()
+    };
+    // Flat at the top (h = 1): nothing moves, the lighting is bump mapping's.
+    let flat = flat_material("displacement-flat", [180, 120, 90], 1.0);
+    let (stats, _) =
+        golden::flip(&render(&mut renderer, "bump", &flat), &render(&mut renderer, "displacement", &flat));
+    assert!(stats.mean < 0.002 && stats.p99 < 0.02, "flat displacement vs bump: {stats:?}");
+    // Bricks: the geometry moves, so the outline does; the hit depth is the relief's own
+    // (within what the grid's linear pieces and the bilinear field allow).
+    let bricks = Material::resolve("bricks").unwrap();
+    let d = hit(&mut renderer, "displacement", &bricks, "plane", &scene, &[], OutputMode::Hit);
+    let r = hit(
+        &mut renderer,
+        "relief",
+        &bricks,
+        "plane",
+        &scene,
+        &[("linear_steps", "64"), ("binary_steps", "8")],
+        OutputMode::Hit,
+    );
+    let errors = uv_errors(&d, &r, bricks.height.width as f32);
+    let median = errors[errors.len() / 2];
+    assert!(median < 1.0, "displacement and relief 64 + 8 hit the same texels: median {median}");
+    let drawn = |img: &FloatImage| img.pixels().filter(|p| p[0] != NO_HIT).count();
+    assert_ne!(drawn(&d), drawn(&r), "the displaced outline differs from the polygon's");
+}

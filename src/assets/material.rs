@@ -39,6 +39,19 @@ pub struct Material {
 }
 
 impl Material {
+    /// A material made by the program (a figure's, a test's): `dir` only names it.
+    pub fn from_maps(name: &str, dir: &Path, color: RgbaImage, height: HeightMap) -> Material {
+        let mut hasher = blake3::Hasher::new();
+        hasher.update(&color.width().to_le_bytes()).update(&color.height().to_le_bytes());
+        hasher.update(color.as_raw());
+        hasher.update(&height.width.to_le_bytes()).update(&height.height.to_le_bytes());
+        for h in &height.data {
+            hasher.update(&h.to_bits().to_le_bytes());
+        }
+        let revision = hasher.finalize();
+        Material { name: name.to_owned(), dir: dir.to_owned(), color, height, warnings: Vec::new(), revision }
+    }
+
     /// The files a material is loaded from.
     pub fn files(&self) -> [PathBuf; 2] {
         [self.dir.join("color.png"), self.dir.join("height.png")]
@@ -69,15 +82,9 @@ impl Material {
                 height.height
             ));
         }
-        let mut hasher = blake3::Hasher::new();
-        hasher.update(&color.width().to_le_bytes()).update(&color.height().to_le_bytes());
-        hasher.update(color.as_raw());
-        hasher.update(&height.width.to_le_bytes()).update(&height.height.to_le_bytes());
-        for h in &height.data {
-            hasher.update(&h.to_bits().to_le_bytes());
-        }
-        let revision = hasher.finalize();
-        Ok(Material { name, dir: dir.to_owned(), color, height, warnings, revision })
+        let mut material = Material::from_maps(&name, dir, color, height);
+        material.warnings = warnings;
+        Ok(material)
     }
 
     /// A folder path (relative to the working folder) or a built-in name (`bricks`).

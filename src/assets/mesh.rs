@@ -37,6 +37,57 @@ impl Mesh {
         ]
     }
 
+    /// Every triangle cut into `n`² (its edges into `n` parts), every stream interpolated
+    /// linearly (normals, tangents and binormals renormalised): the fine grid displacement
+    /// mapping moves (§2.2). Neighbouring triangles get the same points along a shared edge,
+    /// so nothing cracks when the points move by a function of position and uv.
+    pub fn subdivided(&self, n: u32) -> Mesh {
+        let n = n.max(1);
+        if n == 1 {
+            return self.clone();
+        }
+        let per_side = (n + 1) as usize;
+        let per_triangle = per_side * (per_side + 1) / 2;
+        let triangles = self.indices.len() / 3;
+        let mut out = Mesh {
+            name: format!("{} cut {n}×", self.name),
+            warnings: self.warnings.clone(),
+            ..Mesh::default()
+        };
+        out.positions.reserve(triangles * per_triangle);
+        let lerp3 = |v: &[[f32; 3]], t: &[u32], a: f32, b: f32| -> Vec3 {
+            let [p, q, r] = [0, 1, 2].map(|k| Vec3::from(v[t[k] as usize]));
+            p * (1.0 - a - b) + q * a + r * b
+        };
+        for t in self.indices.chunks_exact(3) {
+            let base = out.positions.len() as u32;
+            // Points (i, j) with i + j ≤ n at barycentric (1 - i/n - j/n, i/n, j/n), row by row.
+            let mut row_start = Vec::with_capacity(per_side);
+            for j in 0..=n {
+                row_start.push(out.positions.len() as u32 - base);
+                for i in 0..=(n - j) {
+                    let (a, b) = (i as f32 / n as f32, j as f32 / n as f32);
+                    out.positions.push(lerp3(&self.positions, t, a, b).to_array());
+                    out.normals.push(lerp3(&self.normals, t, a, b).normalize_or_zero().to_array());
+                    out.tangents.push(lerp3(&self.tangents, t, a, b).normalize_or_zero().to_array());
+                    out.binormals.push(lerp3(&self.binormals, t, a, b).normalize_or_zero().to_array());
+                    let [p, q, r] = [0, 1, 2].map(|k| glam::Vec2::from(self.uvs[t[k] as usize]));
+                    out.uvs.push((p * (1.0 - a - b) + q * a + r * b).to_array());
+                }
+            }
+            let at = |i: u32, j: u32| base + row_start[j as usize] + i;
+            for j in 0..n {
+                for i in 0..(n - j) {
+                    out.indices.extend([at(i, j), at(i + 1, j), at(i, j + 1)]);
+                    if i + 1 < n - j {
+                        out.indices.extend([at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+                    }
+                }
+            }
+        }
+        out
+    }
+
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }

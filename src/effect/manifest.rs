@@ -35,6 +35,13 @@
 //! quality = 2                    # 1-5
 //! parallax = false               # correct parallax
 //!
+//! subdivide = "grid_resolution"  # optional: each triangle of the model cut into n² (a count
+//!                                # or an int variable): geometry for displacement mapping
+//!
+//! [textures.layers]              # a map baked from a model instead of the material:
+//! map = "dual_depth"             # front and back depth of the model (§6.1.4.1)
+//! model = "teapot"               # a built-in model or an OBJ beside the manifest
+//!
 //! [streams]                      # optional: attribute name -> mesh stream, for shaders
 //! aPos = "position"              # written elsewhere (position normal texcoord0 tangent
 //! aTexCoords = "texcoord0"       # binormal); unlisted attributes read the stream of their name
@@ -77,6 +84,7 @@ struct File {
     #[serde(default)]
     streams: BTreeMap<String, String>,
     table1: Option<super::Table1>,
+    subdivide: Option<toml::Value>,
 }
 
 /// The stream names a `[streams]` table may use, and the mesh streams they are.
@@ -111,6 +119,7 @@ struct TextureSpec {
     wrap: Wrap,
     #[serde(default = "one")]
     anisotropy: f32,
+    model: Option<String>,
 }
 
 fn one() -> f32 {
@@ -188,6 +197,26 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         })
         .collect::<Result<Vec<_>, _>>()?;
 
+    // A mesh subdivided for the technique (displacement mapping): a count, or an int variable.
+    let subdivide = match &file.subdivide {
+        None => None,
+        Some(toml::Value::Integer(n)) if (1..=512).contains(n) => Some(Param::Value(*n as f32)),
+        Some(toml::Value::String(var)) => {
+            let ok = variables.iter().any(|v| {
+                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Int)
+            });
+            if !ok {
+                return Err(err(format!("subdivide = \"{var}\" names no int variable of this technique")));
+            }
+            Some(Param::Variable(var.clone()))
+        }
+        Some(v) => {
+            return Err(err(format!(
+                "subdivide: expected a count from 1 to 512 or an int variable's name, found {v}"
+            )))
+        }
+    };
+
     if let Some(t) = &file.table1 {
         for (key, score) in [("speed", t.speed), ("quality", t.quality)] {
             if !(1..=5).contains(&score) {
@@ -216,6 +245,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             streams,
         }],
         table1: file.table1,
+        subdivide,
     })
 }
 
@@ -262,7 +292,7 @@ fn texture(
     dir: &Path,
 ) -> Result<TextureBinding, String> {
     // The sampling keys and the source; every other key is a parameter of a baker.
-    const KEYS: [&str; 5] = ["map", "file", "filter", "wrap", "anisotropy"];
+    const KEYS: [&str; 6] = ["map", "file", "filter", "wrap", "anisotropy", "model"];
     let table = spec.as_table().ok_or("expected a table")?;
     let (known, params): (toml::Table, toml::Table) =
         table.iter().map(|(k, v)| (k.clone(), v.clone())).partition(|(k, _)| KEYS.contains(&k.as_str()));
@@ -281,12 +311,24 @@ fn texture(
                 .iter()
                 .map(|(key, v)| bake_param(key, v, variables).map(|p| (key.clone(), p)))
                 .collect::<Result<Vec<_>, String>>()?;
-            TextureSource::Baked { baker: baker.to_owned(), params }
+            // A model baker's model: a built-in name, or an OBJ beside the manifest.
+            let model = spec.model.as_ref().map(|m| {
+                let beside = dir.join(m);
+                if beside.is_file() {
+                    beside.to_string_lossy().into_owned()
+                } else {
+                    m.clone()
+                }
+            });
+            TextureSource::Baked { baker: baker.to_owned(), params, model }
         }
         (None, None) => {
             return Err("needs `map` (color, height, depth, or a baker: normal, …) or `file`".into())
         }
     };
+    if spec.model.is_some() && !matches!(source, TextureSource::Baked { .. }) {
+        return Err("`model` belongs to maps baked from a model (map = \"dual_depth\")".into());
+    }
     if let (false, Some(key)) = (matches!(source, TextureSource::Baked { .. }), params.keys().next()) {
         return Err(format!(
             "unknown key `{key}`: a {} takes map/file, filter, wrap and anisotropy; parameters such as \

@@ -37,6 +37,9 @@ pub struct Effect {
     pub passes: Vec<Pass>,
     /// The technique's row of the thesis's Table 1 (§8), when it has one.
     pub table1: Option<Table1>,
+    /// Each triangle of the model is cut into n² before drawing (a count, or an int
+    /// variable): the fine grid displacement mapping moves (§2.2).
+    pub subdivide: Option<Param>,
 }
 
 /// A row of the thesis's Table 1 (§8), as the thesis scored it from impressions in
@@ -145,7 +148,9 @@ pub enum TextureSource {
     /// Baked from the material's height map by the baker of that name (`normal`: the
     /// normal map of eq. 4.1.1 packed by eq. 4.1.2, depth `1 − h` in alpha, §5.1), with
     /// the parameters the manifest gives (the others take the baker's defaults).
-    Baked { baker: String, params: Vec<(String, Param)> },
+    /// `model`: a model baker's input (a built-in name or an OBJ path) instead of the
+    /// material's height map (`dual_depth`, §6.1.4.1).
+    Baked { baker: String, params: Vec<(String, Param)>, model: Option<String> },
     /// An image file, relative to the effect's folder.
     File(PathBuf),
     /// RGBA32F texels made by the program (top row first), such as the bench's reference

@@ -164,6 +164,8 @@ enum TextureKey {
     Depth(PathBuf),
     /// Material folder, baker name, parameter values (bits).
     Baked(PathBuf, &'static str, Vec<u32>),
+    /// A model baker's model (name or OBJ path), baker name, parameter values (bits).
+    BakedModel(String, &'static str, Vec<u32>),
     File(PathBuf),
 }
 
@@ -185,6 +187,8 @@ pub struct Prepared {
     passes: Vec<ReadyPass>,
     mesh: Rc<GpuMesh>,
     mode: OutputMode,
+    /// For an effect that subdivides its model: the model and the count it was cut with.
+    subdivided: Option<(Rc<Mesh>, u32)>,
 }
 
 impl Prepared {
@@ -251,8 +255,9 @@ impl Renderer {
                 &crate::assets::mesh::STREAMS,
             )?;
             for binding in &pass.textures {
-                if let TextureSource::Baked { baker, params } = &binding.source {
-                    baker_values(effect, &Values::new(), baker, params)?;
+                if let TextureSource::Baked { baker, params, model } = &binding.source {
+                    let (baker, _) = baker_values(effect, &Values::new(), baker, params)?;
+                    check_model(effect, baker, model.as_deref())?;
                 }
             }
         }
@@ -280,7 +285,13 @@ impl Renderer {
         values: &Values,
         mode: OutputMode,
     ) -> Result<Prepared, RenderError> {
-        let gpu_mesh = self.gpu_mesh(mesh)?;
+        let (gpu_mesh, subdivided) = match &effect.subdivide {
+            Some(p) => {
+                let n = subdivision(effect, values, p, mesh.triangle_count());
+                (self.gpu_mesh(&mesh.subdivided(n))?, Some((Rc::new(mesh.clone()), n)))
+            }
+            None => (self.gpu_mesh(mesh)?, None),
+        };
         let streams = gpu_mesh.stream_names();
         let mut passes = Vec::new();
         for pass in &effect.passes {
@@ -293,7 +304,7 @@ impl Renderer {
             }
             passes.push(ReadyPass { program, textures });
         }
-        Ok(Prepared { effect: effect.clone(), passes, mesh: gpu_mesh, mode })
+        Ok(Prepared { effect: effect.clone(), passes, mesh: gpu_mesh, mode, subdivided })
     }
 
     /// The mesh uploaded, or found among the last few uploads.
@@ -347,9 +358,14 @@ impl Renderer {
             TextureSource::Color => TextureKey::Color(dir),
             TextureSource::Height => TextureKey::Height(dir),
             TextureSource::Depth => TextureKey::Depth(dir),
-            TextureSource::Baked { baker, params } => {
+            TextureSource::Baked { baker, params, model } => {
                 let (baker, values) = baker_values(effect, values, baker, params)?;
-                TextureKey::Baked(dir, baker.name(), values.iter().map(|v| v.to_bits()).collect())
+                check_model(effect, baker, model.as_deref())?;
+                let bits = values.iter().map(|v| v.to_bits()).collect();
+                match model {
+                    Some(m) => TextureKey::BakedModel(m.clone(), baker.name(), bits),
+                    None => TextureKey::Baked(dir, baker.name(), bits),
+                }
             }
             TextureSource::File(path) => TextureKey::File(path.clone()),
             TextureSource::Floats { .. } => unreachable!("uploaded above"),
@@ -357,6 +373,7 @@ impl Renderer {
         let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
         let revision = match &key {
             TextureKey::File(path) => file_stamp(path),
+            TextureKey::BakedModel(model, ..) => file_stamp(Path::new(model)),
             _ => *material.revision.as_bytes(),
         };
         self.uses += 1;
@@ -371,6 +388,7 @@ impl Renderer {
                 dir.join("height.png")
             }
             TextureKey::File(path) => path.clone(),
+            TextureKey::BakedModel(model, ..) => PathBuf::from(model),
         };
         let image: RgbaImage = match &key {
             TextureKey::Color(_) => material.color.clone(),
@@ -390,6 +408,13 @@ impl Renderer {
                 let label = format!("baking {name} for {}", material.name);
                 let progress = bakers::Progress::new(&label);
                 self.bake_cache.bake(baker, &material.height, &values, &progress).0.into_rgba8()
+            }
+            TextureKey::BakedModel(model, name, bits) => {
+                let values: Vec<f32> = bits.iter().map(|b| f32::from_bits(*b)).collect();
+                let baker = bakers::find(name).expect("found when the key was made");
+                let mesh = crate::assets::resolve_model_in(model, &effect.dir())?;
+                let progress = bakers::Progress::new(&format!("baking {name} for model {model}"));
+                baker.bake_model(&mesh, &values, &progress).expect("checked: reads models").into_rgba8()
             }
             TextureKey::File(path) => image_io::load_rgba(path)?,
         };
@@ -422,8 +447,8 @@ impl Renderer {
 
     /// Brings `prepared`'s textures up to date with `values`: a baked map whose parameters
     /// follow a variable (the normal map's `depth_scale`) is rebaked — or found in the cache —
-    /// when the variable changed; nothing is uploaded when nothing changed. Returns how many
-    /// textures were replaced.
+    /// when the variable changed, and a model cut by a variable's count is cut again; nothing
+    /// is uploaded when nothing changed. Returns how many textures (and meshes) were replaced.
     pub fn refresh(
         &mut self,
         prepared: &mut Prepared,
@@ -431,6 +456,16 @@ impl Renderer {
         values: &Values,
     ) -> Result<usize, RenderError> {
         let mut replaced = 0;
+        // A subdivision that follows a variable: the model cut again (or found uploaded).
+        if let (Some((base, n)), Some(p)) = (&prepared.subdivided, &prepared.effect.subdivide) {
+            let wanted = subdivision(&prepared.effect, values, p, base.triangle_count());
+            if wanted != *n {
+                let base = base.clone();
+                prepared.mesh = self.gpu_mesh(&base.subdivided(wanted))?;
+                prepared.subdivided = Some((base, wanted));
+                replaced += 1;
+            }
+        }
         let effect = &prepared.effect;
         for (pass, ready) in effect.passes.iter().zip(&mut prepared.passes) {
             for (binding, slot) in pass.textures.iter().zip(&mut ready.textures) {
@@ -669,6 +704,32 @@ fn baker_values(
         params.iter().map(|(k, p)| (k.clone(), param(effect, values, p))).collect();
     let values = bakers::resolve_params(baker, &given).map_err(|e| fail(format!("map = \"{name}\": {e}")))?;
     Ok((baker, values))
+}
+
+/// The most triangles a subdivided model may have: a finer cut is lowered to fit.
+pub const MAX_SUBDIVIDED_TRIANGLES: usize = 1 << 20;
+
+/// The count a model of `triangles` triangles is cut with: the effect's (1 to 512), lowered
+/// so that the result has at most [`MAX_SUBDIVIDED_TRIANGLES`] (the plane's 2 triangles take
+/// any count; the sphere's 3968 at most 16).
+fn subdivision(effect: &Effect, values: &Values, p: &Param, triangles: usize) -> u32 {
+    let asked = (param(effect, values, p).round() as i64).clamp(1, 512) as u32;
+    let fits = ((MAX_SUBDIVIDED_TRIANGLES / triangles.max(1)) as f64).sqrt().floor().max(1.0) as u32;
+    asked.min(fits)
+}
+
+/// A `model` on a map whose baker reads only height maps is the manifest's error.
+fn check_model(effect: &Effect, baker: &dyn bakers::Baker, model: Option<&str>) -> Result<(), EffectError> {
+    match model {
+        Some(m) if !baker.reads_models() => Err(EffectError::manifest(
+            &effect.source,
+            format!(
+                "map = \"{}\" bakes the material's height map; it takes no model (`model = \"{m}\"`)",
+                baker.name()
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn param(effect: &Effect, values: &Values, p: &Param) -> f32 {

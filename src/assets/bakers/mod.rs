@@ -8,6 +8,7 @@ pub mod cache;
 pub mod cells;
 pub mod cone;
 mod cone_distance;
+pub mod dual_depth;
 pub mod normal;
 pub mod relaxed_cone;
 
@@ -72,6 +73,19 @@ pub trait Baker: Sync {
     /// Bakes `height` with `params` (one value per [`Baker::params`], in order, checked),
     /// reporting rows done to `progress`.
     fn bake(&self, height: &HeightMap, params: &[f32], progress: &Progress) -> Baked;
+    /// Whether it also bakes a model (a manifest's `model = "…"`, `relieflab bake NAME x.obj`).
+    fn reads_models(&self) -> bool {
+        false
+    }
+    /// Bakes `mesh`: None for bakers that read height maps only.
+    fn bake_model(
+        &self,
+        _mesh: &crate::assets::Mesh,
+        _params: &[f32],
+        _progress: &Progress,
+    ) -> Option<Baked> {
+        None
+    }
 }
 
 /// A progress bar on stderr for a bake, drawn only once the bake has taken a second (and
@@ -124,7 +138,8 @@ impl Drop for Progress {
 }
 
 /// Every baker relieflab has.
-pub static BAKERS: &[&dyn Baker] = &[&normal::Normal, &cone::Cone, &relaxed_cone::RelaxedCone];
+pub static BAKERS: &[&dyn Baker] =
+    &[&normal::Normal, &cone::Cone, &relaxed_cone::RelaxedCone, &dual_depth::DualDepth];
 
 pub fn find(name: &str) -> Option<&'static dyn Baker> {
     BAKERS.iter().copied().find(|b| b.name() == name)
