@@ -334,6 +334,10 @@ fn list() -> Result<()> {
                         };
                         format!("baked by `{baker}` from {from}{params}: {summary}")
                     }
+                    TextureSource::PreWarp { layer, .. } => {
+                        format!("the material's {layer:?} pre-warped for the camera each frame (§6.1.1)")
+                            .to_lowercase()
+                    }
                     TextureSource::File(path) => path.display().to_string(),
                     TextureSource::Floats { width, height, .. } => {
                         format!("{width}x{height} floats made by the program")

@@ -22,7 +22,7 @@ use crate::offscreen::{self, figure_panel, glsl_dir, Shot};
 use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 
 /// The figures relieflab can draw: the thesis's by number, relieflab's own by name.
-pub const FIGURES: [&str; 6] = ["11", "24", "44", "52", "53", "depth"];
+pub const FIGURES: [&str; 7] = ["11", "24", "37", "44", "52", "53", "depth"];
 
 /// One panel: a technique with some variables set, seen by a camera, optionally with a
 /// real polygon drawn into the same frame.
@@ -195,6 +195,9 @@ fn figure(name: &str) -> Option<Figure> {
 
 /// Draws figure `name` with panels of `size`² pixels.
 pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage> {
+    if name == "37" {
+        return figure_37(renderer, size);
+    }
     let Some(fig) = figure(name) else {
         bail!("there is no figure `{name}`; figures are: {}", list());
     };
@@ -238,6 +241,61 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
         panels.push((p.label.clone(), picture));
     }
     Ok(figure_panel(fig.title, &panels, &fig.caption))
+}
+
+/// Fig. 37 (§6.1.1.5): the stages of relief texture mapping — the source texture, the
+/// horizontal pass, the vertical pass (the pre-warped texture) and the final picture —
+/// for one camera, from `render::prewarp` itself.
+fn figure_37(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
+    use crate::render::prewarp::{prewarp, Constants, Quad};
+    let material = Material::resolve("bricks")?;
+    let plane = assets::resolve_model("plane")?;
+    let camera = Camera { pitch: 50.0, yaw: 35.0, distance: 3.0, ..Camera::default() };
+    let depth_scale = 0.12;
+    let quad = Quad::of(&plane).map_err(anyhow::Error::msg)?;
+    let f = -quad.normal() * depth_scale * quad.a.length();
+    let k = Constants::new(&quad, f, camera.eye());
+    let h = &material.height;
+    let color =
+        image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle);
+    let displ: Vec<f32> = h.data.iter().map(|v| 1.0 - v).collect();
+    let warped = prewarp(&[&color], &displ, h.width, h.height, k);
+    // Empty texels shown in the background's grey.
+    let on_grey = |img: &RgbaImage| {
+        let mut out = RgbaImage::from_pixel(img.width(), img.height(), image::Rgba([26, 26, 30, 255]));
+        for (o, p) in out.pixels_mut().zip(img.pixels()) {
+            if p[3] > 0 {
+                *o = *p;
+            }
+        }
+        image::imageops::resize(&out, size, size, image::imageops::FilterType::Triangle)
+    };
+    let effect = manifest::find(&glsl_dir()?, "relief_texture")?;
+    let values: Values =
+        [effect.parse_assignment(&format!("depth_scale={depth_scale}")).map_err(anyhow::Error::msg)?]
+            .into_iter()
+            .collect();
+    let scene = Scene { camera, ..Scene::default() };
+    let shot = Shot { effect: &effect, material: &material, model: &plane, scene, values, size };
+    let panels = vec![
+        ("a) source texture".to_owned(), on_grey(&color)),
+        ("b) after the row pass".to_owned(), on_grey(&warped.horizontal)),
+        ("c) after the column pass".to_owned(), on_grey(&warped.images[0])),
+        ("d) texture-mapped".to_owned(), offscreen::render(renderer, &shot)?),
+    ];
+    let caption = vec![
+        "Relief texture mapping (Oliveira, Bishop, McAllister 2000) for one camera (50 degrees, yaw 35):"
+            .into(),
+        format!(
+            "k1 = {:.4}, k2 = {:.4}, k3 = {:.4}; u_i = (u_s + k1 displ)/(1 + k3 displ), v_i likewise. Each",
+            k.k1, k.k2, k.k3
+        ),
+        "row's texels move to their u_i (b), then each column's to their v_i (c), in occlusion-compatible"
+            .into(),
+        "order; c) texture-mapped onto the polygon gives d). Bricks, depth_scale 0.12; grey: no texel."
+            .into(),
+    ];
+    Ok(figure_panel("Fig. 37 (Sec. 6.1.1.5): the stages of relief texture mapping", &panels, &caption))
 }
 
 /// "11, 24, 52, 53, depth".

@@ -47,6 +47,22 @@ macro_rules! golden_tests {
     };
 }
 
+/// Techniques that draw on one flat polygon only (relief texture mapping's pre-warp).
+macro_rules! golden_tests_plane {
+    ($($id:ident: $tolerance:expr;)*) => {
+        $( mod $id {
+            use super::*;
+            #[test] fn plane_front() { golden_case(stringify!($id), "plane", View::Front, $tolerance); }
+            #[test] fn plane_oblique() { golden_case(stringify!($id), "plane", View::Oblique, $tolerance); }
+            #[test] fn plane_grazing() { golden_case(stringify!($id), "plane", View::Grazing, $tolerance); }
+        } )*
+    };
+}
+
+golden_tests_plane! {
+    relief_texture: SHADED;
+}
+
 golden_tests! {
     texture: SHADED;
     bump: SHADED;

@@ -65,9 +65,22 @@ fn every_glsl_file_starts_with_its_own_version() {
 
 #[test]
 fn every_technique_has_golden_pictures() {
+    // On the sphere too, unless the technique refuses it (relief texture mapping pre-warps
+    // for one flat polygon): then preparing it there must fail with its reason.
     let golden = common::root().join("tests/golden");
+    let (_context, mut renderer) = common::renderer();
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
     for id in manifest::catalog(&common::root().join("glsl")).unwrap().ids() {
         for model in ["plane", "sphere"] {
+            let mesh = relieflab::assets::resolve_model(model).unwrap();
+            let effect = common::technique(&id);
+            if model == "sphere" {
+                if let Err(e) = renderer.prepare(&effect, &material, &mesh, &relieflab::render::Values::new())
+                {
+                    assert!(e.to_string().contains("not one"), "{id} on the sphere: {e}");
+                    continue;
+                }
+            }
             for view in ["front", "oblique", "grazing"] {
                 let path = golden.join(format!("{id}_{model}_{view}.png"));
                 assert!(path.is_file(), "missing {}", path.display());

@@ -441,3 +441,58 @@ fn displacement_of_a_flat_height_map_is_bump_mapping_and_of_bricks_has_a_silhoue
     let drawn = |img: &FloatImage| img.pixels().filter(|p| p[0] != NO_HIT).count();
     assert_ne!(drawn(&d), drawn(&r), "the displaced outline differs from the polygon's");
 }
+
+#[test]
+fn the_prewarp_without_depth_is_texture_mapping_and_with_depth_agrees_with_relief() {
+    let (_context, mut renderer) = common::renderer();
+    let bricks = Material::resolve("bricks").unwrap();
+    let texels = bricks.height.width as f32;
+    let scene = oblique();
+    // depth_scale 0: every texel stays where it is; what each pixel shows is the texel
+    // under its own texture coordinate (within half a texel's diagonal: nearest lookup of
+    // the source coordinates).
+    let flat = hit(
+        &mut renderer,
+        "relief_texture",
+        &bricks,
+        "plane",
+        &scene,
+        &[("depth_scale", "0")],
+        OutputMode::Hit,
+    );
+    let plain = hit(&mut renderer, "texture", &bricks, "plane", &scene, &[], OutputMode::Hit);
+    let drawn = |img: &FloatImage| img.pixels().filter(|p| p[0] != NO_HIT).count();
+    let (a, b) = (drawn(&flat), drawn(&plain));
+    assert!(a.abs_diff(b) <= b / 100, "the same pixels are drawn: {a} vs {b}");
+    let e = uv_errors(&flat, &plain, texels);
+    let worst = e[e.len() * 99 / 100];
+    assert!(worst <= 0.75, "flat pre-warp vs texture mapping: p99 {worst} texels");
+    // The colour without light is the texture's (linear vs trilinear filtering aside).
+    let unlit =
+        [("depth_scale", "0"), ("ambient", "1,1,1,1"), ("diffuse", "0,0,0,1"), ("specular", "0,0,0,1")];
+    let effect = common::technique("relief_texture");
+    let mesh = assets::resolve_model("plane").unwrap();
+    let warped = renderer
+        .render_image(&effect, &bricks, &mesh, &scene, &values(&effect, &unlit), (SIZE, SIZE))
+        .unwrap();
+    let texture = renderer
+        .render_image(&common::technique("texture"), &bricks, &mesh, &scene, &Values::new(), (SIZE, SIZE))
+        .unwrap();
+    let (stats, _) = golden::flip(&texture, &warped);
+    assert!(stats.mean < 0.06, "unlit flat pre-warp vs texture mapping: {stats:?}");
+    // With the bricks' depth, at 45°, the pre-warp shows what relief mapping hits.
+    let warped = hit(&mut renderer, "relief_texture", &bricks, "plane", &scene, &[], OutputMode::Hit);
+    let relief = hit(
+        &mut renderer,
+        "relief",
+        &bricks,
+        "plane",
+        &scene,
+        &[("linear_steps", "64"), ("binary_steps", "8")],
+        OutputMode::Hit,
+    );
+    let e = uv_errors(&warped, &relief, texels);
+    let (median, p90) = (e[e.len() / 2], e[e.len() * 9 / 10]);
+    eprintln!("pre-warp vs relief 64 + 8 at 45°: median {median:.2}, p90 {p90:.2} texels");
+    assert!(median < 0.75 && p90 < 1.5, "pre-warp vs relief: median {median}, p90 {p90} texels");
+}

@@ -42,6 +42,11 @@
 //! map = "dual_depth"             # front and back depth of the model (§6.1.4.1)
 //! model = "teapot"               # a built-in model or an OBJ beside the manifest
 //!
+//! [textures.warped_color]        # the material pre-warped on the CPU each frame for the
+//! map = "prewarp"                # camera (relief texture mapping, §6.1.1): layer = color,
+//! layer = "color"                # normal, or source (u, v, depth per texel, RGBA32F)
+//! depth_scale = "depth_scale"
+//!
 //! [streams]                      # optional: attribute name -> mesh stream, for shaders
 //! aPos = "position"              # written elsewhere (position normal texcoord0 tangent
 //! aTexCoords = "texcoord0"       # binormal); unlisted attributes read the stream of their name
@@ -120,6 +125,7 @@ struct TextureSpec {
     #[serde(default = "one")]
     anisotropy: f32,
     model: Option<String>,
+    layer: Option<String>,
 }
 
 fn one() -> f32 {
@@ -292,7 +298,7 @@ fn texture(
     dir: &Path,
 ) -> Result<TextureBinding, String> {
     // The sampling keys and the source; every other key is a parameter of a baker.
-    const KEYS: [&str; 6] = ["map", "file", "filter", "wrap", "anisotropy", "model"];
+    const KEYS: [&str; 7] = ["map", "file", "filter", "wrap", "anisotropy", "model", "layer"];
     let table = spec.as_table().ok_or("expected a table")?;
     let (known, params): (toml::Table, toml::Table) =
         table.iter().map(|(k, v)| (k.clone(), v.clone())).partition(|(k, _)| KEYS.contains(&k.as_str()));
@@ -304,6 +310,23 @@ fn texture(
         (Some("color"), None) => TextureSource::Color,
         (Some("height"), None) => TextureSource::Height,
         (Some("depth"), None) => TextureSource::Depth,
+        (Some("prewarp"), None) => {
+            let layer =
+                spec.layer.as_deref().ok_or("map = \"prewarp\" needs `layer` (color, normal or source)")?;
+            let layer = super::WarpLayer::parse(layer).ok_or_else(|| {
+                format!("layer = \"{layer}\": layers are {}", super::WarpLayer::NAMES.join(", "))
+            })?;
+            let depth_scale = match params.get("depth_scale") {
+                Some(v) => bake_param("depth_scale", v, variables)?,
+                None => {
+                    return Err("map = \"prewarp\" needs `depth_scale` (a number or a float variable)".into())
+                }
+            };
+            if let Some(key) = params.keys().find(|k| *k != "depth_scale") {
+                return Err(format!("unknown key `{key}`: a pre-warped map takes layer and depth_scale"));
+            }
+            TextureSource::PreWarp { layer, depth_scale }
+        }
         // Any other map is a baker's (checked against the bakers when the effect is
         // prepared, where `relieflab list` reports it).
         (Some(baker), None) => {
@@ -326,10 +349,14 @@ fn texture(
             return Err("needs `map` (color, height, depth, or a baker: normal, …) or `file`".into())
         }
     };
+    if spec.layer.is_some() && !matches!(source, TextureSource::PreWarp { .. }) {
+        return Err("`layer` belongs to pre-warped maps (map = \"prewarp\")".into());
+    }
     if spec.model.is_some() && !matches!(source, TextureSource::Baked { .. }) {
         return Err("`model` belongs to maps baked from a model (map = \"dual_depth\")".into());
     }
-    if let (false, Some(key)) = (matches!(source, TextureSource::Baked { .. }), params.keys().next()) {
+    let takes_params = matches!(source, TextureSource::Baked { .. } | TextureSource::PreWarp { .. });
+    if let (false, Some(key)) = (takes_params, params.keys().next()) {
         return Err(format!(
             "unknown key `{key}`: a {} takes map/file, filter, wrap and anisotropy; parameters such as \
              depth_scale belong to baked maps (map = \"normal\")",

@@ -151,11 +151,37 @@ pub enum TextureSource {
     /// `model`: a model baker's input (a built-in name or an OBJ path) instead of the
     /// material's height map (`dual_depth`, §6.1.4.1).
     Baked { baker: String, params: Vec<(String, Param)>, model: Option<String> },
+    /// The material pre-warped on the CPU for the current camera, every frame (relief
+    /// texture mapping, §6.1.1, `render::prewarp`): its colour, its normal map, or the
+    /// source (u, v, depth) each pre-warped texel came from; `depth_scale` as for bakes.
+    PreWarp { layer: WarpLayer, depth_scale: Param },
     /// An image file, relative to the effect's folder.
     File(PathBuf),
     /// RGBA32F texels made by the program (top row first), such as the bench's reference
     /// hits; uploaded each time, never cached.
     Floats { width: u32, height: u32, data: std::rc::Rc<Vec<f32>> },
+}
+
+/// Which pre-warped image a texture receives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WarpLayer {
+    Color,
+    Normal,
+    /// RGBA32F: (u_s, v_s, depth, 1) of the source texel, −1 where nothing landed.
+    Source,
+}
+
+impl WarpLayer {
+    pub const NAMES: [&'static str; 3] = ["color", "normal", "source"];
+
+    pub fn parse(name: &str) -> Option<WarpLayer> {
+        match name {
+            "color" => Some(WarpLayer::Color),
+            "normal" => Some(WarpLayer::Normal),
+            "source" => Some(WarpLayer::Source),
+            _ => None,
+        }
+    }
 }
 
 /// A bake parameter: a literal, or the current value of a variable.

@@ -6,6 +6,7 @@
 
 pub mod camera;
 pub mod live;
+pub mod prewarp;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -18,7 +19,9 @@ use image::RgbaImage;
 pub use camera::{Camera, View, DEFAULT_LIGHT};
 
 use crate::assets::{bakers, image_io, AssetError, Material, Mesh};
-use crate::effect::{Cull, Effect, EffectError, Param, Semantic, TextureSource, Value, VariableKind};
+use crate::effect::{
+    Cull, Effect, EffectError, Param, Semantic, TextureSource, Value, VariableKind, WarpLayer,
+};
 use crate::gl::texture::TexelData;
 use crate::gl::{ColorFormat, Framebuffer, Gl, GlError, GpuMesh, Program, Texture};
 
@@ -189,6 +192,27 @@ pub struct Prepared {
     mode: OutputMode,
     /// For an effect that subdivides its model: the model and the count it was cut with.
     subdivided: Option<(Rc<Mesh>, u32)>,
+    /// For an effect with pre-warped maps: what they are warped from, warped again in each
+    /// draw whose eye differs from the last.
+    prewarp: Option<PreWarpState>,
+}
+
+/// The inputs of relief texture mapping's pre-warp (`prewarp`) and the textures it fills.
+struct PreWarpState {
+    quad: prewarp::Quad,
+    width: u32,
+    height: u32,
+    /// The material's colour at the height map's size, its normal map, its depth 1 − h.
+    color: RgbaImage,
+    normal: RgbaImage,
+    displ: Vec<f32>,
+    depth_scale: Param,
+    /// The depth scale `normal` was baked with.
+    baked_at: f32,
+    /// (pass, texture index, layer) of each pre-warped texture.
+    slots: Vec<(usize, usize, WarpLayer)>,
+    /// The eye (object space) and depth scale of the last warp.
+    last: std::cell::Cell<Option<[f32; 4]>>,
 }
 
 impl Prepared {
@@ -294,17 +318,132 @@ impl Renderer {
         };
         let streams = gpu_mesh.stream_names();
         let mut passes = Vec::new();
-        for pass in &effect.passes {
+        let mut prewarp: Option<PreWarpState> = None;
+        for (p, pass) in effect.passes.iter().enumerate() {
             let program = build(&self.gl, pass, mode)?;
             effect.check_interface(pass, &program.uniforms, &program.attributes, &streams)?;
             let mut textures = Vec::new();
-            for binding in &pass.textures {
-                let texture = self.texture(effect, values, material, &binding.source, binding.sampler)?;
+            for (t, binding) in pass.textures.iter().enumerate() {
+                let texture =
+                    match &binding.source {
+                        TextureSource::PreWarp { layer, depth_scale } => {
+                            let state = match &mut prewarp {
+                                Some(state) => state,
+                                None => prewarp.insert(self.prewarp_state(
+                                    effect,
+                                    material,
+                                    mesh,
+                                    values,
+                                    depth_scale,
+                                )?),
+                            };
+                            state.slots.push((p, t, *layer));
+                            let (w, h) = (state.width, state.height);
+                            // Filled by the first draw; until then the unwarped texels.
+                            let texture = match layer {
+                                WarpLayer::Color => Texture::new(
+                                    &self.gl,
+                                    w,
+                                    h,
+                                    TexelData::Rgba8(state.color.as_raw()),
+                                    binding.sampler,
+                                ),
+                                WarpLayer::Normal => Texture::new(
+                                    &self.gl,
+                                    w,
+                                    h,
+                                    TexelData::Rgba8(state.normal.as_raw()),
+                                    binding.sampler,
+                                ),
+                                WarpLayer::Source => Texture::new(
+                                    &self.gl,
+                                    w,
+                                    h,
+                                    TexelData::Rgba32F(&vec![-1.0; (w * h * 4) as usize]),
+                                    binding.sampler,
+                                ),
+                            };
+                            Rc::new(texture.map_err(|e| {
+                                AssetError::file(&material.dir.join("height.png"), e.to_string())
+                            })?)
+                        }
+                        source => self.texture(effect, values, material, source, binding.sampler)?,
+                    };
                 textures.push((binding.uniform.clone(), binding.unit, texture));
             }
             passes.push(ReadyPass { program, textures });
         }
-        Ok(Prepared { effect: effect.clone(), passes, mesh: gpu_mesh, mode, subdivided })
+        Ok(Prepared { effect: effect.clone(), passes, mesh: gpu_mesh, mode, subdivided, prewarp })
+    }
+
+    /// What relief texture mapping warps: the material at its height map's size, and the
+    /// polygon it lies on.
+    fn prewarp_state(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        mesh: &Mesh,
+        values: &Values,
+        depth_scale: &Param,
+    ) -> Result<PreWarpState, RenderError> {
+        let quad = prewarp::Quad::of(mesh).map_err(|m| EffectError::manifest(&effect.source, m))?;
+        let h = &material.height;
+        let color = if material.color.dimensions() == (h.width, h.height) {
+            material.color.clone()
+        } else {
+            image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle)
+        };
+        let ds = param(effect, values, depth_scale);
+        let normal = self.normal_image(material, ds);
+        let displ = h.data.iter().map(|v| 1.0 - v.clamp(0.0, 1.0)).collect();
+        Ok(PreWarpState {
+            quad,
+            width: h.width,
+            height: h.height,
+            color,
+            normal,
+            displ,
+            depth_scale: depth_scale.clone(),
+            baked_at: ds,
+            slots: Vec::new(),
+            last: std::cell::Cell::new(None),
+        })
+    }
+
+    /// The material's normal map baked with `depth_scale` (from the bake cache).
+    fn normal_image(&self, material: &Material, depth_scale: f32) -> RgbaImage {
+        let baker = bakers::find("normal").expect("the normal baker exists");
+        let params = bakers::resolve_params(baker, &[("depth_scale".to_owned(), depth_scale)])
+            .unwrap_or_else(|_| vec![depth_scale]);
+        self.bake_cache.bake(baker, &material.height, &params, &bakers::Progress::quiet()).0.into_rgba8()
+    }
+
+    /// Warps the material again for `scene`'s eye when it (or the depth scale) moved since
+    /// the last warp, and uploads the results.
+    fn update_prewarp(&self, prepared: &Prepared, scene: &Scene, values: &Values) -> Result<(), RenderError> {
+        let Some(state) = &prepared.prewarp else { return Ok(()) };
+        let eye = scene.world.inverse().transform_point3(scene.camera.eye());
+        let ds = param(&prepared.effect, values, &state.depth_scale);
+        let key = [eye.x, eye.y, eye.z, ds];
+        if state.last.get() == Some(key) {
+            return Ok(());
+        }
+        // A unit of displacement moves a point depth_scale texture units down (the tracers'
+        // convention): |a| object units per texture unit along u.
+        let f = -state.quad.normal() * ds * state.quad.a.length();
+        let k = prewarp::Constants::new(&state.quad, f, eye);
+        let warped =
+            prewarp::prewarp(&[&state.color, &state.normal], &state.displ, state.width, state.height, k);
+        for &(p, t, layer) in &state.slots {
+            let texture = &prepared.passes[p].textures[t].2;
+            match layer {
+                WarpLayer::Color => texture.update(TexelData::Rgba8(warped.images[0].as_raw()))?,
+                WarpLayer::Normal => texture.update(TexelData::Rgba8(warped.images[1].as_raw()))?,
+                WarpLayer::Source => texture.update(TexelData::Rgba32F(&warped.source))?,
+            }
+        }
+        state.last.set(Some(key));
+        Ok(())
     }
 
     /// The mesh uploaded, or found among the last few uploads.
@@ -369,6 +508,7 @@ impl Renderer {
             }
             TextureSource::File(path) => TextureKey::File(path.clone()),
             TextureSource::Floats { .. } => unreachable!("uploaded above"),
+            TextureSource::PreWarp { .. } => unreachable!("made by prepare_mode, not cached"),
         };
         let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
         let revision = match &key {
@@ -466,9 +606,22 @@ impl Renderer {
                 replaced += 1;
             }
         }
+        // Pre-warped maps: the normal map they warp follows the depth scale.
+        if let Some(state) = &mut prepared.prewarp {
+            let ds = param(&prepared.effect, values, &state.depth_scale);
+            if ds != state.baked_at {
+                state.normal = self.normal_image(material, ds);
+                state.baked_at = ds;
+                state.last.set(None);
+                replaced += 1;
+            }
+        }
         let effect = &prepared.effect;
         for (pass, ready) in effect.passes.iter().zip(&mut prepared.passes) {
             for (binding, slot) in pass.textures.iter().zip(&mut ready.textures) {
+                if matches!(binding.source, TextureSource::PreWarp { .. }) {
+                    continue;
+                }
                 let texture = self.texture(effect, values, material, &binding.source, binding.sampler)?;
                 if !Rc::ptr_eq(&texture, &slot.2) {
                     slot.2 = texture;
@@ -517,6 +670,7 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<(), RenderError> {
+        self.update_prewarp(prepared, scene, values)?;
         let gl = &self.gl;
         let effect = &prepared.effect;
         let frame = Frame::new(scene, width, height);
