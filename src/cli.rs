@@ -185,6 +185,10 @@ struct SceneArgs {
     /// Camera distance from the target (positive).
     #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     distance: Option<f32>,
+    /// The clock (Time0_X) in seconds, for animated techniques (parallax_scroll) [default:
+    /// 0; in the window the clock runs unless this is given].
+    #[arg(long, value_name = "SECONDS")]
+    time: Option<f32>,
     /// Light position x,y,z in world space, e.g. --light -3,1,2 (left) or 3,1,2 (right).
     #[arg(long, allow_hyphen_values = true)]
     light: Option<String>,
@@ -451,7 +455,11 @@ fn resolve(args: &ShotArgs) -> Result<Resolved> {
     for w in material.warnings.iter().chain(&model.warnings) {
         warn(w);
     }
-    let scene = Scene { camera, light, ..Scene::default() };
+    let time = args.scene.time.unwrap_or(0.0);
+    if !(time.is_finite() && time.abs() <= 1e6) {
+        bail!("--time must be a number of seconds (at most 10^6), got {time}");
+    }
+    let scene = Scene { camera, light, time, ..Scene::default() };
     Ok(Resolved { effect, material, model, scene, values })
 }
 
@@ -595,6 +603,7 @@ fn show(args: ShowArgs) -> Result<()> {
         split,
         debug,
         script,
+        clock: args.shot.scene.time.is_none(),
     })
 }
 

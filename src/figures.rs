@@ -22,7 +22,7 @@ use crate::offscreen::{self, figure_panel, glsl_dir, Shot};
 use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 
 /// The figures relieflab can draw: the thesis's by number, relieflab's own by name.
-pub const FIGURES: [&str; 7] = ["11", "24", "37", "44", "52", "53", "depth"];
+pub const FIGURES: [&str; 8] = ["11", "12", "24", "37", "44", "52", "53", "depth"];
 
 /// One panel: a technique with some variables set, seen by a camera, optionally with a
 /// real polygon drawn into the same frame.
@@ -198,6 +198,9 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
     if name == "37" {
         return figure_37(renderer, size);
     }
+    if name == "12" {
+        return figure_12(renderer, size);
+    }
     let Some(fig) = figure(name) else {
         bail!("there is no figure `{name}`; figures are: {}", list());
     };
@@ -241,6 +244,41 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
         panels.push((p.label.clone(), picture));
     }
     Ok(figure_panel(fig.title, &panels, &fig.caption))
+}
+
+/// Fig. 12–13 (§3.1): parallax scrolling, a strip of frames of `parallax_scroll` as the
+/// viewer moves: the pivot layer (the hills) stands still, nearer layers run against the
+/// motion, farther ones with it.
+fn figure_12(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
+    let effect = manifest::find(&glsl_dir()?, "parallax_scroll")?;
+    let material = Material::resolve("tiles")?;
+    let plane = assets::resolve_model("plane")?;
+    let camera = View::Front.framing(&plane);
+    let default = |name: &str| -> f32 {
+        effect.editable().find(|(n, _)| *n == name).map(|(_, e)| e.default.as_f32()).unwrap_or(0.0)
+    };
+    let (speed, pivot) = (default("speed"), default("pivot_depth"));
+    let mut panels = Vec::new();
+    for t in [0.0f32, 2.0, 4.0, 6.0] {
+        let scene = Scene { camera, time: t, ..Scene::default() };
+        let shot = Shot { effect: &effect, material: &material, model: &plane, scene, values: Values::new(), size };
+        panels.push((format!("t = {t} s: viewer at x = {:.1}", t * speed), offscreen::render(renderer, &shot)?));
+    }
+    let s = |z: f32| 1.0 - pivot / z;
+    let caption = vec![
+        "Parallax scrolling: the viewer moves right by x; a layer at distance z moves across the picture by".into(),
+        format!(
+            "x(1 - z_p/z) (Fig. 13), the pivot z_p = {pivot} (the hills) standing still: the trees (z = {}) by {:.2}x,",
+            default("trees_depth"),
+            s(default("trees_depth"))
+        ),
+        format!(
+            "against the motion; the mountains (z = {}) by {:.2}x and the sun (z = infinity) by 1x, with it.",
+            default("mountains_depth"),
+            s(default("mountains_depth"))
+        ),
+    ];
+    Ok(figure_panel("Fig. 12-13 (Sec. 3.1): parallax scrolling, layers at their own speeds", &panels, &caption))
 }
 
 /// Fig. 37 (§6.1.1.5): the stages of relief texture mapping — the source texture, the

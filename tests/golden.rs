@@ -75,4 +75,5 @@ golden_tests! {
     relaxed_cone: TRACED;
     displacement: SHADED;
     dual_depth: TRACED;
+    parallax_scroll: SHADED;
 }

@@ -496,3 +496,58 @@ fn the_prewarp_without_depth_is_texture_mapping_and_with_depth_agrees_with_relie
     eprintln!("pre-warp vs relief 64 + 8 at 45°: median {median:.2}, p90 {p90:.2} texels");
     assert!(median < 0.75 && p90 < 1.5, "pre-warp vs relief: median {median}, p90 {p90} texels");
 }
+
+#[test]
+fn parallax_scrolling_moves_each_layer_by_its_depth_and_holds_the_pivot_still() {
+    // At time t the viewer is at x = speed·t; a layer at distance z shows, at the picture's u,
+    // its own u - x(1 - z_p/z). So the trees' mask at t is the mask at 0 moved by that much,
+    // the hills (the pivot) do not move, and the frames differ.
+    let (_context, mut renderer) = common::renderer();
+    let tiles = Material::resolve("tiles").unwrap();
+    let effect = common::technique("parallax_scroll");
+    let default = |name: &str| effect.editable().find(|(n, _)| *n == name).unwrap().1.default.as_f32();
+    let (speed, pivot) = (default("speed"), default("pivot_depth"));
+    let frame = |renderer: &mut Renderer, t: f32| {
+        let scene = Scene { camera: View::Front.camera(), time: t, ..Scene::default() };
+        hit(renderer, "parallax_scroll", &tiles, "plane", &scene, &[], OutputMode::Hit)
+    };
+    let (f0, t) = (frame(&mut renderer, 0.0), 1.5);
+    let ft = frame(&mut renderer, t);
+    // The distance of the layer a pixel shows: the hit output's depth times the mountains'.
+    let mountains = default("mountains_depth");
+    let z_of = |p: [f32; 4]| p[2] * mountains;
+    let n = SIZE as usize;
+    let cell = |u: f32, v: f32| {
+        (((u.rem_euclid(1.0)) * n as f32) as usize).min(n - 1) + n * ((v * n as f32) as usize).min(n - 1)
+    };
+    let mut at0 = vec![None; n * n];
+    for p in f0.pixels().filter(|p| p[0] != NO_HIT) {
+        at0[cell(p[0], p[1])] = Some(z_of(p));
+    }
+    // A layer seen at time t is, at its shifted place in frame 0, the same layer or hidden
+    // by a nearer one; the trees, in front of everything, are exactly where they were.
+    for (name, z) in [("trees", default("trees_depth")), ("hills", default("hills_depth")), ("mountains", mountains)] {
+        let agreement = |s: f32| {
+            let (mut ok, mut total) = (0, 0);
+            for p in ft.pixels().filter(|p| p[0] != NO_HIT && (z_of(*p) - z).abs() < 1e-3) {
+                if let Some(was) = at0[cell(p[0] - s, p[1])] {
+                    total += 1;
+                    ok += (was <= z + 1e-3) as usize;
+                }
+            }
+            (ok as f64 / total as f64, total)
+        };
+        let s = speed * t * (1.0 - pivot / z);
+        let (agree, total) = agreement(s);
+        // Pixel edges (one texture cell per pixel) account for the rest.
+        assert!(total > n * n / 40 && agree > 0.94, "{name}: moved by {s:.3}, {agree:.3} of {total} agree");
+        // Any other motion agrees less (the check can tell); the mountains, mostly behind
+        // the hills, pass either way.
+        for wrong in [s - 0.05, s + 0.05].into_iter().filter(|_| name != "mountains") {
+            let (other, _) = agreement(wrong);
+            assert!(other < agree - 0.005, "{name}: a shift of {wrong:.3} agrees as well ({other:.3} vs {agree:.3})");
+        }
+    }
+    let moved = f0.pixels().zip(ft.pixels()).filter(|(a, b)| a[2] != b[2]).count();
+    assert!(moved > n * n / 20, "the layers moved: {moved} pixels changed layer");
+}

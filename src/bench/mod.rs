@@ -141,7 +141,7 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
     let [csv, md, chart] = outputs;
     let (csv, md, chart) = (csv?, md?, chart?);
     let catalog = manifest::catalog(&glsl_dir()?)?;
-    let effects = catalog.effects;
+    let (effects, left_out) = bench_forms(catalog.effects);
     let texture = effects
         .iter()
         .position(|e| e.id == "texture")
@@ -257,7 +257,13 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
 
     csv.write(to_csv(&rows).as_bytes())?;
     let device = format!("{}, timed by {}", context.info, clock.describe());
-    let table = table1(&entries, &rows, &device, options.quick);
+    let mut table = table1(&entries, &rows, &device, options.quick);
+    for (id, why) in &left_out {
+        table.push_str(&format!("\n`{id}` is not measured: {why}.\n"));
+    }
+    if let Some(line) = prewarp_cost(&effects, &material_names, frames)? {
+        table.push_str(&format!("\n{line}\n"));
+    }
     md.write(table.as_bytes())?;
     chart.write_png(&chart_image(&rows)?)?;
     for (view, picture) in truths {
@@ -514,6 +520,85 @@ pub fn score(value: f64, bounds: [f64; 4]) -> u8 {
 fn rule(name: &str, bounds: [f64; 4]) -> String {
     let rest: Vec<String> = (1..4).map(|k| format!("{} if < {}", 5 - k, bounds[k])).collect();
     format!("5 if {name} < {}, {}, else 1", bounds[0], rest.join(", "))
+}
+
+/// Relief texture mapping pre-warps on the CPU once per new eye, which its frame time (the
+/// GPU's, the eye held still) leaves out: the warp's own median time on the first material,
+/// beside texture mapping's frame, as a line for the table.
+fn prewarp_cost(effects: &[Effect], materials: &[&str], runs: usize) -> Result<Option<String>> {
+    use crate::render::prewarp::{prewarp, Constants, Quad};
+    if !effects.iter().any(|e| e.id == "relief_texture") {
+        return Ok(None);
+    }
+    let material = Material::resolve(materials[0])?;
+    let plane = assets::resolve_model("plane")?;
+    let quad = Quad::of(&plane).map_err(anyhow::Error::msg)?;
+    let h = &material.height;
+    let color = image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle);
+    let displ: Vec<f32> = h.data.iter().map(|v| 1.0 - v).collect();
+    let mut times = Vec::new();
+    for k in 0..runs.max(3) {
+        let eye = camera_at(45.0).eye() + glam::Vec3::X * (k as f32 * 0.01);
+        let constants = Constants::new(&quad, -quad.normal() * 0.06 * quad.a.length(), eye);
+        let start = Instant::now();
+        let warped = prewarp(&[&color, &color], &displ, h.width, h.height, constants);
+        times.push(start.elapsed().as_secs_f64() * 1000.0);
+        std::hint::black_box(warped);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(Some(format!(
+        "`relief_texture`'s frame time leaves out its CPU pre-warp, done once per new eye: {:.1} ms (median of {}) \
+         for colour and normals at {}x{} on this machine's CPU, single-threaded.",
+        times[times.len() / 2],
+        times.len(),
+        h.width,
+        h.height
+    )))
+}
+
+/// The techniques as the bench measures them, against the ground truth of the *material's*
+/// height field: one whose relief is baked from a model (dual-depth relief's teapot) is
+/// measured on the material instead — its baker's one-layer case, front = 1 − h over a
+/// solid floor — and labelled so; one that reads nothing of the material (parallax
+/// scrolling's procedural layers) has no truth to meet and is left out, with the reason.
+pub fn bench_forms(effects: Vec<Effect>) -> (Vec<Effect>, Vec<(String, String)>) {
+    let mut kept = Vec::new();
+    let mut left_out = Vec::new();
+    for mut effect in effects {
+        let sources = || effect.passes.iter().flat_map(|p| &p.textures).map(|t| &t.source);
+        let reads_material = sources().any(|s| {
+            !matches!(s, TextureSource::File(_) | TextureSource::Floats { .. } | TextureSource::Baked { model: Some(_), .. })
+        });
+        let from_model = sources().any(|s| matches!(s, TextureSource::Baked { model: Some(_), .. }));
+        if from_model {
+            for pass in &mut effect.passes {
+                for t in &mut pass.textures {
+                    if let TextureSource::Baked { model: model @ Some(_), .. } = &mut t.source {
+                        // The material tiles, as the ground truth does.
+                        *model = None;
+                        t.sampler.wrap = Wrap::Repeat;
+                    }
+                }
+            }
+            // At the depth every other technique is measured at.
+            for v in &mut effect.variables {
+                if let (true, VariableKind::Editable(e)) = (v.name == "depth_scale", &mut v.kind) {
+                    e.default = crate::effect::Value::Float(0.06);
+                }
+            }
+            effect.name = format!("{} (on the height field, depth 0.06)", effect.name);
+            kept.push(effect);
+        } else if reads_material {
+            kept.push(effect);
+        } else {
+            left_out.push((
+                effect.id.clone(),
+                "it reads nothing of the material (its picture is its own), so there is no ground truth to meet"
+                    .to_owned(),
+            ));
+        }
+    }
+    (kept, left_out)
 }
 
 fn table1(entries: &[Entry], rows: &[Row], renderer: &str, quick: bool) -> String {

@@ -67,6 +67,8 @@ pub struct Show {
     pub debug: OutputMode,
     /// Commands to run, one per frame at most; the window closes after the last.
     pub script: Option<Vec<Step>>,
+    /// Whether the clock (Time0_X) runs: false keeps `scene.time` as given.
+    pub clock: bool,
 }
 
 struct Live {
@@ -156,6 +158,8 @@ struct App {
     /// Successful reloads of A, and their count when the last script command finished.
     reloads: u32,
     reload_mark: u32,
+    /// When the clock started (it gives `scene.time` while it runs).
+    started: Instant,
 }
 
 /// Opens the window and runs until it is closed (or `frames` have been drawn).
@@ -182,6 +186,7 @@ pub fn run(show: Show) -> Result<()> {
         script_shot: None,
         reloads: 0,
         reload_mark: 0,
+        started: Instant::now(),
         show,
         live: None,
         menu,
@@ -350,6 +355,10 @@ impl App {
                     }
                     self.wait_started = None;
                 }
+                Command::Time(t) => {
+                    self.show.clock = false;
+                    self.show.scene.time = *t;
+                }
                 Command::PrintValues => {
                     let mut values: Vec<String> =
                         self.show.values.iter().map(|(k, v)| format!("{k}={}", v)).collect();
@@ -379,6 +388,15 @@ impl App {
             return Ok(());
         };
         let s = &mut self.show;
+        // The clock, for techniques that read Time0_X (they animate: redraw continuously).
+        let animated = |e: &Effect| {
+            e.variables.iter().any(|v| matches!(v.kind, VariableKind::Predefined(crate::effect::Semantic::Time0X)))
+        };
+        let animating = s.clock
+            && (animated(live.effect.effect()) || live.other.as_ref().is_some_and(|o| animated(o.effect())));
+        if s.clock {
+            s.scene.time = self.started.elapsed().as_secs_f32();
+        }
         // A material whose files changed on disk is loaded again; its new revision makes
         // the renderer upload its textures (and rebake its maps) again.
         if live.material_watch.dirty() {
@@ -597,7 +615,7 @@ impl App {
         let live = self.live.as_ref().expect("live");
         if last {
             event_loop.exit();
-        } else if self.show.frames > 0 || self.scripted || live.egui.egui_ctx.has_requested_repaint() {
+        } else if self.show.frames > 0 || self.scripted || animating || live.egui.egui_ctx.has_requested_repaint() {
             live.windowed.window().request_redraw();
         }
         Ok(())

@@ -14,6 +14,7 @@
 //! screenshot out/a.png      # the 3D view after the next frame; window-screenshot: all
 //! wait error 30             # until the error pane shows an error (at most 30 s)
 //! wait reload 30            # until a reload succeeds after the previous command finished
+//! time 2.5                  # stop the clock at 2.5 s (animated techniques)
 //! print values              # "values: name=value ..." of A
 //! ```
 //! The window closes after the last command.
@@ -55,6 +56,8 @@ pub enum Command {
         until: WaitFor,
         timeout: Duration,
     },
+    /// Stop the clock at this many seconds (animated techniques, deterministic pictures).
+    Time(f32),
     PrintValues,
 }
 
@@ -157,13 +160,17 @@ fn command(line: &str) -> Result<Command> {
             };
             Command::Wait { until, timeout: Duration::from_secs_f64(seconds) }
         }
+        "time" => {
+            let t = need("seconds")?;
+            Command::Time(t.parse::<f32>().ok().filter(|t| t.is_finite()).ok_or_else(|| anyhow!("`time` takes seconds, not `{t}`"))?)
+        }
         "print" => match rest {
             "values" => Command::PrintValues,
             _ => bail!("`print` prints values, not `{rest}`"),
         },
         _ => bail!(
             "unknown command `{word}`; commands are: frames, set, set-b, technique, split, material, model, \
-             view, debug, difference, screenshot, window-screenshot, wait, print"
+             view, debug, difference, screenshot, window-screenshot, wait, time, print"
         ),
     })
 }
