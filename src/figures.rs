@@ -261,8 +261,12 @@ fn figure_12(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
     let mut panels = Vec::new();
     for t in [0.0f32, 2.0, 4.0, 6.0] {
         let scene = Scene { camera, time: t, ..Scene::default() };
-        let shot = Shot { effect: &effect, material: &material, model: &plane, scene, values: Values::new(), size };
-        panels.push((format!("t = {t} s: viewer at x = {:.1}", t * speed), offscreen::render(renderer, &shot)?));
+        let shot =
+            Shot { effect: &effect, material: &material, model: &plane, scene, values: Values::new(), size };
+        panels.push((
+            format!("t = {t} s: viewer at x = {:.1}", t * speed),
+            offscreen::render(renderer, &shot)?,
+        ));
     }
     let s = |z: f32| 1.0 - pivot / z;
     let caption = vec![
@@ -278,7 +282,11 @@ fn figure_12(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
             s(default("mountains_depth"))
         ),
     ];
-    Ok(figure_panel("Fig. 12-13 (Sec. 3.1): parallax scrolling, layers at their own speeds", &panels, &caption))
+    Ok(figure_panel(
+        "Fig. 12-13 (Sec. 3.1): parallax scrolling, layers at their own speeds",
+        &panels,
+        &caption,
+    ))
 }
 
 /// Fig. 37 (§6.1.1.5): the stages of relief texture mapping — the source texture, the

@@ -526,7 +526,9 @@ fn parallax_scrolling_moves_each_layer_by_its_depth_and_holds_the_pivot_still() 
     }
     // A layer seen at time t is, at its shifted place in frame 0, the same layer or hidden
     // by a nearer one; the trees, in front of everything, are exactly where they were.
-    for (name, z) in [("trees", default("trees_depth")), ("hills", default("hills_depth")), ("mountains", mountains)] {
+    for (name, z) in
+        [("trees", default("trees_depth")), ("hills", default("hills_depth")), ("mountains", mountains)]
+    {
         let agreement = |s: f32| {
             let (mut ok, mut total) = (0, 0);
             for p in ft.pixels().filter(|p| p[0] != NO_HIT && (z_of(*p) - z).abs() < 1e-3) {
@@ -545,7 +547,10 @@ fn parallax_scrolling_moves_each_layer_by_its_depth_and_holds_the_pivot_still() 
         // the hills, pass either way.
         for wrong in [s - 0.05, s + 0.05].into_iter().filter(|_| name != "mountains") {
             let (other, _) = agreement(wrong);
-            assert!(other < agree - 0.005, "{name}: a shift of {wrong:.3} agrees as well ({other:.3} vs {agree:.3})");
+            assert!(
+                other < agree - 0.005,
+                "{name}: a shift of {wrong:.3} agrees as well ({other:.3} vs {agree:.3})"
+            );
         }
     }
     let moved = f0.pixels().zip(ft.pixels()).filter(|(a, b)| a[2] != b[2]).count();

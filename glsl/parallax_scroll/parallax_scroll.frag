@@ -5,6 +5,8 @@
 // Thesis: Medic 2009, Sec. 3.1 (Fig. 12: a scene of independent layers, each moving at its
 //         own speed; Fig. 13: the speed of a layer, from a ray through the centre of the
 //         pivot layer, relative to which all of them move).
+// Paper:  none: parallax scrolling is the craft of 2D games since the early 1980s (Moon
+//         Patrol, 1982); the geometry is a pinhole camera's.
 //
 // The viewer moves sideways by x (the clock times `speed`, plus the camera's own offset).
 // Seen through a pinhole, a layer at distance z shifts across the picture by x / z; the

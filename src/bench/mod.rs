@@ -534,7 +534,8 @@ fn prewarp_cost(effects: &[Effect], materials: &[&str], runs: usize) -> Result<O
     let plane = assets::resolve_model("plane")?;
     let quad = Quad::of(&plane).map_err(anyhow::Error::msg)?;
     let h = &material.height;
-    let color = image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle);
+    let color =
+        image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle);
     let displ: Vec<f32> = h.data.iter().map(|v| 1.0 - v).collect();
     let mut times = Vec::new();
     for k in 0..runs.max(3) {
@@ -567,7 +568,12 @@ pub fn bench_forms(effects: Vec<Effect>) -> (Vec<Effect>, Vec<(String, String)>)
     for mut effect in effects {
         let sources = || effect.passes.iter().flat_map(|p| &p.textures).map(|t| &t.source);
         let reads_material = sources().any(|s| {
-            !matches!(s, TextureSource::File(_) | TextureSource::Floats { .. } | TextureSource::Baked { model: Some(_), .. })
+            !matches!(
+                s,
+                TextureSource::File(_)
+                    | TextureSource::Floats { .. }
+                    | TextureSource::Baked { model: Some(_), .. }
+            )
         });
         let from_model = sources().any(|s| matches!(s, TextureSource::Baked { model: Some(_), .. }));
         if from_model {

@@ -390,7 +390,9 @@ impl App {
         let s = &mut self.show;
         // The clock, for techniques that read Time0_X (they animate: redraw continuously).
         let animated = |e: &Effect| {
-            e.variables.iter().any(|v| matches!(v.kind, VariableKind::Predefined(crate::effect::Semantic::Time0X)))
+            e.variables
+                .iter()
+                .any(|v| matches!(v.kind, VariableKind::Predefined(crate::effect::Semantic::Time0X)))
         };
         let animating = s.clock
             && (animated(live.effect.effect()) || live.other.as_ref().is_some_and(|o| animated(o.effect())));
@@ -615,7 +617,11 @@ impl App {
         let live = self.live.as_ref().expect("live");
         if last {
             event_loop.exit();
-        } else if self.show.frames > 0 || self.scripted || animating || live.egui.egui_ctx.has_requested_repaint() {
+        } else if self.show.frames > 0
+            || self.scripted
+            || animating
+            || live.egui.egui_ctx.has_requested_repaint()
+        {
             live.windowed.window().request_redraw();
         }
         Ok(())

@@ -162,7 +162,12 @@ fn command(line: &str) -> Result<Command> {
         }
         "time" => {
             let t = need("seconds")?;
-            Command::Time(t.parse::<f32>().ok().filter(|t| t.is_finite()).ok_or_else(|| anyhow!("`time` takes seconds, not `{t}`"))?)
+            Command::Time(
+                t.parse::<f32>()
+                    .ok()
+                    .filter(|t| t.is_finite())
+                    .ok_or_else(|| anyhow!("`time` takes seconds, not `{t}`"))?,
+            )
         }
         "print" => match rest {
             "values" => Command::PrintValues,
