@@ -20,6 +20,12 @@ use relieflab::golden::{self, luminance_stats, Tolerance};
 use relieflab::render::{Scene, Values, View};
 
 fn golden_case(id: &str, model: &str, view: View, tolerance: Tolerance) {
+    golden_case_spread(id, model, view, tolerance, 10.0)
+}
+
+/// `golden_case` for a technique whose picture is one flat colour on the background (the
+/// temperature shader): it is not blank when the object stands out by `spread`.
+fn golden_case_spread(id: &str, model: &str, view: View, tolerance: Tolerance, min_spread: f32) {
     let (_context, mut renderer) = common::renderer();
     let effect = common::technique(id);
     let mesh = relieflab::assets::resolve_model(model).unwrap();
@@ -27,7 +33,7 @@ fn golden_case(id: &str, model: &str, view: View, tolerance: Tolerance) {
     let image = common::render(&mut renderer, id, &effect.material, model, scene, &Values::new(), 256);
     // Not a blank frame: the object covers much of it and has texture.
     let (_, spread) = luminance_stats(&image, 0, 256);
-    assert!(spread > 10.0, "{id}/{model}/{}: picture looks blank (luminance σ {spread})", view.name());
+    assert!(spread > min_spread, "{id}/{model}/{}: picture looks blank (luminance σ {spread})", view.name());
     let path = common::root().join("tests/golden").join(format!("{id}_{model}_{}.png", view.name()));
     let stats = golden::check(&path, &image, tolerance).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("{}: FLIP mean {:.5}, p99 {:.5}", path.display(), stats.mean, stats.p99);
@@ -76,4 +82,33 @@ golden_tests! {
     displacement: SHADED;
     dual_depth: TRACED;
     parallax_scroll: SHADED;
+}
+
+/// One flat colour: the object against the background.
+mod temperature {
+    use super::*;
+    #[test]
+    fn plane_front() {
+        golden_case_spread("temperature", "plane", View::Front, SHADED, 3.0);
+    }
+    #[test]
+    fn plane_oblique() {
+        golden_case_spread("temperature", "plane", View::Oblique, SHADED, 3.0);
+    }
+    #[test]
+    fn plane_grazing() {
+        golden_case_spread("temperature", "plane", View::Grazing, SHADED, 3.0);
+    }
+    #[test]
+    fn sphere_front() {
+        golden_case_spread("temperature", "sphere", View::Front, SHADED, 3.0);
+    }
+    #[test]
+    fn sphere_oblique() {
+        golden_case_spread("temperature", "sphere", View::Oblique, SHADED, 3.0);
+    }
+    #[test]
+    fn sphere_grazing() {
+        golden_case_spread("temperature", "sphere", View::Grazing, SHADED, 3.0);
+    }
 }

@@ -380,3 +380,55 @@ fn gl_objects_delete_into_their_own_context_and_keep_it_alive() {
     drop(late);
     assert_eq!(draw(&mut renderer), before);
 }
+
+#[test]
+fn legacy_builtins_transform_and_light_as_the_fixed_function_pipeline_would() {
+    // ftransform() puts the model where WorldViewProjection does: the temperature shader
+    // (legacy) covers the pixels texture mapping (semantics) covers.
+    let (_context, mut renderer) = common::renderer();
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    let sphere = relieflab::assets::resolve_model("sphere").unwrap();
+    let scene = Scene { camera: View::Oblique.framing(&sphere), ..Scene::default() };
+    let render = |renderer: &mut relieflab::render::Renderer, effect: &relieflab::effect::Effect| {
+        renderer.render_image(effect, &material, &sphere, &scene, &Values::new(), (96, 96)).unwrap()
+    };
+    let background = |p: &image::Rgba<u8>| p.0[..3] == [26, 26, 31] || p.0[..3] == [25, 25, 30];
+    let legacy = render(&mut renderer, &common::technique("temperature"));
+    let modern = render(&mut renderer, &common::technique("texture"));
+    let differ = legacy.pixels().zip(modern.pixels()).filter(|(a, b)| background(a) != background(b)).count();
+    assert!(differ <= 96 * 96 / 200, "{differ} pixels covered by one and not the other");
+    assert!(legacy.pixels().filter(|p| !background(p)).count() > 96 * 96 / 4);
+    // gl_NormalMatrix, gl_ModelViewMatrix, gl_Vertex, gl_Normal and gl_LightSource[0] light
+    // the sphere from where the scene's light is: a light on the left brightens the left.
+    let dir = common::scratch("legacy-lighting").join("legacy");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("legacy.vert"),
+        "varying float lit;\nvoid main()\n{\n    vec3 n = normalize(gl_NormalMatrix * gl_Normal);\n    \
+         vec3 p = (gl_ModelViewMatrix * gl_Vertex).xyz;\n    vec3 l = normalize(gl_LightSource[0].position.xyz - p);\n    \
+         lit = max(dot(n, l), 0.0) * gl_LightSource[0].diffuse.r;\n    gl_Position = ftransform();\n}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("legacy.frag"),
+        "varying float lit;\nvoid main()\n{\n    gl_FragColor = vec4(vec3(lit), 1.0);\n}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("technique.toml"),
+        "name = \"legacy\"\nsection = \"7.2\"\npaper = \"-\"\nsummary = \"-\"\n",
+    )
+    .unwrap();
+    let effect = relieflab::effect::manifest::load(&dir).unwrap();
+    for (x, side) in [(-3.0f32, "left"), (3.0, "right")] {
+        let lit = Scene {
+            light: glam::Vec3::new(x, 0.0, 2.0),
+            camera: View::Front.framing(&sphere),
+            ..Scene::default()
+        };
+        let img = renderer.render_image(&effect, &material, &sphere, &lit, &Values::new(), (96, 96)).unwrap();
+        let (l, r) = (img.get_pixel(28, 48).0[0], img.get_pixel(68, 48).0[0]);
+        let (near, far) = if x < 0.0 { (l, r) } else { (r, l) };
+        assert!(near > far + 40, "light on the {side}: {l} (left) vs {r} (right)");
+    }
+}

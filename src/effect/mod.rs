@@ -98,7 +98,11 @@ pub struct Pass {
 impl Pass {
     /// The mesh stream attribute `name` reads.
     pub fn stream_of<'a>(&'a self, name: &'a str) -> &'a str {
-        self.streams.iter().find(|(a, _)| a == name).map_or(name, |(_, s)| s.as_str())
+        match self.streams.iter().find(|(a, _)| a == name) {
+            Some((_, s)) => s.as_str(),
+            // A legacy built-in attribute (gl_Vertex, rewritten rl_Vertex) reads its stream.
+            None => crate::gl::legacy::stream_of(name).unwrap_or(name),
+        }
     }
 }
 
@@ -254,7 +258,10 @@ impl Effect {
         streams: &[&str],
     ) -> Result<(), EffectError> {
         let shaders = format!("{} / {}", file_name(&pass.vertex.path), file_name(&pass.fragment.path));
-        for u in uniforms.iter().filter(|u| !u.name.starts_with("gl_")) {
+        // gl_ and (rewritten legacy) rl_ state is the harness's to feed.
+        for u in
+            uniforms.iter().filter(|u| !u.name.starts_with("gl_") && !crate::gl::legacy::is_legacy(&u.name))
+        {
             if is_sampler(u.gl_type) {
                 if !pass.textures.iter().any(|t| t.uniform == u.name) {
                     return Err(EffectError::manifest(
@@ -292,7 +299,8 @@ impl Effect {
                 ));
             }
         }
-        for a in attributes.iter().filter(|a| !a.name.starts_with("gl_")) {
+        let constant = |a: &ActiveVar| crate::gl::legacy::constant_attribute(&a.name).is_some();
+        for a in attributes.iter().filter(|a| !a.name.starts_with("gl_") && !constant(a)) {
             let stream = pass.stream_of(&a.name);
             if !streams.contains(&stream) {
                 return Err(EffectError::manifest(

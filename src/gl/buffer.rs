@@ -60,10 +60,18 @@ impl GpuMesh {
                 if attribute.name.starts_with("gl_") {
                     continue;
                 }
+                if let Some([x, y, z, w]) = super::legacy::constant_attribute(&attribute.name) {
+                    if let Some(location) = program.attribute_location(&attribute.name) {
+                        gl.vertex_attrib_4_f32(location, x, y, z, w);
+                    }
+                    continue;
+                }
                 let wanted = streams
                     .iter()
                     .find(|(a, _)| *a == attribute.name)
-                    .map_or(attribute.name.as_str(), |(_, s)| s.as_str());
+                    .map(|(_, s)| s.as_str())
+                    .or_else(|| super::legacy::stream_of(&attribute.name))
+                    .unwrap_or(attribute.name.as_str());
                 let stream = self.streams.iter().find(|s| s.name == wanted).ok_or_else(|| {
                     format!(
                         "attribute `{}` is not a stream this mesh provides (it has: {})",

@@ -6,6 +6,7 @@
 pub mod buffer;
 pub mod context;
 pub mod framebuffer;
+pub mod legacy;
 pub mod program;
 pub mod texture;
 

@@ -324,7 +324,10 @@ unsafe fn compile(
         }
     };
     let shader = gl.create_shader(stage.gl_enum()).map_err(fail)?;
-    gl.shader_source(shader, &with_defines(&source.text, defines));
+    // Legacy built-ins (ftransform, gl_ModelViewMatrix, gl_Vertex, ...) and GLSL ES 1.00
+    // become what this context can compile; the line numbers stay the file's.
+    let text = super::legacy::translate(&source.text, stage);
+    gl.shader_source(shader, &with_defines(text.as_deref().unwrap_or(&source.text), defines));
     gl.compile_shader(shader);
     if gl.get_shader_compile_status(shader) {
         Ok(shader)

@@ -705,6 +705,13 @@ impl Renderer {
                 }
                 for u in &ready.program.uniforms {
                     let Some(var) = effect.variable(&u.name) else {
+                        // Legacy state (ftransform, gl_ModelViewMatrix, gl_LightSource[0], ...
+                        // rewritten as rl_ uniforms by gl::legacy): from the scene.
+                        if let (Some(data), Some(loc)) =
+                            (frame.legacy(&u.name), ready.program.uniform_location(&u.name))
+                        {
+                            set_uniform(gl, &loc, u.gl_type, &data);
+                        }
                         continue;
                     };
                     let Some(loc) = ready.program.uniform_location(&u.name) else {
@@ -923,6 +930,83 @@ impl Frame {
         }
     }
 
+    /// The value of a legacy built-in (`gl::legacy`'s `rl_` names) in this frame: the
+    /// fixed-function state a compatibility context would hold for this camera, model and
+    /// light — OpenGL's defaults where the scene says nothing (light 0 white, the others
+    /// dark; the default material; the light in eye space, as `glLightfv` stores it).
+    fn legacy(&self, name: &str) -> Option<Vec<f32>> {
+        let m = |m: Mat4| m.to_cols_array().to_vec();
+        let model_view = self.view * self.world;
+        let mvp = self.projection * model_view;
+        let matrix = |base: Mat4, suffix: &str| -> Option<Vec<f32>> {
+            Some(match suffix {
+                "" => m(base),
+                "Inverse" => m(base.inverse()),
+                "Transpose" => m(base.transpose()),
+                "InverseTranspose" => m(base.inverse().transpose()),
+                _ => return None,
+            })
+        };
+        if let Some(rest) = name.strip_prefix("rl_ModelViewProjectionMatrix") {
+            return matrix(mvp, rest);
+        }
+        if let Some(rest) = name.strip_prefix("rl_ModelViewMatrix") {
+            return matrix(model_view, rest);
+        }
+        if let Some(rest) = name.strip_prefix("rl_ProjectionMatrix") {
+            return matrix(self.projection, rest);
+        }
+        let light_eye = self.view.transform_point3(self.light);
+        let default_light = |k: usize, field: &str| -> Option<Vec<f32>> {
+            let on = if k == 0 { 1.0 } else { 0.0 };
+            Some(match field {
+                "ambient" => vec![0.0, 0.0, 0.0, 1.0],
+                "diffuse" | "specular" => vec![on, on, on, 1.0],
+                "position" if k == 0 => vec![light_eye.x, light_eye.y, light_eye.z, 1.0],
+                "position" => vec![0.0, 0.0, 1.0, 0.0],
+                "halfVector" => (light_eye.normalize_or_zero() + Vec3::Z)
+                    .normalize_or_zero()
+                    .extend(0.0)
+                    .to_array()
+                    .to_vec(),
+                "spotDirection" => vec![0.0, 0.0, -1.0],
+                "spotExponent" | "linearAttenuation" | "quadraticAttenuation" => vec![0.0],
+                "spotCutoff" => vec![180.0],
+                "spotCosCutoff" => vec![-1.0],
+                "constantAttenuation" => vec![1.0],
+                _ => return None,
+            })
+        };
+        let material = |field: &str| -> Option<Vec<f32>> {
+            Some(match field {
+                "emission" => vec![0.0, 0.0, 0.0, 1.0],
+                "ambient" => vec![0.2, 0.2, 0.2, 1.0],
+                "diffuse" => vec![0.8, 0.8, 0.8, 1.0],
+                "specular" => vec![0.0, 0.0, 0.0, 1.0],
+                "shininess" => vec![0.0],
+                _ => return None,
+            })
+        };
+        match name {
+            "rl_NormalMatrix" => {
+                Some(glam::Mat3::from_mat4(model_view).inverse().transpose().to_cols_array().to_vec())
+            }
+            "rl_NormalScale" => Some(vec![1.0]),
+            "rl_TextureMatrix" => Some(m(Mat4::IDENTITY).repeat(8)),
+            "rl_LightModel.ambient" => Some(vec![0.2, 0.2, 0.2, 1.0]),
+            _ => {
+                if let Some(rest) = name.strip_prefix("rl_LightSource[") {
+                    let (k, field) = rest.split_once("].")?;
+                    return default_light(k.parse().ok()?, field);
+                }
+                let field = name
+                    .strip_prefix("rl_FrontMaterial.")
+                    .or_else(|| name.strip_prefix("rl_BackMaterial."))?;
+                material(field)
+            }
+        }
+    }
+
     fn semantic(&self, s: Semantic) -> Vec<f32> {
         let m = |m: Mat4| m.to_cols_array().to_vec();
         match s {
@@ -954,7 +1038,10 @@ unsafe fn set_uniform(gl: &glow::Context, loc: &glow::UniformLocation, gl_type: 
         glow::FLOAT_VEC3 => gl.uniform_3_f32(Some(loc), at(0), at(1), at(2)),
         glow::FLOAT_VEC4 => gl.uniform_4_f32(Some(loc), at(0), at(1), at(2), at(3)),
         glow::INT | glow::BOOL => gl.uniform_1_i32(Some(loc), at(0) as i32),
-        glow::FLOAT_MAT4 if d.len() == 16 => gl.uniform_matrix_4_f32_slice(Some(loc), false, d),
+        glow::FLOAT_MAT4 if d.len() % 16 == 0 && !d.is_empty() => {
+            gl.uniform_matrix_4_f32_slice(Some(loc), false, d)
+        }
+        glow::FLOAT_MAT3 if d.len() == 9 => gl.uniform_matrix_3_f32_slice(Some(loc), false, d),
         _ => {}
     }
 }

@@ -1,0 +1,277 @@
+//! The fixed-function state of legacy GLSL (1.10/1.20 compatibility) as ordinary uniforms
+//! and attributes, and GLSL ES 1.00 on desktop GL: what RenderMonkey workspaces without
+//! semantics rely on (`ftransform()`, `gl_ModelViewMatrix`, `gl_Vertex`, `gl_LightSource[0]`,
+//! …). glow exposes no fixed-function calls (`glLoadMatrix`, `glNormalPointer`), and a core
+//! context has none, so the harness rewrites the source instead: each built-in a shader uses
+//! becomes an `rl_` name declared in a prelude after `#version` (followed by a `#line`, so
+//! the driver's messages keep the file's line numbers), which the renderer feeds from the
+//! scene — the camera's matrices, the light, the model's streams.
+//!
+//! Built-in *varyings* (`gl_TexCoord[]`, `gl_FrontColor`, `gl_Color` in a fragment shader)
+//! stay: every compatibility context has them.
+
+use super::program::Stage;
+
+/// A built-in the prelude declares: its GLSL name, its declaration (using `rl_` + the name
+/// without `gl_`) and the stage(s) it is rewritten in.
+struct Builtin {
+    name: &'static str,
+    declaration: &'static str,
+    vertex_only: bool,
+}
+
+const fn uniform(name: &'static str, declaration: &'static str) -> Builtin {
+    Builtin { name, declaration, vertex_only: false }
+}
+
+const fn attribute(name: &'static str, declaration: &'static str) -> Builtin {
+    Builtin { name, declaration, vertex_only: true }
+}
+
+/// The struct types the light and material built-ins use.
+const LIGHT_STRUCT: &str = "struct rl_LightSourceParameters { vec4 ambient; vec4 diffuse; vec4 specular; \
+     vec4 position; vec4 halfVector; vec3 spotDirection; float spotExponent; float spotCutoff; \
+     float spotCosCutoff; float constantAttenuation; float linearAttenuation; float quadraticAttenuation; };";
+const MATERIAL_STRUCT: &str =
+    "struct rl_MaterialParameters { vec4 emission; vec4 ambient; vec4 diffuse; vec4 specular; float shininess; };";
+const LIGHT_MODEL_STRUCT: &str = "struct rl_LightModelParameters { vec4 ambient; };";
+
+/// Longest names first, so that `gl_ModelViewMatrixInverse` is not taken for
+/// `gl_ModelViewMatrix` followed by `Inverse` (the replacement is by whole token anyway).
+const BUILTINS: &[Builtin] = &[
+    uniform(
+        "gl_ModelViewProjectionMatrixInverseTranspose",
+        "uniform mat4 rl_ModelViewProjectionMatrixInverseTranspose;",
+    ),
+    uniform("gl_ModelViewProjectionMatrixInverse", "uniform mat4 rl_ModelViewProjectionMatrixInverse;"),
+    uniform("gl_ModelViewProjectionMatrixTranspose", "uniform mat4 rl_ModelViewProjectionMatrixTranspose;"),
+    uniform("gl_ModelViewProjectionMatrix", "uniform mat4 rl_ModelViewProjectionMatrix;"),
+    uniform("gl_ModelViewMatrixInverseTranspose", "uniform mat4 rl_ModelViewMatrixInverseTranspose;"),
+    uniform("gl_ModelViewMatrixInverse", "uniform mat4 rl_ModelViewMatrixInverse;"),
+    uniform("gl_ModelViewMatrixTranspose", "uniform mat4 rl_ModelViewMatrixTranspose;"),
+    uniform("gl_ModelViewMatrix", "uniform mat4 rl_ModelViewMatrix;"),
+    uniform("gl_ProjectionMatrixInverse", "uniform mat4 rl_ProjectionMatrixInverse;"),
+    uniform("gl_ProjectionMatrixTranspose", "uniform mat4 rl_ProjectionMatrixTranspose;"),
+    uniform("gl_ProjectionMatrix", "uniform mat4 rl_ProjectionMatrix;"),
+    uniform("gl_TextureMatrix", "uniform mat4 rl_TextureMatrix[8];"),
+    uniform("gl_NormalMatrix", "uniform mat3 rl_NormalMatrix;"),
+    uniform("gl_NormalScale", "uniform float rl_NormalScale;"),
+    uniform("gl_LightSource", "uniform rl_LightSourceParameters rl_LightSource[8];"),
+    uniform("gl_FrontMaterial", "uniform rl_MaterialParameters rl_FrontMaterial;"),
+    uniform("gl_BackMaterial", "uniform rl_MaterialParameters rl_BackMaterial;"),
+    uniform("gl_LightModel", "uniform rl_LightModelParameters rl_LightModel;"),
+    attribute("gl_Vertex", "attribute vec4 rl_Vertex;"),
+    attribute("gl_Normal", "attribute vec3 rl_Normal;"),
+    attribute("gl_Color", "attribute vec4 rl_Color;"),
+    attribute("gl_SecondaryColor", "attribute vec4 rl_SecondaryColor;"),
+    attribute("gl_MultiTexCoord0", "attribute vec4 rl_MultiTexCoord0;"),
+    attribute("gl_MultiTexCoord1", "attribute vec4 rl_MultiTexCoord1;"),
+    attribute("gl_MultiTexCoord2", "attribute vec4 rl_MultiTexCoord2;"),
+    attribute("gl_MultiTexCoord3", "attribute vec4 rl_MultiTexCoord3;"),
+    attribute("gl_MultiTexCoord4", "attribute vec4 rl_MultiTexCoord4;"),
+    attribute("gl_MultiTexCoord5", "attribute vec4 rl_MultiTexCoord5;"),
+    attribute("gl_MultiTexCoord6", "attribute vec4 rl_MultiTexCoord6;"),
+    attribute("gl_MultiTexCoord7", "attribute vec4 rl_MultiTexCoord7;"),
+];
+
+/// The mesh stream a legacy attribute reads (RenderMonkey models have one set of texture
+/// coordinates: every `gl_MultiTexCoordN` reads it).
+pub fn stream_of(attribute: &str) -> Option<&'static str> {
+    match attribute {
+        "rl_Vertex" => Some("rm_Vertex"),
+        "rl_Normal" => Some("rm_Normal"),
+        a if a.starts_with("rl_MultiTexCoord") => Some("rm_TexCoord0"),
+        _ => None,
+    }
+}
+
+/// The constant value of a legacy attribute no mesh stream provides (the vertex colour: white).
+pub fn constant_attribute(attribute: &str) -> Option<[f32; 4]> {
+    match attribute {
+        "rl_Color" | "rl_SecondaryColor" => Some([1.0, 1.0, 1.0, 1.0]),
+        _ => None,
+    }
+}
+
+/// Whether a uniform or attribute name is legacy state the harness feeds.
+pub fn is_legacy(name: &str) -> bool {
+    name.starts_with("rl_")
+}
+
+/// Replaces the whole-word occurrences of `from` in `text` by `to`.
+fn replace_token(text: &str, from: &str, to: &str) -> (String, bool) {
+    let mut out = String::with_capacity(text.len());
+    let mut found = false;
+    let mut rest = text;
+    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    while let Some(i) = rest.find(from) {
+        let before = rest[..i].chars().next_back();
+        let after = rest[i + from.len()..].chars().next();
+        let whole = !before.is_some_and(is_ident) && !after.is_some_and(is_ident);
+        out.push_str(&rest[..i]);
+        if whole {
+            out.push_str(to);
+            found = true;
+        } else {
+            out.push_str(from);
+        }
+        rest = &rest[i + from.len()..];
+    }
+    out.push_str(rest);
+    (out, found)
+}
+
+/// `ftransform()` with any spacing inside the parentheses.
+fn replace_ftransform(text: &str) -> (String, bool) {
+    let mut out = String::with_capacity(text.len());
+    let mut found = false;
+    let mut rest = text;
+    while let Some(i) = rest.find("ftransform") {
+        let before = rest[..i].chars().next_back();
+        let tail = &rest[i + "ftransform".len()..];
+        let trimmed = tail.trim_start();
+        let call = trimmed.strip_prefix('(').map(|t| t.trim_start()).and_then(|t| t.strip_prefix(')'));
+        match call {
+            Some(after) if !before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_') => {
+                out.push_str(&rest[..i]);
+                out.push_str("(rl_ModelViewProjectionMatrix * rl_Vertex)");
+                found = true;
+                rest = after;
+            }
+            _ => {
+                out.push_str(&rest[..i + "ftransform".len()]);
+                rest = tail;
+            }
+        }
+    }
+    out.push_str(rest);
+    (out, found)
+}
+
+/// The source with its legacy built-ins rewritten (and GLSL ES 1.00 made desktop GLSL
+/// 1.20), or None when it uses none and is not ES.
+pub fn translate(text: &str, stage: Stage) -> Option<String> {
+    let (first, body, body_line) = match text.split_once('\n') {
+        Some((first, rest)) if first.trim_start().starts_with("#version") => (first.trim(), rest, 2),
+        _ => ("", text, 1),
+    };
+    let es = first.split_whitespace().nth(1) == Some("100") || first.ends_with(" es");
+    let mut body = body.to_owned();
+    let mut used: Vec<&Builtin> = Vec::new();
+    if stage == Stage::Vertex {
+        let (t, found) = replace_ftransform(&body);
+        body = t;
+        if found {
+            for name in ["gl_ModelViewProjectionMatrix", "gl_Vertex"] {
+                used.push(BUILTINS.iter().find(|b| b.name == name).expect("listed"));
+            }
+        }
+    }
+    for b in BUILTINS {
+        if b.vertex_only && stage != Stage::Vertex {
+            continue;
+        }
+        let (t, found) = replace_token(&body, b.name, &format!("rl_{}", &b.name[3..]));
+        body = t;
+        if found && !used.iter().any(|u| u.name == b.name) {
+            used.push(b);
+        }
+    }
+    if used.is_empty() && !es {
+        return None;
+    }
+    let mut prelude = String::new();
+    let version = if es {
+        // GLSL ES 1.00 on desktop GL: 1.20 has what ES 1.00 has, less the precision
+        // qualifiers, which are defined away (and `precision` statements dropped below).
+        prelude.push_str("#define lowp\n#define mediump\n#define highp\n");
+        "#version 120".to_owned()
+    } else {
+        first.to_owned()
+    };
+    if used.iter().any(|b| b.name == "gl_LightSource") {
+        prelude.push_str(LIGHT_STRUCT);
+        prelude.push('\n');
+    }
+    if used.iter().any(|b| b.name.ends_with("Material")) {
+        prelude.push_str(MATERIAL_STRUCT);
+        prelude.push('\n');
+    }
+    if used.iter().any(|b| b.name == "gl_LightModel") {
+        prelude.push_str(LIGHT_MODEL_STRUCT);
+        prelude.push('\n');
+    }
+    for b in &used {
+        prelude.push_str(b.declaration);
+        prelude.push('\n');
+    }
+    if es {
+        body =
+            body.lines()
+                .map(|l| {
+                    if l.trim_start().starts_with("precision ") && l.trim_end().ends_with(';') {
+                        ""
+                    } else {
+                        l
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("\n");
+    }
+    let mut out = String::new();
+    if !version.is_empty() {
+        out.push_str(&version);
+        out.push('\n');
+    }
+    out.push_str(&prelude);
+    // GLSL ≤ 1.50 numbers the line after `#line N` as N + 1.
+    out.push_str(&format!("#line {}\n", body_line - 1));
+    out.push_str(&body);
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ftransform_and_the_matrices_become_declared_uniforms_and_lines_are_kept() {
+        let src = "varying vec3 n;\nvoid main()\n{\n    gl_Position = ftransform();\n    n = gl_NormalMatrix * gl_Normal;\n}\n";
+        let out = translate(src, Stage::Vertex).unwrap();
+        assert!(out.contains("uniform mat4 rl_ModelViewProjectionMatrix;"));
+        assert!(out.contains("attribute vec4 rl_Vertex;") && out.contains("attribute vec3 rl_Normal;"));
+        assert!(out.contains("gl_Position = (rl_ModelViewProjectionMatrix * rl_Vertex);"));
+        assert!(out.contains("n = rl_NormalMatrix * rl_Normal;"));
+        assert!(!out.contains("gl_Normal") && out.contains("gl_Position"));
+        // The body follows `#line 0` (its first line is line 1), line for line.
+        let after = out.split_once("#line 0\n").unwrap().1;
+        assert_eq!(after.lines().count(), src.lines().count());
+        assert_eq!(
+            after.lines().nth(3).unwrap(),
+            "    gl_Position = (rl_ModelViewProjectionMatrix * rl_Vertex);"
+        );
+    }
+
+    #[test]
+    fn names_that_merely_contain_a_builtin_are_left_alone() {
+        let src = "#version 110\nuniform mat4 my_gl_ModelViewMatrix;\nvoid main() { gl_Position = gl_ModelViewMatrixInverse[0] + my_gl_ModelViewMatrix[0]; }\n";
+        let out = translate(src, Stage::Vertex).unwrap();
+        assert!(out.starts_with("#version 110\n"));
+        assert!(out.contains("rl_ModelViewMatrixInverse[0]") && out.contains("my_gl_ModelViewMatrix[0]"));
+        assert!(!out.contains("uniform mat4 rl_ModelViewMatrix;"), "only what is used is declared");
+        assert!(out.contains("#line 1\n"));
+    }
+
+    #[test]
+    fn es_shaders_become_desktop_120_and_plain_ones_are_untouched() {
+        let src = "#version 100\nprecision mediump float;\nvarying mediump vec2 uv;\nvoid main() { gl_FragColor = vec4(uv, 0.0, 1.0); }\n";
+        let out = translate(src, Stage::Fragment).unwrap();
+        assert!(out.starts_with("#version 120\n#define lowp\n"));
+        assert!(!out.contains("precision mediump float;"));
+        assert!(
+            translate("#version 110\nvoid main() { gl_FragColor = vec4(1.0); }\n", Stage::Fragment).is_none()
+        );
+        // In a fragment shader gl_Color is the interpolated colour (a built-in varying).
+        assert!(translate("void main() { gl_FragColor = gl_Color; }\n", Stage::Fragment).is_none());
+    }
+}
