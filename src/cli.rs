@@ -89,6 +89,23 @@ enum Command {
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
     },
+    /// Import RenderMonkey workspaces (.rfx): one technique folder per OpenGL effect, under
+    /// --out/<workspace>/<effect>/. With --render, each effect is also rendered (oblique
+    /// view, time 0) and one line per effect says what became of it.
+    Import {
+        /// The .rfx files.
+        #[arg(required = true)]
+        workspaces: Vec<PathBuf>,
+        #[arg(long, default_value = "imported")]
+        out: PathBuf,
+        /// Render each imported effect to --out/<workspace>/<effect>.png.
+        #[arg(long)]
+        render: bool,
+        /// Fail unless at least this share of the OpenGL effects renders a picture that is
+        /// not blank (with --render), e.g. 0.9.
+        #[arg(long, value_name = "SHARE")]
+        require: Option<f64>,
+    },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
         /// Compare instead of writing; fails when anything differs.
@@ -242,7 +259,100 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Bake { baker, input, set, out }) => bake(&baker, &input, &set, out),
+        Some(Command::Import { workspaces, out, render, require }) => {
+            import(&workspaces, &out, render, require)
+        }
     }
+}
+
+/// `relieflab import`: each workspace's effects as technique folders, and with `render` a
+/// picture of each and a line saying what became of it.
+fn import(workspaces: &[PathBuf], out: &std::path::Path, render: bool, require: Option<f64>) -> Result<()> {
+    use crate::effect::rfx;
+    let mut renderer = None;
+    let (mut effects, mut rendered, mut refused, mut failed) = (0usize, 0usize, 0usize, 0usize);
+    for path in workspaces {
+        let ws = match rfx::read(path) {
+            Ok(ws) => ws,
+            Err(e) => {
+                println!("failed   {}: {}", path.display(), e.message);
+                failed += 1;
+                continue;
+            }
+        };
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let folder = out.join(crate::effect::rfx::sanitize_name(&stem));
+        let dirs = rfx::write(&ws, &folder)?;
+        for (name, why) in &ws.refused {
+            println!("refused  {} : {name}: {why}", path.display());
+            refused += 1;
+        }
+        for (imported, dir) in ws.effects.iter().zip(&dirs) {
+            effects += 1;
+            for w in &imported.warnings {
+                warn(&format!("{}: {}: {w}", path.display(), imported.name));
+            }
+            if !render {
+                println!("imported {} : {} -> {}", path.display(), imported.name, dir.display());
+                continue;
+            }
+            if renderer.is_none() {
+                let context = gl::headless()?;
+                let r = Renderer::new(context.gl.clone());
+                renderer = Some((context, r));
+            }
+            let (_, renderer) = renderer.as_mut().expect("made above");
+            let result = (|| -> Result<PathBuf> {
+                let effect = manifest::load(dir)?;
+                let material = Material::resolve(&effect.material)?;
+                let model = assets::resolve_model_in(&effect.model, &effect.dir())?;
+                let scene = Scene { camera: View::Oblique.framing(&model), ..Scene::default() };
+                let shot = Shot {
+                    effect: &effect,
+                    material: &material,
+                    model: &model,
+                    scene,
+                    values: Values::new(),
+                    size: 256,
+                };
+                let picture = offscreen::render(renderer, &shot)?;
+                let png = folder.join(format!("{}.png", imported.id));
+                crate::files::write_png(&png, &picture)?;
+                Ok(png)
+            })();
+            match result {
+                Ok(png) => {
+                    rendered += 1;
+                    println!("rendered {} : {} -> {}", path.display(), imported.name, png.display());
+                }
+                Err(e) => {
+                    failed += 1;
+                    println!(
+                        "failed   {} : {}: {}",
+                        path.display(),
+                        imported.name,
+                        message(&e).replace('\n', " ")
+                    );
+                }
+            }
+        }
+    }
+    let total = effects + refused;
+    println!(
+        "{} workspaces, {total} effects: {} imported, {rendered} rendered, {refused} refused, {failed} failed",
+        workspaces.len(),
+        effects
+    );
+    if let (Some(share), true) = (require, render) {
+        let opengl = effects.max(1) as f64;
+        if (rendered as f64) / opengl < share {
+            bail!(
+                "{rendered} of {effects} OpenGL effects rendered a picture: fewer than {:.0} %",
+                share * 100.0
+            );
+        }
+    }
+    Ok(())
 }
 
 fn sheet(out: &std::path::Path, size: u32) -> Result<()> {

@@ -114,20 +114,7 @@ impl Output {
     /// it over the target. On any failure the temporary file is removed and the target is
     /// untouched.
     pub fn write(&self, bytes: &[u8]) -> Result<(), OutputError> {
-        let tmp = temporary(&self.path);
-        let result = (|| {
-            let mut file = std::fs::File::create(&tmp)?;
-            file.write_all(bytes)?;
-            file.sync_all()?;
-            std::fs::rename(&tmp, &self.path)
-        })();
-        result.map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            error(
-                &self.path,
-                format!("cannot write: {}; the previous file, if any, is unchanged", describe(&e)),
-            )
-        })
+        write_bytes(&self.path, bytes)
     }
 
     /// Encodes RGBA32F pixels (top row first) as OpenEXR and writes them.
@@ -150,6 +137,23 @@ impl Output {
             image::ExtendedColorType::Rgba8,
         )?)
     }
+}
+
+/// Writes `bytes` to `path` as [`Output::write`] does (a temporary file renamed over the
+/// target; the target untouched on failure), for files of any kind (an imported
+/// technique's shaders and manifest).
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let tmp = temporary(path);
+    let result = (|| {
+        let mut file = std::fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        error(path, format!("cannot write: {}; the previous file, if any, is unchanged", describe(&e)))
+    })
 }
 
 /// Checks and writes in one call: for outputs that are known good (media, goldens, a
@@ -233,6 +237,20 @@ pub fn lookup<'a>(arg: &'a str, base: &Path) -> Result<Named<'a>, String> {
         return Err(format!("{}: no such file or folder", path.display()));
     }
     Ok(Named::Name(arg))
+}
+
+/// relieflab's cache folder: `$RELIEFLAB_CACHE` (empty: no cache), else
+/// `$XDG_CACHE_HOME/relieflab`, else `~/.cache/relieflab`.
+pub fn cache_dir() -> Option<PathBuf> {
+    match std::env::var_os("RELIEFLAB_CACHE") {
+        Some(d) if d.is_empty() => None,
+        Some(d) => Some(PathBuf::from(d)),
+        None => std::env::var_os("XDG_CACHE_HOME")
+            .filter(|d| !d.is_empty())
+            .map(PathBuf::from)
+            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+            .map(|d| d.join("relieflab")),
+    }
 }
 
 /// Files followed for changes with `notify` (inotify on Linux): the viewer's hot reload.

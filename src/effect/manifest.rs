@@ -90,6 +90,30 @@ struct File {
     streams: BTreeMap<String, String>,
     table1: Option<super::Table1>,
     subdivide: Option<toml::Value>,
+    /// Several passes (imported RenderMonkey effects); then the top level holds no shaders,
+    /// states, textures or streams of its own.
+    passes: Option<Vec<PassSpec>>,
+}
+
+/// One `[[passes]]` entry.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PassSpec {
+    name: Option<String>,
+    vertex: String,
+    fragment: String,
+    #[serde(default = "yes")]
+    enabled: bool,
+    #[serde(default)]
+    states: RenderStates,
+    #[serde(default)]
+    textures: toml::Table,
+    #[serde(default)]
+    streams: BTreeMap<String, String>,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// The stream names a `[streams]` table may use, and the mesh streams they are.
@@ -164,18 +188,10 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         ShaderSource::read(&shader_path)
             .map_err(|e| err(format!("{key} = \"{name}\": cannot read {}: {e}", shader_path.display())))
     };
-    let vertex = shader("vertex", &file.vertex, "vert")?;
-    let fragment = shader("fragment", &file.fragment, "frag")?;
 
     let mut variables = Vec::new();
     for (name, spec) in &file.variables {
         variables.push(variable(name, spec).map_err(|m| err(format!("variables.{name}: {m}")))?);
-    }
-    let mut textures = Vec::new();
-    for (unit, (name, spec)) in file.textures.iter().enumerate() {
-        let binding = texture(name, unit as u32, spec, &variables, dir)
-            .map_err(|m| err(format!("textures.{name}: {m}")))?;
-        textures.push(binding);
     }
     let defines = file
         .defines
@@ -188,20 +204,71 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             _ => Err(err(format!("defines.{k}: expected a string or a number"))),
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let streams = file
-        .streams
-        .iter()
-        .map(|(attribute, stream)| {
-            let known = STREAM_NAMES.iter().find(|(n, rm)| n == stream || rm == stream);
-            known.map(|(_, rm)| (attribute.clone(), rm.to_string())).ok_or_else(|| {
-                let names: Vec<&str> = STREAM_NAMES.iter().map(|(n, _)| *n).collect();
-                err(format!(
-                    "streams.{attribute}: unknown stream `{stream}`; streams are: {}",
-                    names.join(", ")
-                ))
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let textures_of = |table: &toml::Table, at: &str| -> Result<Vec<TextureBinding>, EffectError> {
+        let mut textures = Vec::new();
+        for (unit, (name, spec)) in table.iter().enumerate() {
+            let binding = texture(name, unit as u32, spec, &variables, dir)
+                .map_err(|m| err(format!("{at}textures.{name}: {m}")))?;
+            textures.push(binding);
+        }
+        Ok(textures)
+    };
+    let streams_of =
+        |map: &BTreeMap<String, String>, at: &str| -> Result<Vec<(String, String)>, EffectError> {
+            map.iter()
+                .map(|(attribute, stream)| {
+                    let known = STREAM_NAMES.iter().find(|(n, rm)| n == stream || rm == stream);
+                    known.map(|(_, rm)| (attribute.clone(), rm.to_string())).ok_or_else(|| {
+                        let names: Vec<&str> = STREAM_NAMES.iter().map(|(n, _)| *n).collect();
+                        err(format!(
+                            "{at}streams.{attribute}: unknown stream `{stream}`; streams are: {}",
+                            names.join(", ")
+                        ))
+                    })
+                })
+                .collect()
+        };
+    let passes = match &file.passes {
+        None => vec![Pass {
+            name: "main".into(),
+            vertex: shader("vertex", &file.vertex, "vert")?,
+            fragment: shader("fragment", &file.fragment, "frag")?,
+            defines: defines.clone(),
+            states: file.states,
+            textures: textures_of(&file.textures, "")?,
+            streams: streams_of(&file.streams, "")?,
+        }],
+        Some(specs) => {
+            let single = file.vertex.is_some()
+                || file.fragment.is_some()
+                || !file.textures.is_empty()
+                || !file.streams.is_empty()
+                || file.states != RenderStates::default();
+            if single {
+                return Err(err(
+                    "with [[passes]], shaders, states, textures and streams belong to each pass, not the top level"
+                        .into(),
+                ));
+            }
+            let mut passes = Vec::new();
+            for (k, spec) in specs.iter().enumerate().filter(|(_, p)| p.enabled) {
+                let at = format!("passes[{k}].");
+                passes.push(Pass {
+                    name: spec.name.clone().unwrap_or_else(|| format!("pass {k}")),
+                    vertex: shader(&format!("{at}vertex"), &Some(spec.vertex.clone()), "vert")?,
+                    fragment: shader(&format!("{at}fragment"), &Some(spec.fragment.clone()), "frag")?,
+                    defines: defines.clone(),
+                    states: spec.states,
+                    textures: textures_of(&spec.textures, &at)?,
+                    streams: streams_of(&spec.streams, &at)?,
+                });
+            }
+            if passes.is_empty() {
+                return Err(err("every pass is disabled (enabled = false): nothing would be drawn".into()));
+            }
+            passes
+        }
+    };
 
     // A mesh subdivided for the technique (displacement mapping): a count, or an int variable.
     let subdivide = match &file.subdivide {
@@ -241,15 +308,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         material: file.material.unwrap_or_else(|| "bricks".into()),
         model: file.model.unwrap_or_else(|| "plane".into()),
         variables,
-        passes: vec![Pass {
-            name: "main".into(),
-            vertex,
-            fragment,
-            defines,
-            states: file.states,
-            textures,
-            streams,
-        }],
+        passes,
         table1: file.table1,
         subdivide,
     })
@@ -464,6 +523,12 @@ fn folder_name(dir: &Path) -> String {
 /// `glsl`. Loads only that one folder, so a broken neighbour does not stand in the way;
 /// an unknown name lists the ones that load.
 pub fn find(glsl: &Path, arg: &str) -> Result<Effect, EffectError> {
+    // A RenderMonkey workspace, `file.rfx` or `file.rfx:Effect`: imported, then loaded.
+    if let Some((path, effect)) = super::rfx::split_arg(arg) {
+        let dir = super::rfx::import_for_use(&path, effect.as_deref())
+            .map_err(|e| EffectError::manifest(&e.path, e.message))?;
+        return load_folder(&dir);
+    }
     let unknown = |reason: String| {
         let known = catalog(glsl).map(|c| c.describe()).unwrap_or_else(|e| e.to_string());
         EffectError::Unknown { name: arg.to_owned(), reason, known }
@@ -484,9 +549,6 @@ pub fn find(glsl: &Path, arg: &str) -> Result<Effect, EffectError> {
 
 /// Loads a technique folder, saying what is wrong with a path that is not one.
 fn load_folder(path: &Path) -> Result<Effect, EffectError> {
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("rfx")) && path.is_file() {
-        return Err(EffectError::manifest(path, "RenderMonkey .rfx workspaces cannot be opened yet"));
-    }
     if !path.is_dir() {
         return Err(EffectError::manifest(
             path,

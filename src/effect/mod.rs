@@ -4,6 +4,7 @@
 //! load into it; the renderer draws it.
 
 pub mod manifest;
+pub mod rfx;
 pub mod semantic;
 pub mod value;
 

@@ -13,9 +13,14 @@ pub enum ValueType {
     Vec3,
     Vec4,
     Color,
+    /// Column-major matrices: 4, 9 or 16 numbers (RenderMonkey's matrix variables).
+    Mat2,
+    Mat3,
+    Mat4,
 }
 
-pub const TYPE_NAMES: [&str; 7] = ["float", "int", "bool", "vec2", "vec3", "vec4", "color"];
+pub const TYPE_NAMES: [&str; 10] =
+    ["float", "int", "bool", "vec2", "vec3", "vec4", "color", "mat2", "mat3", "mat4"];
 
 impl ValueType {
     pub fn parse(name: &str) -> Option<ValueType> {
@@ -27,6 +32,9 @@ impl ValueType {
             "vec3" => ValueType::Vec3,
             "vec4" => ValueType::Vec4,
             "color" => ValueType::Color,
+            "mat2" => ValueType::Mat2,
+            "mat3" => ValueType::Mat3,
+            "mat4" => ValueType::Mat4,
             _ => return None,
         })
     }
@@ -40,6 +48,9 @@ impl ValueType {
             ValueType::Vec3 => "vec3",
             ValueType::Vec4 => "vec4",
             ValueType::Color => "color",
+            ValueType::Mat2 => "mat2",
+            ValueType::Mat3 => "mat3",
+            ValueType::Mat4 => "mat4",
         }
     }
 
@@ -49,6 +60,9 @@ impl ValueType {
             ValueType::Vec2 => Some(2),
             ValueType::Vec3 => Some(3),
             ValueType::Vec4 | ValueType::Color => Some(4),
+            ValueType::Mat2 => Some(4),
+            ValueType::Mat3 => Some(9),
+            ValueType::Mat4 => Some(16),
             _ => None,
         }
     }
@@ -63,6 +77,9 @@ impl ValueType {
             ValueType::Vec3 => &[glow::FLOAT_VEC3],
             ValueType::Vec4 => &[glow::FLOAT_VEC4],
             ValueType::Color => &[glow::FLOAT_VEC4, glow::FLOAT_VEC3],
+            ValueType::Mat2 => &[glow::FLOAT_MAT2],
+            ValueType::Mat3 => &[glow::FLOAT_MAT3],
+            ValueType::Mat4 => &[glow::FLOAT_MAT4],
         }
     }
 

@@ -1042,6 +1042,7 @@ unsafe fn set_uniform(gl: &glow::Context, loc: &glow::UniformLocation, gl_type: 
             gl.uniform_matrix_4_f32_slice(Some(loc), false, d)
         }
         glow::FLOAT_MAT3 if d.len() == 9 => gl.uniform_matrix_3_f32_slice(Some(loc), false, d),
+        glow::FLOAT_MAT2 if d.len() == 4 => gl.uniform_matrix_2_f32_slice(Some(loc), false, d),
         _ => {}
     }
 }

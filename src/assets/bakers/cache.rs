@@ -36,16 +36,7 @@ pub enum Source {
 impl BakeCache {
     /// The cache at its usual place (see [the module](self)).
     pub fn user() -> BakeCache {
-        let dir = match std::env::var_os("RELIEFLAB_CACHE") {
-            Some(d) if d.is_empty() => None,
-            Some(d) => Some(PathBuf::from(d)),
-            None => std::env::var_os("XDG_CACHE_HOME")
-                .filter(|d| !d.is_empty())
-                .map(PathBuf::from)
-                .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
-                .map(|d| d.join("relieflab")),
-        };
-        BakeCache { dir }
+        BakeCache { dir: crate::files::cache_dir() }
     }
 
     /// A cache in `dir`.

@@ -1,0 +1,786 @@
+//! RenderMonkey workspaces (`.rfx`, RenderMonkey 1.5–1.82, the tool the thesis was written
+//! in) onto relieflab's effect model: each OpenGL or OpenGL ES effect becomes a technique
+//! folder — its shaders (one file per shader, `<effect>.<pass>.vert/.frag`), a
+//! `technique.toml` with its passes, variables, textures and stream map, and stand-ins for
+//! the media a RenderMonkey installation had and this machine does not.
+//!
+//! What is read (roxmltree; the file's DTD is allowed): `RmOpenGLEffect` / `RmOpenGLESEffect`
+//! anywhere in the workspace (effect groups included); their passes (`RmGLPass`) in
+//! `PASS_INDEX` order, the disabled ones (`ENABLED="FALSE"`) and those without shaders left
+//! out; the shader code (`RmGLShader`, `PIXEL_SHADER` = fragment); variables from the
+//! workspace, its group and the effect (the nearest wins): float, int, bool, vector,
+//! colour, matrix and dynamic variables with `ARTIST_EDITABLE`, ranges and
+//! `VARIABLE_SEMANTIC`; 2D / cube / 3D texture variables through the pass's
+//! `RmTextureObject`; `RmStreamMap` channels; `RmModelData` through `RmModelReference`.
+//! Each uniform the shaders declare gets a variable of the type the shader declares (a
+//! vector variable feeding a `vec3` gives its first three values).
+//!
+//! DirectX effects (`RmDirectXEffect`, HLSL) are listed and refused, one line each; a file
+//! that is not well-formed XML names its line and column.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// What became of one effect of a workspace.
+#[derive(Debug, Clone)]
+pub struct Imported {
+    /// The effect's name in the workspace.
+    pub name: String,
+    /// The technique folder's name (and id).
+    pub id: String,
+    /// The folder's files, by name.
+    pub files: Vec<(String, Vec<u8>)>,
+    /// Things worth telling (a missing texture, an unknown model).
+    pub warnings: Vec<String>,
+}
+
+/// A workspace read: its effects, and the ones refused with their reason.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    pub path: PathBuf,
+    pub effects: Vec<Imported>,
+    /// (effect name, why) for each effect not imported.
+    pub refused: Vec<(String, String)>,
+}
+
+/// An error that stops the whole file.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct RfxError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+fn fail(path: &Path, message: impl Into<String>) -> RfxError {
+    RfxError { path: path.to_owned(), message: message.into() }
+}
+
+/// A workspace variable, as RenderMonkey stores it.
+#[derive(Debug, Clone)]
+enum Var {
+    Numbers {
+        kind: &'static str,
+        values: Vec<f32>,
+        min: Option<f32>,
+        max: Option<f32>,
+        editable: bool,
+        semantic: String,
+    },
+    Bool {
+        value: bool,
+        editable: bool,
+        semantic: String,
+    },
+    Texture {
+        kind: TextureKind,
+        file: String,
+    },
+    Renderable,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum TextureKind {
+    Flat,
+    Cube,
+    Volume,
+}
+
+/// Reads `path` and converts every OpenGL / OpenGL ES effect.
+pub fn read(path: &Path) -> Result<Workspace, RfxError> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| fail(path, format!("cannot read: {}", crate::files::describe(&e))))?;
+    let text = String::from_utf8_lossy(&bytes);
+    let options = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+    let doc = roxmltree::Document::parse_with_options(&text, options).map_err(|e| {
+        let pos = e.pos();
+        fail(
+            path,
+            format!("line {}, column {}: not a well-formed RenderMonkey workspace: {e}", pos.row, pos.col),
+        )
+    })?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "RENDER_MONKEY" {
+        return Err(fail(
+            path,
+            format!(
+                "line 1: the root element is <{}>, not <RENDER_MONKEY>: not a RenderMonkey workspace",
+                root.tag_name().name()
+            ),
+        ));
+    }
+    let workspace_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let version = root
+        .descendants()
+        .find(|n| n.has_tag_name("RmEffectWorkspace"))
+        .and_then(|n| n.attribute("XML_VERSION"))
+        .unwrap_or("RenderMonkey")
+        .to_owned();
+    let mut effects = Vec::new();
+    let mut refused = Vec::new();
+    let mut ids: Vec<String> = Vec::new();
+    for node in root.descendants().filter(|n| n.is_element()) {
+        let tag = node.tag_name().name();
+        let name = node.attribute("NAME").unwrap_or("unnamed").to_owned();
+        match tag {
+            "RmDirectXEffect" | "RmHLSLEffect" => {
+                refused.push((name, "a DirectX (HLSL) effect: relieflab runs OpenGL GLSL only".to_owned()))
+            }
+            "RmOpenGLEffect" | "RmOpenGLESEffect" => {
+                let mut id = sanitize(&name);
+                let base = id.clone();
+                let mut k = 2;
+                while ids.contains(&id) {
+                    id = format!("{base}_{k}");
+                    k += 1;
+                }
+                match effect(path, &workspace_name, &version, node, &id) {
+                    Ok(imported) => {
+                        ids.push(id);
+                        effects.push(imported);
+                    }
+                    Err(why) => refused.push((name, why)),
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(Workspace { path: path.to_owned(), effects, refused })
+}
+
+/// A folder-safe, lower-case name (an effect's id, a workspace's folder).
+pub fn sanitize_name(name: &str) -> String {
+    sanitize(name)
+}
+
+fn sanitize(name: &str) -> String {
+    let mut s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
+    while s.contains("__") {
+        s = s.replace("__", "_");
+    }
+    let s = s.trim_matches('_').to_owned();
+    if s.is_empty() {
+        "effect".into()
+    } else {
+        s
+    }
+}
+
+fn attr_f32(n: roxmltree::Node, key: &str) -> Option<f32> {
+    n.attribute(key).and_then(|v| v.trim().parse::<f32>().ok()).filter(|v| v.is_finite())
+}
+
+fn is_true(n: roxmltree::Node, key: &str) -> bool {
+    n.attribute(key).is_some_and(|v| v.eq_ignore_ascii_case("TRUE"))
+}
+
+/// The variables visible from `effect`: the workspace's, its group's, its own (nearest last).
+fn variables(effect: roxmltree::Node) -> BTreeMap<String, (Var, roxmltree::NodeId)> {
+    let mut scopes: Vec<roxmltree::Node> = effect.ancestors().filter(|n| n.is_element()).collect();
+    scopes.reverse();
+    let mut vars = BTreeMap::new();
+    for scope in scopes {
+        for n in scope.children().filter(|n| n.is_element()) {
+            let Some(name) = n.attribute("NAME") else { continue };
+            let editable = is_true(n, "ARTIST_EDITABLE");
+            let semantic = n.attribute("VARIABLE_SEMANTIC").unwrap_or("").to_owned();
+            let numbers = |kind: &'static str, values: Vec<f32>| {
+                let clamp = is_true(n, "CLAMP");
+                let (min, max) = if clamp { (attr_f32(n, "MIN"), attr_f32(n, "MAX")) } else { (None, None) };
+                Var::Numbers { kind, values, min, max, editable, semantic: semantic.clone() }
+            };
+            let indexed = |count: usize| {
+                (0..count).map(|k| attr_f32(n, &format!("VALUE_{k}")).unwrap_or(0.0)).collect()
+            };
+            let var = match n.tag_name().name() {
+                "RmFloatVariable" => numbers("float", vec![attr_f32(n, "VALUE").unwrap_or(0.0)]),
+                "RmIntegerVariable" => numbers("int", vec![attr_f32(n, "VALUE").unwrap_or(0.0)]),
+                "RmBooleanVariable" => {
+                    Var::Bool { value: is_true(n, "VALUE"), editable, semantic: semantic.clone() }
+                }
+                "RmVectorVariable" => numbers("vector", indexed(4)),
+                "RmColorVariable" => numbers("color", indexed(4)),
+                "RmMatrixVariable" => numbers("matrix", indexed(16)),
+                "RmDynamicVariable" => {
+                    let mut values: Vec<(usize, usize, f32)> = n
+                        .descendants()
+                        .filter(|v| v.has_tag_name("RmDynamicVariableValue"))
+                        .map(|v| {
+                            let at = |k| v.attribute(k).and_then(|x| x.parse().ok()).unwrap_or(0);
+                            (at("COLUMN_INDEX"), at("ROW_INDEX"), attr_f32(v, "VALUE").unwrap_or(0.0))
+                        })
+                        .collect();
+                    values.sort_by_key(|(c, r, _)| (*c, *r));
+                    numbers("vector", values.into_iter().map(|(_, _, v)| v).collect())
+                }
+                "Rm2DTextureVariable" => Var::Texture {
+                    kind: TextureKind::Flat,
+                    file: n.attribute("FILE_NAME").unwrap_or("").to_owned(),
+                },
+                "RmCubemapVariable" => Var::Texture {
+                    kind: TextureKind::Cube,
+                    file: n.attribute("FILE_NAME").unwrap_or("").to_owned(),
+                },
+                "Rm3DTextureVariable" => Var::Texture {
+                    kind: TextureKind::Volume,
+                    file: n.attribute("FILE_NAME").unwrap_or("").to_owned(),
+                },
+                "RmRenderableTexture" => Var::Renderable,
+                _ => continue,
+            };
+            vars.insert(name.to_owned(), (var, n.id()));
+        }
+    }
+    vars
+}
+
+/// A uniform a shader declares: its GLSL type, name and array length.
+#[derive(Debug, Clone, PartialEq)]
+struct Uniform {
+    ty: String,
+    name: String,
+    array: Option<u32>,
+}
+
+/// The source without comments (lines kept).
+fn strip_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '/' && chars.peek() == Some(&'/') {
+            for d in chars.by_ref() {
+                if d == '\n' {
+                    out.push('\n');
+                    break;
+                }
+            }
+        } else if c == '/' && chars.peek() == Some(&'*') {
+            chars.next();
+            let mut prev = ' ';
+            for d in chars.by_ref() {
+                if d == '\n' {
+                    out.push('\n');
+                }
+                if prev == '*' && d == '/' {
+                    break;
+                }
+                prev = d;
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The uniforms `text` declares (`uniform [precision] type a, b[4];`).
+fn uniforms(text: &str) -> Vec<Uniform> {
+    let mut out = Vec::new();
+    for statement in strip_comments(text).split(';') {
+        let s = statement.trim();
+        // A declaration may follow a preprocessor line or a closing brace in the same chunk.
+        let Some(start) = s.rfind("uniform ").filter(|&i| i == 0 || s[..i].ends_with(['\n', ' ', '}', '{']))
+        else {
+            continue;
+        };
+        let mut words = s[start + "uniform ".len()..]
+            .split_whitespace()
+            .filter(|w| !matches!(*w, "lowp" | "mediump" | "highp"));
+        let Some(ty) = words.next() else { continue };
+        let rest: String = words.collect::<Vec<_>>().join(" ");
+        for declarator in rest.split(',') {
+            let d = declarator.trim();
+            let (name, array) = match d.split_once('[') {
+                Some((n, len)) => (n.trim(), len.trim_end_matches(']').trim().parse().ok()),
+                None => (d, None),
+            };
+            let name = name.split('=').next().unwrap_or("").trim();
+            if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                out.push(Uniform { ty: ty.to_owned(), name: name.to_owned(), array });
+            }
+        }
+    }
+    out
+}
+
+/// Our built-in model for a RenderMonkey model file.
+fn model_for(file: &str, workspace_dir: &Path, warnings: &mut Vec<String>) -> String {
+    let base = file.rsplit(['\\', '/']).next().unwrap_or(file);
+    let stem = base.rsplit_once('.').map_or(base, |(s, _)| s).to_ascii_lowercase();
+    let builtin = match stem.as_str() {
+        s if s.contains("sphere") => Some("sphere"),
+        s if s.contains("teapot") => Some("teapot"),
+        s if s.contains("torus") => Some("torus"),
+        s if s.contains("cube") => Some("cube"),
+        s if s.contains("screenalignedquad") || s.contains("quad") => Some("plane"),
+        s if s.contains("disc") || s.contains("plane") || s.contains("terrain") => Some("plane"),
+        _ => None,
+    };
+    if let Some(b) = builtin {
+        return b.to_owned();
+    }
+    let beside = workspace_dir.join(file.replace('\\', "/"));
+    if beside.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) && beside.is_file() {
+        return beside.to_string_lossy().into_owned();
+    }
+    warnings.push(format!("model `{file}` is not a RenderMonkey built-in relieflab has, nor an .obj beside the workspace: drawn on the sphere"));
+    "sphere".to_owned()
+}
+
+/// Our stream for a RenderMonkey stream-channel usage (Direct3D's declaration usage codes).
+fn stream_for(usage: &str) -> Option<&'static str> {
+    Some(match usage {
+        "0" => "position",
+        "3" => "normal",
+        "5" => "texcoord0",
+        "6" => "tangent",
+        "7" => "binormal",
+        _ => return None,
+    })
+}
+
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            c if c.is_control() => {}
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+fn number(v: f32) -> String {
+    let s = format!("{v}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// A stand-in texture: a grey checker (2D; cube and 3D samplers get one too, noted).
+fn checker() -> Vec<u8> {
+    let img = image::RgbaImage::from_fn(64, 64, |x, y| {
+        if (x / 8 + y / 8) % 2 == 0 {
+            image::Rgba([200, 200, 200, 255])
+        } else {
+            image::Rgba([90, 90, 100, 255])
+        }
+    });
+    crate::files::png_bytes(img.as_raw(), 64, 64, image::ExtendedColorType::Rgba8).unwrap_or_default()
+}
+
+/// The shader with the import's comment after its `#version` (drivers want `#version` on
+/// the first line; blank lines before it are dropped). A shader without one is given
+/// `#version 120`: RenderMonkey's drivers compiled such code as GLSL 1.20 would (implicit
+/// int-to-float conversions, `5 * PI`), where a strict GLSL 1.10 compiler refuses it.
+fn with_header(header: &str, code: &str) -> String {
+    let trimmed = code.trim_start();
+    if trimmed.starts_with("#version") {
+        let (version, rest) = trimmed.split_once('\n').unwrap_or((trimmed, ""));
+        format!("{}\n{header}{rest}", version.trim_end())
+    } else {
+        format!("#version 120\n{header}// (no #version in the workspace: compiled as GLSL 1.20, as RenderMonkey's drivers did)\n{code}")
+    }
+}
+
+/// One effect as a technique folder.
+fn effect(
+    path: &Path,
+    workspace: &str,
+    version: &str,
+    node: roxmltree::Node,
+    id: &str,
+) -> Result<Imported, String> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = node.attribute("NAME").unwrap_or("unnamed");
+    let vars = variables(node);
+    let mut warnings = Vec::new();
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut passes: Vec<(i64, usize, roxmltree::Node)> = node
+        .children()
+        .filter(|n| n.has_tag_name("RmGLPass"))
+        .enumerate()
+        .map(|(k, n)| (n.attribute("PASS_INDEX").and_then(|v| v.parse().ok()).unwrap_or(k as i64), k, n))
+        .collect();
+    passes.sort_by_key(|(index, k, _)| (*index, *k));
+    let mut manifest_passes = Vec::new();
+    let mut all_uniforms: Vec<Uniform> = Vec::new();
+    let mut model = None;
+    for (_, k, pass) in &passes {
+        let pass_name = pass.attribute("NAME").unwrap_or("pass");
+        if pass.attribute("ENABLED").is_some_and(|v| v.eq_ignore_ascii_case("FALSE")) {
+            warnings.push(format!("pass `{pass_name}` is disabled in the workspace: left out"));
+            continue;
+        }
+        let code = |fragment: bool| {
+            pass.children()
+                .filter(|n| n.has_tag_name("RmGLShader"))
+                .find(|n| is_true(*n, "PIXEL_SHADER") == fragment)
+                .and_then(|n| n.descendants().find(|c| c.has_tag_name("RmShaderCode")))
+                .map(|c| c.children().filter_map(|t| t.text()).collect::<String>())
+        };
+        let (Some(vs), Some(fs)) = (code(false), code(true)) else {
+            warnings.push(format!("pass `{pass_name}` has no vertex and fragment shader pair: left out"));
+            continue;
+        };
+        if pass.children().any(|n| n.has_tag_name("RmRenderTarget")) {
+            return Err(format!(
+                "pass `{pass_name}` renders into a texture (RmRenderTarget): not supported yet"
+            ));
+        }
+        let stem = format!("{id}.{}", sanitize(pass_name));
+        let header = |stage: &str| {
+            format!("// Imported by relieflab from {workspace} ({version}): effect \"{name}\", pass \"{pass_name}\", {stage} shader.\n")
+        };
+        for u in uniforms(&vs).into_iter().chain(uniforms(&fs)) {
+            if !all_uniforms.iter().any(|a| a.name == u.name) {
+                all_uniforms.push(u);
+            }
+        }
+        files.push((format!("{stem}.vert"), with_header(&header("vertex"), &vs).into_bytes()));
+        files.push((format!("{stem}.frag"), with_header(&header("fragment"), &fs).into_bytes()));
+        // Textures: the pass's texture objects name the sampler and the texture variable.
+        let mut textures = String::new();
+        for object in pass.children().filter(|n| n.has_tag_name("RmTextureObject")) {
+            let Some(sampler) = object.attribute("NAME") else { continue };
+            let reference = object
+                .children()
+                .find(|n| n.has_tag_name("RmTextureReference"))
+                .and_then(|n| n.attribute("NAME"));
+            let var = reference.and_then(|r| vars.get(r));
+            let (kind, file) = match var {
+                Some((Var::Texture { kind, file }, _)) => (*kind, file.clone()),
+                Some((Var::Renderable, _)) => {
+                    return Err(format!("sampler `{sampler}` reads a render target: not supported yet"))
+                }
+                _ => (TextureKind::Flat, String::new()),
+            };
+            let source = dir.join(file.replace('\\', "/"));
+            let readable = ["png", "jpg", "jpeg", "bmp", "tga"]
+                .iter()
+                .any(|e| source.extension().is_some_and(|x| x.eq_ignore_ascii_case(e)));
+            let out_name = if kind == TextureKind::Flat && readable && source.is_file() {
+                let ext = source.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+                let out = format!("{}.{ext}", sanitize(sampler));
+                files.push((out.clone(), std::fs::read(&source).unwrap_or_default()));
+                out
+            } else {
+                let out = format!("{}.standin.png", sanitize(sampler));
+                let what = match kind {
+                    TextureKind::Flat => "2D texture",
+                    TextureKind::Cube => {
+                        "cube map (relieflab binds a 2D stand-in: the shader's samplerCube reads black)"
+                    }
+                    TextureKind::Volume => {
+                        "3D texture (relieflab binds a 2D stand-in: the shader's sampler3D reads black)"
+                    }
+                };
+                let missing = if file.is_empty() {
+                    "no file".to_owned()
+                } else {
+                    format!("`{file}` is not beside the workspace")
+                };
+                warnings.push(format!(
+                    "sampler `{sampler}`: {what}: {missing}; a checker stand-in is used ({out})"
+                ));
+                files.push((out.clone(), checker()));
+                out
+            };
+            textures.push_str(&format!(
+                "\n[{}textures.{sampler}]\nfile = {}\nfilter = \"trilinear\"\nwrap = \"repeat\"\n",
+                if passes.len() > 1 { "passes." } else { "" },
+                toml_string(&out_name)
+            ));
+        }
+        // Streams: attributes named otherwise than our streams.
+        let mut streams = String::new();
+        let map = pass
+            .children()
+            .find(|n| n.has_tag_name("RmStreamMapReference"))
+            .and_then(|n| n.attribute("NAME"));
+        if let Some(map) = map {
+            let channels = node
+                .ancestors()
+                .flat_map(|a| a.children())
+                .filter(|n| n.has_tag_name("RmStreamMap") && n.attribute("NAME") == Some(map))
+                .flat_map(|n| {
+                    n.descendants().filter(|c| c.has_tag_name("RmStreamChannel")).collect::<Vec<_>>()
+                });
+            for c in channels {
+                let (Some(attribute), Some(stream)) =
+                    (c.attribute("ATTRIBUTE_NAME"), c.attribute("USAGE").and_then(stream_for))
+                else {
+                    continue;
+                };
+                let ours = crate::effect::manifest::STREAM_NAMES.iter().any(|(_, rm)| *rm == attribute);
+                if !ours && !attribute.is_empty() && !attribute.starts_with("gl_") {
+                    streams.push_str(&format!("{attribute} = \"{stream}\"\n"));
+                }
+            }
+        }
+        if model.is_none() {
+            let reference = pass
+                .children()
+                .find(|n| n.has_tag_name("RmModelReference"))
+                .and_then(|n| n.attribute("NAME"));
+            let file = reference
+                .and_then(|r| {
+                    node.ancestors()
+                        .flat_map(|a| a.children())
+                        .find(|n| n.has_tag_name("RmModelData") && n.attribute("NAME") == Some(r))
+                })
+                .and_then(|n| n.attribute("FILE_NAME"));
+            if let Some(file) = file {
+                model = Some(model_for(file, dir, &mut warnings));
+            }
+        }
+        manifest_passes.push((pass_name.to_owned(), stem, textures, streams, *k));
+    }
+    if manifest_passes.is_empty() {
+        return Err("no pass with a vertex and a fragment shader".to_owned());
+    }
+    // The manifest.
+    let mut toml = String::new();
+    toml.push_str(&format!("name = {}\n", toml_string(name)));
+    toml.push_str("section = \"RenderMonkey\"\n");
+    toml.push_str(&format!("paper = {}\n", toml_string(&format!("{workspace} ({version})"))));
+    toml.push_str(&format!(
+        "summary = {}\n",
+        toml_string(&format!(
+            "Imported from the RenderMonkey workspace {workspace}: effect {name}, {} pass(es).",
+            manifest_passes.len()
+        ))
+    ));
+    toml.push_str(&format!("model = {}\n", toml_string(model.as_deref().unwrap_or("sphere"))));
+    toml.push_str("material = \"tiles\"\n");
+    let single = manifest_passes.len() == 1;
+    if single {
+        let (_, stem, _, _, _) = &manifest_passes[0];
+        toml.push_str(&format!(
+            "vertex = {}\nfragment = {}\n",
+            toml_string(&format!("{stem}.vert")),
+            toml_string(&format!("{stem}.frag"))
+        ));
+    }
+    toml.push('\n');
+    for u in &all_uniforms {
+        if u.ty.starts_with("sampler") {
+            continue;
+        }
+        toml.push_str(&variable_toml(u, vars.get(&u.name).map(|(v, _)| v), &mut warnings)?);
+    }
+    for (pass_name, stem, textures, streams, _) in &manifest_passes {
+        if single {
+            toml.push_str(textures);
+            if !streams.is_empty() {
+                toml.push_str(&format!("\n[streams]\n{streams}"));
+            }
+        } else {
+            toml.push_str(&format!(
+                "\n[[passes]]\nname = {}\nvertex = {}\nfragment = {}\n",
+                toml_string(pass_name),
+                toml_string(&format!("{stem}.vert")),
+                toml_string(&format!("{stem}.frag"))
+            ));
+            toml.push_str(textures);
+            if !streams.is_empty() {
+                toml.push_str(&format!("\n[passes.streams]\n{streams}"));
+            }
+        }
+    }
+    files.push(("technique.toml".into(), toml.into_bytes()));
+    Ok(Imported { name: name.to_owned(), id: id.to_owned(), files, warnings })
+}
+
+/// The manifest entry of one uniform, typed as the shader declares it, valued from the
+/// workspace's variable of that name.
+fn variable_toml(u: &Uniform, var: Option<&Var>, warnings: &mut Vec<String>) -> Result<String, String> {
+    let head = format!("[variables.{}]\n", u.name);
+    if u.array.is_some() {
+        return Err(format!("uniform `{}` is an array: not supported yet", u.name));
+    }
+    let semantic = match var {
+        Some(Var::Numbers { semantic, .. }) | Some(Var::Bool { semantic, .. }) => semantic.as_str(),
+        _ => "",
+    };
+    if !semantic.is_empty() {
+        if super::Semantic::parse(semantic).is_some() {
+            return Ok(format!("{head}semantic = {}\n\n", toml_string(semantic)));
+        }
+        warnings.push(format!(
+            "variable `{}`: semantic `{semantic}` is not one relieflab feeds: its stored value is used",
+            u.name
+        ));
+    }
+    let components = match u.ty.as_str() {
+        "float" | "int" | "bool" => 1,
+        "vec2" => 2,
+        "vec3" => 3,
+        "vec4" => 4,
+        "mat2" => 4,
+        "mat3" => 9,
+        "mat4" => 16,
+        other => return Err(format!("uniform `{}` is a {other}: not supported yet", u.name)),
+    };
+    let colour =
+        matches!(var, Some(Var::Numbers { kind: "color", .. })) && matches!(u.ty.as_str(), "vec3" | "vec4");
+    let (values, min, max, editable) = match var {
+        Some(Var::Numbers { values, min, max, editable, .. }) => (values.clone(), *min, *max, *editable),
+        Some(Var::Bool { value, editable, .. }) => {
+            (vec![if *value { 1.0 } else { 0.0 }], None, None, *editable)
+        }
+        _ => {
+            warnings.push(format!(
+                "uniform `{}` has no variable in the workspace: it is 0, as RenderMonkey left it",
+                u.name
+            ));
+            (Vec::new(), None, None, true)
+        }
+    };
+    let mut v: Vec<f32> = if u.ty.starts_with("mat") {
+        // RenderMonkey stores a 4 × 4 matrix row by row; a smaller uniform takes its upper
+        // left corner, column by column; an all-zero matrix is the identity.
+        let n = (components as f64).sqrt() as usize;
+        let at = |r: usize, c: usize| values.get(r * 4 + c).copied().unwrap_or(0.0);
+        let mut m: Vec<f32> =
+            (0..n).flat_map(|c| (0..n).map(move |r| (r, c))).map(|(r, c)| at(r, c)).collect();
+        if m.iter().all(|x| *x == 0.0) {
+            m = (0..n * n).map(|k| if k % (n + 1) == 0 { 1.0 } else { 0.0 }).collect();
+        }
+        m
+    } else {
+        values.into_iter().take(components).collect()
+    };
+    v.resize(components, 0.0);
+    let doc = if editable { "artist-editable in the workspace" } else { "a constant of the workspace" };
+    let mut out = head;
+    match u.ty.as_str() {
+        "float" => {
+            out.push_str(&format!("type = \"float\"\ndefault = {}\n", number(v[0])));
+            if let (Some(lo), Some(hi)) = (min, max) {
+                if lo <= v[0] && v[0] <= hi {
+                    out.push_str(&format!("min = {}\nmax = {}\n", number(lo), number(hi)));
+                }
+            }
+        }
+        "int" => out.push_str(&format!("type = \"int\"\ndefault = {}\n", v[0].round() as i64)),
+        "bool" => out.push_str(&format!("type = \"bool\"\ndefault = {}\n", v[0] != 0.0)),
+        ty => {
+            let list: Vec<String> = v.iter().map(|x| number(*x)).collect();
+            let ty = if colour { "color" } else { ty };
+            out.push_str(&format!("type = \"{ty}\"\ndefault = [{}]\n", list.join(", ")));
+        }
+    }
+    out.push_str(&format!("doc = {}\n\n", toml_string(doc)));
+    Ok(out)
+}
+
+/// Writes each imported effect as a folder under `out`; returns the folders.
+pub fn write(ws: &Workspace, out: &Path) -> Result<Vec<PathBuf>, crate::files::OutputError> {
+    let mut folders = Vec::new();
+    for e in &ws.effects {
+        let dir = out.join(&e.id);
+        crate::files::ensure_dir(&dir)?;
+        for (name, bytes) in &e.files {
+            crate::files::write_bytes(&dir.join(name), bytes)?;
+        }
+        folders.push(dir);
+    }
+    Ok(folders)
+}
+
+/// `file.rfx` or `file.rfx:Effect`: the workspace path and the effect asked for.
+pub fn split_arg(arg: &str) -> Option<(PathBuf, Option<String>)> {
+    let lower = arg.to_ascii_lowercase();
+    if lower.ends_with(".rfx") {
+        return Some((PathBuf::from(arg), None));
+    }
+    let i = lower.rfind(".rfx:")?;
+    Some((PathBuf::from(&arg[..i + 4]), Some(arg[i + 5..].to_owned())))
+}
+
+/// Imports `path` into the cache (or a temporary folder) and returns the folder of the
+/// effect asked for (by name or id; the first when none is asked for).
+pub fn import_for_use(path: &Path, effect: Option<&str>) -> Result<PathBuf, RfxError> {
+    let ws = read(path)?;
+    let listed = || {
+        let names: Vec<String> = ws.effects.iter().map(|e| format!("{} ({})", e.name, e.id)).collect();
+        let refused: Vec<String> = ws.refused.iter().map(|(n, why)| format!("{n}: {why}")).collect();
+        format!(
+            "its OpenGL effects are: {}{}",
+            if names.is_empty() { "none".to_owned() } else { names.join(", ") },
+            if refused.is_empty() { String::new() } else { format!("; refused: {}", refused.join("; ")) }
+        )
+    };
+    let chosen = match effect {
+        None => ws.effects.first(),
+        Some(want) => ws.effects.iter().find(|e| e.name == want || e.id == want),
+    };
+    let Some(chosen) = chosen else {
+        return Err(fail(
+            path,
+            match effect {
+                Some(want) => format!("has no OpenGL effect `{want}`; {}", listed()),
+                None => format!("has no OpenGL effect to open; {}", listed()),
+            },
+        ));
+    };
+    for w in &chosen.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    let bytes = std::fs::read(path).unwrap_or_default();
+    let key = blake3::hash(&bytes).to_hex();
+    let base = crate::files::cache_dir().unwrap_or_else(std::env::temp_dir).join("rfx").join(&key[..16]);
+    let one = Workspace { path: ws.path.clone(), effects: vec![chosen.clone()], refused: Vec::new() };
+    write(&one, &base).map_err(|e| fail(path, format!("cannot write the imported effect: {e}")))?;
+    Ok(base.join(&chosen.id))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_declarations_are_found_with_their_types() {
+        let src = "uniform vec3 a, b;\n// uniform float commented;\nuniform mediump float c = 1.0;\n/* uniform int no; */\nuniform sampler2D tex;\nuniform mat4 m[2];\n#define X\nuniform bool flag;";
+        let u = uniforms(src);
+        let names: Vec<(&str, &str)> = u.iter().map(|u| (u.ty.as_str(), u.name.as_str())).collect();
+        assert_eq!(
+            names,
+            [
+                ("vec3", "a"),
+                ("vec3", "b"),
+                ("float", "c"),
+                ("sampler2D", "tex"),
+                ("mat4", "m"),
+                ("bool", "flag")
+            ]
+        );
+        assert_eq!(u[4].array, Some(2));
+    }
+
+    #[test]
+    fn names_become_folder_names_and_models_map_to_builtins() {
+        assert_eq!(sanitize("Effect Group 1.Position"), "effect_group_1_position");
+        assert_eq!(sanitize("  "), "effect");
+        let mut w = Vec::new();
+        assert_eq!(model_for("..\\Models\\Teapot.3ds", Path::new("."), &mut w), "teapot");
+        assert_eq!(model_for("ScreenAlignedQuad.3ds", Path::new("."), &mut w), "plane");
+        assert_eq!(model_for("TexturedCube.3ds", Path::new("."), &mut w), "cube");
+        assert!(w.is_empty());
+        assert_eq!(model_for("Elephant.3ds", Path::new("."), &mut w), "sphere");
+        assert!(w[0].contains("Elephant.3ds"));
+        assert_eq!(
+            split_arg("a/b.rfx:My Effect"),
+            Some((PathBuf::from("a/b.rfx"), Some("My Effect".into())))
+        );
+        assert_eq!(split_arg("x.RFX"), Some((PathBuf::from("x.RFX"), None)));
+        assert_eq!(split_arg("relief"), None);
+    }
+}
