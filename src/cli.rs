@@ -105,6 +105,9 @@ enum Command {
         /// not blank (with --render), e.g. 0.9.
         #[arg(long, value_name = "SHARE")]
         require: Option<f64>,
+        /// Also write the results as a Markdown table (workspace, effect, result).
+        #[arg(long, value_name = "FILE.md")]
+        table: Option<PathBuf>,
     },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
@@ -259,16 +262,26 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Bake { baker, input, set, out }) => bake(&baker, &input, &set, out),
-        Some(Command::Import { workspaces, out, render, require }) => {
-            import(&workspaces, &out, render, require)
+        Some(Command::Import { workspaces, out, render, require, table }) => {
+            import(&workspaces, &out, render, require, table.as_deref())
         }
     }
 }
 
 /// `relieflab import`: each workspace's effects as technique folders, and with `render` a
 /// picture of each and a line saying what became of it.
-fn import(workspaces: &[PathBuf], out: &std::path::Path, render: bool, require: Option<f64>) -> Result<()> {
+fn import(
+    workspaces: &[PathBuf],
+    out: &std::path::Path,
+    render: bool,
+    require: Option<f64>,
+    table: Option<&std::path::Path>,
+) -> Result<()> {
     use crate::effect::rfx;
+    let table_output = table.map(|t| Output::check(t, &[Format::Md])).transpose()?;
+    let mut rows: Vec<String> = Vec::new();
+    let file_name =
+        |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let mut renderer = None;
     let (mut effects, mut rendered, mut refused, mut failed) = (0usize, 0usize, 0usize, 0usize);
     for path in workspaces {
@@ -276,6 +289,7 @@ fn import(workspaces: &[PathBuf], out: &std::path::Path, render: bool, require: 
             Ok(ws) => ws,
             Err(e) => {
                 println!("failed   {}: {}", path.display(), e.message);
+                rows.push(format!("| `{}` | — | failed: {} |", file_name(path), e.message));
                 failed += 1;
                 continue;
             }
@@ -285,6 +299,7 @@ fn import(workspaces: &[PathBuf], out: &std::path::Path, render: bool, require: 
         let dirs = rfx::write(&ws, &folder)?;
         for (name, why) in &ws.refused {
             println!("refused  {} : {name}: {why}", path.display());
+            rows.push(format!("| `{}` | {name} | refused: {why} |", file_name(path)));
             refused += 1;
         }
         for (imported, dir) in ws.effects.iter().zip(&dirs) {
@@ -324,18 +339,27 @@ fn import(workspaces: &[PathBuf], out: &std::path::Path, render: bool, require: 
                 Ok(png) => {
                     rendered += 1;
                     println!("rendered {} : {} -> {}", path.display(), imported.name, png.display());
+                    let n = imported.warnings.len();
+                    let notes = match n {
+                        0 => String::new(),
+                        1 => " (1 stand-in or note)".to_owned(),
+                        n => format!(" ({n} stand-ins or notes)"),
+                    };
+                    rows.push(format!("| `{}` | {} | rendered{notes} |", file_name(path), imported.name));
                 }
                 Err(e) => {
                     failed += 1;
-                    println!(
-                        "failed   {} : {}: {}",
-                        path.display(),
-                        imported.name,
-                        message(&e).replace('\n', " ")
-                    );
+                    let why = message(&e).replace('\n', " ");
+                    println!("failed   {} : {}: {why}", path.display(), imported.name);
+                    let short: String = why.chars().take(160).collect();
+                    rows.push(format!("| `{}` | {} | failed: {short} |", file_name(path), imported.name));
                 }
             }
         }
+    }
+    if let Some(o) = &table_output {
+        let head = "| workspace | effect | result |\n| --- | --- | --- |\n";
+        o.write(format!("{head}{}\n", rows.join("\n")).as_bytes())?;
     }
     let total = effects + refused;
     println!(
@@ -453,6 +477,8 @@ fn list() -> Result<()> {
                             .to_lowercase()
                     }
                     TextureSource::File(path) => path.display().to_string(),
+                    TextureSource::CubeFile(path) => format!("cube map from {}", path.display()),
+                    TextureSource::Noise3D => "3D value noise, generated".to_owned(),
                     TextureSource::Floats { width, height, .. } => {
                         format!("{width}x{height} floats made by the program")
                     }

@@ -150,6 +150,7 @@ struct TextureSpec {
     anisotropy: f32,
     model: Option<String>,
     layer: Option<String>,
+    kind: Option<String>,
 }
 
 fn one() -> f32 {
@@ -357,7 +358,7 @@ fn texture(
     dir: &Path,
 ) -> Result<TextureBinding, String> {
     // The sampling keys and the source; every other key is a parameter of a baker.
-    const KEYS: [&str; 7] = ["map", "file", "filter", "wrap", "anisotropy", "model", "layer"];
+    const KEYS: [&str; 8] = ["map", "file", "filter", "wrap", "anisotropy", "model", "layer", "kind"];
     let table = spec.as_table().ok_or("expected a table")?;
     let (known, params): (toml::Table, toml::Table) =
         table.iter().map(|(k, v)| (k.clone(), v.clone())).partition(|(k, _)| KEYS.contains(&k.as_str()));
@@ -365,7 +366,14 @@ fn texture(
         toml::Value::Table(known).try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
     let source = match (spec.map.as_deref(), &spec.file) {
         (Some(_), Some(_)) => return Err("give either `map` or `file`, not both".into()),
-        (None, Some(file)) => TextureSource::File(dir.join(file)),
+        (None, Some(file)) => match spec.kind.as_deref() {
+            None | Some("2d") => TextureSource::File(dir.join(file)),
+            Some("cube") => TextureSource::CubeFile(dir.join(file)),
+            Some(k) => {
+                return Err(format!("kind = \"{k}\": a file is a 2d texture or a cube map (kind = \"cube\")"))
+            }
+        },
+        (Some("noise3d"), None) => TextureSource::Noise3D,
         (Some("color"), None) => TextureSource::Color,
         (Some("height"), None) => TextureSource::Height,
         (Some("depth"), None) => TextureSource::Depth,
@@ -408,6 +416,9 @@ fn texture(
             return Err("needs `map` (color, height, depth, or a baker: normal, …) or `file`".into())
         }
     };
+    if spec.kind.is_some() && spec.file.is_none() {
+        return Err("`kind` belongs to texture files (file = \"…\", kind = \"cube\")".into());
+    }
     if spec.layer.is_some() && !matches!(source, TextureSource::PreWarp { .. }) {
         return Err("`layer` belongs to pre-warped maps (map = \"prewarp\")".into());
     }

@@ -112,15 +112,48 @@ impl Pass {
 #[serde(default, deny_unknown_fields)]
 pub struct RenderStates {
     pub depth_test: bool,
+    /// Whether the pass writes depth.
+    pub depth_write: bool,
+    /// The depth comparison: `less` (OpenGL's default) or `lequal` (Direct3D's, and
+    /// RenderMonkey's: a later pass over the same geometry passes), `equal`, `always`.
+    pub depth_func: DepthFunc,
     pub cull: Cull,
+    /// `none`, `alpha` (src·a + dst·(1 − a)) or `additive` (src + dst).
+    pub blend: Blend,
     /// Background colour the target is cleared to before the first pass.
     pub clear_color: [f32; 4],
 }
 
 impl Default for RenderStates {
     fn default() -> Self {
-        RenderStates { depth_test: true, cull: Cull::Back, clear_color: [0.10, 0.10, 0.12, 1.0] }
+        RenderStates {
+            depth_test: true,
+            depth_write: true,
+            depth_func: DepthFunc::Less,
+            cull: Cull::Back,
+            blend: Blend::None,
+            clear_color: [0.10, 0.10, 0.12, 1.0],
+        }
     }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum DepthFunc {
+    #[default]
+    Less,
+    Lequal,
+    Equal,
+    Always,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Blend {
+    #[default]
+    None,
+    Alpha,
+    Additive,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -162,6 +195,12 @@ pub enum TextureSource {
     PreWarp { layer: WarpLayer, depth_scale: Param },
     /// An image file, relative to the effect's folder.
     File(PathBuf),
+    /// A cube map from an image file: six faces side by side (+X −X +Y −Y +Z −Z, a 6:1
+    /// strip), or one image on every face.
+    CubeFile(PathBuf),
+    /// A 32³ 3D texture of smooth value noise, generated (a stand-in for a workspace's
+    /// missing volume texture).
+    Noise3D,
     /// RGBA32F texels made by the program (top row first), such as the bench's reference
     /// hits; uploaded each time, never cached.
     Floats { width: u32, height: u32, data: std::rc::Rc<Vec<f32>> },

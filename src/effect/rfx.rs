@@ -58,9 +58,11 @@ fn fail(path: &Path, message: impl Into<String>) -> RfxError {
 /// A workspace variable, as RenderMonkey stores it.
 #[derive(Debug, Clone)]
 enum Var {
+    /// `values` row by row, `columns` to a row (1 for scalars and vectors).
     Numbers {
         kind: &'static str,
         values: Vec<f32>,
+        columns: usize,
         min: Option<f32>,
         max: Option<f32>,
         editable: bool,
@@ -184,34 +186,36 @@ fn variables(effect: roxmltree::Node) -> BTreeMap<String, (Var, roxmltree::NodeI
             let Some(name) = n.attribute("NAME") else { continue };
             let editable = is_true(n, "ARTIST_EDITABLE");
             let semantic = n.attribute("VARIABLE_SEMANTIC").unwrap_or("").to_owned();
-            let numbers = |kind: &'static str, values: Vec<f32>| {
+            let numbers = |kind: &'static str, values: Vec<f32>, columns: usize| {
                 let clamp = is_true(n, "CLAMP");
                 let (min, max) = if clamp { (attr_f32(n, "MIN"), attr_f32(n, "MAX")) } else { (None, None) };
-                Var::Numbers { kind, values, min, max, editable, semantic: semantic.clone() }
+                Var::Numbers { kind, values, columns, min, max, editable, semantic: semantic.clone() }
             };
             let indexed = |count: usize| {
                 (0..count).map(|k| attr_f32(n, &format!("VALUE_{k}")).unwrap_or(0.0)).collect()
             };
             let var = match n.tag_name().name() {
-                "RmFloatVariable" => numbers("float", vec![attr_f32(n, "VALUE").unwrap_or(0.0)]),
-                "RmIntegerVariable" => numbers("int", vec![attr_f32(n, "VALUE").unwrap_or(0.0)]),
+                "RmFloatVariable" => numbers("float", vec![attr_f32(n, "VALUE").unwrap_or(0.0)], 1),
+                "RmIntegerVariable" => numbers("int", vec![attr_f32(n, "VALUE").unwrap_or(0.0)], 1),
                 "RmBooleanVariable" => {
                     Var::Bool { value: is_true(n, "VALUE"), editable, semantic: semantic.clone() }
                 }
-                "RmVectorVariable" => numbers("vector", indexed(4)),
-                "RmColorVariable" => numbers("color", indexed(4)),
-                "RmMatrixVariable" => numbers("matrix", indexed(16)),
+                "RmVectorVariable" => numbers("vector", indexed(4), 1),
+                "RmColorVariable" => numbers("color", indexed(4), 1),
+                // Stored row by row.
+                "RmMatrixVariable" => numbers("matrix", indexed(16), 4),
                 "RmDynamicVariable" => {
                     let mut values: Vec<(usize, usize, f32)> = n
                         .descendants()
                         .filter(|v| v.has_tag_name("RmDynamicVariableValue"))
                         .map(|v| {
                             let at = |k| v.attribute(k).and_then(|x| x.parse().ok()).unwrap_or(0);
-                            (at("COLUMN_INDEX"), at("ROW_INDEX"), attr_f32(v, "VALUE").unwrap_or(0.0))
+                            (at("ROW_INDEX"), at("COLUMN_INDEX"), attr_f32(v, "VALUE").unwrap_or(0.0))
                         })
                         .collect();
-                    values.sort_by_key(|(c, r, _)| (*c, *r));
-                    numbers("vector", values.into_iter().map(|(_, _, v)| v).collect())
+                    values.sort_by_key(|(r, c, _)| (*r, *c));
+                    let columns = n.attribute("COLUMNS").and_then(|c| c.parse().ok()).unwrap_or(1).max(1);
+                    numbers("vector", values.into_iter().map(|(_, _, v)| v).collect(), columns)
                 }
                 "Rm2DTextureVariable" => Var::Texture {
                     kind: TextureKind::Flat,
@@ -389,6 +393,21 @@ fn with_header(header: &str, code: &str) -> String {
     }
 }
 
+/// A stand-in cube map: a 6:1 strip of faces (+X −X +Y −Y +Z −Z), each its own colour
+/// with a grid, so that reflections and refractions visibly turn with the view.
+fn cube_strip() -> Vec<u8> {
+    const COLOURS: [[u8; 3]; 6] =
+        [[200, 80, 70], [70, 160, 200], [230, 220, 200], [90, 80, 60], [120, 190, 90], [170, 110, 200]];
+    let n = 64u32;
+    let img = image::RgbaImage::from_fn(6 * n, n, |x, y| {
+        let c = COLOURS[(x / n) as usize];
+        let line = (x % n) % 16 == 0 || y % 16 == 0;
+        let k = if line { 0.6 } else { 1.0 };
+        image::Rgba([(c[0] as f32 * k) as u8, (c[1] as f32 * k) as u8, (c[2] as f32 * k) as u8, 255])
+    });
+    crate::files::png_bytes(img.as_raw(), 6 * n, n, image::ExtendedColorType::Rgba8).unwrap_or_default()
+}
+
 /// One effect as a technique folder.
 fn effect(
     path: &Path,
@@ -465,37 +484,43 @@ fn effect(
             let readable = ["png", "jpg", "jpeg", "bmp", "tga"]
                 .iter()
                 .any(|e| source.extension().is_some_and(|x| x.eq_ignore_ascii_case(e)));
-            let out_name = if kind == TextureKind::Flat && readable && source.is_file() {
-                let ext = source.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
-                let out = format!("{}.{ext}", sanitize(sampler));
-                files.push((out.clone(), std::fs::read(&source).unwrap_or_default()));
-                out
+            let table = if passes.len() > 1 { "passes." } else { "" };
+            let missing = if file.is_empty() {
+                "no file".to_owned()
             } else {
-                let out = format!("{}.standin.png", sanitize(sampler));
-                let what = match kind {
-                    TextureKind::Flat => "2D texture",
-                    TextureKind::Cube => {
-                        "cube map (relieflab binds a 2D stand-in: the shader's samplerCube reads black)"
-                    }
-                    TextureKind::Volume => {
-                        "3D texture (relieflab binds a 2D stand-in: the shader's sampler3D reads black)"
-                    }
-                };
-                let missing = if file.is_empty() {
-                    "no file".to_owned()
-                } else {
-                    format!("`{file}` is not beside the workspace")
-                };
-                warnings.push(format!(
-                    "sampler `{sampler}`: {what}: {missing}; a checker stand-in is used ({out})"
-                ));
-                files.push((out.clone(), checker()));
-                out
+                format!("`{file}` is not beside the workspace")
+            };
+            let entry = match kind {
+                TextureKind::Flat if readable && source.is_file() => {
+                    let ext =
+                        source.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+                    let out = format!("{}.{ext}", sanitize(sampler));
+                    files.push((out.clone(), std::fs::read(&source).unwrap_or_default()));
+                    format!("file = {}", toml_string(&out))
+                }
+                TextureKind::Flat => {
+                    let out = format!("{}.standin.png", sanitize(sampler));
+                    warnings.push(format!(
+                        "sampler `{sampler}`: 2D texture: {missing}; a checker stand-in is used ({out})"
+                    ));
+                    files.push((out.clone(), checker()));
+                    format!("file = {}", toml_string(&out))
+                }
+                TextureKind::Cube => {
+                    let out = format!("{}.standin_cube.png", sanitize(sampler));
+                    warnings.push(format!("sampler `{sampler}`: cube map: {missing}; a stand-in cube of six coloured faces is used ({out})"));
+                    files.push((out.clone(), cube_strip()));
+                    format!("file = {}\nkind = \"cube\"", toml_string(&out))
+                }
+                TextureKind::Volume => {
+                    warnings.push(format!(
+                        "sampler `{sampler}`: 3D texture: {missing}; generated 3D noise is used"
+                    ));
+                    "map = \"noise3d\"".to_owned()
+                }
             };
             textures.push_str(&format!(
-                "\n[{}textures.{sampler}]\nfile = {}\nfilter = \"trilinear\"\nwrap = \"repeat\"\n",
-                if passes.len() > 1 { "passes." } else { "" },
-                toml_string(&out_name)
+                "\n[{table}textures.{sampler}]\n{entry}\nfilter = \"trilinear\"\nwrap = \"repeat\"\n"
             ));
         }
         // Streams: attributes named otherwise than our streams.
@@ -567,6 +592,8 @@ fn effect(
             toml_string(&format!("{stem}.vert")),
             toml_string(&format!("{stem}.frag"))
         ));
+        // RenderMonkey kept Direct3D's less-or-equal depth test, and culled nothing.
+        toml.push_str("\n[states]\ndepth_func = \"lequal\"\ncull = \"none\"\n");
     }
     toml.push('\n');
     for u in &all_uniforms {
@@ -582,8 +609,10 @@ fn effect(
                 toml.push_str(&format!("\n[streams]\n{streams}"));
             }
         } else {
+            // RenderMonkey kept Direct3D's depth test, less-or-equal: a later pass over the
+            // same geometry draws.
             toml.push_str(&format!(
-                "\n[[passes]]\nname = {}\nvertex = {}\nfragment = {}\n",
+                "\n[[passes]]\nname = {}\nvertex = {}\nfragment = {}\nstates = {{ depth_func = \"lequal\", cull = \"none\" }}\n",
                 toml_string(pass_name),
                 toml_string(&format!("{stem}.vert")),
                 toml_string(&format!("{stem}.frag"))
@@ -630,24 +659,33 @@ fn variable_toml(u: &Uniform, var: Option<&Var>, warnings: &mut Vec<String>) -> 
     };
     let colour =
         matches!(var, Some(Var::Numbers { kind: "color", .. })) && matches!(u.ty.as_str(), "vec3" | "vec4");
-    let (values, min, max, editable) = match var {
-        Some(Var::Numbers { values, min, max, editable, .. }) => (values.clone(), *min, *max, *editable),
+    let (values, columns, min, max, editable) = match var {
+        Some(Var::Numbers { values, columns, min, max, editable, .. }) => {
+            (values.clone(), *columns, *min, *max, *editable)
+        }
         Some(Var::Bool { value, editable, .. }) => {
-            (vec![if *value { 1.0 } else { 0.0 }], None, None, *editable)
+            (vec![if *value { 1.0 } else { 0.0 }], 1, None, None, *editable)
         }
         _ => {
             warnings.push(format!(
                 "uniform `{}` has no variable in the workspace: it is 0, as RenderMonkey left it",
                 u.name
             ));
-            (Vec::new(), None, None, true)
+            (Vec::new(), 1, None, None, true)
         }
     };
     let mut v: Vec<f32> = if u.ty.starts_with("mat") {
-        // RenderMonkey stores a 4 × 4 matrix row by row; a smaller uniform takes its upper
-        // left corner, column by column; an all-zero matrix is the identity.
+        // RenderMonkey stores a matrix row by row; the uniform takes its upper left n × n
+        // corner, column by column (GL's order); an all-zero matrix is the identity.
         let n = (components as f64).sqrt() as usize;
-        let at = |r: usize, c: usize| values.get(r * 4 + c).copied().unwrap_or(0.0);
+        let rows = values.len() / columns.max(1);
+        let at = |r: usize, c: usize| {
+            if r < rows && c < columns {
+                values.get(r * columns + c).copied().unwrap_or(0.0)
+            } else {
+                0.0
+            }
+        };
         let mut m: Vec<f32> =
             (0..n).flat_map(|c| (0..n).map(move |r| (r, c))).map(|(r, c)| at(r, c)).collect();
         if m.iter().all(|x| *x == 0.0) {

@@ -48,7 +48,7 @@ pub enum TexelData<'a> {
     Rgba32F(&'a [f32]),
 }
 
-/// A 2D texture. Deleted on drop.
+/// A 2D texture, a cube map or a 3D texture. Deleted on drop.
 pub struct Texture {
     gl: Gl,
     pub raw: glow::Texture,
@@ -57,6 +57,8 @@ pub struct Texture {
     /// Whether the texels are RGBA32F (else RGBA8).
     float: bool,
     sampler: SamplerState,
+    /// GL_TEXTURE_2D, GL_TEXTURE_CUBE_MAP or GL_TEXTURE_3D.
+    target: u32,
 }
 
 impl Texture {
@@ -117,9 +119,91 @@ impl Texture {
                 }
             }
             let float = matches!(data, TexelData::Rgba32F(_));
-            let texture = Texture { gl: gl.clone(), raw, width, height, float, sampler };
+            let texture =
+                Texture { gl: gl.clone(), raw, width, height, float, sampler, target: glow::TEXTURE_2D };
             texture.apply(sampler);
             check_error(gl, "texture upload")?;
+            Ok(texture)
+        }
+    }
+
+    /// A cube map of six `size` × `size` RGBA8 faces (+X, −X, +Y, −Y, +Z, −Z; each top row
+    /// first, as GL's cube-map convention has them).
+    pub fn cube(gl: &Gl, size: u32, faces: [&[u8]; 6], sampler: SamplerState) -> Result<Texture, GlError> {
+        let expected = (size * size * 4) as usize;
+        if size == 0 || faces.iter().any(|f| f.len() != expected) {
+            return Err(GlError::Resource(format!("a {size}² cube map needs six faces of {expected} bytes")));
+        }
+        // SAFETY: uploads sized exactly as checked above.
+        unsafe {
+            let raw = gl.create_texture().map_err(GlError::Resource)?;
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(raw));
+            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
+            for (k, face) in faces.iter().enumerate() {
+                gl.tex_image_2d(
+                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + k as u32,
+                    0,
+                    glow::RGBA8 as i32,
+                    size as i32,
+                    size as i32,
+                    0,
+                    glow::RGBA,
+                    glow::UNSIGNED_BYTE,
+                    glow::PixelUnpackData::Slice(Some(face)),
+                );
+            }
+            let texture = Texture {
+                gl: gl.clone(),
+                raw,
+                width: size,
+                height: size,
+                float: false,
+                sampler,
+                target: glow::TEXTURE_CUBE_MAP,
+            };
+            texture.apply(sampler);
+            check_error(gl, "cube map upload")?;
+            Ok(texture)
+        }
+    }
+
+    /// A `size`³ RGBA8 3D texture (`texels` slice after slice, row after row).
+    pub fn volume(gl: &Gl, size: u32, texels: &[u8], sampler: SamplerState) -> Result<Texture, GlError> {
+        let expected = (size * size * size * 4) as usize;
+        if size == 0 || texels.len() != expected {
+            return Err(GlError::Resource(format!(
+                "a {size}³ texture needs {expected} bytes, got {}",
+                texels.len()
+            )));
+        }
+        // SAFETY: the upload is sized exactly as checked above.
+        unsafe {
+            let raw = gl.create_texture().map_err(GlError::Resource)?;
+            gl.bind_texture(glow::TEXTURE_3D, Some(raw));
+            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
+            gl.tex_image_3d(
+                glow::TEXTURE_3D,
+                0,
+                glow::RGBA8 as i32,
+                size as i32,
+                size as i32,
+                size as i32,
+                0,
+                glow::RGBA,
+                glow::UNSIGNED_BYTE,
+                glow::PixelUnpackData::Slice(Some(texels)),
+            );
+            let texture = Texture {
+                gl: gl.clone(),
+                raw,
+                width: size,
+                height: size,
+                float: false,
+                sampler,
+                target: glow::TEXTURE_3D,
+            };
+            texture.apply(sampler);
+            check_error(gl, "3D texture upload")?;
             Ok(texture)
         }
     }
@@ -143,6 +227,9 @@ impl Texture {
                 if self.float { "float" } else { "byte" },
                 if float { "float" } else { "byte" }
             )));
+        }
+        if self.target != glow::TEXTURE_2D {
+            return Err(GlError::Resource("only 2D textures are updated in place".into()));
         }
         let gl = &self.gl;
         // SAFETY: our texture; the upload is sized exactly as checked above.
@@ -194,19 +281,25 @@ impl Texture {
             Wrap::Mirror => glow::MIRRORED_REPEAT,
         };
         // SAFETY: our texture, bound here.
+        let t = self.target;
+        // A cube map's faces meet at clamped edges.
+        let wrap = if t == glow::TEXTURE_CUBE_MAP { glow::CLAMP_TO_EDGE } else { wrap };
         unsafe {
-            gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
+            gl.bind_texture(t, Some(self.raw));
             if sampler.filter == Filter::Trilinear {
-                gl.generate_mipmap(glow::TEXTURE_2D);
+                gl.generate_mipmap(t);
             }
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, min as i32);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, mag as i32);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, wrap as i32);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_T, wrap as i32);
+            gl.tex_parameter_i32(t, glow::TEXTURE_MIN_FILTER, min as i32);
+            gl.tex_parameter_i32(t, glow::TEXTURE_MAG_FILTER, mag as i32);
+            gl.tex_parameter_i32(t, glow::TEXTURE_WRAP_S, wrap as i32);
+            gl.tex_parameter_i32(t, glow::TEXTURE_WRAP_T, wrap as i32);
+            if t != glow::TEXTURE_2D {
+                gl.tex_parameter_i32(t, glow::TEXTURE_WRAP_R, wrap as i32);
+            }
             if sampler.anisotropy > 1.0
                 && gl.supported_extensions().contains("GL_EXT_texture_filter_anisotropic")
             {
-                gl.tex_parameter_f32(glow::TEXTURE_2D, glow::TEXTURE_MAX_ANISOTROPY_EXT, sampler.anisotropy);
+                gl.tex_parameter_f32(t, glow::TEXTURE_MAX_ANISOTROPY_EXT, sampler.anisotropy);
             }
         }
     }
@@ -216,7 +309,7 @@ impl Texture {
         // SAFETY: our texture.
         unsafe {
             self.gl.active_texture(glow::TEXTURE0 + unit);
-            self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
+            self.gl.bind_texture(self.target, Some(self.raw));
         }
     }
 }

@@ -170,6 +170,8 @@ enum TextureKey {
     /// A model baker's model (name or OBJ path), baker name, parameter values (bits).
     BakedModel(String, &'static str, Vec<u32>),
     File(PathBuf),
+    Cube(PathBuf),
+    Noise3D,
 }
 
 /// A cached texture's key: what the texels are, how they are sampled (filter, wrap,
@@ -507,12 +509,15 @@ impl Renderer {
                 }
             }
             TextureSource::File(path) => TextureKey::File(path.clone()),
+            TextureSource::CubeFile(path) => TextureKey::Cube(path.clone()),
+            TextureSource::Noise3D => TextureKey::Noise3D,
             TextureSource::Floats { .. } => unreachable!("uploaded above"),
             TextureSource::PreWarp { .. } => unreachable!("made by prepare_mode, not cached"),
         };
         let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
         let revision = match &key {
-            TextureKey::File(path) => file_stamp(path),
+            TextureKey::File(path) | TextureKey::Cube(path) => file_stamp(path),
+            TextureKey::Noise3D => [0; 32],
             TextureKey::BakedModel(model, ..) => file_stamp(Path::new(model)),
             _ => *material.revision.as_bytes(),
         };
@@ -527,9 +532,23 @@ impl Renderer {
             TextureKey::Height(dir) | TextureKey::Depth(dir) | TextureKey::Baked(dir, ..) => {
                 dir.join("height.png")
             }
-            TextureKey::File(path) => path.clone(),
+            TextureKey::File(path) | TextureKey::Cube(path) => path.clone(),
             TextureKey::BakedModel(model, ..) => PathBuf::from(model),
+            TextureKey::Noise3D => PathBuf::from("noise3d"),
         };
+        // Cube maps and 3D textures are made here; the rest from one image below.
+        let special = match &key {
+            TextureKey::Cube(path) => Some(cube_map(&self.gl, path, sampler)?),
+            TextureKey::Noise3D => {
+                Some(Texture::volume(&self.gl, 32, &noise_3d(32), sampler).map_err(RenderError::from)?)
+            }
+            _ => None,
+        };
+        if let Some(texture) = special {
+            let texture = Rc::new(texture);
+            self.insert_texture((key, sampling, revision), texture.clone());
+            return Ok(texture);
+        }
         let image: RgbaImage = match &key {
             TextureKey::Color(_) => material.color.clone(),
             TextureKey::Height(_) | TextureKey::Depth(_) => {
@@ -557,6 +576,7 @@ impl Renderer {
                 baker.bake_model(&mesh, &values, &progress).expect("checked: reads models").into_rgba8()
             }
             TextureKey::File(path) => image_io::load_rgba(path)?,
+            TextureKey::Cube(_) | TextureKey::Noise3D => unreachable!("made above"),
         };
         let limit = crate::gl::texture::max_size(&self.gl);
         if image.width() > limit || image.height() > limit {
@@ -574,6 +594,12 @@ impl Renderer {
             Texture::new(&self.gl, image.width(), image.height(), TexelData::Rgba8(image.as_raw()), sampler)
                 .map_err(|e| AssetError::file(&origin, e.to_string()))?;
         let texture = Rc::new(texture);
+        self.insert_texture((key, sampling, revision), texture.clone());
+        Ok(texture)
+    }
+
+    /// Caches `texture`, dropping the least recently used past [`TEXTURE_CACHE`].
+    fn insert_texture(&mut self, key: CacheKey, texture: Rc<Texture>) {
         if self.textures.len() >= TEXTURE_CACHE {
             if let Some(oldest) =
                 self.textures.iter().min_by_key(|(_, (_, used))| *used).map(|(k, _)| k.clone())
@@ -581,8 +607,7 @@ impl Renderer {
                 self.textures.remove(&oldest);
             }
         }
-        self.textures.insert((key, sampling, revision), (texture.clone(), self.uses));
-        Ok(texture)
+        self.textures.insert(key, (texture, self.uses));
     }
 
     /// Brings `prepared`'s textures up to date with `values`: a baked map whose parameters
@@ -680,9 +705,24 @@ impl Renderer {
                 // States the manifest does not set take OpenGL's defaults, whatever the host
                 // left bound: egui leaves blending on, which would blend the `hit` output
                 // (alpha = fetches) with the background.
-                gl.disable(glow::BLEND);
-                gl.depth_mask(true);
-                gl.depth_func(glow::LESS);
+                match pass.states.blend {
+                    crate::effect::Blend::None => gl.disable(glow::BLEND),
+                    crate::effect::Blend::Alpha => {
+                        gl.enable(glow::BLEND);
+                        gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
+                    }
+                    crate::effect::Blend::Additive => {
+                        gl.enable(glow::BLEND);
+                        gl.blend_func(glow::ONE, glow::ONE);
+                    }
+                }
+                gl.depth_mask(pass.states.depth_write);
+                gl.depth_func(match pass.states.depth_func {
+                    crate::effect::DepthFunc::Less => glow::LESS,
+                    crate::effect::DepthFunc::Lequal => glow::LEQUAL,
+                    crate::effect::DepthFunc::Equal => glow::EQUAL,
+                    crate::effect::DepthFunc::Always => glow::ALWAYS,
+                });
                 gl.color_mask(true, true, true, true);
                 if pass.states.depth_test {
                     gl.enable(glow::DEPTH_TEST);
@@ -829,6 +869,64 @@ impl Renderer {
         unsafe { self.gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
         Ok(target)
     }
+}
+
+/// A cube map from an image: a 6:1 strip of faces (+X −X +Y −Y +Z −Z), or the one image
+/// on every face.
+fn cube_map(gl: &Gl, path: &Path, sampler: crate::gl::SamplerState) -> Result<Texture, RenderError> {
+    let image = image_io::load_rgba(path)?;
+    let (w, h) = image.dimensions();
+    let side = if w == 6 * h { h } else { w.min(h) };
+    let faces: Vec<RgbaImage> = if w == 6 * h {
+        (0..6).map(|k| image::imageops::crop_imm(&image, k * h, 0, h, h).to_image()).collect()
+    } else {
+        let square = image::imageops::crop_imm(&image, 0, 0, side, side).to_image();
+        vec![square; 6]
+    };
+    let raws: Vec<&[u8]> = faces.iter().map(|f| f.as_raw().as_slice()).collect();
+    let faces: [&[u8]; 6] = raws.try_into().expect("six faces");
+    Texture::cube(gl, side, faces, sampler).map_err(|e| AssetError::file(path, e.to_string()).into())
+}
+
+/// `n`³ RGBA8 texels of smooth value noise (trilinear between random lattice values, two
+/// octaves), the same every run.
+fn noise_3d(n: u32) -> Vec<u8> {
+    let lattice = |x: i32, y: i32, z: i32, seed: u32| -> f32 {
+        let mut h = (x as u32).wrapping_mul(73856093)
+            ^ (y as u32).wrapping_mul(19349663)
+            ^ (z as u32).wrapping_mul(83492791)
+            ^ seed;
+        h ^= h >> 13;
+        h = h.wrapping_mul(0x5bd1e995);
+        h ^= h >> 15;
+        (h & 0xffff) as f32 / 65535.0
+    };
+    let smooth = |p: [f32; 3], cells: f32, seed: u32| -> f32 {
+        let q = p.map(|c| c * cells);
+        let i = q.map(|c| c.floor() as i32);
+        let f = [q[0] - i[0] as f32, q[1] - i[1] as f32, q[2] - i[2] as f32].map(|t| t * t * (3.0 - 2.0 * t));
+        let wrap = |c: i32| c.rem_euclid(cells as i32);
+        let mut v = 0.0;
+        for corner in 0..8 {
+            let d = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
+            let w: f32 = (0..3).map(|k| if d[k] == 1 { f[k] } else { 1.0 - f[k] }).product();
+            v += w * lattice(wrap(i[0] + d[0]), wrap(i[1] + d[1]), wrap(i[2] + d[2]), seed);
+        }
+        v
+    };
+    let mut out = Vec::with_capacity((n * n * n * 4) as usize);
+    for z in 0..n {
+        for y in 0..n {
+            for x in 0..n {
+                let p = [x, y, z].map(|c| (c as f32 + 0.5) / n as f32);
+                let v = 0.65 * smooth(p, 4.0, 1) + 0.35 * smooth(p, 8.0, 2);
+                let b = (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+                let g = (smooth(p, 4.0, 3).clamp(0.0, 1.0) * 255.0).round() as u8;
+                out.extend([b, g, 255 - b, 255]);
+            }
+        }
+    }
+    out
 }
 
 /// A file's size and modification time, hashed (zeros when it cannot be read: the load
