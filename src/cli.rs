@@ -109,6 +109,18 @@ enum Command {
         #[arg(long, value_name = "FILE.md")]
         table: Option<PathBuf>,
     },
+    /// Write a technique as a RenderMonkey 1.82 workspace (.rfx), its textures as PNG files
+    /// beside it (the material's maps and bakes for --material), so the shaders can travel
+    /// back to RenderMonkey; `relieflab import` reads it again.
+    Export {
+        #[arg(short = 't', long = "technique")]
+        technique: String,
+        /// Built-in material name or folder [default: the technique's].
+        #[arg(short, long)]
+        material: Option<String>,
+        #[arg(short = 'o', long = "out", default_value = "out.rfx")]
+        out: PathBuf,
+    },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
         /// Compare instead of writing; fails when anything differs.
@@ -262,10 +274,55 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Bake { baker, input, set, out }) => bake(&baker, &input, &set, out),
+        Some(Command::Export { technique, material, out }) => export(&technique, material.as_deref(), &out),
         Some(Command::Import { workspaces, out, render, require, table }) => {
             import(&workspaces, &out, render, require, table.as_deref())
         }
     }
+}
+
+/// `relieflab export`: the technique as a workspace, its textures beside it.
+fn export(technique: &str, material: Option<&str>, out: &std::path::Path) -> Result<()> {
+    if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("rfx")) {
+        bail!("{}: a RenderMonkey workspace is written as .rfx", out.display());
+    }
+    let effect = manifest::find(&glsl_dir()?, technique)?;
+    let material = match material {
+        Some(m) => Material::resolve(m)?,
+        None => Material::resolve_in(&effect.material, &effect.dir())?,
+    };
+    let dir = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    crate::files::ensure_dir(dir)?;
+    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let context = gl::headless()?;
+    let mut renderer = Renderer::new(context.gl.clone());
+    let mut textures = Vec::new();
+    for pass in &effect.passes {
+        for binding in &pass.textures {
+            let image = renderer.texture_image(&effect, &material, &binding.source, &Values::new())?;
+            let file = format!("{stem}_{}.png", binding.uniform);
+            crate::files::write_png(&dir.join(&file), &image)?;
+            println!("wrote {}", dir.join(&file).display());
+            textures.push((binding.uniform.clone(), file));
+        }
+    }
+    if effect.subdivide.is_some() {
+        warn(&format!(
+            "{}: RenderMonkey has no subdivision (`subdivide`): the workspace draws on the model as it is, \
+             so a displaced grid needs a finely tessellated model there",
+            effect.id
+        ));
+    }
+    let text = crate::effect::rfx::export(&effect, &textures, Scene::default().light.to_array())
+        .map_err(anyhow::Error::msg)?;
+    crate::files::write_bytes(out, text.as_bytes())?;
+    println!(
+        "wrote {} ({} as a RenderMonkey 1.82 workspace, material {})",
+        out.display(),
+        effect.id,
+        material.name
+    );
+    Ok(())
 }
 
 /// `relieflab import`: each workspace's effects as technique folders, and with `render` a

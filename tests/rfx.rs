@@ -114,3 +114,42 @@ fn bad_workspaces_name_the_file_and_what_is_wrong() {
         .to_string()
         .contains("not a RenderMonkey workspace"));
 }
+
+#[test]
+fn export_then_import_gives_back_the_same_picture() {
+    // Every technique a workspace can hold, written as .rfx with its textures beside it and
+    // read back: the render equals the direct one. Relief texture mapping, whose maps are
+    // made on the CPU per camera, is refused with that reason.
+    let exe = env!("CARGO_BIN_EXE_relieflab");
+    let dir = common::scratch("rfx-export");
+    let (_context, mut renderer) = common::renderer();
+    let glsl = common::root().join("glsl");
+    let catalog = relieflab::effect::manifest::catalog(&glsl).unwrap();
+    for direct in &catalog.effects {
+        let out = dir.join(format!("{}.rfx", direct.id));
+        let run = std::process::Command::new(exe)
+            .args(["export", "-t", &direct.id, "-o", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&run.stderr);
+        if direct.id == "relief_texture" {
+            assert!(!run.status.success() && err.contains("pre-warped map"), "{err}");
+            continue;
+        }
+        assert!(run.status.success(), "{}: {err}", direct.id);
+        if direct.subdivide.is_some() {
+            // RenderMonkey cannot cut the model: said, and not compared.
+            assert!(err.contains("no subdivision"), "{err}");
+            continue;
+        }
+        let back = relieflab::effect::manifest::find(&glsl, out.to_str().unwrap()).unwrap();
+        let material = relieflab::assets::Material::resolve(&direct.material).unwrap();
+        let mesh = relieflab::assets::resolve_model(&direct.model).unwrap();
+        assert_eq!(back.model, direct.model, "{}: the model survives", direct.id);
+        let scene = Scene { camera: View::Oblique.framing(&mesh), ..Scene::default() };
+        let a = renderer.render_image(direct, &material, &mesh, &scene, &Values::new(), (64, 64)).unwrap();
+        let b = renderer.render_image(&back, &material, &mesh, &scene, &Values::new(), (64, 64)).unwrap();
+        let (stats, _) = relieflab::golden::flip(&a, &b);
+        assert!(stats.mean < 0.002, "{}: round trip FLIP {stats:?}", direct.id);
+    }
+}

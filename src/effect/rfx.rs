@@ -393,6 +393,74 @@ fn with_header(header: &str, code: &str) -> String {
     }
 }
 
+/// A pass's render states as TOML (`key = value, ...`), from its `RmRenderStateBlock`:
+/// `GL_CullFaceEnable` (0/1) and `GL_CullFaceMode` (0 back, 1 front), `GL_DepthTestEnable`,
+/// `GL_DepthWriteEnable`, `GL_DepthFunc` (0 less, 1 less-or-equal, 2 equal, 3 always),
+/// `GL_BlendEnable` (0/1, alpha blending) — the names `export` writes. Without them,
+/// RenderMonkey's defaults: Direct3D's less-or-equal depth test, no culling.
+fn render_states(pass: roxmltree::Node) -> String {
+    let state = |name: &str| {
+        pass.descendants()
+            .filter(|n| n.has_tag_name("RmRenderStateBlock"))
+            .flat_map(|b| b.children())
+            .find(|n| n.has_tag_name("RmState") && n.attribute("NAME") == Some(name))
+            .and_then(|n| n.attribute("VALUE"))
+            .and_then(|v| v.trim().parse::<u32>().ok())
+    };
+    let mut out = vec![];
+    let func = match state("GL_DepthFunc") {
+        Some(0) => "less",
+        Some(2) => "equal",
+        Some(3) => "always",
+        _ => "lequal",
+    };
+    out.push(format!("depth_func = \"{func}\""));
+    let cull = match (state("GL_CullFaceEnable"), state("GL_CullFaceMode")) {
+        (Some(1), Some(1)) => "front",
+        (Some(1), _) => "back",
+        _ => "none",
+    };
+    out.push(format!("cull = \"{cull}\""));
+    if state("GL_DepthTestEnable") == Some(0) {
+        out.push("depth_test = false".into());
+    }
+    if state("GL_DepthWriteEnable") == Some(0) {
+        out.push("depth_write = false".into());
+    }
+    if state("GL_BlendEnable") == Some(1) {
+        out.push("blend = \"alpha\"".into());
+    }
+    out.join(", ")
+}
+
+/// The filter and wrap a texture object's `RmState`s ask for. RenderMonkey stores OpenGL
+/// sampler states as indices; read from the public workspaces (a random-number texture at
+/// 0, a glyph mosaic at 1, a cartoon ramp's wrap at 2): minify and magnify count GL's
+/// filters in order (0 nearest, 1 linear, 2–5 the mipmapped ones), wrap 0 repeat, 1 clamp,
+/// 2 clamp to edge, 3 mirrored repeat; `GL_TextureMaxAnisotropy` (written by `export`) the
+/// anisotropy. Without states: trilinear, repeat, no anisotropy.
+fn sampler_states(object: roxmltree::Node) -> (&'static str, &'static str, f32) {
+    let state = |name: &str| {
+        object
+            .children()
+            .find(|n| n.has_tag_name("RmState") && n.attribute("NAME") == Some(name))
+            .and_then(|n| n.attribute("VALUE"))
+            .and_then(|v| v.trim().parse::<u32>().ok())
+    };
+    let filter = match state("GL_TextureMinify") {
+        Some(0) => "nearest",
+        Some(1) => "linear",
+        _ => "trilinear",
+    };
+    let wrap = match state("GL_TextureWrapS") {
+        Some(1 | 2) => "clamp",
+        Some(3) => "mirror",
+        _ => "repeat",
+    };
+    let anisotropy = state("GL_TextureMaxAnisotropy").map(|a| a.clamp(1, 16) as f32).unwrap_or(1.0);
+    (filter, wrap, anisotropy)
+}
+
 /// A stand-in cube map: a 6:1 strip of faces (+X −X +Y −Y +Z −Z), each its own colour
 /// with a grid, so that reflections and refractions visibly turn with the view.
 fn cube_strip() -> Vec<u8> {
@@ -519,8 +587,10 @@ fn effect(
                     "map = \"noise3d\"".to_owned()
                 }
             };
+            let (filter, wrap, anisotropy) = sampler_states(object);
             textures.push_str(&format!(
-                "\n[{table}textures.{sampler}]\n{entry}\nfilter = \"trilinear\"\nwrap = \"repeat\"\n"
+                "\n[{table}textures.{sampler}]\n{entry}\nfilter = \"{filter}\"\nwrap = \"{wrap}\"\nanisotropy = {}\n",
+                number(anisotropy)
             ));
         }
         // Streams: attributes named otherwise than our streams.
@@ -565,7 +635,8 @@ fn effect(
                 model = Some(model_for(file, dir, &mut warnings));
             }
         }
-        manifest_passes.push((pass_name.to_owned(), stem, textures, streams, *k));
+        let states = render_states(*pass);
+        manifest_passes.push((pass_name.to_owned(), stem, textures, streams, *k, states));
     }
     if manifest_passes.is_empty() {
         return Err("no pass with a vertex and a fragment shader".to_owned());
@@ -586,14 +657,14 @@ fn effect(
     toml.push_str("material = \"tiles\"\n");
     let single = manifest_passes.len() == 1;
     if single {
-        let (_, stem, _, _, _) = &manifest_passes[0];
+        let (_, stem, _, _, _, states) = &manifest_passes[0];
         toml.push_str(&format!(
             "vertex = {}\nfragment = {}\n",
             toml_string(&format!("{stem}.vert")),
             toml_string(&format!("{stem}.frag"))
         ));
         // RenderMonkey kept Direct3D's less-or-equal depth test, and culled nothing.
-        toml.push_str("\n[states]\ndepth_func = \"lequal\"\ncull = \"none\"\n");
+        toml.push_str(&format!("\n[states]\n{}\n", states.replace(", ", "\n")));
     }
     toml.push('\n');
     for u in &all_uniforms {
@@ -602,7 +673,7 @@ fn effect(
         }
         toml.push_str(&variable_toml(u, vars.get(&u.name).map(|(v, _)| v), &mut warnings)?);
     }
-    for (pass_name, stem, textures, streams, _) in &manifest_passes {
+    for (pass_name, stem, textures, streams, _, states) in &manifest_passes {
         if single {
             toml.push_str(textures);
             if !streams.is_empty() {
@@ -612,7 +683,7 @@ fn effect(
             // RenderMonkey kept Direct3D's depth test, less-or-equal: a later pass over the
             // same geometry draws.
             toml.push_str(&format!(
-                "\n[[passes]]\nname = {}\nvertex = {}\nfragment = {}\nstates = {{ depth_func = \"lequal\", cull = \"none\" }}\n",
+                "\n[[passes]]\nname = {}\nvertex = {}\nfragment = {}\nstates = {{ {states} }}\n",
                 toml_string(pass_name),
                 toml_string(&format!("{stem}.vert")),
                 toml_string(&format!("{stem}.frag"))
@@ -778,6 +849,203 @@ pub fn import_for_use(path: &Path, effect: Option<&str>) -> Result<PathBuf, RfxE
     let one = Workspace { path: ws.path.clone(), effects: vec![chosen.clone()], refused: Vec::new() };
     write(&one, &base).map_err(|e| fail(path, format!("cannot write the imported effect: {e}")))?;
     Ok(base.join(&chosen.id))
+}
+
+/// XML text with `&`, `<`, `>` and `"` escaped (attribute values).
+fn xml(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// The RenderMonkey name of one of our built-in models.
+fn model_file(model: &str) -> String {
+    match model {
+        "sphere" => "Sphere.3ds".into(),
+        "teapot" => "Teapot.3ds".into(),
+        "torus" => "Torus.3ds".into(),
+        "cube" => "Cube.x".into(),
+        "plane" => "Plane.3ds".into(),
+        other => other.replace('/', "\\"),
+    }
+}
+
+/// `effect` as a RenderMonkey 1.82 workspace (the format the thesis used): one OpenGL
+/// effect with its variables (semantics as RenderMonkey's, relieflab's own `LightPosition`
+/// as a vector holding `light`), its passes' shaders and their textures, named by `textures`
+/// (uniform → the image file written beside the workspace), a stream map of RenderMonkey's
+/// stream names and the model by RenderMonkey's name. [`read`] of the result gives the
+/// effect back.
+pub fn export(
+    effect: &super::Effect,
+    textures: &[(String, String)],
+    light: [f32; 3],
+) -> Result<String, String> {
+    use super::{Semantic, Value, ValueType, VariableKind};
+    let mut x = String::new();
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"yes\"?>\n");
+    x.push_str(&format!(
+        "<!-- Written by relieflab from {}: {} (thesis §{}). -->\n",
+        xml(&effect.source.display().to_string()),
+        xml(&effect.name),
+        xml(&effect.section)
+    ));
+    x.push_str("<RENDER_MONKEY>\n <RmEffectWorkspace NAME=\"Effect Workspace\" API=\"\" XML_VERSION=\"RenderMonkey 1.82\">\n");
+    x.push_str(" <RmEffectGroup NAME=\"relieflab\" API=\"\">\n");
+    x.push_str(&format!("  <RmOpenGLEffect NAME=\"{}\" API=\"OpenGL\">\n", xml(&effect.name)));
+    for v in &effect.variables {
+        let name = xml(&v.name);
+        match &v.kind {
+            VariableKind::Predefined(Semantic::LightPosition) => x.push_str(&format!(
+                "   <RmVectorVariable NAME=\"{name}\" API=\"\" ARTIST_EDITABLE=\"TRUE\" VARIABLE_SEMANTIC=\"\" VALUE_0=\"{}\" VALUE_1=\"{}\" VALUE_2=\"{}\" VALUE_3=\"1.000000\"/>\n",
+                light[0], light[1], light[2]
+            )),
+            VariableKind::Predefined(s) => {
+                let tag = match s {
+                    Semantic::Time0X => "RmFloatVariable",
+                    Semantic::ViewPosition | Semantic::ViewDirection | Semantic::ViewportDimensions => "RmVectorVariable",
+                    _ => "RmMatrixVariable",
+                };
+                x.push_str(&format!(
+                    "   <{tag} NAME=\"{name}\" API=\"\" ARTIST_EDITABLE=\"FALSE\" VARIABLE_SEMANTIC=\"{}\"/>\n",
+                    s.name()
+                ));
+            }
+            VariableKind::Editable(e) => {
+                let range = |v: &Option<Value>| v.as_ref().map(|v| v.as_f32());
+                let clamp = match (range(&e.min), range(&e.max)) {
+                    (Some(lo), Some(hi)) if e.ty == ValueType::Float || e.ty == ValueType::Int => {
+                        format!(" MIN=\"{lo}\" MAX=\"{hi}\" CLAMP=\"TRUE\"")
+                    }
+                    _ => String::new(),
+                };
+                let c = e.default.components();
+                let indexed = |count: usize| {
+                    (0..count).map(|k| format!(" VALUE_{k}=\"{}\"", c.get(k).copied().unwrap_or(0.0))).collect::<String>()
+                };
+                let editable = "ARTIST_EDITABLE=\"TRUE\" VARIABLE_SEMANTIC=\"\"";
+                x.push_str(&match (e.ty, &e.default) {
+                    (ValueType::Float, _) => format!("   <RmFloatVariable NAME=\"{name}\" API=\"\" {editable} VALUE=\"{}\"{clamp}/>\n", c[0]),
+                    (ValueType::Int, _) => format!("   <RmIntegerVariable NAME=\"{name}\" API=\"\" {editable} VALUE=\"{}\"{clamp}/>\n", c[0] as i64),
+                    (ValueType::Bool, Value::Bool(b)) => format!(
+                        "   <RmBooleanVariable NAME=\"{name}\" API=\"\" {editable} VALUE=\"{}\"/>\n",
+                        if *b { "TRUE" } else { "FALSE" }
+                    ),
+                    (ValueType::Color, _) => format!("   <RmColorVariable NAME=\"{name}\" API=\"\" {editable}{}/>\n", indexed(4)),
+                    (ValueType::Mat2 | ValueType::Mat3 | ValueType::Mat4, _) => {
+                        // Row by row, as RenderMonkey stores matrices.
+                        let n = (c.len() as f64).sqrt() as usize;
+                        let values: Vec<String> =
+                            (0..16).map(|k| if k / 4 < n && k % 4 < n { c[(k % 4) * n + k / 4].to_string() } else { "0".into() }).collect();
+                        let list: String = values.iter().enumerate().map(|(k, v)| format!(" VALUE_{k}=\"{v}\"")).collect();
+                        format!("   <RmMatrixVariable NAME=\"{name}\" API=\"\" {editable}{list}/>\n")
+                    }
+                    _ => format!("   <RmVectorVariable NAME=\"{name}\" API=\"\" {editable}{}/>\n", indexed(4)),
+                });
+            }
+        }
+    }
+    for (uniform, file) in textures {
+        x.push_str(&format!(
+            "   <Rm2DTextureVariable NAME=\"{}\" API=\"\" ARTIST_EDITABLE=\"FALSE\" VARIABLE_SEMANTIC=\"\" FILE_NAME=\"{}\" ORIGIN=\"0\"/>\n",
+            xml(&format!("{uniform}_texture")),
+            xml(file)
+        ));
+    }
+    x.push_str("   <RmStreamMap NAME=\"Stream Mapping\" API=\"\">\n    <RmStream NAME=\"Stream\" API=\"\" STRIDE=\"56\">\n");
+    for (k, (stream, usage, size)) in [
+        ("rm_Vertex", 0, 12),
+        ("rm_Normal", 3, 12),
+        ("rm_TexCoord0", 5, 8),
+        ("rm_Tangent", 6, 12),
+        ("rm_Binormal", 7, 12),
+    ]
+    .iter()
+    .enumerate()
+    {
+        x.push_str(&format!(
+            "     <RmStreamChannel NAME=\"Channel_{k}\" API=\"\" DATA_SIZE=\"{size}\" DATA_TYPE=\"2\" REGISTER=\"0\" USAGE=\"{usage}\" USAGE_INDEX=\"0\" ATTRIBUTE_NAME=\"{stream}\"/>\n"
+        ));
+    }
+    x.push_str("    </RmStream>\n   </RmStreamMap>\n");
+    x.push_str(&format!(
+        "   <RmModelData NAME=\"Model\" API=\"\" FILE_NAME=\"{}\" ORIENTATION=\"0\"/>\n",
+        xml(&model_file(&effect.model))
+    ));
+    for (k, pass) in effect.passes.iter().enumerate() {
+        x.push_str(&format!(
+            "   <RmGLPass NAME=\"{}\" API=\"OpenGL\" PASS_INDEX=\"{k}\" ENABLED=\"TRUE\">\n",
+            xml(&pass.name)
+        ));
+        x.push_str("    <RmModelReference NAME=\"Model\" API=\"\"/>\n    <RmStreamMapReference NAME=\"Stream Mapping\" API=\"\"/>\n");
+        // The render states, as [`render_states`] reads them.
+        let st = &pass.states;
+        let flag = |b: bool| u32::from(b);
+        let func = match st.depth_func {
+            super::DepthFunc::Less => 0,
+            super::DepthFunc::Lequal => 1,
+            super::DepthFunc::Equal => 2,
+            super::DepthFunc::Always => 3,
+        };
+        let (cull_on, cull_mode) = match st.cull {
+            super::Cull::None => (0, 0),
+            super::Cull::Back => (1, 0),
+            super::Cull::Front => (1, 1),
+        };
+        x.push_str("    <RmRenderStateBlock NAME=\"Render State Block\" API=\"OpenGL\">");
+        for (k, (name, value)) in [
+            ("GL_CullFaceEnable", cull_on),
+            ("GL_CullFaceMode", cull_mode),
+            ("GL_DepthTestEnable", flag(st.depth_test)),
+            ("GL_DepthWriteEnable", flag(st.depth_write)),
+            ("GL_DepthFunc", func),
+            ("GL_BlendEnable", flag(st.blend != super::Blend::None)),
+        ]
+        .iter()
+        .enumerate()
+        {
+            x.push_str(&format!("<RmState NAME=\"{name}\" API=\"OpenGL\" STATE=\"{k}\" VALUE=\"{value}\" USAGE=\"RENDER_STATE\"/>"));
+        }
+        x.push_str("</RmRenderStateBlock>\n");
+        for (source, fragment) in [(&pass.vertex, false), (&pass.fragment, true)] {
+            if source.text.contains("]]>") {
+                return Err(format!("{}: holds `]]>`, which a CDATA section cannot", source.path.display()));
+            }
+            x.push_str(&format!(
+                "    <RmGLShader NAME=\"{}\" API=\"OpenGL\" PIXEL_SHADER=\"{}\"><RmShaderCode TYPE=\"TEXT\"><![CDATA[{}]]></RmShaderCode></RmGLShader>\n",
+                if fragment { "Fragment Program" } else { "Vertex Program" },
+                if fragment { "TRUE" } else { "FALSE" },
+                source.text
+            ));
+        }
+        for binding in &pass.textures {
+            // The sampler states as [`sampler_states`] reads them.
+            let (min, mag) = match binding.sampler.filter {
+                crate::gl::Filter::Nearest => (0, 0),
+                crate::gl::Filter::Linear => (1, 1),
+                crate::gl::Filter::Trilinear => (5, 1),
+            };
+            let wrap = match binding.sampler.wrap {
+                crate::gl::Wrap::Repeat => 0,
+                crate::gl::Wrap::Clamp => 2,
+                crate::gl::Wrap::Mirror => 3,
+            };
+            let state = |name: &str, id: u32, value: u32| {
+                format!("<RmState NAME=\"{name}\" API=\"OpenGL\" STATE=\"{id}\" VALUE=\"{value}\" USAGE=\"SAMPLER_STATE\"/>")
+            };
+            x.push_str(&format!(
+                "    <RmTextureObject NAME=\"{}\" API=\"OpenGL\" STATE_INDEX=\"0\"><RmTextureReference NAME=\"{}\" API=\"\"/>{}{}{}{}{}</RmTextureObject>\n",
+                xml(&binding.uniform),
+                xml(&format!("{}_texture", binding.uniform)),
+                state("GL_TextureWrapS", 1, wrap),
+                state("GL_TextureWrapT", 2, wrap),
+                state("GL_TextureMinify", 4, min),
+                state("GL_TextureMagnify", 5, mag),
+                state("GL_TextureMaxAnisotropy", 9, binding.sampler.anisotropy.round() as u32)
+            ));
+        }
+        x.push_str("   </RmGLPass>\n");
+    }
+    x.push_str("  </RmOpenGLEffect>\n </RmEffectGroup>\n </RmEffectWorkspace>\n</RENDER_MONKEY>\n");
+    Ok(x)
 }
 
 #[cfg(test)]

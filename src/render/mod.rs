@@ -549,7 +549,35 @@ impl Renderer {
             self.insert_texture((key, sampling, revision), texture.clone());
             return Ok(texture);
         }
-        let image: RgbaImage = match &key {
+        let image = self.image_of(effect, material, &key)?;
+        let limit = crate::gl::texture::max_size(&self.gl);
+        if image.width() > limit || image.height() > limit {
+            return Err(AssetError::file(
+                &origin,
+                format!(
+                    "{}x{} is larger than this driver's GL_MAX_TEXTURE_SIZE ({limit}); scale it down",
+                    image.width(),
+                    image.height()
+                ),
+            )
+            .into());
+        }
+        let texture =
+            Texture::new(&self.gl, image.width(), image.height(), TexelData::Rgba8(image.as_raw()), sampler)
+                .map_err(|e| AssetError::file(&origin, e.to_string()))?;
+        let texture = Rc::new(texture);
+        self.insert_texture((key, sampling, revision), texture.clone());
+        Ok(texture)
+    }
+
+    /// The texels a texture key stands for (the material's maps, a bake, a file).
+    fn image_of(
+        &self,
+        effect: &Effect,
+        material: &Material,
+        key: &TextureKey,
+    ) -> Result<RgbaImage, RenderError> {
+        Ok(match key {
             TextureKey::Color(_) => material.color.clone(),
             TextureKey::Height(_) | TextureKey::Depth(_) => {
                 let h = &material.height;
@@ -577,25 +605,49 @@ impl Renderer {
             }
             TextureKey::File(path) => image_io::load_rgba(path)?,
             TextureKey::Cube(_) | TextureKey::Noise3D => unreachable!("made above"),
+        })
+    }
+
+    /// The RGBA8 image a 2D texture source of `effect` holds for `material` and `values`
+    /// (what `relieflab export` writes beside a workspace); an error for sources made per
+    /// frame or not 2D (pre-warped, cube, 3D, program floats).
+    pub fn texture_image(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        source: &TextureSource,
+        values: &Values,
+    ) -> Result<RgbaImage, RenderError> {
+        let dir = material.dir.clone();
+        let key = match source {
+            TextureSource::Color => TextureKey::Color(dir),
+            TextureSource::Height => TextureKey::Height(dir),
+            TextureSource::Depth => TextureKey::Depth(dir),
+            TextureSource::Baked { baker, params, model } => {
+                let (baker, values) = baker_values(effect, values, baker, params)?;
+                check_model(effect, baker, model.as_deref())?;
+                let bits = values.iter().map(|v| v.to_bits()).collect();
+                match model {
+                    Some(m) => TextureKey::BakedModel(m.clone(), baker.name(), bits),
+                    None => TextureKey::Baked(dir, baker.name(), bits),
+                }
+            }
+            TextureSource::File(path) => TextureKey::File(path.clone()),
+            other => {
+                let what = match other {
+                    TextureSource::PreWarp { .. } => "a pre-warped map (made on the CPU for each camera)",
+                    TextureSource::CubeFile(_) => "a cube map",
+                    TextureSource::Noise3D => "a 3D texture",
+                    _ => "a texture the program makes",
+                };
+                return Err(EffectError::manifest(
+                    &effect.source,
+                    format!("{what} is not one 2D image a workspace can hold: it cannot be written out"),
+                )
+                .into());
+            }
         };
-        let limit = crate::gl::texture::max_size(&self.gl);
-        if image.width() > limit || image.height() > limit {
-            return Err(AssetError::file(
-                &origin,
-                format!(
-                    "{}x{} is larger than this driver's GL_MAX_TEXTURE_SIZE ({limit}); scale it down",
-                    image.width(),
-                    image.height()
-                ),
-            )
-            .into());
-        }
-        let texture =
-            Texture::new(&self.gl, image.width(), image.height(), TexelData::Rgba8(image.as_raw()), sampler)
-                .map_err(|e| AssetError::file(&origin, e.to_string()))?;
-        let texture = Rc::new(texture);
-        self.insert_texture((key, sampling, revision), texture.clone());
-        Ok(texture)
+        self.image_of(effect, material, &key)
     }
 
     /// Caches `texture`, dropping the least recently used past [`TEXTURE_CACHE`].
