@@ -494,26 +494,8 @@ impl Renderer {
             let texture = Texture::new(&self.gl, *width, *height, TexelData::Rgba32F(data), sampler)?;
             return Ok(Rc::new(texture));
         }
-        let dir = material.dir.clone();
-        let key = match source {
-            TextureSource::Color => TextureKey::Color(dir),
-            TextureSource::Height => TextureKey::Height(dir),
-            TextureSource::Depth => TextureKey::Depth(dir),
-            TextureSource::Baked { baker, params, model } => {
-                let (baker, values) = baker_values(effect, values, baker, params)?;
-                check_model(effect, baker, model.as_deref())?;
-                let bits = values.iter().map(|v| v.to_bits()).collect();
-                match model {
-                    Some(m) => TextureKey::BakedModel(m.clone(), baker.name(), bits),
-                    None => TextureKey::Baked(dir, baker.name(), bits),
-                }
-            }
-            TextureSource::File(path) => TextureKey::File(path.clone()),
-            TextureSource::CubeFile(path) => TextureKey::Cube(path.clone()),
-            TextureSource::Noise3D => TextureKey::Noise3D,
-            TextureSource::Floats { .. } => unreachable!("uploaded above"),
-            TextureSource::PreWarp { .. } => unreachable!("made by prepare_mode, not cached"),
-        };
+        let key = key_of(effect, values, material, source)?
+            .expect("program floats are uploaded above; pre-warped maps are made by prepare_mode");
         let sampling = [sampler.filter as u32, sampler.wrap as u32, sampler.anisotropy.to_bits()];
         let revision = match &key {
             TextureKey::File(path) | TextureKey::Cube(path) => file_stamp(path),
@@ -618,23 +600,11 @@ impl Renderer {
         source: &TextureSource,
         values: &Values,
     ) -> Result<RgbaImage, RenderError> {
-        let dir = material.dir.clone();
-        let key = match source {
-            TextureSource::Color => TextureKey::Color(dir),
-            TextureSource::Height => TextureKey::Height(dir),
-            TextureSource::Depth => TextureKey::Depth(dir),
-            TextureSource::Baked { baker, params, model } => {
-                let (baker, values) = baker_values(effect, values, baker, params)?;
-                check_model(effect, baker, model.as_deref())?;
-                let bits = values.iter().map(|v| v.to_bits()).collect();
-                match model {
-                    Some(m) => TextureKey::BakedModel(m.clone(), baker.name(), bits),
-                    None => TextureKey::Baked(dir, baker.name(), bits),
-                }
-            }
-            TextureSource::File(path) => TextureKey::File(path.clone()),
-            other => {
-                let what = match other {
+        let key = match key_of(effect, values, material, source)? {
+            Some(key @ (TextureKey::Color(_) | TextureKey::Height(_) | TextureKey::Depth(_))) => key,
+            Some(key @ (TextureKey::Baked(..) | TextureKey::BakedModel(..) | TextureKey::File(_))) => key,
+            _ => {
+                let what = match source {
                     TextureSource::PreWarp { .. } => "a pre-warped map (made on the CPU for each camera)",
                     TextureSource::CubeFile(_) => "a cube map",
                     TextureSource::Noise3D => "a 3D texture",
@@ -921,6 +891,35 @@ impl Renderer {
         unsafe { self.gl.bind_framebuffer(glow::FRAMEBUFFER, None) };
         Ok(target)
     }
+}
+
+/// The cache key of a texture source (the material's maps, a bake with its parameter values,
+/// a file); None for what is made per prepare or per frame (program floats, pre-warped maps).
+fn key_of(
+    effect: &Effect,
+    values: &Values,
+    material: &Material,
+    source: &TextureSource,
+) -> Result<Option<TextureKey>, RenderError> {
+    let dir = material.dir.clone();
+    Ok(Some(match source {
+        TextureSource::Color => TextureKey::Color(dir),
+        TextureSource::Height => TextureKey::Height(dir),
+        TextureSource::Depth => TextureKey::Depth(dir),
+        TextureSource::Baked { baker, params, model } => {
+            let (baker, values) = baker_values(effect, values, baker, params)?;
+            check_model(effect, baker, model.as_deref())?;
+            let bits = values.iter().map(|v| v.to_bits()).collect();
+            match model {
+                Some(m) => TextureKey::BakedModel(m.clone(), baker.name(), bits),
+                None => TextureKey::Baked(dir, baker.name(), bits),
+            }
+        }
+        TextureSource::File(path) => TextureKey::File(path.clone()),
+        TextureSource::CubeFile(path) => TextureKey::Cube(path.clone()),
+        TextureSource::Noise3D => TextureKey::Noise3D,
+        TextureSource::Floats { .. } | TextureSource::PreWarp { .. } => return Ok(None),
+    }))
 }
 
 /// A cube map from an image: a 6:1 strip of faces (+X −X +Y −Y +Z −Z), or the one image
