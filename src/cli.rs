@@ -536,6 +536,7 @@ fn list() -> Result<()> {
                     TextureSource::File(path) => path.display().to_string(),
                     TextureSource::CubeFile(path) => format!("cube map from {}", path.display()),
                     TextureSource::Noise3D => "3D value noise, generated".to_owned(),
+                    TextureSource::Target(t) => format!("render target `{t}`, drawn by an earlier pass"),
                     TextureSource::Floats { width, height, .. } => {
                         format!("{width}x{height} floats made by the program")
                     }

@@ -153,3 +153,28 @@ fn export_then_import_gives_back_the_same_picture() {
         assert!(stats.mean < 0.002, "{}: round trip FLIP {stats:?}", direct.id);
     }
 }
+
+#[test]
+fn a_pass_renders_into_a_texture_that_a_later_pass_samples() {
+    let (_context, mut renderer) = common::renderer();
+    let glsl = common::root().join("glsl");
+    let effect =
+        relieflab::effect::manifest::find(&glsl, fixture("render_target.rfx").to_str().unwrap()).unwrap();
+    assert_eq!(effect.targets.len(), 1);
+    assert_eq!((effect.targets[0].width, effect.targets[0].height), (64, 64));
+    assert_eq!(effect.targets[0].clear_color, [0.0, 0.0, 1.0, 1.0], "CLEAR_COLOR_VALUE 255 = 0x0000FF");
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    // Pass 0 drew a white disc on blue into the target; pass 1 shows the target on the
+    // screen-aligned quad (the plane), filling the picture: blue corners, a white centre.
+    let quad = relieflab::assets::resolve_model(&effect.model).unwrap();
+    let scene = Scene { camera: View::Front.framing(&quad), ..Scene::default() };
+    let img = renderer.render_image(&effect, &material, &quad, &scene, &Values::new(), (64, 64)).unwrap();
+    let is_blue = |p: &image::Rgba<u8>| p[2] > 200 && p[0] < 40;
+    let is_white = |p: &image::Rgba<u8>| p[0] > 200 && p[1] > 200 && p[2] > 200;
+    assert!(
+        is_white(img.get_pixel(32, 32)) && is_blue(img.get_pixel(2, 2)) && is_blue(img.get_pixel(61, 61))
+    );
+    // The disc covers π/16 of the target.
+    let white = img.pixels().filter(|p| is_white(p)).count() as f64 / (64.0 * 64.0);
+    assert!((white - std::f64::consts::PI / 16.0).abs() < 0.03, "white share {white}");
+}

@@ -93,6 +93,18 @@ struct File {
     /// Several passes (imported RenderMonkey effects); then the top level holds no shaders,
     /// states, textures or streams of its own.
     passes: Option<Vec<PassSpec>>,
+    /// Render targets: `[targets.NAME] width, height, clear_color`.
+    #[serde(default)]
+    targets: BTreeMap<String, TargetSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetSpec {
+    width: u32,
+    height: u32,
+    #[serde(default)]
+    clear_color: [f32; 4],
 }
 
 /// One `[[passes]]` entry.
@@ -110,6 +122,8 @@ struct PassSpec {
     textures: toml::Table,
     #[serde(default)]
     streams: BTreeMap<String, String>,
+    /// Draw into this render target instead of the frame.
+    target: Option<String>,
 }
 
 fn yes() -> bool {
@@ -151,6 +165,8 @@ struct TextureSpec {
     model: Option<String>,
     layer: Option<String>,
     kind: Option<String>,
+    /// Sample a render target of the effect.
+    target: Option<String>,
 }
 
 fn one() -> f32 {
@@ -238,6 +254,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             states: file.states,
             textures: textures_of(&file.textures, "")?,
             streams: streams_of(&file.streams, "")?,
+            target: None,
         }],
         Some(specs) => {
             let single = file.vertex.is_some()
@@ -262,6 +279,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
                     states: spec.states,
                     textures: textures_of(&spec.textures, &at)?,
                     streams: streams_of(&spec.streams, &at)?,
+                    target: spec.target.clone(),
                 });
             }
             if passes.is_empty() {
@@ -270,6 +288,43 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             passes
         }
     };
+
+    // Render targets: sized, named by the passes that draw into them and the textures that
+    // sample them; a pass may not sample the target it draws into.
+    let mut targets = Vec::new();
+    for (name, t) in &file.targets {
+        if !(1..=8192).contains(&t.width) || !(1..=8192).contains(&t.height) {
+            return Err(err(format!(
+                "targets.{name}: {}x{} is not a size from 1 to 8192",
+                t.width, t.height
+            )));
+        }
+        targets.push(super::RenderTarget {
+            name: name.clone(),
+            width: t.width,
+            height: t.height,
+            clear_color: t.clear_color,
+        });
+    }
+    let known = |n: &str| targets.iter().any(|t| t.name == n);
+    for (k, pass) in passes.iter().enumerate() {
+        if let Some(t) = pass.target.as_deref().filter(|t| !known(t)) {
+            return Err(err(format!("passes[{k}].target = \"{t}\": no [targets.{t}]")));
+        }
+        for b in &pass.textures {
+            if let TextureSource::Target(t) = &b.source {
+                if !known(t) {
+                    return Err(err(format!("textures.{}: target = \"{t}\": no [targets.{t}]", b.uniform)));
+                }
+                if pass.target.as_deref() == Some(t.as_str()) {
+                    return Err(err(format!(
+                        "textures.{}: a pass cannot sample the target `{t}` it draws into",
+                        b.uniform
+                    )));
+                }
+            }
+        }
+    }
 
     // A mesh subdivided for the technique (displacement mapping): a count, or an int variable.
     let subdivide = match &file.subdivide {
@@ -312,6 +367,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         passes,
         table1: file.table1,
         subdivide,
+        targets,
     })
 }
 
@@ -358,13 +414,20 @@ fn texture(
     dir: &Path,
 ) -> Result<TextureBinding, String> {
     // The sampling keys and the source; every other key is a parameter of a baker.
-    const KEYS: [&str; 8] = ["map", "file", "filter", "wrap", "anisotropy", "model", "layer", "kind"];
+    const KEYS: [&str; 9] =
+        ["map", "file", "filter", "wrap", "anisotropy", "model", "layer", "kind", "target"];
     let table = spec.as_table().ok_or("expected a table")?;
     let (known, params): (toml::Table, toml::Table) =
         table.iter().map(|(k, v)| (k.clone(), v.clone())).partition(|(k, _)| KEYS.contains(&k.as_str()));
     let spec: TextureSpec =
         toml::Value::Table(known).try_into().map_err(|e: toml::de::Error| e.message().to_owned())?;
     let source = match (spec.map.as_deref(), &spec.file) {
+        _ if spec.target.is_some() => {
+            if spec.map.is_some() || spec.file.is_some() {
+                return Err("give `target` alone: a render target's texture has no map or file".into());
+            }
+            TextureSource::Target(spec.target.clone().expect("checked"))
+        }
         (Some(_), Some(_)) => return Err("give either `map` or `file`, not both".into()),
         (None, Some(file)) => match spec.kind.as_deref() {
             None | Some("2d") => TextureSource::File(dir.join(file)),

@@ -41,6 +41,8 @@ pub struct Effect {
     /// Each triangle of the model is cut into n² before drawing (a count, or an int
     /// variable): the fine grid displacement mapping moves (§2.2).
     pub subdivide: Option<Param>,
+    /// Render targets its passes draw into and sample.
+    pub targets: Vec<RenderTarget>,
 }
 
 /// A row of the thesis's Table 1 (§8), as the thesis scored it from impressions in
@@ -94,6 +96,18 @@ pub struct Pass {
     /// Attribute name → mesh stream (RenderMonkey's stream map), for shaders whose
     /// attributes are not named `rm_*`; an attribute not listed reads the stream of its name.
     pub streams: Vec<(String, String)>,
+    /// The render target this pass draws into (a name in `Effect::targets`), instead of
+    /// the frame: RenderMonkey's render-to-texture.
+    pub target: Option<String>,
+}
+
+/// A texture a pass renders into and later passes sample (`[targets.NAME]`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderTarget {
+    pub name: String,
+    pub width: u32,
+    pub height: u32,
+    pub clear_color: [f32; 4],
 }
 
 impl Pass {
@@ -198,6 +212,8 @@ pub enum TextureSource {
     /// A cube map from an image file: six faces side by side (+X −X +Y −Y +Z −Z, a 6:1
     /// strip), or one image on every face.
     CubeFile(PathBuf),
+    /// The texture a render target of the effect holds (drawn by an earlier pass).
+    Target(String),
     /// A 32³ 3D texture of smooth value noise, generated (a stand-in for a workspace's
     /// missing volume texture).
     Noise3D,

@@ -11,7 +11,10 @@
 //! workspace, its group and the effect (the nearest wins): float, int, bool, vector,
 //! colour, matrix and dynamic variables with `ARTIST_EDITABLE`, ranges and
 //! `VARIABLE_SEMANTIC`; 2D / cube / 3D texture variables through the pass's
-//! `RmTextureObject`; `RmStreamMap` channels; `RmModelData` through `RmModelReference`.
+//! `RmTextureObject`, with stand-ins of their kind for missing files; renderable textures
+//! and the passes that draw into them (`RmRenderTarget`) as render targets;
+//! `RmStreamMap` channels; `RmModelData` through `RmModelReference` (one model per effect:
+//! the last pass's); sampler and render states.
 //! Each uniform the shaders declare gets a variable of the type the shader declares (a
 //! vector variable feeding a `vec3` gives its first three values).
 //!
@@ -77,7 +80,11 @@ enum Var {
         kind: TextureKind,
         file: String,
     },
-    Renderable,
+    /// A renderable texture (a render target): its size and clear colour.
+    Renderable {
+        width: u32,
+        height: u32,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -229,7 +236,15 @@ fn variables(effect: roxmltree::Node) -> BTreeMap<String, (Var, roxmltree::NodeI
                     kind: TextureKind::Volume,
                     file: n.attribute("FILE_NAME").unwrap_or("").to_owned(),
                 },
-                "RmRenderableTexture" => Var::Renderable,
+                "RmRenderableTexture" => {
+                    let size = |k| {
+                        n.attribute(k)
+                            .and_then(|v| v.parse().ok())
+                            .filter(|v| (1..=8192).contains(v))
+                            .unwrap_or(512)
+                    };
+                    Var::Renderable { width: size("WIDTH"), height: size("HEIGHT") }
+                }
                 _ => continue,
             };
             vars.insert(name.to_owned(), (var, n.id()));
@@ -499,6 +514,7 @@ fn effect(
     let mut manifest_passes = Vec::new();
     let mut all_uniforms: Vec<Uniform> = Vec::new();
     let mut model = None;
+    let mut targets: BTreeMap<String, (u32, u32, [f32; 4])> = BTreeMap::new();
     for (_, k, pass) in &passes {
         let pass_name = pass.attribute("NAME").unwrap_or("pass");
         if pass.attribute("ENABLED").is_some_and(|v| v.eq_ignore_ascii_case("FALSE")) {
@@ -516,11 +532,23 @@ fn effect(
             warnings.push(format!("pass `{pass_name}` has no vertex and fragment shader pair: left out"));
             continue;
         };
-        if pass.children().any(|n| n.has_tag_name("RmRenderTarget")) {
-            return Err(format!(
-                "pass `{pass_name}` renders into a texture (RmRenderTarget): not supported yet"
-            ));
-        }
+        // Render to texture: the pass draws into a renderable texture of the workspace.
+        let target = match pass.children().find(|n| n.has_tag_name("RmRenderTarget")) {
+            Some(t) if !is_true(t, "RENDER_TO_SCREEN") => {
+                let tname = t.attribute("NAME").unwrap_or("target");
+                let Some((Var::Renderable { width, height }, _)) = vars.get(tname) else {
+                    return Err(format!("pass `{pass_name}` renders into `{tname}`, which is no renderable texture of the workspace"));
+                };
+                // CLEAR_COLOR_VALUE is a packed 0xAARRGGBB (Direct3D's D3DCOLOR).
+                let packed =
+                    t.attribute("CLEAR_COLOR_VALUE").and_then(|v| v.trim().parse::<i64>().ok()).unwrap_or(0)
+                        as u32;
+                let c = |shift: u32| ((packed >> shift) & 0xff) as f32 / 255.0;
+                targets.insert(sanitize(tname), (*width, *height, [c(16), c(8), c(0), 1.0]));
+                Some(sanitize(tname))
+            }
+            _ => None,
+        };
         let stem = format!("{id}.{}", sanitize(pass_name));
         let header = |stage: &str| {
             format!("// Imported by relieflab from {workspace} ({version}): effect \"{name}\", pass \"{pass_name}\", {stage} shader.\n")
@@ -543,8 +571,14 @@ fn effect(
             let var = reference.and_then(|r| vars.get(r));
             let (kind, file) = match var {
                 Some((Var::Texture { kind, file }, _)) => (*kind, file.clone()),
-                Some((Var::Renderable, _)) => {
-                    return Err(format!("sampler `{sampler}` reads a render target: not supported yet"))
+                Some((Var::Renderable { .. }, _)) => {
+                    let tname = sanitize(reference.unwrap_or(""));
+                    let table = if passes.len() > 1 { "passes." } else { "" };
+                    textures.push_str(&format!(
+                        "\n[{table}textures.{sampler}]\ntarget = {}\n",
+                        toml_string(&tname)
+                    ));
+                    continue;
                 }
                 _ => (TextureKind::Flat, String::new()),
             };
@@ -619,7 +653,8 @@ fn effect(
                 }
             }
         }
-        if model.is_none() {
+        // One model per effect: the last pass's, the one the picture shows.
+        {
             let reference = pass
                 .children()
                 .find(|n| n.has_tag_name("RmModelReference"))
@@ -636,7 +671,7 @@ fn effect(
             }
         }
         let states = render_states(*pass);
-        manifest_passes.push((pass_name.to_owned(), stem, textures, streams, *k, states));
+        manifest_passes.push((pass_name.to_owned(), stem, textures, streams, *k, states, target));
     }
     if manifest_passes.is_empty() {
         return Err("no pass with a vertex and a fragment shader".to_owned());
@@ -655,9 +690,9 @@ fn effect(
     ));
     toml.push_str(&format!("model = {}\n", toml_string(model.as_deref().unwrap_or("sphere"))));
     toml.push_str("material = \"tiles\"\n");
-    let single = manifest_passes.len() == 1;
+    let single = manifest_passes.len() == 1 && manifest_passes[0].6.is_none();
     if single {
-        let (_, stem, _, _, _, states) = &manifest_passes[0];
+        let (_, stem, _, _, _, states, _) = &manifest_passes[0];
         toml.push_str(&format!(
             "vertex = {}\nfragment = {}\n",
             toml_string(&format!("{stem}.vert")),
@@ -673,7 +708,14 @@ fn effect(
         }
         toml.push_str(&variable_toml(u, vars.get(&u.name).map(|(v, _)| v), &mut warnings)?);
     }
-    for (pass_name, stem, textures, streams, _, states) in &manifest_passes {
+    for (name, (width, height, clear)) in &targets {
+        let c: Vec<String> = clear.iter().map(|v| number(*v)).collect();
+        toml.push_str(&format!(
+            "[targets.{name}]\nwidth = {width}\nheight = {height}\nclear_color = [{}]\n\n",
+            c.join(", ")
+        ));
+    }
+    for (pass_name, stem, textures, streams, _, states, target) in &manifest_passes {
         if single {
             toml.push_str(textures);
             if !streams.is_empty() {
@@ -683,10 +725,11 @@ fn effect(
             // RenderMonkey kept Direct3D's depth test, less-or-equal: a later pass over the
             // same geometry draws.
             toml.push_str(&format!(
-                "\n[[passes]]\nname = {}\nvertex = {}\nfragment = {}\nstates = {{ {states} }}\n",
+                "\n[[passes]]\nname = {}\nvertex = {}\nfragment = {}\nstates = {{ {states} }}\n{}",
                 toml_string(pass_name),
                 toml_string(&format!("{stem}.vert")),
-                toml_string(&format!("{stem}.frag"))
+                toml_string(&format!("{stem}.frag")),
+                target.as_ref().map(|t| format!("target = {}\n", toml_string(t))).unwrap_or_default()
             ));
             toml.push_str(textures);
             if !streams.is_empty() {

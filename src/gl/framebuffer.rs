@@ -152,3 +152,99 @@ fn read_rgba8(gl: &Gl, framebuffer: Option<glow::Framebuffer>, width: u32, heigh
     }
     flip_rows(&pixels, width as usize * 4)
 }
+
+/// A render target whose colour is an ordinary [`super::Texture`] (RGBA8, linear filtering,
+/// clamped), so later passes sample it like any other texture: RenderMonkey's renderable
+/// textures. Deleted on drop (the texture when its last user drops it).
+pub struct TextureTarget {
+    gl: Gl,
+    raw: glow::Framebuffer,
+    depth: glow::Renderbuffer,
+    pub texture: std::rc::Rc<super::Texture>,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl TextureTarget {
+    pub fn new(gl: &Gl, width: u32, height: u32) -> Result<TextureTarget, GlError> {
+        if width == 0 || height == 0 || width > 8192 || height > 8192 {
+            return Err(GlError::Resource(format!("render target size {width}x{height}")));
+        }
+        let sampler =
+            super::SamplerState { filter: super::Filter::Linear, wrap: super::Wrap::Clamp, anisotropy: 1.0 };
+        let zeros = vec![0u8; (width * height * 4) as usize];
+        let texture =
+            super::Texture::new(gl, width, height, super::texture::TexelData::Rgba8(&zeros), sampler)?;
+        // SAFETY: objects created and attached here.
+        unsafe {
+            let depth = gl.create_renderbuffer().map_err(GlError::Resource)?;
+            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
+            gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT24, width as i32, height as i32);
+            let raw = gl.create_framebuffer().map_err(GlError::Resource)?;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(raw));
+            gl.framebuffer_texture_2d(
+                glow::FRAMEBUFFER,
+                glow::COLOR_ATTACHMENT0,
+                glow::TEXTURE_2D,
+                Some(texture.raw),
+                0,
+            );
+            gl.framebuffer_renderbuffer(
+                glow::FRAMEBUFFER,
+                glow::DEPTH_ATTACHMENT,
+                glow::RENDERBUFFER,
+                Some(depth),
+            );
+            let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            let target = TextureTarget {
+                gl: gl.clone(),
+                raw,
+                depth,
+                texture: std::rc::Rc::new(texture),
+                width,
+                height,
+            };
+            if status != glow::FRAMEBUFFER_COMPLETE {
+                return Err(GlError::Framebuffer(status));
+            }
+            Ok(target)
+        }
+    }
+
+    /// Runs `draw` with this target bound (viewport its size, scissor off, cleared to
+    /// `clear`), then binds again the framebuffer, viewport and scissor test that were.
+    pub fn draw_into<T>(&self, clear: [f32; 4], draw: impl FnOnce() -> T) -> T {
+        let gl = &self.gl;
+        // SAFETY: queries and state changes on a current context; restored below.
+        unsafe {
+            let previous = gl.get_parameter_framebuffer(glow::FRAMEBUFFER_BINDING);
+            let mut viewport = [0i32; 4];
+            gl.get_parameter_i32_slice(glow::VIEWPORT, &mut viewport);
+            let scissor = gl.is_enabled(glow::SCISSOR_TEST);
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.raw));
+            gl.viewport(0, 0, self.width as i32, self.height as i32);
+            gl.disable(glow::SCISSOR_TEST);
+            gl.clear_color(clear[0], clear[1], clear[2], clear[3]);
+            gl.depth_mask(true);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            let result = draw();
+            gl.bind_framebuffer(glow::FRAMEBUFFER, previous);
+            gl.viewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+            if scissor {
+                gl.enable(glow::SCISSOR_TEST);
+            }
+            result
+        }
+    }
+}
+
+impl Drop for TextureTarget {
+    fn drop(&mut self) {
+        // SAFETY: we own these objects; their context is current in the closure.
+        self.gl.with_current(|gl| unsafe {
+            gl.delete_framebuffer(self.raw);
+            gl.delete_renderbuffer(self.depth);
+        });
+    }
+}

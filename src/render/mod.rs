@@ -182,6 +182,8 @@ type CacheKey = (TextureKey, [u32; 3], [u8; 32]);
 struct ReadyPass {
     program: Program,
     textures: Vec<(String, u32, Rc<Texture>)>,
+    /// The render target it draws into (an index into `Prepared::targets`).
+    target: Option<usize>,
 }
 
 /// An effect compiled (in one output mode) and checked against a mesh, with its textures
@@ -197,6 +199,8 @@ pub struct Prepared {
     /// For an effect with pre-warped maps: what they are warped from, warped again in each
     /// draw whose eye differs from the last.
     prewarp: Option<PreWarpState>,
+    /// The effect's render targets with their clear colours, in `Effect::targets` order.
+    targets: Vec<(crate::gl::framebuffer::TextureTarget, [f32; 4])>,
 }
 
 /// The inputs of relief texture mapping's pre-warp (`prewarp`) and the textures it fills.
@@ -321,6 +325,15 @@ impl Renderer {
         let streams = gpu_mesh.stream_names();
         let mut passes = Vec::new();
         let mut prewarp: Option<PreWarpState> = None;
+        let targets = effect
+            .targets
+            .iter()
+            .map(|t| {
+                crate::gl::framebuffer::TextureTarget::new(&self.gl, t.width, t.height)
+                    .map(|f| (f, t.clear_color))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let target_index = |name: &str| effect.targets.iter().position(|t| t.name == name);
         for (p, pass) in effect.passes.iter().enumerate() {
             let program = build(&self.gl, pass, mode)?;
             effect.check_interface(pass, &program.uniforms, &program.attributes, &streams)?;
@@ -369,13 +382,21 @@ impl Renderer {
                                 AssetError::file(&material.dir.join("height.png"), e.to_string())
                             })?)
                         }
+                        TextureSource::Target(name) => {
+                            let k = target_index(name).expect("the manifest checked the target");
+                            targets[k].0.texture.clone()
+                        }
                         source => self.texture(effect, values, material, source, binding.sampler)?,
                     };
                 textures.push((binding.uniform.clone(), binding.unit, texture));
             }
-            passes.push(ReadyPass { program, textures });
+            passes.push(ReadyPass {
+                program,
+                textures,
+                target: pass.target.as_deref().and_then(target_index),
+            });
         }
-        Ok(Prepared { effect: effect.clone(), passes, mesh: gpu_mesh, mode, subdivided, prewarp })
+        Ok(Prepared { effect: effect.clone(), passes, mesh: gpu_mesh, mode, subdivided, prewarp, targets })
     }
 
     /// What relief texture mapping warps: the material at its height map's size, and the
@@ -666,7 +687,7 @@ impl Renderer {
         let effect = &prepared.effect;
         for (pass, ready) in effect.passes.iter().zip(&mut prepared.passes) {
             for (binding, slot) in pass.textures.iter().zip(&mut ready.textures) {
-                if matches!(binding.source, TextureSource::PreWarp { .. }) {
+                if matches!(binding.source, TextureSource::PreWarp { .. } | TextureSource::Target(_)) {
                     continue;
                 }
                 let texture = self.texture(effect, values, material, &binding.source, binding.sampler)?;
@@ -724,72 +745,90 @@ impl Renderer {
         // SAFETY: state changes and draws on objects owned by `prepared`.
         unsafe {
             for (pass, ready) in effect.passes.iter().zip(&prepared.passes) {
-                // States the manifest does not set take OpenGL's defaults, whatever the host
-                // left bound: egui leaves blending on, which would blend the `hit` output
-                // (alpha = fetches) with the background.
-                match pass.states.blend {
-                    crate::effect::Blend::None => gl.disable(glow::BLEND),
-                    crate::effect::Blend::Alpha => {
-                        gl.enable(glow::BLEND);
-                        gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
-                    }
-                    crate::effect::Blend::Additive => {
-                        gl.enable(glow::BLEND);
-                        gl.blend_func(glow::ONE, glow::ONE);
-                    }
-                }
-                gl.depth_mask(pass.states.depth_write);
-                gl.depth_func(match pass.states.depth_func {
-                    crate::effect::DepthFunc::Less => glow::LESS,
-                    crate::effect::DepthFunc::Lequal => glow::LEQUAL,
-                    crate::effect::DepthFunc::Equal => glow::EQUAL,
-                    crate::effect::DepthFunc::Always => glow::ALWAYS,
-                });
-                gl.color_mask(true, true, true, true);
-                if pass.states.depth_test {
-                    gl.enable(glow::DEPTH_TEST);
-                } else {
-                    gl.disable(glow::DEPTH_TEST);
-                }
-                match pass.states.cull {
-                    Cull::None => gl.disable(glow::CULL_FACE),
-                    Cull::Back | Cull::Front => {
-                        gl.enable(glow::CULL_FACE);
-                        gl.cull_face(if pass.states.cull == Cull::Back { glow::BACK } else { glow::FRONT });
-                    }
-                }
-                ready.program.bind();
-                for (uniform, unit, texture) in &ready.textures {
-                    texture.bind(*unit);
-                    if let Some(loc) = ready.program.uniform_location(uniform) {
-                        gl.uniform_1_i32(Some(&loc), *unit as i32);
-                    }
-                }
-                for u in &ready.program.uniforms {
-                    let Some(var) = effect.variable(&u.name) else {
-                        // Legacy state (ftransform, gl_ModelViewMatrix, gl_LightSource[0], ...
-                        // rewritten as rl_ uniforms by gl::legacy): from the scene.
-                        if let (Some(data), Some(loc)) =
-                            (frame.legacy(&u.name), ready.program.uniform_location(&u.name))
-                        {
-                            set_uniform(gl, &loc, u.gl_type, &data);
+                let draw_pass = |frame: &Frame| -> Result<(), RenderError> {
+                    // States the manifest does not set take OpenGL's defaults, whatever the host
+                    // left bound: egui leaves blending on, which would blend the `hit` output
+                    // (alpha = fetches) with the background.
+                    match pass.states.blend {
+                        crate::effect::Blend::None => gl.disable(glow::BLEND),
+                        crate::effect::Blend::Alpha => {
+                            gl.enable(glow::BLEND);
+                            gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
                         }
-                        continue;
-                    };
-                    let Some(loc) = ready.program.uniform_location(&u.name) else {
-                        continue;
-                    };
-                    let data: Vec<f32> = match &var.kind {
-                        VariableKind::Editable(e) => values.get(&u.name).unwrap_or(&e.default).components(),
-                        VariableKind::Predefined(s) => frame.semantic(*s),
-                    };
-                    set_uniform(gl, &loc, u.gl_type, &data);
-                }
-                // The interface was checked in `prepare`, so every attribute has a stream;
-                // an error here is the driver's, and is passed on.
-                if let Err(e) = prepared.mesh.draw(&ready.program, &pass.streams) {
-                    gl.use_program(None);
-                    return Err(GlError::Resource(format!("drawing the mesh: {e}")).into());
+                        crate::effect::Blend::Additive => {
+                            gl.enable(glow::BLEND);
+                            gl.blend_func(glow::ONE, glow::ONE);
+                        }
+                    }
+                    gl.depth_mask(pass.states.depth_write);
+                    gl.depth_func(match pass.states.depth_func {
+                        crate::effect::DepthFunc::Less => glow::LESS,
+                        crate::effect::DepthFunc::Lequal => glow::LEQUAL,
+                        crate::effect::DepthFunc::Equal => glow::EQUAL,
+                        crate::effect::DepthFunc::Always => glow::ALWAYS,
+                    });
+                    gl.color_mask(true, true, true, true);
+                    if pass.states.depth_test {
+                        gl.enable(glow::DEPTH_TEST);
+                    } else {
+                        gl.disable(glow::DEPTH_TEST);
+                    }
+                    match pass.states.cull {
+                        Cull::None => gl.disable(glow::CULL_FACE),
+                        Cull::Back | Cull::Front => {
+                            gl.enable(glow::CULL_FACE);
+                            gl.cull_face(if pass.states.cull == Cull::Back {
+                                glow::BACK
+                            } else {
+                                glow::FRONT
+                            });
+                        }
+                    }
+                    ready.program.bind();
+                    for (uniform, unit, texture) in &ready.textures {
+                        texture.bind(*unit);
+                        if let Some(loc) = ready.program.uniform_location(uniform) {
+                            gl.uniform_1_i32(Some(&loc), *unit as i32);
+                        }
+                    }
+                    for u in &ready.program.uniforms {
+                        let Some(var) = effect.variable(&u.name) else {
+                            // Legacy state (ftransform, gl_ModelViewMatrix, gl_LightSource[0], ...
+                            // rewritten as rl_ uniforms by gl::legacy): from the scene.
+                            if let (Some(data), Some(loc)) =
+                                (frame.legacy(&u.name), ready.program.uniform_location(&u.name))
+                            {
+                                set_uniform(gl, &loc, u.gl_type, &data);
+                            }
+                            continue;
+                        };
+                        let Some(loc) = ready.program.uniform_location(&u.name) else {
+                            continue;
+                        };
+                        let data: Vec<f32> = match &var.kind {
+                            VariableKind::Editable(e) => {
+                                values.get(&u.name).unwrap_or(&e.default).components()
+                            }
+                            VariableKind::Predefined(s) => frame.semantic(*s),
+                        };
+                        set_uniform(gl, &loc, u.gl_type, &data);
+                    }
+                    // The interface was checked in `prepare`, so every attribute has a stream;
+                    // an error here is the driver's, and is passed on.
+                    if let Err(e) = prepared.mesh.draw(&ready.program, &pass.streams) {
+                        gl.use_program(None);
+                        return Err(GlError::Resource(format!("drawing the mesh: {e}")).into());
+                    }
+                    Ok(())
+                };
+                // A pass with a render target draws into it (cleared, at its size, the
+                // camera's aspect its own); later passes sample its texture.
+                match ready.target.and_then(|k| prepared.targets.get(k)) {
+                    Some((target, clear)) => {
+                        let frame = Frame::new(scene, target.width, target.height);
+                        target.draw_into(*clear, || draw_pass(&frame))?;
+                    }
+                    None => draw_pass(&frame)?,
                 }
             }
             gl.use_program(None);
@@ -918,7 +957,9 @@ fn key_of(
         TextureSource::File(path) => TextureKey::File(path.clone()),
         TextureSource::CubeFile(path) => TextureKey::Cube(path.clone()),
         TextureSource::Noise3D => TextureKey::Noise3D,
-        TextureSource::Floats { .. } | TextureSource::PreWarp { .. } => return Ok(None),
+        TextureSource::Floats { .. } | TextureSource::PreWarp { .. } | TextureSource::Target(_) => {
+            return Ok(None)
+        }
     }))
 }
 
