@@ -131,12 +131,14 @@ fn yes() -> bool {
 }
 
 /// The stream names a `[streams]` table may use, and the mesh streams they are.
-pub const STREAM_NAMES: [(&str, &str); 5] = [
+pub const STREAM_NAMES: [(&str, &str); 6] = [
     ("position", "rm_Vertex"),
     ("normal", "rm_Normal"),
     ("texcoord0", "rm_TexCoord0"),
     ("tangent", "rm_Tangent"),
     ("binormal", "rm_Binormal"),
+    // No data: the attribute reads (0, 0, 0, 1) (imported custom per-vertex values).
+    ("constant", crate::gl::buffer::CONSTANT_STREAM),
 ];
 
 #[derive(Deserialize)]

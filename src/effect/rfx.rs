@@ -294,15 +294,21 @@ fn strip_comments(text: &str) -> String {
 
 /// The uniforms `text` declares (`uniform [precision] type a, b[4];`).
 fn uniforms(text: &str) -> Vec<Uniform> {
+    declarations(text, "uniform")
+}
+
+/// The variables `text` declares with `keyword` (`uniform`, `attribute`).
+fn declarations(text: &str, keyword: &str) -> Vec<Uniform> {
     let mut out = Vec::new();
+    let word = format!("{keyword} ");
     for statement in strip_comments(text).split(';') {
         let s = statement.trim();
         // A declaration may follow a preprocessor line or a closing brace in the same chunk.
-        let Some(start) = s.rfind("uniform ").filter(|&i| i == 0 || s[..i].ends_with(['\n', ' ', '}', '{']))
+        let Some(start) = s.rfind(&word).filter(|&i| i == 0 || s[..i].ends_with(['\n', ' ', '}', '{']))
         else {
             continue;
         };
-        let mut words = s[start + "uniform ".len()..]
+        let mut words = s[start + word.len()..]
             .split_whitespace()
             .filter(|w| !matches!(*w, "lowp" | "mediump" | "highp"));
         let Some(ty) = words.next() else { continue };
@@ -629,6 +635,7 @@ fn effect(
         }
         // Streams: attributes named otherwise than our streams.
         let mut streams = String::new();
+        let mut mapped: Vec<String> = Vec::new();
         let map = pass
             .children()
             .find(|n| n.has_tag_name("RmStreamMapReference"))
@@ -650,8 +657,47 @@ fn effect(
                 let ours = crate::effect::manifest::STREAM_NAMES.iter().any(|(_, rm)| *rm == attribute);
                 if !ours && !attribute.is_empty() && !attribute.starts_with("gl_") {
                     streams.push_str(&format!("{attribute} = \"{stream}\"\n"));
+                    mapped.push(attribute.to_owned());
                 }
             }
+        }
+        // Attributes no stream feeds (a workspace's own per-vertex data): the constant
+        // (0, 0, 0, 1), said.
+        for a in declarations(&vs, "attribute") {
+            let ours = crate::effect::manifest::STREAM_NAMES.iter().any(|(_, rm)| *rm == a.name);
+            if !ours && !a.name.starts_with("gl_") && !mapped.contains(&a.name) {
+                warnings.push(format!(
+                    "attribute `{}` has no stream relieflab models provide: it reads (0, 0, 0, 1)",
+                    a.name
+                ));
+                streams.push_str(&format!("{} = \"constant\"\n", a.name));
+            }
+        }
+        // Samplers the shaders declare that no texture object feeds: a stand-in of their kind.
+        for u in uniforms(&vs).into_iter().chain(uniforms(&fs)) {
+            let fed = pass
+                .children()
+                .any(|n| n.has_tag_name("RmTextureObject") && n.attribute("NAME") == Some(u.name.as_str()));
+            if !u.ty.starts_with("sampler") || fed || textures.contains(&format!("textures.{}]", u.name)) {
+                continue;
+            }
+            let table = if passes.len() > 1 { "passes." } else { "" };
+            let entry = match u.ty.as_str() {
+                "samplerCube" => {
+                    let out = format!("{}.standin_cube.png", sanitize(&u.name));
+                    files.push((out.clone(), cube_strip()));
+                    format!("file = {}\nkind = \"cube\"", toml_string(&out))
+                }
+                "sampler3D" => "map = \"noise3d\"".to_owned(),
+                _ => {
+                    let out = format!("{}.standin.png", sanitize(&u.name));
+                    files.push((out.clone(), checker()));
+                    format!("file = {}", toml_string(&out))
+                }
+            };
+            warnings
+                .push(format!("sampler `{}` has no texture in the workspace: a stand-in is bound", u.name));
+            textures.push_str(&format!("\n[{table}textures.{}]\n{entry}\n", u.name));
         }
         // One model per effect: the last pass's, the one the picture shows.
         {

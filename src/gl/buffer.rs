@@ -11,6 +11,9 @@ struct Stream {
 }
 
 /// A mesh on the GPU: one buffer per named stream, one index buffer. Deleted on drop.
+/// The stream name of "no data": the attribute reads the constant (0, 0, 0, 1).
+pub const CONSTANT_STREAM: &str = "constant";
+
 pub struct GpuMesh {
     gl: Gl,
     streams: Vec<Stream>,
@@ -72,6 +75,14 @@ impl GpuMesh {
                     .map(|(_, s)| s.as_str())
                     .or_else(|| super::legacy::stream_of(&attribute.name))
                     .unwrap_or(attribute.name.as_str());
+                // An attribute mapped to no data (an imported workspace's custom per-vertex
+                // value): the constant (0, 0, 0, 1), as an unset vertex attribute reads.
+                if wanted == CONSTANT_STREAM {
+                    if let Some(location) = program.attribute_location(&attribute.name) {
+                        gl.vertex_attrib_4_f32(location, 0.0, 0.0, 0.0, 1.0);
+                    }
+                    continue;
+                }
                 let stream = self.streams.iter().find(|s| s.name == wanted).ok_or_else(|| {
                     format!(
                         "attribute `{}` is not a stream this mesh provides (it has: {})",
