@@ -17,6 +17,9 @@ use relieflab::render::{Camera, FloatImage, Layer, OutputMode, Renderer, Scene, 
 
 const SIZE: u32 = 128;
 
+/// Relief mapping with steps enough to be the reference the other techniques are held to.
+const RELIEF_64_8: [(&str, &str); 2] = [("linear_steps", "64"), ("binary_steps", "8")];
+
 fn values(effect: &Effect, set: &[(&str, &str)]) -> Values {
     set.iter()
         .map(|(k, v)| effect.parse_assignment(&format!("{k}={v}")).unwrap_or_else(|e| panic!("{e}")))
@@ -426,15 +429,7 @@ fn displacement_of_a_flat_height_map_is_bump_mapping_and_of_bricks_has_a_silhoue
     // (within what the grid's linear pieces and the bilinear field allow).
     let bricks = Material::resolve("bricks").unwrap();
     let d = hit(&mut renderer, "displacement", &bricks, "plane", &scene, &[], OutputMode::Hit);
-    let r = hit(
-        &mut renderer,
-        "relief",
-        &bricks,
-        "plane",
-        &scene,
-        &[("linear_steps", "64"), ("binary_steps", "8")],
-        OutputMode::Hit,
-    );
+    let r = hit(&mut renderer, "relief", &bricks, "plane", &scene, &RELIEF_64_8, OutputMode::Hit);
     let errors = uv_errors(&d, &r, bricks.height.width as f32);
     let median = errors[errors.len() / 2];
     assert!(median < 1.0, "displacement and relief 64 + 8 hit the same texels: median {median}");
@@ -482,15 +477,7 @@ fn the_prewarp_without_depth_is_texture_mapping_and_with_depth_agrees_with_relie
     assert!(stats.mean < 0.06, "unlit flat pre-warp vs texture mapping: {stats:?}");
     // With the bricks' depth, at 45°, the pre-warp shows what relief mapping hits.
     let warped = hit(&mut renderer, "relief_texture", &bricks, "plane", &scene, &[], OutputMode::Hit);
-    let relief = hit(
-        &mut renderer,
-        "relief",
-        &bricks,
-        "plane",
-        &scene,
-        &[("linear_steps", "64"), ("binary_steps", "8")],
-        OutputMode::Hit,
-    );
+    let relief = hit(&mut renderer, "relief", &bricks, "plane", &scene, &RELIEF_64_8, OutputMode::Hit);
     let e = uv_errors(&warped, &relief, texels);
     let (median, p90) = (e[e.len() / 2], e[e.len() * 9 / 10]);
     eprintln!("pre-warp vs relief 64 + 8 at 45°: median {median:.2}, p90 {p90:.2} texels");

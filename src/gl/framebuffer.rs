@@ -47,25 +47,7 @@ impl Framebuffer {
             );
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, glow::NEAREST as i32);
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, glow::NEAREST as i32);
-            let depth = gl.create_renderbuffer().map_err(GlError::Resource)?;
-            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
-            gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT24, width as i32, height as i32);
-            let raw = gl.create_framebuffer().map_err(GlError::Resource)?;
-            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(raw));
-            gl.framebuffer_texture_2d(
-                glow::FRAMEBUFFER,
-                glow::COLOR_ATTACHMENT0,
-                glow::TEXTURE_2D,
-                Some(color),
-                0,
-            );
-            gl.framebuffer_renderbuffer(
-                glow::FRAMEBUFFER,
-                glow::DEPTH_ATTACHMENT,
-                glow::RENDERBUFFER,
-                Some(depth),
-            );
-            let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+            let (raw, depth, status) = attach(gl, color, width, height)?;
             let fb = Framebuffer { gl: gl.clone(), raw, color, depth, width, height, format };
             if status != glow::FRAMEBUFFER_COMPLETE {
                 return Err(GlError::Framebuffer(status));
@@ -153,6 +135,24 @@ fn read_rgba8(gl: &Gl, framebuffer: Option<glow::Framebuffer>, width: u32, heigh
     flip_rows(&pixels, width as usize * 4)
 }
 
+/// A framebuffer (left bound) drawing into `color` with a new 24-bit depth buffer of the
+/// same size, and its completeness status: what both kinds of target are made of.
+unsafe fn attach(
+    gl: &Gl,
+    color: glow::Texture,
+    width: u32,
+    height: u32,
+) -> Result<(glow::Framebuffer, glow::Renderbuffer, u32), GlError> {
+    let depth = gl.create_renderbuffer().map_err(GlError::Resource)?;
+    gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
+    gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT24, width as i32, height as i32);
+    let raw = gl.create_framebuffer().map_err(GlError::Resource)?;
+    gl.bind_framebuffer(glow::FRAMEBUFFER, Some(raw));
+    gl.framebuffer_texture_2d(glow::FRAMEBUFFER, glow::COLOR_ATTACHMENT0, glow::TEXTURE_2D, Some(color), 0);
+    gl.framebuffer_renderbuffer(glow::FRAMEBUFFER, glow::DEPTH_ATTACHMENT, glow::RENDERBUFFER, Some(depth));
+    Ok((raw, depth, gl.check_framebuffer_status(glow::FRAMEBUFFER)))
+}
+
 /// A render target whose colour is an ordinary [`super::Texture`] (RGBA8, linear filtering,
 /// clamped), so later passes sample it like any other texture: RenderMonkey's renderable
 /// textures. Deleted on drop (the texture when its last user drops it).
@@ -177,25 +177,7 @@ impl TextureTarget {
             super::Texture::new(gl, width, height, super::texture::TexelData::Rgba8(&zeros), sampler)?;
         // SAFETY: objects created and attached here.
         unsafe {
-            let depth = gl.create_renderbuffer().map_err(GlError::Resource)?;
-            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
-            gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT24, width as i32, height as i32);
-            let raw = gl.create_framebuffer().map_err(GlError::Resource)?;
-            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(raw));
-            gl.framebuffer_texture_2d(
-                glow::FRAMEBUFFER,
-                glow::COLOR_ATTACHMENT0,
-                glow::TEXTURE_2D,
-                Some(texture.raw),
-                0,
-            );
-            gl.framebuffer_renderbuffer(
-                glow::FRAMEBUFFER,
-                glow::DEPTH_ATTACHMENT,
-                glow::RENDERBUFFER,
-                Some(depth),
-            );
-            let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+            let (raw, depth, status) = attach(gl, texture.raw, width, height)?;
             gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             let target = TextureTarget {
                 gl: gl.clone(),

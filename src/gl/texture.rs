@@ -119,12 +119,25 @@ impl Texture {
                 }
             }
             let float = matches!(data, TexelData::Rgba32F(_));
-            let texture =
-                Texture { gl: gl.clone(), raw, width, height, float, sampler, target: glow::TEXTURE_2D };
-            texture.apply(sampler);
-            check_error(gl, "texture upload")?;
-            Ok(texture)
+            Texture::finish(gl, raw, (width, height), float, sampler, glow::TEXTURE_2D, "texture upload")
         }
+    }
+
+    /// The texture object `raw`, just uploaded: its sampler state applied (mipmaps built for
+    /// trilinear filtering) and the upload checked for GL errors.
+    fn finish(
+        gl: &Gl,
+        raw: glow::Texture,
+        (width, height): (u32, u32),
+        float: bool,
+        sampler: SamplerState,
+        target: u32,
+        what: &str,
+    ) -> Result<Texture, GlError> {
+        let texture = Texture { gl: gl.clone(), raw, width, height, float, sampler, target };
+        texture.apply(sampler);
+        check_error(gl, what)?;
+        Ok(texture)
     }
 
     /// A cube map of six `size` × `size` RGBA8 faces (+X, −X, +Y, −Y, +Z, −Z; each top row
@@ -152,18 +165,7 @@ impl Texture {
                     glow::PixelUnpackData::Slice(Some(face)),
                 );
             }
-            let texture = Texture {
-                gl: gl.clone(),
-                raw,
-                width: size,
-                height: size,
-                float: false,
-                sampler,
-                target: glow::TEXTURE_CUBE_MAP,
-            };
-            texture.apply(sampler);
-            check_error(gl, "cube map upload")?;
-            Ok(texture)
+            Texture::finish(gl, raw, (size, size), false, sampler, glow::TEXTURE_CUBE_MAP, "cube map upload")
         }
     }
 
@@ -193,18 +195,7 @@ impl Texture {
                 glow::UNSIGNED_BYTE,
                 glow::PixelUnpackData::Slice(Some(texels)),
             );
-            let texture = Texture {
-                gl: gl.clone(),
-                raw,
-                width: size,
-                height: size,
-                float: false,
-                sampler,
-                target: glow::TEXTURE_3D,
-            };
-            texture.apply(sampler);
-            check_error(gl, "3D texture upload")?;
-            Ok(texture)
+            Texture::finish(gl, raw, (size, size), false, sampler, glow::TEXTURE_3D, "3D texture upload")
         }
     }
 
