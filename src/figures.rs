@@ -18,11 +18,22 @@ use image::RgbaImage;
 use crate::assets::{self, Material};
 use crate::effect::{manifest, Effect};
 use crate::files::{self, Format};
-use crate::offscreen::{self, figure_panel, glsl_dir, Shot};
+use crate::offscreen::{self, glsl_dir, Shot};
+use crate::picture::figure_panel;
 use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 
-/// The figures relieflab can draw: the thesis's by number, relieflab's own by name.
-pub const FIGURES: [&str; 8] = ["11", "12", "24", "37", "44", "52", "53", "depth"];
+/// The figures relieflab can draw, the thesis's by number and relieflab's own by name, with
+/// what each shows.
+pub const FIGURES: [(&str, &str); 8] = [
+    ("11", "Sec. 2.4: one polygon, one viewpoint: bump, parallax, relief with self-shadowing"),
+    ("12", "Sec. 3.1: parallax scrolling, four frames 2 s apart"),
+    ("24", "Sec. 5.2: parallax mapping, s = 0.06, b = -0.02 beside s = 0.116, b = 0"),
+    ("37", "Sec. 6.1.1.5: relief texture mapping's pre-warp, stage by stage"),
+    ("44", "Sec. 6.1.4.1: the teapot as single-layer and dual-depth relief"),
+    ("52", "Sec. 8.1: relief mapping with 6 + 2 steps beside 11 + 5"),
+    ("53", "Sec. 8.1: a grazing view: relief 11 + 5 beside cone and relaxed cone stepping"),
+    ("depth", "Sec. 6.1.2: depth correction, without and with"),
+];
 
 /// One panel: a technique with some variables set, seen by a camera, optionally with a
 /// real polygon drawn into the same frame.
@@ -346,16 +357,16 @@ fn figure_37(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
 
 /// "11, 24, 52, 53, depth".
 pub fn list() -> String {
-    FIGURES.join(", ")
+    FIGURES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
 }
 
 /// Writes figure `which` (one of [`FIGURES`] or `all`) as `out/figure_<name>.png`; returns
 /// the paths.
 pub fn write(which: &str, out: &Path, size: u32) -> Result<Vec<PathBuf>> {
     let numbers: Vec<&str> = match which {
-        "all" => FIGURES.to_vec(),
-        n => match FIGURES.iter().find(|f| **f == n) {
-            Some(n) => vec![*n],
+        "all" => FIGURES.iter().map(|(n, _)| *n).collect(),
+        n => match FIGURES.iter().find(|(f, _)| *f == n) {
+            Some((n, _)) => vec![*n],
             None => bail!("there is no figure `{which}`; figures are: {}, or all", list()),
         },
     };

@@ -46,14 +46,6 @@ impl Tolerance {
     }
 }
 
-/// The largest channel difference and the number of pixels that differ at all.
-pub fn pixel_difference(a: &RgbaImage, b: &RgbaImage) -> (u8, usize) {
-    a.pixels().zip(b.pixels()).fold((0u8, 0usize), |(worst, count), (p, q)| {
-        let d = p.0.iter().zip(q.0).map(|(x, y)| x.abs_diff(y)).max().unwrap_or(0);
-        (worst.max(d), count + (d > 0) as usize)
-    })
-}
-
 fn rgb(img: &RgbaImage) -> Vec<u8> {
     img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect()
 }
@@ -101,7 +93,7 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
         ));
     }
     let (stats, diff) = flip(&reference, actual);
-    let (worst, differing) = pixel_difference(&reference, actual);
+    let (worst, differing) = crate::picture::pixel_difference(&reference, actual);
     let fuzzy_ok = tolerance.fuzzy.is_none_or(|f| worst <= f.max_diff && differing <= f.pixels);
     if stats.mean <= tolerance.mean && stats.p99 <= tolerance.p99 && fuzzy_ok {
         return Ok(stats);
@@ -126,25 +118,4 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
         sibling("actual").display(),
         sibling("diff").display()
     ))
-}
-
-/// Mean and standard deviation of the luminance (0–255) over a region, to tell a real
-/// picture from a blank one.
-pub fn luminance_stats(img: &RgbaImage, x0: u32, x1: u32) -> (f32, f32) {
-    let lum: Vec<f32> = img
-        .enumerate_pixels()
-        .filter(|(x, _, _)| *x >= x0 && *x < x1)
-        .map(|(_, _, p)| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32)
-        .collect();
-    let n = lum.len().max(1) as f32;
-    let mean = lum.iter().sum::<f32>() / n;
-    let var = lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / n;
-    (mean, var.sqrt())
-}
-
-/// True when every pixel is the clear colour `background` (RGBA in 0..1, compared in
-/// bytes): nothing was drawn.
-pub fn only_background(img: &RgbaImage, background: [f32; 4]) -> bool {
-    let bg = background.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
-    img.pixels().all(|p| p.0.iter().zip(bg).all(|(a, b)| a.abs_diff(b) <= 1))
 }

@@ -2,17 +2,37 @@
 //! (*Reljefne tehnike teksturiranja*, FER Zagreb), as GLSL 1.x shader pairs on a small
 //! OpenGL 2-class harness.
 //!
-//! Layers, each calling only downward: [`gl`] → [`effect`] → [`assets`] → [`render`] →
-//! the programs ([`offscreen`], [`cli`]).
+//! The layers, each calling only those above it in this list (ARCHITECTURE.md draws them):
+//!
+//! 1. [`files`]: the one writer, path lookup, the cache folder.
+//! 2. [`gl`]: glow wrappers (programs, textures, buffers, framebuffers); contexts (native).
+//! 3. [`effect`]: the effect model, `technique.toml` both ways, RenderMonkey import/export.
+//! 4. [`assets`]: meshes, images, materials, bakers.
+//! 5. [`render`]: draws an effect; output modes, views, the pre-warp.
+//! 6. [`truth`], [`picture`]: the exact ray hits; pictures for people.
+//! 7. The programs (feature `native`): [`golden`], [`offscreen`], [`figures`], [`bench`],
+//!    [`viewer`], [`cli`].
+//!
+//! Layers 1–6 are the core: with `--no-default-features` they build for
+//! `wasm32-unknown-unknown`.
 
 pub mod assets;
-pub mod bench;
-pub mod cli;
 pub mod effect;
-pub mod figures;
 pub mod files;
 pub mod gl;
-pub mod golden;
-pub mod offscreen;
+pub mod picture;
 pub mod render;
+pub mod truth;
+
+#[cfg(feature = "native")]
+pub mod bench;
+#[cfg(feature = "native")]
+pub mod cli;
+#[cfg(feature = "native")]
+pub mod figures;
+#[cfg(feature = "native")]
+pub mod golden;
+#[cfg(feature = "native")]
+pub mod offscreen;
+#[cfg(feature = "native")]
 pub mod viewer;

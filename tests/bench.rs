@@ -33,7 +33,7 @@ fn the_quick_bench_is_repeatable_and_ranks_by_measurement() {
         assert!(out.join(name).is_file(), "{name} missing");
     }
     let chart = image::open(out.join("chart.png")).unwrap().to_rgba8();
-    let (_, spread) = relieflab::golden::luminance_stats(&chart, 0, chart.width());
+    let (_, spread) = relieflab::picture::luminance_stats(&chart, 0, chart.width());
     assert!(spread > 5.0, "the chart looks blank");
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + first.len());

@@ -68,7 +68,7 @@ fn render_writes_the_picture_it_was_asked_for() {
     assert!(stdout.contains("wrote"), "{stdout}");
     let img = image::open(&out).unwrap().to_rgba8();
     assert_eq!(img.dimensions(), (96, 96));
-    let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 96);
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 96);
     assert!(spread > 10.0, "blank picture");
 }
 
@@ -121,7 +121,7 @@ fn the_main_job_writes_a_sheet() {
     assert!(stdout.contains("sheet.png"), "{stdout}");
     let sheet = image::open(out.join("sheet.png")).unwrap().to_rgba8();
     assert!(sheet.width() > 3 * 64 && sheet.height() > 2 * 64);
-    let (_, spread) = relieflab::golden::luminance_stats(&sheet, 0, sheet.width());
+    let (_, spread) = relieflab::picture::luminance_stats(&sheet, 0, sheet.width());
     assert!(spread > 10.0, "the sheet looks blank");
     for id in ["texture", "bump"] {
         for view in ["front", "oblique", "grazing"] {
@@ -349,12 +349,12 @@ fn the_steps_output_is_a_heat_map_with_its_scale() {
     assert!(ok, "{err}");
     let img = image::open(&out).unwrap().to_rgba8();
     assert!(img.width() == 96 && img.height() > 96, "the scale is drawn under the picture");
-    let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 96);
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 96);
     assert!(spread > 10.0);
     // The scale bar runs from the colour of 0 to the colour of the maximum.
     let bar_y = 96 + 8;
-    assert_eq!(*img.get_pixel(0, bar_y), relieflab::offscreen::heat(0.0));
-    assert_eq!(*img.get_pixel(95, bar_y), relieflab::offscreen::heat(1.0));
+    assert_eq!(*img.get_pixel(0, bar_y), relieflab::picture::heat(0.0));
+    assert_eq!(*img.get_pixel(95, bar_y), relieflab::picture::heat(1.0));
 }
 
 #[test]
@@ -367,11 +367,11 @@ fn the_normal_and_shadow_outputs_are_pictures_and_an_unknown_output_lists_them()
         assert!(ok, "{mode}: {err}");
         let img = image::open(&out).unwrap().to_rgba8();
         assert_eq!(img.dimensions(), (64, 64));
-        let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 64);
+        let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 64);
         assert!(spread > 5.0, "{mode} looks blank");
     }
     let (ok, _, err) = relieflab(&["render", "-t", "relief", "--output", "depth", "-o", "x.png"]);
-    assert!(!ok && err.contains("outputs are: color, hit, steps, normal, shadow"), "{err}");
+    assert!(!ok && err.contains("possible values: color, hit, steps, normal, shadow"), "{err}");
 }
 
 #[test]
@@ -386,7 +386,7 @@ fn the_readme_figures_are_what_figure_draws() {
         assert_eq!(shown.dimensions(), drawn.dimensions(), "{}", path.display());
         let (stats, _) = relieflab::golden::flip(&shown, &drawn);
         assert!(stats.mean <= 0.01 && stats.p99 <= 0.15, "{}: {stats:?}", path.display());
-        let (_, spread) = relieflab::golden::luminance_stats(&drawn, 0, drawn.width());
+        let (_, spread) = relieflab::picture::luminance_stats(&drawn, 0, drawn.width());
         assert!(spread > 10.0, "figure {n} looks blank");
     }
 }

@@ -16,7 +16,8 @@
 mod common;
 
 use common::{SHADED, TRACED};
-use relieflab::golden::{self, luminance_stats, Tolerance};
+use relieflab::golden::{self, Tolerance};
+use relieflab::picture::luminance_stats;
 use relieflab::render::{Scene, Values, View};
 
 fn golden_case(id: &str, model: &str, view: View, tolerance: Tolerance) {

@@ -222,7 +222,7 @@ fn a_shader_with_other_attribute_names_renders_through_streams() {
     let got = img.get_pixel(32, 32)[0];
     let (lo, hi) = (*near.iter().min().unwrap(), *near.iter().max().unwrap());
     assert!(got as i32 + 1 >= lo as i32 && got as i32 <= hi as i32 + 1, "grey {got}, depth texels {near:?}");
-    let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 65);
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 65);
     assert!(spread > 10.0, "the depth map of the test pattern is not flat");
 
     // Without the stream map the same shaders are refused, naming the attribute and the fix.

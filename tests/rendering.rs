@@ -5,7 +5,7 @@ mod common;
 
 use glam::Vec3;
 use relieflab::effect::Value;
-use relieflab::golden::luminance_stats;
+use relieflab::picture::luminance_stats;
 use relieflab::render::{Scene, Values, View};
 
 #[test]

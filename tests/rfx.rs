@@ -87,7 +87,7 @@ fn an_imported_effect_renders_its_passes_in_order_and_the_es_one_samples_its_cub
     let es = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
     let quad = relieflab::assets::resolve_model(&es.model).unwrap();
     let img = renderer.render_image(&es, &material, &quad, &scene, &Values::new(), (32, 32)).unwrap();
-    let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 32);
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 32);
     assert!(spread > 5.0, "the cube stand-in's grid shows");
     let centre = img.get_pixel(16, 16).0;
     assert!(centre[1] > centre[0] && centre[1] > centre[2], "+Z face (green) ahead: {centre:?}");

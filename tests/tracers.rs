@@ -89,10 +89,13 @@ fn parallax_with_no_scale_and_no_bias_is_bump_mapping() {
             let effect = common::technique(id);
             let v = values(&effect, &[("scale", "0"), ("bias", "0")]);
             let p = common::render(&mut renderer, id, "bricks", model, oblique(), &v, SIZE);
-            assert_eq!(golden::pixel_difference(&bump, &p), (0, 0), "{id} on {model}");
+            assert_eq!(relieflab::picture::pixel_difference(&bump, &p), (0, 0), "{id} on {model}");
             // And with its defaults it is not: the offset moves the texture.
             let moved = common::render(&mut renderer, id, "bricks", model, oblique(), &Values::new(), SIZE);
-            assert!(golden::pixel_difference(&bump, &moved).1 > 1000, "{id} on {model} did not move");
+            assert!(
+                relieflab::picture::pixel_difference(&bump, &moved).1 > 1000,
+                "{id} on {model} did not move"
+            );
         }
     }
 }
@@ -277,7 +280,7 @@ fn a_grazing_light_shadows_the_bricks_and_an_overhead_light_shadows_nothing_flat
         let high = Scene { light: Vec3::new(0.0, 0.0, 5.0), ..front };
         let a = renderer.render_image(&effect, &flat, &mesh, &high, &shadow, (SIZE, SIZE)).unwrap();
         let b = renderer.render_image(&effect, &flat, &mesh, &high, &open, (SIZE, SIZE)).unwrap();
-        assert_eq!(golden::pixel_difference(&a, &b), (0, 0), "{id}");
+        assert_eq!(relieflab::picture::pixel_difference(&a, &b), (0, 0), "{id}");
     }
 }
 
@@ -353,7 +356,7 @@ fn an_off_by_one_in_the_search_fails_the_golden() {
     let image = common::render(&mut renderer, "relief", &effect.material, "plane", scene, &v, 256);
     let reference =
         image::open(common::root().join("tests/golden/relief_plane_oblique.png")).unwrap().to_rgba8();
-    let (worst, differing) = golden::pixel_difference(&reference, &image);
+    let (worst, differing) = relieflab::picture::pixel_difference(&reference, &image);
     eprintln!("binary_steps 4 vs 5: {differing} pixels differ, by up to {worst}");
     let fuzzy = common::TRACED.fuzzy.unwrap();
     assert!(worst > fuzzy.max_diff || differing > fuzzy.pixels, "the golden bound would not notice");

@@ -5,12 +5,12 @@ mod common;
 
 use glam::{DVec2, Vec3};
 use relieflab::assets::{self, bakers::normal as bake, Material};
-use relieflab::bench::truth::{self, DepthField};
 use relieflab::gl::texture::TexelData;
 use relieflab::gl::{
     ColorFormat, Filter, Framebuffer, GpuMesh, Program, SamplerState, ShaderSource, Texture, Wrap,
 };
 use relieflab::render::{Camera, OutputMode, Scene, Values, NO_HIT};
+use relieflab::truth::{self, DepthField};
 
 const VERT: &str =
     "#version 110\nattribute vec4 rm_Vertex;\nvoid main()\n{\n    gl_Position = rm_Vertex;\n}\n";

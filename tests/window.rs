@@ -89,10 +89,9 @@ fn offscreen_with(
     if mode == OutputMode::Color {
         return renderer.render_image(&effect, &material, &mesh, &scene, values, (w, h)).unwrap();
     }
-    let height = if mode.is_float() { h - relieflab::offscreen::LEGEND } else { h };
+    let height = if mode.is_float() { h - relieflab::picture::LEGEND } else { h };
     let image = renderer.render_float(&effect, &material, &mesh, &scene, values, (w, height), mode).unwrap();
-    let what = if mode == OutputMode::Steps { "height-map fetches" } else { "hit depth" };
-    relieflab::offscreen::picture(mode, &image, &format!("{id}: {what}"))
+    relieflab::picture::picture(mode, &image, &format!("{id}: {}", mode.quantity()))
 }
 
 #[test]
@@ -139,7 +138,11 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
         .expect("the view is in the window");
     assert!(x0 > 100, "no panel to the left of the view ({x0})");
     let inside = image::imageops::crop_imm(&whole, x0, 0, w, h).to_image();
-    assert_eq!(golden::pixel_difference(&inside, &window).0, 0, "the view in the window is the screenshot");
+    assert_eq!(
+        relieflab::picture::pixel_difference(&inside, &window).0,
+        0,
+        "the view in the window is the screenshot"
+    );
 }
 
 #[test]
@@ -164,7 +167,7 @@ fn every_technique_draws_in_the_window() {
             return;
         }
         let img = image::open(&shot).unwrap().to_rgba8();
-        let (_, spread) = relieflab::golden::luminance_stats(&img, 0, 96);
+        let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 96);
         assert!(spread > 5.0, "{}: the window shows a blank picture", effect.id);
     }
 }

@@ -25,14 +25,12 @@
 //      below, at the object's sides), from the layer's depth differences, and Phong.
 // =====================================================================================
 
-// ---- Output mode (inserted by the harness; DESIGN.md Sec. 3) -----------------------------
-// 0 = colour; 1 = hit: (u, v, depth of the hit, layer fetches); 2 = steps: (fetches,
-// 0, 0, 1); 3 = normal: the shading normal at the hit, packed N/2 + 1/2; 4 = shadow:
+// ---- Output mode (the harness defines one; ARCHITECTURE.md, "Output modes") -------------
+// none defined: colour; RELIEFLAB_OUTPUT_HIT: (u, v, depth of the hit, layer
+// fetches); RELIEFLAB_OUTPUT_STEPS: (fetches, 0, 0, 1); RELIEFLAB_OUTPUT_NORMAL:
+// the shading normal at the hit, packed N/2 + 1/2; RELIEFLAB_OUTPUT_SHADOW:
 // the light reaching the hit (1: this technique casts no shadows). Standalone
-// (glslangValidator, other hosts) the file compiles as colour.
-#ifndef RELIEFLAB_OUTPUT
-#define RELIEFLAB_OUTPUT 0
-#endif
+// (glslangValidator, other hosts) no mode is defined and the file compiles as colour.
 
 // The dual_depth baker's texels: R, G = front depth, B, A = back depth, each split into a
 // high and a low byte for 16 bits (8 would quantise the depth into visible terraces). The
@@ -177,13 +175,13 @@ void main()
         gl_FragDepth = gl_FragCoord.z;
     }
 
-#if RELIEFLAB_OUTPUT == 1
+#if defined(RELIEFLAB_OUTPUT_HIT)
     gl_FragColor = vec4(uv, hit, fetches);
-#elif RELIEFLAB_OUTPUT == 2
+#elif defined(RELIEFLAB_OUTPUT_STEPS)
     gl_FragColor = vec4(fetches, 0.0, 0.0, 1.0);
-#elif RELIEFLAB_OUTPUT == 3
+#elif defined(RELIEFLAB_OUTPUT_NORMAL)
     gl_FragColor = vec4(normal * 0.5 + 0.5, 1.0);
-#elif RELIEFLAB_OUTPUT == 4
+#elif defined(RELIEFLAB_OUTPUT_SHADOW)
     gl_FragColor = vec4(vec3(1.0), 1.0);
 #else
     gl_FragColor = vec4(shade(normal), 1.0);

@@ -18,14 +18,12 @@
 // There is no occlusion and no silhouette: seen from the side, the polygon is flat.
 // =====================================================================================
 
-// ---- Output mode (inserted by the harness; DESIGN.md Sec. 3) -----------------------------
-// 0 = colour; 1 = hit: (u, v, depth of the hit, height-map fetches); 2 = steps: (fetches,
-// 0, 0, 1); 3 = normal: the shading normal N' at the hit, packed N'/2 + 1/2; 4 = shadow:
-// the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator, other
-// hosts) the file compiles as colour.
-#ifndef RELIEFLAB_OUTPUT
-#define RELIEFLAB_OUTPUT 0
-#endif
+// ---- Output mode (the harness defines one; ARCHITECTURE.md, "Output modes") -------------
+// none defined: colour; RELIEFLAB_OUTPUT_HIT: (u, v, depth of the hit, height-map
+// fetches); RELIEFLAB_OUTPUT_STEPS: (fetches, 0, 0, 1); RELIEFLAB_OUTPUT_NORMAL:
+// the shading normal N' at the hit, packed N'/2 + 1/2; RELIEFLAB_OUTPUT_SHADOW:
+// the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator,
+// other hosts) no mode is defined and the file compiles as colour.
 
 uniform sampler2D color_map;   // material colour
 uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
@@ -78,13 +76,13 @@ void main()
     // (Addition: the floor on V.z only keeps the division finite at the silhouette.)
     vec2 uv = tex_coord + h * v.xy / max(v.z, 1e-3);
 
-#if RELIEFLAB_OUTPUT == 1
+#if defined(RELIEFLAB_OUTPUT_HIT)
     gl_FragColor = vec4(uv, depth, 1.0);
-#elif RELIEFLAB_OUTPUT == 2
+#elif defined(RELIEFLAB_OUTPUT_STEPS)
     gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0);
-#elif RELIEFLAB_OUTPUT == 3
+#elif defined(RELIEFLAB_OUTPUT_NORMAL)
     gl_FragColor = vec4(normalize(texture2D(normal_map, uv).rgb * 2.0 - 1.0) * 0.5 + 0.5, 1.0);
-#elif RELIEFLAB_OUTPUT == 4
+#elif defined(RELIEFLAB_OUTPUT_SHADOW)
     gl_FragColor = vec4(vec3(1.0), 1.0);
 #else
     gl_FragColor = vec4(shade(uv, 1.0), 1.0);

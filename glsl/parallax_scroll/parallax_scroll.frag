@@ -22,12 +22,11 @@
 // technique needs no media.
 // =====================================================================================
 
-// ---- Output mode (inserted by the harness; DESIGN.md Sec. 3) -----------------------------
-// 0 = colour; 1 = hit: (u, v, depth = the layer's distance / the farthest's, 1); 2 = steps:
-// (1, 0, 0, 1); 3 = normal: (0, 0, 1) packed; 4 = shadow: 1. Standalone it compiles as colour.
-#ifndef RELIEFLAB_OUTPUT
-#define RELIEFLAB_OUTPUT 0
-#endif
+// ---- Output mode (the harness defines one; ARCHITECTURE.md, "Output modes") -------------
+// none defined: colour; RELIEFLAB_OUTPUT_HIT: (u, v, depth = the layer's distance /
+// the farthest's, 1); RELIEFLAB_OUTPUT_STEPS: (1, 0, 0, 1);
+// RELIEFLAB_OUTPUT_NORMAL: (0, 0, 1) packed; RELIEFLAB_OUTPUT_SHADOW: 1.
+// Standalone no mode is defined and the file compiles as colour.
 
 uniform float time;          // Time0_X: seconds
 uniform float speed;         // the viewer's speed, picture widths per second at the pivot
@@ -85,13 +84,13 @@ void main()
         layer_z = trees_depth;
     }
 
-#if RELIEFLAB_OUTPUT == 1
+#if defined(RELIEFLAB_OUTPUT_HIT)
     gl_FragColor = vec4(uv, min(layer_z / mountains_depth, 1.0), 1.0);
-#elif RELIEFLAB_OUTPUT == 2
+#elif defined(RELIEFLAB_OUTPUT_STEPS)
     gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0);
-#elif RELIEFLAB_OUTPUT == 3
+#elif defined(RELIEFLAB_OUTPUT_NORMAL)
     gl_FragColor = vec4(0.5, 0.5, 1.0, 1.0);
-#elif RELIEFLAB_OUTPUT == 4
+#elif defined(RELIEFLAB_OUTPUT_SHADOW)
     gl_FragColor = vec4(vec3(1.0), 1.0);
 #else
     gl_FragColor = vec4(colour, 1.0);

@@ -13,13 +13,12 @@
 // discarded.
 // =====================================================================================
 
-// ---- Output mode (inserted by the harness; DESIGN.md Sec. 3) -----------------------------
-// 0 = colour; 1 = hit: (u, v, depth of the source texel shown, fetches = 1); 2 = steps:
-// (1, 0, 0, 1); 3 = normal: the pre-warped normal, packed N/2 + 1/2; 4 = shadow: 1 (no
-// shadows). Standalone (glslangValidator, other hosts) the file compiles as colour.
-#ifndef RELIEFLAB_OUTPUT
-#define RELIEFLAB_OUTPUT 0
-#endif
+// ---- Output mode (the harness defines one; ARCHITECTURE.md, "Output modes") -------------
+// none defined: colour; RELIEFLAB_OUTPUT_HIT: (u, v, depth of the source texel shown,
+// fetches = 1); RELIEFLAB_OUTPUT_STEPS: (1, 0, 0, 1); RELIEFLAB_OUTPUT_NORMAL:
+// the pre-warped normal, packed N/2 + 1/2; RELIEFLAB_OUTPUT_SHADOW: 1 (no
+// shadows). Standalone (glslangValidator, other hosts) no mode is defined and the file
+// compiles as colour.
 
 uniform sampler2D warped_color;   // the material's colour, pre-warped
 uniform sampler2D warped_normal;  // its normal map (eq. 4.1.1-4.1.2), pre-warped
@@ -52,14 +51,14 @@ void main()
     vec3 colour = ambient.rgb * texel.rgb
                 + horizon * diffuse.rgb * texel.rgb * n_dot_l
                 + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);
-#if RELIEFLAB_OUTPUT == 1
+#if defined(RELIEFLAB_OUTPUT_HIT)
     vec4 source = texture2D(warped_source, tex_coord);
     gl_FragColor = vec4(source.xyz, 1.0);
-#elif RELIEFLAB_OUTPUT == 2
+#elif defined(RELIEFLAB_OUTPUT_STEPS)
     gl_FragColor = vec4(1.0, 0.0, 0.0, 1.0);
-#elif RELIEFLAB_OUTPUT == 3
+#elif defined(RELIEFLAB_OUTPUT_NORMAL)
     gl_FragColor = vec4(n * 0.5 + 0.5, 1.0);
-#elif RELIEFLAB_OUTPUT == 4
+#elif defined(RELIEFLAB_OUTPUT_SHADOW)
     gl_FragColor = vec4(vec3(1.0), 1.0);
 #else
     gl_FragColor = vec4(colour, 1.0);

@@ -2,7 +2,7 @@
 //! bottom-up (row 0 is v = 0, as the texture is uploaded), sampled as OpenGL samples it
 //! with `GL_LINEAR` + `GL_REPEAT` (texel centres at ((i + ½)/W, (j + ½)/H)). One piece for
 //! everything that reasons about that field on the CPU: the bench's ground truth
-//! (`bench::truth`) and the cone bakers.
+//! (`truth`) and the cone bakers.
 
 use glam::DVec2;
 use image::RgbaImage;

@@ -1,7 +1,6 @@
 //! Measurement against ground truth: the thesis's Table 1 as numbers (`relieflab bench`).
 
 pub mod bake;
-pub mod truth;
 
 use glam::{DVec2, DVec4};
 
@@ -45,7 +44,6 @@ pub fn rays_on_plane(camera: &Camera, size: u32, depth_scale: f32) -> Vec<Option
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::rc::Rc;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -56,9 +54,10 @@ use crate::assets::{self, Material, Mesh};
 use crate::effect::{manifest, Effect, Semantic, TextureBinding, TextureSource, Variable, VariableKind};
 use crate::files::{Format, Output};
 use crate::gl::{ColorFormat, Filter, Framebuffer, SamplerState, ShaderSource, Wrap};
-use crate::offscreen::{glsl_dir, heat_map};
+use crate::offscreen::glsl_dir;
+use crate::picture::heat_map;
 use crate::render::{FloatImage, OutputMode, Renderer, Scene, Values, NO_HIT};
-use truth::{DepthField, Hit};
+use crate::truth::{DepthField, Hit};
 
 /// The views of the bench: angle between the line of sight and the plane's normal. The
 /// camera comes nearer as the angle grows (3.2 at 45° or less, 1.2 at 80°) so that the
@@ -347,7 +346,7 @@ fn reference_effect(bump: &Effect, size: u32, texels: Vec<f32>) -> Effect {
     pass.textures.push(TextureBinding {
         uniform: "hit_map".into(),
         unit,
-        source: TextureSource::Floats { width: size, height: size, data: Rc::new(texels) },
+        source: TextureSource::Floats { width: size, height: size, data: std::sync::Arc::new(texels) },
         sampler: SamplerState { filter: Filter::Nearest, wrap: Wrap::Clamp, anisotropy: 1.0 },
     });
     effect.variables.push(Variable {
@@ -397,7 +396,7 @@ pub enum Clock {
 }
 
 impl Clock {
-    pub fn for_context(info: &crate::gl::context::GlInfo, gl: &glow::Context) -> Clock {
+    pub fn for_context(info: &crate::gl::GlInfo, gl: &glow::Context) -> Clock {
         let timer = gl.supported_extensions().contains("GL_ARB_timer_query");
         if timer && !info.renderer.contains("llvmpipe") {
             Clock::TimerQuery

@@ -6,13 +6,20 @@
 pub mod manifest;
 pub mod rfx;
 pub mod semantic;
+pub mod sources;
+pub mod states;
 pub mod value;
 
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 pub use semantic::Semantic;
+pub use sources::{Param, TextureSource, WarpLayer};
+pub use states::{
+    Blend, BlendEquation, BlendFactor, Compare, Cull, FrontFace, PolygonMode, RenderStates, Stencil,
+    StencilOp, TargetClear,
+};
 pub use value::{Value, ValueType};
 
 use crate::gl::program::ActiveVar;
@@ -56,11 +63,14 @@ pub struct Effect {
     /// For an effect imported from a RenderMonkey workspace on the way (`file.rfx` or
     /// `file.rfx:Effect`): that argument, so that a change to the workspace imports it again.
     pub origin: Option<String>,
+    /// What loading it noticed that did not stop it (an imported workspace's stand-ins and
+    /// left-out states): returned, never printed, so each program tells it its own way.
+    pub warnings: Vec<String>,
 }
 
 /// A row of the thesis's Table 1 (§8), as the thesis scored it from impressions in
 /// RenderMonkey; `relieflab bench` prints it beside the measured columns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Table1 {
     /// Per-fragment lighting.
@@ -150,7 +160,7 @@ pub struct RenderTarget {
 
 /// A fixed-function light as glLightfv sets it; the position in world space (w = 0: a
 /// direction towards the light), moved into eye space as OpenGL stores it.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FixedLight {
     pub ambient: [f32; 4],
@@ -181,7 +191,7 @@ impl Default for FixedLight {
 }
 
 /// The fixed-function material, as glMaterialfv sets it (OpenGL's defaults by default).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FixedMaterial {
     pub ambient: [f32; 4],
@@ -203,18 +213,6 @@ impl Default for FixedMaterial {
     }
 }
 
-/// What a pass that draws into a render target clears first (RenderMonkey's
-/// `COLOR_CLEAR` and `DEPTH_CLEAR` of the pass's `RmRenderTarget`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum TargetClear {
-    #[default]
-    All,
-    Color,
-    Depth,
-    None,
-}
-
 impl Pass {
     /// The mesh stream attribute `name` reads.
     pub fn stream_of<'a>(&'a self, name: &'a str) -> &'a str {
@@ -226,365 +224,6 @@ impl Pass {
     }
 }
 
-/// Fixed-function state a pass sets before drawing. Everything a pass does not set takes
-/// OpenGL's default, whatever the pass before it left.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RenderStates {
-    pub depth_test: bool,
-    /// Whether the pass writes depth.
-    pub depth_write: bool,
-    /// The depth comparison: `less` (OpenGL's default) or `lequal` (Direct3D's, and
-    /// RenderMonkey's: a later pass over the same geometry passes), or any of
-    /// never, equal, greater, notequal, gequal, always.
-    pub depth_func: Compare,
-    pub cull: Cull,
-    /// Which winding faces the camera: `ccw` (OpenGL's default) or `cw`.
-    pub front_face: FrontFace,
-    /// `none`, `alpha` (src·a + dst·(1 − a)) or `additive` (src + dst).
-    pub blend: Blend,
-    /// Blending with these source and destination factors instead (`src_alpha`,
-    /// `one_minus_src_alpha`, …: OpenGL's names in lower case without `GL_`).
-    pub blend_factors: Option<[BlendFactor; 2]>,
-    /// Separate factors for alpha (default: `blend_factors`).
-    pub blend_alpha_factors: Option<[BlendFactor; 2]>,
-    pub blend_equation: BlendEquation,
-    /// The constant colour of the `constant_*` factors.
-    pub blend_color: [f32; 4],
-    /// Which of red, green, blue and alpha the pass writes.
-    pub color_write: [bool; 4],
-    /// The fixed-function alpha test: fragments whose alpha fails `alpha_func` against
-    /// `alpha_ref` are discarded (none: no test).
-    pub alpha_func: Option<Compare>,
-    pub alpha_ref: f32,
-    /// `fill`, `line` (wireframe) or `point`, for both faces.
-    pub polygon_mode: PolygonMode,
-    /// The width of lines in pixels (`polygon_mode = "line"`).
-    pub line_width: f32,
-    /// Depth offset (factor, units) of every polygon, as glPolygonOffset: an outline
-    /// pass over the same model.
-    pub polygon_offset: Option<[f32; 2]>,
-    /// The stencil test (none: off). The stencil is cleared to 0 with the depth.
-    pub stencil: Option<Stencil>,
-    /// Window depths the near and far planes map to, as glDepthRange (OpenGL's [0, 1]).
-    pub depth_range: [f32; 2],
-    /// Background colour the target is cleared to before the first pass.
-    pub clear_color: [f32; 4],
-}
-
-/// The stencil test and what it writes, as glStencilFunc, glStencilOp and glStencilMask
-/// take them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Stencil {
-    pub func: Compare,
-    /// The reference value (0–255).
-    pub reference: u8,
-    /// The bits compared.
-    pub mask: u8,
-    /// What the stencil test's failing, the depth test's failing and both passing do.
-    pub fail: StencilOp,
-    pub depth_fail: StencilOp,
-    pub pass: StencilOp,
-    /// The bits written.
-    pub write_mask: u8,
-}
-
-impl Default for Stencil {
-    fn default() -> Self {
-        Stencil {
-            func: Compare::Always,
-            reference: 0,
-            mask: 0xff,
-            fail: StencilOp::Keep,
-            depth_fail: StencilOp::Keep,
-            pass: StencilOp::Keep,
-            write_mask: 0xff,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum StencilOp {
-    #[default]
-    Keep,
-    Zero,
-    Replace,
-    Incr,
-    Decr,
-    Invert,
-    IncrWrap,
-    DecrWrap,
-}
-
-impl StencilOp {
-    /// In Direct3D's order (D3DSTENCILOP 1–8), which RenderMonkey's values may follow.
-    pub const ALL: [StencilOp; 8] = [
-        StencilOp::Keep,
-        StencilOp::Zero,
-        StencilOp::Replace,
-        StencilOp::Incr,
-        StencilOp::Decr,
-        StencilOp::Invert,
-        StencilOp::IncrWrap,
-        StencilOp::DecrWrap,
-    ];
-
-    pub fn gl(self) -> u32 {
-        match self {
-            StencilOp::Keep => glow::KEEP,
-            StencilOp::Zero => glow::ZERO,
-            StencilOp::Replace => glow::REPLACE,
-            StencilOp::Incr => glow::INCR,
-            StencilOp::Decr => glow::DECR,
-            StencilOp::Invert => glow::INVERT,
-            StencilOp::IncrWrap => glow::INCR_WRAP,
-            StencilOp::DecrWrap => glow::DECR_WRAP,
-        }
-    }
-}
-
-impl Default for RenderStates {
-    fn default() -> Self {
-        RenderStates {
-            depth_test: true,
-            depth_write: true,
-            depth_func: Compare::Less,
-            cull: Cull::Back,
-            front_face: FrontFace::Ccw,
-            blend: Blend::None,
-            blend_factors: None,
-            blend_alpha_factors: None,
-            blend_equation: BlendEquation::Add,
-            blend_color: [0.0; 4],
-            color_write: [true; 4],
-            alpha_func: None,
-            alpha_ref: 0.0,
-            polygon_mode: PolygonMode::Fill,
-            line_width: 1.0,
-            polygon_offset: None,
-            stencil: None,
-            depth_range: [0.0, 1.0],
-            clear_color: [0.10, 0.10, 0.12, 1.0],
-        }
-    }
-}
-
-impl RenderStates {
-    /// The (source, destination) factors for colour and for alpha, or None when the pass
-    /// does not blend.
-    pub fn blending(&self) -> Option<([BlendFactor; 2], [BlendFactor; 2])> {
-        let rgb = match (self.blend_factors, self.blend) {
-            (Some(f), _) => f,
-            (None, Blend::None) => return None,
-            (None, Blend::Alpha) => [BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha],
-            (None, Blend::Additive) => [BlendFactor::One, BlendFactor::One],
-        };
-        Some((rgb, self.blend_alpha_factors.unwrap_or(rgb)))
-    }
-}
-
-/// A comparison of the depth or alpha test.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Compare {
-    Never,
-    #[default]
-    Less,
-    Equal,
-    Lequal,
-    Greater,
-    Notequal,
-    Gequal,
-    Always,
-}
-
-impl Compare {
-    pub const ALL: [Compare; 8] = [
-        Compare::Never,
-        Compare::Less,
-        Compare::Equal,
-        Compare::Lequal,
-        Compare::Greater,
-        Compare::Notequal,
-        Compare::Gequal,
-        Compare::Always,
-    ];
-
-    pub fn gl(self) -> u32 {
-        match self {
-            Compare::Never => glow::NEVER,
-            Compare::Less => glow::LESS,
-            Compare::Equal => glow::EQUAL,
-            Compare::Lequal => glow::LEQUAL,
-            Compare::Greater => glow::GREATER,
-            Compare::Notequal => glow::NOTEQUAL,
-            Compare::Gequal => glow::GEQUAL,
-            Compare::Always => glow::ALWAYS,
-        }
-    }
-
-    /// The GLSL operator, for the alpha test's `value OP reference` (never and always
-    /// as constant conditions).
-    pub fn glsl(self) -> &'static str {
-        match self {
-            Compare::Never => "never",
-            Compare::Less => "<",
-            Compare::Equal => "==",
-            Compare::Lequal => "<=",
-            Compare::Greater => ">",
-            Compare::Notequal => "!=",
-            Compare::Gequal => ">=",
-            Compare::Always => "always",
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Blend {
-    #[default]
-    None,
-    Alpha,
-    Additive,
-}
-
-/// OpenGL's blend factors.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BlendFactor {
-    Zero,
-    One,
-    SrcColor,
-    OneMinusSrcColor,
-    DstColor,
-    OneMinusDstColor,
-    SrcAlpha,
-    OneMinusSrcAlpha,
-    DstAlpha,
-    OneMinusDstAlpha,
-    ConstantColor,
-    OneMinusConstantColor,
-    ConstantAlpha,
-    OneMinusConstantAlpha,
-    SrcAlphaSaturate,
-}
-
-impl BlendFactor {
-    /// In RenderMonkey's order (its `VALUE`s count from 1 in this order).
-    pub const ALL: [BlendFactor; 15] = [
-        BlendFactor::Zero,
-        BlendFactor::One,
-        BlendFactor::SrcColor,
-        BlendFactor::OneMinusSrcColor,
-        BlendFactor::DstColor,
-        BlendFactor::OneMinusDstColor,
-        BlendFactor::SrcAlpha,
-        BlendFactor::OneMinusSrcAlpha,
-        BlendFactor::DstAlpha,
-        BlendFactor::OneMinusDstAlpha,
-        BlendFactor::ConstantColor,
-        BlendFactor::OneMinusConstantColor,
-        BlendFactor::ConstantAlpha,
-        BlendFactor::OneMinusConstantAlpha,
-        BlendFactor::SrcAlphaSaturate,
-    ];
-
-    pub fn gl(self) -> u32 {
-        match self {
-            BlendFactor::Zero => glow::ZERO,
-            BlendFactor::One => glow::ONE,
-            BlendFactor::SrcColor => glow::SRC_COLOR,
-            BlendFactor::OneMinusSrcColor => glow::ONE_MINUS_SRC_COLOR,
-            BlendFactor::DstColor => glow::DST_COLOR,
-            BlendFactor::OneMinusDstColor => glow::ONE_MINUS_DST_COLOR,
-            BlendFactor::SrcAlpha => glow::SRC_ALPHA,
-            BlendFactor::OneMinusSrcAlpha => glow::ONE_MINUS_SRC_ALPHA,
-            BlendFactor::DstAlpha => glow::DST_ALPHA,
-            BlendFactor::OneMinusDstAlpha => glow::ONE_MINUS_DST_ALPHA,
-            BlendFactor::ConstantColor => glow::CONSTANT_COLOR,
-            BlendFactor::OneMinusConstantColor => glow::ONE_MINUS_CONSTANT_COLOR,
-            BlendFactor::ConstantAlpha => glow::CONSTANT_ALPHA,
-            BlendFactor::OneMinusConstantAlpha => glow::ONE_MINUS_CONSTANT_ALPHA,
-            BlendFactor::SrcAlphaSaturate => glow::SRC_ALPHA_SATURATE,
-        }
-    }
-
-    /// The manifest's spelling.
-    pub fn name(self) -> &'static str {
-        const NAMES: [&str; 15] = [
-            "zero",
-            "one",
-            "src_color",
-            "one_minus_src_color",
-            "dst_color",
-            "one_minus_dst_color",
-            "src_alpha",
-            "one_minus_src_alpha",
-            "dst_alpha",
-            "one_minus_dst_alpha",
-            "constant_color",
-            "one_minus_constant_color",
-            "constant_alpha",
-            "one_minus_constant_alpha",
-            "src_alpha_saturate",
-        ];
-        NAMES[BlendFactor::ALL.iter().position(|f| *f == self).unwrap_or(0)]
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum BlendEquation {
-    #[default]
-    Add,
-    Subtract,
-    ReverseSubtract,
-    Min,
-    Max,
-}
-
-impl BlendEquation {
-    pub fn gl(self) -> u32 {
-        match self {
-            BlendEquation::Add => glow::FUNC_ADD,
-            BlendEquation::Subtract => glow::FUNC_SUBTRACT,
-            BlendEquation::ReverseSubtract => glow::FUNC_REVERSE_SUBTRACT,
-            BlendEquation::Min => glow::MIN,
-            BlendEquation::Max => glow::MAX,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Cull {
-    None,
-    #[default]
-    Back,
-    Front,
-    /// Both faces: the pass draws no triangles (only points and lines would pass).
-    Both,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum FrontFace {
-    #[default]
-    Ccw,
-    Cw,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum PolygonMode {
-    #[default]
-    Fill,
-    Line,
-    Point,
-}
-
 /// A sampler uniform and what feeds it.
 #[derive(Debug, Clone)]
 pub struct TextureBinding {
@@ -592,69 +231,6 @@ pub struct TextureBinding {
     pub unit: u32,
     pub source: TextureSource,
     pub sampler: SamplerState,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum TextureSource {
-    /// The material's `color.png`.
-    Color,
-    /// The material's `height.png` (greyscale in RGB, height in alpha).
-    Height,
-    /// The material's depth map, `1 − h` in every channel (what POM and LearnOpenGL-style
-    /// shaders sample).
-    Depth,
-    /// Baked from the material's height map by the baker of that name (`normal`: the
-    /// normal map of eq. 4.1.1 packed by eq. 4.1.2, depth `1 − h` in alpha, §5.1), with
-    /// the parameters the manifest gives (the others take the baker's defaults).
-    /// `model`: a model baker's input (a built-in name or an OBJ path) instead of the
-    /// material's height map (`dual_depth`, §6.1.4.1).
-    Baked { baker: String, params: Vec<(String, Param)>, model: Option<String> },
-    /// The material pre-warped on the CPU for the current camera, every frame (relief
-    /// texture mapping, §6.1.1, `render::prewarp`): its colour, its normal map, or the
-    /// source (u, v, depth) each pre-warped texel came from; `depth_scale` as for bakes.
-    PreWarp { layer: WarpLayer, depth_scale: Param },
-    /// An image file, relative to the effect's folder.
-    File(PathBuf),
-    /// A cube map from an image file: six faces side by side (+X −X +Y −Y +Z −Z, a 6:1
-    /// strip), or one image on every face.
-    CubeFile(PathBuf),
-    /// The texture a render target of the effect holds (drawn by an earlier pass).
-    Target(String),
-    /// A 32³ 3D texture of smooth value noise, generated (a stand-in for a workspace's
-    /// missing volume texture).
-    Noise3D,
-    /// RGBA32F texels made by the program (top row first), such as the bench's reference
-    /// hits; uploaded each time, never cached.
-    Floats { width: u32, height: u32, data: std::rc::Rc<Vec<f32>> },
-}
-
-/// Which pre-warped image a texture receives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WarpLayer {
-    Color,
-    Normal,
-    /// RGBA32F: (u_s, v_s, depth, 1) of the source texel, −1 where nothing landed.
-    Source,
-}
-
-impl WarpLayer {
-    pub const NAMES: [&'static str; 3] = ["color", "normal", "source"];
-
-    pub fn parse(name: &str) -> Option<WarpLayer> {
-        match name {
-            "color" => Some(WarpLayer::Color),
-            "normal" => Some(WarpLayer::Normal),
-            "source" => Some(WarpLayer::Source),
-            _ => None,
-        }
-    }
-}
-
-/// A bake parameter: a literal, or the current value of a variable.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Param {
-    Value(f32),
-    Variable(String),
 }
 
 /// What can be wrong with an effect. Every message names the file it is about.

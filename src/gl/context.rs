@@ -7,7 +7,6 @@ use std::num::NonZeroU32;
 use std::rc::Rc;
 use std::sync::Arc;
 
-use glow::HasContext;
 use glutin::api::egl;
 use glutin::config::{Config, ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
@@ -17,65 +16,13 @@ use glutin::context::{
 use glutin::display::{GetGlDisplay, GlDisplay};
 use glutin::surface::{GlSurface, Surface, SwapInterval, WindowSurface};
 
+use super::current::{GlInfo, Owner};
 use super::{Gl, GlError};
-
-/// What the driver says about itself.
-#[derive(Debug, Clone)]
-pub struct GlInfo {
-    pub vendor: String,
-    pub renderer: String,
-    pub version: String,
-    pub glsl_version: String,
-}
-
-impl GlInfo {
-    fn query(gl: &glow::Context) -> Self {
-        // SAFETY: plain string queries on a current context.
-        unsafe {
-            GlInfo {
-                vendor: gl.get_parameter_string(glow::VENDOR),
-                renderer: gl.get_parameter_string(glow::RENDERER),
-                version: gl.get_parameter_string(glow::VERSION),
-                glsl_version: gl.get_parameter_string(glow::SHADING_LANGUAGE_VERSION),
-            }
-        }
-    }
-}
-
-impl std::fmt::Display for GlInfo {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({}, GLSL {})", self.renderer, self.version, self.glsl_version)
-    }
-}
 
 /// A surfaceless OpenGL context on an EGL device. Keep it alive while rendering.
 pub struct Headless {
     pub gl: Gl,
     pub info: GlInfo,
-}
-
-/// What a [`Gl`] keeps alive, and how it makes its context current again.
-pub(crate) trait Owner {
-    fn make_current(&self);
-}
-
-thread_local! {
-    /// The owner of the context last made current on this thread by this module.
-    static CURRENT: std::cell::RefCell<Option<std::rc::Weak<dyn Owner>>> = const { std::cell::RefCell::new(None) };
-}
-
-pub(crate) fn set_current(owner: &Rc<dyn Owner>) {
-    CURRENT.with(|c| *c.borrow_mut() = Some(Rc::downgrade(owner)));
-}
-
-/// The context current on this thread, while it lives.
-pub(crate) fn current() -> Option<Rc<dyn Owner>> {
-    CURRENT.with(|c| c.borrow().as_ref().and_then(std::rc::Weak::upgrade))
-}
-
-/// Whether two owners are the same context.
-pub(crate) fn same(a: &Rc<dyn Owner>, b: &Rc<dyn Owner>) -> bool {
-    std::ptr::addr_eq(Rc::as_ptr(a), Rc::as_ptr(b))
 }
 
 /// A surfaceless EGL context and its display (dropped in that order).
@@ -207,8 +154,7 @@ fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
     let gl = load_gl(&display);
     let info = GlInfo::query(&gl);
     let owner: Rc<dyn Owner> = Rc::new(HeadlessOwner { context, _display: display });
-    set_current(&owner);
-    Ok(Headless { gl: Gl { glow: Arc::new(gl), owner }, info })
+    Ok(Headless { gl: Gl::new(Arc::new(gl), owner), info })
 }
 
 /// A window with a current context on its surface.
@@ -250,8 +196,7 @@ impl Windowed {
         let info = GlInfo::query(&gl);
         let parts = Rc::new(WindowOwner { surface, context, window });
         let owner: Rc<dyn Owner> = parts.clone();
-        set_current(&owner);
-        Ok(Windowed { gl: Gl { glow: Arc::new(gl), owner }, info, parts })
+        Ok(Windowed { gl: Gl::new(Arc::new(gl), owner), info, parts })
     }
 
     pub fn window(&self) -> &winit::window::Window {
@@ -276,16 +221,4 @@ impl Windowed {
 fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
     let rank = |c: &Config| (c.stencil_size() == 0, c.num_samples());
     configs.reduce(|a, b| if rank(&b) < rank(&a) { b } else { a }).expect("glutin offers at least one config")
-}
-
-/// Drains the GL error queue; used after uploads to turn driver errors into values.
-pub fn check_error(gl: &glow::Context, what: &str) -> Result<(), GlError> {
-    // SAFETY: glGetError has no preconditions.
-    let code = unsafe { gl.get_error() };
-    if code == glow::NO_ERROR {
-        Ok(())
-    } else {
-        while unsafe { gl.get_error() } != glow::NO_ERROR {}
-        Err(GlError::Resource(format!("{what}: GL error 0x{code:x}")))
-    }
 }

@@ -4,14 +4,18 @@
 //! Everything here knows only OpenGL; nothing knows about techniques or materials.
 
 pub mod buffer;
+#[cfg(feature = "native")]
 pub mod context;
+pub mod current;
 pub mod framebuffer;
 pub mod legacy;
 pub mod program;
 pub mod texture;
 
 pub use buffer::GpuMesh;
+#[cfg(feature = "native")]
 pub use context::{headless, headless_on_device, Device, Headless, Windowed};
+pub use current::{GlInfo, Owner};
 pub use framebuffer::{ColorFormat, Framebuffer};
 pub use program::{Program, ShaderError, ShaderSource, Stage};
 pub use texture::{Filter, SamplerState, Texture, Wrap};
@@ -25,10 +29,16 @@ pub use texture::{Filter, SamplerState, Texture, Wrap};
 #[derive(Clone)]
 pub struct Gl {
     glow: std::sync::Arc<glow::Context>,
-    owner: std::rc::Rc<dyn context::Owner>,
+    owner: std::rc::Rc<dyn Owner>,
 }
 
 impl Gl {
+    /// Wraps a glow context and what keeps it alive (made current as [`Owner`] says).
+    pub fn new(glow: std::sync::Arc<glow::Context>, owner: std::rc::Rc<dyn Owner>) -> Gl {
+        current::set_current(&owner);
+        Gl { glow, owner }
+    }
+
     /// The glow handle itself, for libraries that take one (egui_glow).
     pub fn glow(&self) -> std::sync::Arc<glow::Context> {
         self.glow.clone()
@@ -37,14 +47,14 @@ impl Gl {
     /// Makes this handle's context current on this thread, if it is not.
     pub fn make_current(&self) {
         self.owner.make_current();
-        context::set_current(&self.owner);
+        current::set_current(&self.owner);
     }
 
     /// Runs `f` with this handle's context current, then makes current again the context
     /// that was (a delete from a `Drop` must not leave another context current).
     pub fn with_current(&self, f: impl FnOnce(&glow::Context)) {
-        let previous = context::current();
-        let same = previous.as_ref().is_some_and(|p| context::same(p, &self.owner));
+        let previous = current::current();
+        let same = previous.as_ref().is_some_and(|p| current::same(p, &self.owner));
         if !same {
             self.owner.make_current();
         }

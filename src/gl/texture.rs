@@ -1,12 +1,12 @@
 //! 2D textures with the sampler state a manifest asks for.
 
 use glow::HasContext;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-use super::{context::check_error, Gl, GlError};
+use super::{current::check_error, Gl, GlError};
 
 /// Minification/magnification filter. `Trilinear` builds mipmaps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Filter {
     Nearest,
@@ -16,7 +16,7 @@ pub enum Filter {
 }
 
 /// Texture-coordinate wrap mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Wrap {
     #[default]
@@ -26,7 +26,7 @@ pub enum Wrap {
 }
 
 /// How a sampler reads a texture.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SamplerState {
     pub filter: Filter,

@@ -30,6 +30,11 @@ impl View {
         View::ALL.into_iter().find(|v| v.name() == name)
     }
 
+    /// "front, oblique, grazing", for messages.
+    pub fn names() -> String {
+        View::ALL.map(|v| v.name()).join(", ")
+    }
+
     pub fn pitch(self) -> f32 {
         match self {
             View::Front => 0.0,

@@ -6,6 +6,7 @@
 
 pub mod camera;
 pub mod live;
+pub mod output;
 pub mod prewarp;
 
 use std::collections::HashMap;
@@ -17,6 +18,7 @@ use glow::HasContext;
 use image::RgbaImage;
 
 pub use camera::{Camera, View, DEFAULT_LIGHT};
+pub use output::{OutputMode, NO_HIT};
 
 use crate::assets::{bakers, image_io, AssetError, Material, Mesh};
 use crate::effect::{
@@ -92,61 +94,6 @@ impl Scene {
             let [a, b, c] = [0, 1, 2].map(|k| outside(&clip[t[k] as usize]));
             a & b & c == 0 && a != 0x7f && b != 0x7f && c != 0x7f
         })
-    }
-}
-
-/// What a frame's pixels hold: the picture, or what the tracers found (DESIGN.md §3, the
-/// harness-inserted define `RELIEFLAB_OUTPUT`, which every technique honours):
-///
-/// | mode | `RELIEFLAB_OUTPUT` | target | a pixel |
-/// | --- | --- | --- | --- |
-/// | `color` | 0 | RGBA8 | the shaded colour |
-/// | `hit` | 1 | RGBA32F | (u, v, depth, height-map fetches) of the surface point the ray hit |
-/// | `steps` | 2 | RGBA32F | (height-map fetches, 0, 0, 1) |
-/// | `normal` | 3 | RGBA8 | the shading normal N' at the hit, tangent space, packed as N'·½ + ½ |
-/// | `shadow` | 4 | RGBA8 | the light that reaches the hit: 1 lit, 0 in shadow (grey) |
-///
-/// Float targets are cleared to [`NO_HIT`], which no hit can produce (depth is in [0, 1]
-/// and fetches are never negative).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OutputMode {
-    Color,
-    Hit,
-    Steps,
-    Normal,
-    Shadow,
-}
-
-/// The clear value of `hit` and `steps` targets: a pixel no fragment wrote.
-pub const NO_HIT: f32 = -1.0;
-
-impl OutputMode {
-    pub const ALL: [OutputMode; 5] =
-        [OutputMode::Color, OutputMode::Hit, OutputMode::Steps, OutputMode::Normal, OutputMode::Shadow];
-    pub const DEFINE: &'static str = "RELIEFLAB_OUTPUT";
-
-    pub fn name(self) -> &'static str {
-        match self {
-            OutputMode::Color => "color",
-            OutputMode::Hit => "hit",
-            OutputMode::Steps => "steps",
-            OutputMode::Normal => "normal",
-            OutputMode::Shadow => "shadow",
-        }
-    }
-
-    /// Whether the mode's pixels are floats beyond [0, 1] (an RGBA32F target).
-    pub fn is_float(self) -> bool {
-        matches!(self, OutputMode::Hit | OutputMode::Steps)
-    }
-
-    pub fn parse(name: &str) -> Option<OutputMode> {
-        OutputMode::ALL.into_iter().find(|m| m.name() == name)
-    }
-
-    /// The value of `RELIEFLAB_OUTPUT` for this mode.
-    pub fn value(self) -> u32 {
-        self as u32
     }
 }
 
@@ -1059,7 +1006,7 @@ fn file_stamp(path: &Path) -> [u8; 32] {
 /// Compiles a pass in an output mode: its own defines plus `RELIEFLAB_OUTPUT`.
 fn build(gl: &Gl, pass: &crate::effect::Pass, mode: OutputMode) -> Result<Program, RenderError> {
     let mut defines = pass.defines.clone();
-    defines.push((OutputMode::DEFINE.to_owned(), mode.value().to_string()));
+    defines.extend(mode.defines());
     // The fixed-function alpha test, which no GL 2 shader can be spared by glow (it has no
     // glAlphaFunc): the fragment shader's main is wrapped to discard what fails it. Only the
     // picture is tested; the debug outputs keep every fragment.

@@ -464,12 +464,10 @@ impl App {
         for (l, values, x, vw) in &halves {
             let vw = (*vw).max(1);
             let drawn = if self.mode.is_float() {
-                let height = rh.saturating_sub(crate::offscreen::LEGEND).max(1);
+                let height = rh.saturating_sub(crate::picture::LEGEND).max(1);
                 live.renderer.draw_float(&l.prepared, &s.scene, values, (vw, height)).map(|image| {
-                    let what =
-                        if self.mode == OutputMode::Steps { "height-map fetches" } else { "hit depth" };
-                    let title = format!("{}: {what}", l.effect().id);
-                    debug.push(crate::offscreen::picture(self.mode, &image, &title));
+                    let title = format!("{}: {}", l.effect().id, self.mode.quantity());
+                    debug.push(crate::picture::picture(self.mode, &image, &title));
                 })
             } else {
                 // SAFETY: viewport and scissor on the window's framebuffer.
@@ -794,13 +792,7 @@ fn panel(
                     }
                 }
             });
-            let label = |m: OutputMode| match m {
-                OutputMode::Color => "picture",
-                OutputMode::Steps => "steps: heat map of height-map fetches",
-                OutputMode::Hit => "hit depth",
-                OutputMode::Normal => "normals at the hit",
-                OutputMode::Shadow => "shadow mask",
-            };
+            let label = |m: OutputMode| m.title();
             egui::ComboBox::from_label("view").selected_text(label(mode)).show_ui(ui, |ui| {
                 for m in OutputMode::ALL {
                     if ui.selectable_label(m == mode, label(m)).clicked() && m != mode {

@@ -128,7 +128,7 @@ fn command(line: &str) -> Result<Command> {
             let name = need("a view")?;
             Command::View(
                 View::parse(&name)
-                    .ok_or_else(|| anyhow!("unknown view `{name}`; views are: front, oblique, grazing"))?,
+                    .ok_or_else(|| anyhow!("unknown view `{name}`; views are: {}", View::names()))?,
             )
         }
         "debug" => {

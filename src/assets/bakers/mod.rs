@@ -12,11 +12,7 @@ pub mod dual_depth;
 pub mod normal;
 pub mod relaxed_cone;
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
-
 use image::RgbaImage;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::HeightMap;
 
@@ -88,51 +84,63 @@ pub trait Baker: Sync {
     }
 }
 
-/// A progress bar on stderr for a bake, drawn only once the bake has taken a second (and
-/// only on a terminal: indicatif stays quiet otherwise).
+/// Where a bake reports how far it is. The library draws nothing itself: a program that
+/// wants a progress bar installs a [`Reporter`] once ([`set_reporter`]; the command line's
+/// draws an indicatif bar on stderr), and every [`Progress::new`] asks it for a sink.
+pub trait ProgressSink: Send + Sync {
+    /// The bake has `total` steps.
+    fn start(&self, total: u64);
+    /// `n` more steps done.
+    fn advance(&self, n: u64);
+    /// The bake is over (done or abandoned).
+    fn finish(&self);
+}
+
+/// Makes the sink of a bake labelled `label`, e.g. "baking cone for bricks".
+pub type Reporter = fn(&str) -> Box<dyn ProgressSink>;
+
+static REPORTER: std::sync::OnceLock<Reporter> = std::sync::OnceLock::new();
+
+/// Installs the program's reporter (the first call wins; later ones are ignored).
+pub fn set_reporter(reporter: Reporter) {
+    let _ = REPORTER.set(reporter);
+}
+
+/// A bake's progress, reported to the installed [`Reporter`]'s sink, if any.
 pub struct Progress {
-    bar: Option<ProgressBar>,
-    start: Instant,
-    shown: AtomicBool,
+    sink: Option<Box<dyn ProgressSink>>,
 }
 
 impl Progress {
-    /// A bar labelled `label`, e.g. "baking cone for bricks".
+    /// Progress labelled `label`, e.g. "baking cone for bricks".
     pub fn new(label: &str) -> Progress {
-        let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
-        if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] {percent}% ({eta} left)") {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar.set_message(label.to_owned());
-        Progress { bar: Some(bar), start: Instant::now(), shown: AtomicBool::new(false) }
+        Progress { sink: REPORTER.get().map(|make| make(label)) }
     }
 
-    /// No bar (tests, benchmarks).
+    /// No report at all (tests, benchmarks).
     pub fn quiet() -> Progress {
-        Progress { bar: None, start: Instant::now(), shown: AtomicBool::new(false) }
+        Progress { sink: None }
     }
 
     /// The bake has `total` steps.
     pub fn start(&self, total: u64) {
-        if let Some(bar) = &self.bar {
-            bar.set_length(total);
+        if let Some(sink) = &self.sink {
+            sink.start(total);
         }
     }
 
     /// `n` more steps done.
     pub fn advance(&self, n: u64) {
-        let Some(bar) = &self.bar else { return };
-        bar.inc(n);
-        if self.start.elapsed() > Duration::from_secs(1) && !self.shown.swap(true, Ordering::Relaxed) {
-            bar.set_draw_target(ProgressDrawTarget::stderr());
+        if let Some(sink) = &self.sink {
+            sink.advance(n);
         }
     }
 }
 
 impl Drop for Progress {
     fn drop(&mut self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
+        if let Some(sink) = &self.sink {
+            sink.finish();
         }
     }
 }

@@ -1275,8 +1275,9 @@ pub fn split_arg(arg: &str) -> Option<(PathBuf, Option<String>)> {
 }
 
 /// Imports `path` into the cache (or a temporary folder) and returns the folder of the
-/// effect asked for (by name or id; the first when none is asked for).
-pub fn import_for_use(path: &Path, effect: Option<&str>) -> Result<PathBuf, RfxError> {
+/// effect asked for (by name or id; the first when none is asked for), with the import's
+/// warnings.
+pub fn import_for_use(path: &Path, effect: Option<&str>) -> Result<(PathBuf, Vec<String>), RfxError> {
     let ws = read(path)?;
     let listed = || {
         let names: Vec<String> = ws.effects.iter().map(|e| format!("{} ({})", e.name, e.id)).collect();
@@ -1300,15 +1301,12 @@ pub fn import_for_use(path: &Path, effect: Option<&str>) -> Result<PathBuf, RfxE
             },
         ));
     };
-    for w in &chosen.warnings {
-        eprintln!("warning: {}: {w}", path.display());
-    }
     let bytes = std::fs::read(path).unwrap_or_default();
     let key = blake3::hash(&bytes).to_hex();
     let base = crate::files::cache_dir().unwrap_or_else(std::env::temp_dir).join("rfx").join(&key[..16]);
     let one = Workspace { path: ws.path.clone(), effects: vec![chosen.clone()], refused: Vec::new() };
     write(&one, &base).map_err(|e| fail(path, format!("cannot write the imported effect: {e}")))?;
-    Ok(base.join(&chosen.id))
+    Ok((base.join(&chosen.id), chosen.warnings.clone()))
 }
 
 /// XML text with `&`, `<`, `>` and `"` escaped (attribute values).

@@ -1,62 +1,9 @@
-//! The one writer of every file relieflab produces (pictures, sheets, baked maps, media,
-//! golden images, and later EXR and CSV): nothing that was there is lost.
-//!
-//! - [`Output::check`] validates a path **before** any work is done: a known extension for
-//!   what is being written, not an existing folder, a parent folder that exists or can be
-//!   made, and a folder we may write into.
-//! - [`Output::write`] writes the bytes to a temporary file in the same folder and renames
-//!   it over the target only when every byte is on disk, so a full disk or a crash leaves
-//!   the previous file as it was (and no half-written file that looks whole).
-//!
-//! It also holds the one rule for what a user's name-or-path argument means
-//! ([`lookup`]): paths first, names second.
+//! The writer: a checked path, a temporary file renamed over the target.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// A file format relieflab writes, known by its extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Format {
-    Png,
-    /// OpenEXR, 32-bit float RGBA (the `hit` output).
-    Exr,
-    Obj,
-    /// Comma-separated values (the bench's rows).
-    Csv,
-    /// Markdown text (the bench's Table 1).
-    Md,
-}
-
-impl Format {
-    pub fn extension(self) -> &'static str {
-        match self {
-            Format::Png => "png",
-            Format::Exr => "exr",
-            Format::Obj => "obj",
-            Format::Csv => "csv",
-            Format::Md => "md",
-        }
-    }
-
-    fn of(path: &Path) -> Option<Format> {
-        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        [Format::Png, Format::Exr, Format::Obj, Format::Csv, Format::Md]
-            .into_iter()
-            .find(|f| f.extension() == ext)
-    }
-}
-
-/// What can go wrong with an output path. Every message names the path.
-#[derive(Debug, thiserror::Error)]
-#[error("{}: {message}", path.display())]
-pub struct OutputError {
-    pub path: PathBuf,
-    pub message: String,
-}
-
-fn error(path: &Path, message: impl Into<String>) -> OutputError {
-    OutputError { path: path.to_owned(), message: message.into() }
-}
+use super::{describe, error, Format, OutputError};
 
 /// A checked output path: where a file of a known format may be written.
 #[derive(Debug, Clone)]
@@ -200,139 +147,10 @@ fn temporary(path: &Path) -> PathBuf {
     dir.join(format!(".{name}.{}.tmp", std::process::id()))
 }
 
-/// An I/O error in words a user can act on.
-pub fn describe(e: &std::io::Error) -> String {
-    use std::io::ErrorKind::*;
-    match e.kind() {
-        PermissionDenied => "permission denied".into(),
-        NotFound => "no such file or folder".into(),
-        StorageFull => "the disk is full".into(),
-        ReadOnlyFilesystem => "the file system is read-only".into(),
-        _ => e.to_string(),
-    }
-}
-
-/// What an argument such as `--material X` names.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Named<'a> {
-    /// `X` (relative to the base folder) exists on disk.
-    Path(PathBuf),
-    /// `X` does not exist as a path and looks like a name: a built-in to look up.
-    Name(&'a str),
-}
-
-/// Paths first, names second: `arg` is a path when it exists relative to `base` (the
-/// working folder for the command line, a technique's folder for its manifest), otherwise
-/// a name. Empty text, and text that can only be a path (`a/b`, `.`) that does not
-/// exist, are errors that say so.
-pub fn lookup<'a>(arg: &'a str, base: &Path) -> Result<Named<'a>, String> {
-    if arg.trim().is_empty() {
-        return Err("the name is empty".into());
-    }
-    let path = base.join(arg);
-    if std::fs::symlink_metadata(&path).is_ok() {
-        return Ok(Named::Path(path));
-    }
-    if arg.contains(['/', '\\']) || arg == "." || arg == ".." {
-        return Err(format!("{}: no such file or folder", path.display()));
-    }
-    Ok(Named::Name(arg))
-}
-
-/// relieflab's cache folder: `$RELIEFLAB_CACHE` (empty: no cache), else
-/// `$XDG_CACHE_HOME/relieflab`, else `~/.cache/relieflab`.
-pub fn cache_dir() -> Option<PathBuf> {
-    match std::env::var_os("RELIEFLAB_CACHE") {
-        Some(d) if d.is_empty() => None,
-        Some(d) => Some(PathBuf::from(d)),
-        None => std::env::var_os("XDG_CACHE_HOME")
-            .filter(|d| !d.is_empty())
-            .map(PathBuf::from)
-            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
-            .map(|d| d.join("relieflab")),
-    }
-}
-
-/// Files followed for changes with `notify` (inotify on Linux): the viewer's hot reload.
-///
-/// Each file's folder is watched, not the file itself, so that editors which save by writing
-/// a new file and renaming it over the old one are followed too. An event on a followed file
-/// marks the watch dirty until [`Watch::clear`]; `wake` (if any) is called from notify's
-/// thread on each such event, to wake an event loop. Where the system refuses a watch (no
-/// inotify, its limit reached), [`Watch::dirty`] is always true and the caller compares
-/// contents every time it asks — polling, as a fallback.
-pub struct Watch {
-    watcher: Option<notify::RecommendedWatcher>,
-    dirty: std::sync::Arc<std::sync::atomic::AtomicBool>,
-    /// Why watching failed, when it did.
-    pub error: Option<String>,
-}
-
-/// Called on notify's thread when a followed file changes.
-pub type Wake = std::sync::Arc<dyn Fn() + Send + Sync>;
-
-impl Watch {
-    pub fn new(files: &[PathBuf], wake: Option<Wake>) -> Watch {
-        use notify::Watcher;
-        use std::sync::atomic::{AtomicBool, Ordering};
-        let dirty = std::sync::Arc::new(AtomicBool::new(false));
-        // Compared by folder (canonical) and file name: the file itself may be gone (a rename
-        // in progress) when its event arrives.
-        let key = |p: &Path| -> Option<(PathBuf, std::ffi::OsString)> {
-            let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            Some((std::fs::canonicalize(dir).ok()?, p.file_name()?.to_owned()))
-        };
-        let followed: Vec<_> = files.iter().filter_map(|f| key(f)).collect();
-        let mut folders: Vec<PathBuf> = followed.iter().map(|(d, _)| d.clone()).collect();
-        folders.sort();
-        folders.dedup();
-        let flag = dirty.clone();
-        let handler = move |event: notify::Result<notify::Event>| {
-            let Ok(event) = event else { return };
-            if event.kind.is_access() {
-                return;
-            }
-            if event.paths.iter().filter_map(|p| key(p)).any(|k| followed.contains(&k)) {
-                flag.store(true, Ordering::SeqCst);
-                if let Some(wake) = &wake {
-                    wake();
-                }
-            }
-        };
-        let watcher = notify::recommended_watcher(handler).and_then(|mut w| {
-            for dir in &folders {
-                w.watch(dir, notify::RecursiveMode::NonRecursive)?;
-            }
-            Ok(w)
-        });
-        match watcher {
-            Ok(w) => Watch { watcher: Some(w), dirty, error: None },
-            Err(e) => Watch {
-                watcher: None,
-                dirty,
-                error: Some(format!("cannot watch files ({e}); polling instead")),
-            },
-        }
-    }
-
-    /// Whether a followed file may have changed since [`Watch::clear`].
-    pub fn dirty(&self) -> bool {
-        self.watcher.is_none() || self.dirty.load(std::sync::atomic::Ordering::SeqCst)
-    }
-
-    /// Whether notify is doing the watching (false: polling).
-    pub fn is_watching(&self) -> bool {
-        self.watcher.is_some()
-    }
-
-    pub fn clear(&self) {
-        self.dirty.store(false, std::sync::atomic::Ordering::SeqCst);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::files::Format;
 
     fn scratch(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("relieflab-files-{}-{name}", std::process::id()));
@@ -379,17 +197,6 @@ mod tests {
         let e = out.write(b"new").unwrap_err().to_string();
         assert!(e.contains("keep.png") && e.contains("unchanged"), "{e}");
         assert_eq!(std::fs::read(&path).unwrap(), b"old");
-    }
-
-    #[test]
-    fn paths_first_then_names() {
-        let dir = scratch("lookup");
-        std::fs::create_dir(dir.join("bricks")).unwrap();
-        assert_eq!(lookup("bricks", &dir), Ok(Named::Path(dir.join("bricks"))));
-        assert_eq!(lookup("tiles", &dir), Ok(Named::Name("tiles")));
-        assert!(lookup("", &dir).unwrap_err().contains("empty"));
-        assert!(lookup("no/such", &dir).unwrap_err().contains("no such file or folder"));
-        assert!(matches!(lookup(".", &dir), Ok(Named::Path(_))));
     }
 
     #[test]

@@ -1,0 +1,170 @@
+//! `list`: every technique, and each registry the program has, read from the registries
+//! themselves (the techniques under `glsl/`, materials, models, bakers, texture sources,
+//! output modes, views, figures).
+
+use anyhow::Result;
+
+use super::warn;
+use crate::assets::{self, material, shapes};
+use crate::effect::{manifest, sources, VariableKind};
+use crate::gl;
+use crate::offscreen::glsl_dir;
+use crate::render::{OutputMode, Renderer, View};
+
+/// What `relieflab list` shows.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(super) enum What {
+    /// Everything.
+    All,
+    Techniques,
+    Materials,
+    Models,
+    Bakers,
+    Sources,
+    Outputs,
+    Views,
+    Figures,
+}
+
+#[derive(clap::Args)]
+pub(super) struct ListArgs {
+    /// One registry only.
+    #[arg(value_enum, default_value_t = What::All)]
+    what: What,
+    /// One entry a line, names only, for scripts (`outputs`: name, define, value).
+    #[arg(long)]
+    plain: bool,
+}
+
+pub(super) fn list(args: &ListArgs) -> Result<()> {
+    let show = |w: What| args.what == What::All || args.what == w;
+    if args.plain {
+        return plain(args.what);
+    }
+    if show(What::Techniques) {
+        techniques()?;
+    }
+    if show(What::Bakers) {
+        bakers();
+    }
+    if show(What::Materials) {
+        println!("materials: {}", material::builtin_names().join(", "));
+    }
+    if show(What::Models) {
+        println!("models:    {}", shapes::BUILTIN.join(", "));
+    }
+    if show(What::Views) {
+        let views: Vec<String> = View::ALL.iter().map(|v| format!("{} ({}°)", v.name(), v.pitch())).collect();
+        println!("views:     {}", views.join(", "));
+    }
+    if show(What::Sources) {
+        println!("texture sources ([textures.NAME] of a manifest):");
+        for s in sources::SOURCES {
+            println!("    {:<40} {}", s.spelling, s.doc);
+        }
+    }
+    if show(What::Outputs) {
+        println!("output modes (render --output, show --debug; the shader sees the define):");
+        for m in OutputMode::ALL {
+            println!("    {:<8} {:<24} {}", m.name(), m.define(), m.doc());
+        }
+    }
+    if show(What::Figures) {
+        println!("figures (relieflab figure NAME):");
+        for (name, what) in crate::figures::FIGURES {
+            println!("    {name:<8} {what}");
+        }
+    }
+    Ok(())
+}
+
+/// Names only, one a line.
+fn plain(what: What) -> Result<()> {
+    let lines: Vec<String> = match what {
+        What::All | What::Techniques => manifest::catalog(&glsl_dir()?)?.ids(),
+        What::Materials => material::builtin_names().iter().map(|s| s.to_string()).collect(),
+        What::Models => shapes::BUILTIN.iter().map(|s| s.to_string()).collect(),
+        What::Bakers => assets::bakers::names().iter().map(|s| s.to_string()).collect(),
+        What::Sources => sources::SOURCES.iter().map(|s| s.spelling.to_owned()).collect(),
+        What::Outputs => {
+            OutputMode::ALL.iter().map(|m| format!("{} {} {}", m.name(), m.define(), m.value())).collect()
+        }
+        What::Views => View::ALL.iter().map(|v| v.name().to_owned()).collect(),
+        What::Figures => crate::figures::FIGURES.iter().map(|(n, _)| n.to_string()).collect(),
+    };
+    for line in lines {
+        println!("{line}");
+    }
+    Ok(())
+}
+
+/// Every technique with its variables and textures; a broken one says why.
+fn techniques() -> Result<()> {
+    let catalog = manifest::catalog(&glsl_dir()?)?;
+    // Compile the shaders too when OpenGL is there: a technique that does not compile is
+    // as broken as one whose manifest does not load.
+    let context = gl::headless();
+    if let Err(e) = &context {
+        warn(&format!("shaders not compiled ({e}); only the manifests were checked"));
+    }
+    let renderer = context.as_ref().ok().map(|c| Renderer::new(c.gl.clone()));
+    for effect in &catalog.effects {
+        if let Some(Err(e)) = renderer.as_ref().map(|r| r.check(effect)) {
+            println!("{:<10} BROKEN: {e}", effect.id);
+            println!();
+            continue;
+        }
+        println!("{:<10} §{:<8} {}", effect.id, effect.section, effect.name);
+        println!("           {}", effect.summary);
+        println!("           paper: {}", effect.paper);
+        println!("           default material {}, model {}", effect.material, effect.model);
+        for v in &effect.variables {
+            match &v.kind {
+                VariableKind::Editable(e) => {
+                    let range = match (&e.min, &e.max) {
+                        (Some(lo), Some(hi)) => format!(" in [{lo}, {hi}]"),
+                        (Some(lo), None) => format!(" ≥ {lo}"),
+                        (None, Some(hi)) => format!(" ≤ {hi}"),
+                        (None, None) => String::new(),
+                    };
+                    println!("    {:<22} {:<6} = {}{range}  {}", v.name, e.ty.name(), e.default, e.doc);
+                }
+                VariableKind::Predefined(s) => {
+                    println!("    {:<22} {:<6}   (predefined: {})", v.name, "", s.name())
+                }
+                VariableKind::Array { ty, count, values, doc } => {
+                    let set =
+                        if values.is_some() { "set by the manifest" } else { "as the shader initialises it" };
+                    println!("    {:<22} {:<6}   (array of {count}, {set})  {doc}", v.name, ty.name())
+                }
+            }
+        }
+        for pass in &effect.passes {
+            for t in &pass.textures {
+                let mut source = t.source.describe();
+                if let crate::effect::TextureSource::Baked { baker, .. } = &t.source {
+                    let summary = assets::bakers::find(baker).map(|b| b.summary()).unwrap_or("unknown baker");
+                    source.push_str(&format!(": {summary}"));
+                }
+                println!("    {:<22} {:<6}   unit {}: {source}", t.uniform, "tex", t.unit);
+            }
+        }
+        println!();
+    }
+    for broken in &catalog.broken {
+        println!("{:<10} BROKEN: {}", broken.id, broken.error);
+        println!();
+    }
+    Ok(())
+}
+
+fn bakers() {
+    println!("bakers:");
+    for b in assets::bakers::BAKERS {
+        println!("    {:<22} {}", b.name(), b.summary());
+        println!("    {:<22} {}", "", b.encoding());
+        for p in b.params() {
+            println!("    {:<22} {} = {} in [{}, {}]: {}", "", p.name, p.default, p.min, p.max, p.doc);
+        }
+    }
+}

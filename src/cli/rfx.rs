@@ -1,0 +1,171 @@
+//! `import` and `export`: RenderMonkey workspaces in and out.
+
+use crate::assets::{self, Material};
+use crate::effect::manifest;
+use crate::files::{Format, Output};
+use crate::gl;
+use crate::offscreen::{self, glsl_dir, Shot};
+use crate::render::{Renderer, Scene, Values, View};
+use anyhow::{bail, Result};
+use std::path::PathBuf;
+
+use super::*;
+
+/// `relieflab import`: each workspace's effects as technique folders, and with `render` a
+/// picture of each and a line saying what became of it.
+pub(super) fn import(
+    workspaces: &[PathBuf],
+    out: &std::path::Path,
+    render: bool,
+    require: Option<f64>,
+    table: Option<&std::path::Path>,
+) -> Result<()> {
+    use crate::effect::rfx;
+    let table_output = table.map(|t| Output::check(t, &[Format::Md])).transpose()?;
+    let mut rows: Vec<String> = Vec::new();
+    let file_name =
+        |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let mut renderer = None;
+    let (mut effects, mut rendered, mut refused, mut failed) = (0usize, 0usize, 0usize, 0usize);
+    for path in workspaces {
+        let ws = match rfx::read(path) {
+            Ok(ws) => ws,
+            Err(e) => {
+                println!("failed   {}: {}", path.display(), e.message);
+                rows.push(format!("| `{}` | — | failed: {} |", file_name(path), e.message));
+                failed += 1;
+                continue;
+            }
+        };
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let folder = out.join(crate::effect::rfx::sanitize_name(&stem));
+        let dirs = rfx::write(&ws, &folder)?;
+        for (name, why) in &ws.refused {
+            println!("refused  {} : {name}: {why}", path.display());
+            rows.push(format!("| `{}` | {name} | refused: {why} |", file_name(path)));
+            refused += 1;
+        }
+        for (imported, dir) in ws.effects.iter().zip(&dirs) {
+            effects += 1;
+            for w in &imported.warnings {
+                warn(&format!("{}: {}: {w}", path.display(), imported.name));
+            }
+            if !render {
+                println!("imported {} : {} -> {}", path.display(), imported.name, dir.display());
+                continue;
+            }
+            if renderer.is_none() {
+                let context = gl::headless()?;
+                let r = Renderer::new(context.gl.clone());
+                renderer = Some((context, r));
+            }
+            let (_, renderer) = renderer.as_mut().expect("made above");
+            let result = (|| -> Result<PathBuf> {
+                let effect = manifest::load(dir)?;
+                let material = Material::resolve(&effect.material)?;
+                let model = assets::resolve_model_in(&effect.model, &effect.dir())?;
+                let mut camera = View::Oblique.framing(&model);
+                if let Some([yaw, pitch]) = effect.camera {
+                    (camera.yaw, camera.pitch) = (yaw, pitch);
+                }
+                let scene = Scene { camera, ..Scene::default() };
+                let shot = Shot {
+                    effect: &effect,
+                    material: &material,
+                    model: &model,
+                    scene,
+                    values: Values::new(),
+                    size: 256,
+                };
+                let picture = offscreen::render(renderer, &shot)?;
+                let png = folder.join(format!("{}.png", imported.id));
+                crate::files::write_png(&png, &picture)?;
+                Ok(png)
+            })();
+            match result {
+                Ok(png) => {
+                    rendered += 1;
+                    println!("rendered {} : {} -> {}", path.display(), imported.name, png.display());
+                    let n = imported.warnings.len();
+                    let notes = match n {
+                        0 => String::new(),
+                        1 => " (1 stand-in or note)".to_owned(),
+                        n => format!(" ({n} stand-ins or notes)"),
+                    };
+                    rows.push(format!("| `{}` | {} | rendered{notes} |", file_name(path), imported.name));
+                }
+                Err(e) => {
+                    failed += 1;
+                    let why = message(&e).replace('\n', " ");
+                    println!("failed   {} : {}: {why}", path.display(), imported.name);
+                    let short: String = why.chars().take(160).collect();
+                    rows.push(format!("| `{}` | {} | failed: {short} |", file_name(path), imported.name));
+                }
+            }
+        }
+    }
+    if let Some(o) = &table_output {
+        let head = "| workspace | effect | result |\n| --- | --- | --- |\n";
+        o.write(format!("{head}{}\n", rows.join("\n")).as_bytes())?;
+    }
+    let total = effects + refused;
+    println!(
+        "{} workspaces, {total} effects: {} imported, {rendered} rendered, {refused} refused, {failed} failed",
+        workspaces.len(),
+        effects
+    );
+    if let (Some(share), true) = (require, render) {
+        let opengl = effects.max(1) as f64;
+        if (rendered as f64) / opengl < share {
+            bail!(
+                "{rendered} of {effects} OpenGL effects rendered a picture: fewer than {:.0} %",
+                share * 100.0
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `relieflab export`: the technique as a workspace, its textures beside it.
+pub(super) fn export(technique: &str, material: Option<&str>, out: &std::path::Path) -> Result<()> {
+    if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("rfx")) {
+        bail!("{}: a RenderMonkey workspace is written as .rfx", out.display());
+    }
+    let effect = manifest::find(&glsl_dir()?, technique)?;
+    let material = match material {
+        Some(m) => Material::resolve(m)?,
+        None => Material::resolve_in(&effect.material, &effect.dir())?,
+    };
+    let dir = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    crate::files::ensure_dir(dir)?;
+    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let context = gl::headless()?;
+    let mut renderer = Renderer::new(context.gl.clone());
+    let mut textures = Vec::new();
+    for pass in &effect.passes {
+        for binding in &pass.textures {
+            let image = renderer.texture_image(&effect, &material, &binding.source, &Values::new())?;
+            let file = format!("{stem}_{}.png", binding.uniform);
+            crate::files::write_png(&dir.join(&file), &image)?;
+            println!("wrote {}", dir.join(&file).display());
+            textures.push((binding.uniform.clone(), file));
+        }
+    }
+    if effect.subdivide.is_some() {
+        warn(&format!(
+            "{}: RenderMonkey has no subdivision (`subdivide`): the workspace draws on the model as it is, \
+             so a displaced grid needs a finely tessellated model there",
+            effect.id
+        ));
+    }
+    let text = crate::effect::rfx::export(&effect, &textures, Scene::default().light.to_array())
+        .map_err(anyhow::Error::msg)?;
+    crate::files::write_bytes(out, text.as_bytes())?;
+    println!(
+        "wrote {} ({} as a RenderMonkey 1.82 workspace, material {})",
+        out.display(),
+        effect.id,
+        material.name
+    );
+    Ok(())
+}

@@ -1,0 +1,341 @@
+//! A manifest's values checked and turned into an [`Effect`]: types and ranges of
+//! variables, texture sources and their parameters, passes and render targets.
+
+use std::path::Path;
+
+use indexmap::IndexMap;
+
+use super::schema::{Manifest, TextureSpec, VariableSpec};
+use super::STREAM_NAMES;
+use crate::effect::value::TYPE_NAMES;
+use crate::effect::{
+    check_range, Editable, Effect, EffectError, Param, Pass, RenderStates, RenderTarget, Semantic, TextureBinding,
+    TextureSource, ValueType, Variable, VariableKind,
+};
+use crate::gl::{SamplerState, ShaderSource};
+
+/// Parses manifest `text` for technique `id`; `path` is used for messages and to find the
+/// shaders beside it.
+pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
+    let err = |m: String| EffectError::manifest(path, m);
+    let file = Manifest::from_toml(text).map_err(|e| err(e.to_string().trim_end().to_owned()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    if let Some(c) = file.states.clear_color.iter().find(|c| !c.is_finite()) {
+        return Err(err(format!("states.clear_color: {c} is not a finite number")));
+    }
+
+    let shader = |key: &str, given: &Option<String>, ext: &str| -> Result<ShaderSource, EffectError> {
+        let name = given.clone().unwrap_or_else(|| format!("{id}.{ext}"));
+        let shader_path = dir.join(&name);
+        ShaderSource::read(&shader_path)
+            .map_err(|e| err(format!("{key} = \"{name}\": cannot read {}: {e}", shader_path.display())))
+    };
+
+    let mut variables = Vec::new();
+    for (name, spec) in &file.variables {
+        variables.push(variable(name, spec).map_err(|m| err(format!("variables.{name}: {m}")))?);
+    }
+    let defines = file
+        .defines
+        .iter()
+        .map(|(k, v)| match v {
+            toml::Value::String(s) => Ok((k.clone(), s.clone())),
+            toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::Boolean(_) => {
+                Ok((k.clone(), v.to_string()))
+            }
+            _ => Err(err(format!("defines.{k}: expected a string or a number"))),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let textures_of = |table: &IndexMap<String, TextureSpec>, at: &str| -> Result<Vec<TextureBinding>, EffectError> {
+        let mut textures = Vec::new();
+        for (unit, (name, spec)) in table.iter().enumerate() {
+            let binding = texture(name, unit as u32, spec, &variables, dir)
+                .map_err(|m| err(format!("{at}textures.{name}: {m}")))?;
+            textures.push(binding);
+        }
+        Ok(textures)
+    };
+    let streams_of =
+        |map: &IndexMap<String, String>, at: &str| -> Result<Vec<(String, String)>, EffectError> {
+            map.iter()
+                .map(|(attribute, stream)| {
+                    let known = STREAM_NAMES.iter().find(|(n, rm)| n == stream || rm == stream);
+                    known.map(|(_, rm)| (attribute.clone(), rm.to_string())).ok_or_else(|| {
+                        let names: Vec<&str> = STREAM_NAMES.iter().map(|(n, _)| *n).collect();
+                        err(format!(
+                            "{at}streams.{attribute}: unknown stream `{stream}`; streams are: {}",
+                            names.join(", ")
+                        ))
+                    })
+                })
+                .collect()
+        };
+    let passes = match &file.passes {
+        None => vec![Pass {
+            name: "main".into(),
+            vertex: shader("vertex", &file.vertex, "vert")?,
+            fragment: shader("fragment", &file.fragment, "frag")?,
+            defines: defines.clone(),
+            states: file.states,
+            textures: textures_of(&file.textures, "")?,
+            streams: streams_of(&file.streams, "")?,
+            target: None,
+            target_clear: Default::default(),
+            model: None,
+        }],
+        Some(specs) => {
+            let single = file.vertex.is_some()
+                || file.fragment.is_some()
+                || !file.textures.is_empty()
+                || !file.streams.is_empty()
+                || file.states != RenderStates::default();
+            if single {
+                return Err(err(
+                    "with [[passes]], shaders, states, textures and streams belong to each pass, not the top level"
+                        .into(),
+                ));
+            }
+            let mut passes = Vec::new();
+            for (k, spec) in specs.iter().enumerate().filter(|(_, p)| p.enabled) {
+                let at = format!("passes[{k}].");
+                passes.push(Pass {
+                    name: spec.name.clone().unwrap_or_else(|| format!("pass {k}")),
+                    vertex: shader(&format!("{at}vertex"), &Some(spec.vertex.clone()), "vert")?,
+                    fragment: shader(&format!("{at}fragment"), &Some(spec.fragment.clone()), "frag")?,
+                    defines: defines.clone(),
+                    states: spec.states,
+                    textures: textures_of(&spec.textures, &at)?,
+                    streams: streams_of(&spec.streams, &at)?,
+                    target: spec.target.clone(),
+                    target_clear: spec.target_clear,
+                    model: spec.model.clone(),
+                });
+            }
+            if passes.is_empty() {
+                return Err(err("every pass is disabled (enabled = false): nothing would be drawn".into()));
+            }
+            passes
+        }
+    };
+
+    // Render targets: sized, named by the passes that draw into them and the textures that
+    // sample them; a pass may not sample the target it draws into.
+    let mut targets = Vec::new();
+    for (name, t) in &file.targets {
+        if !(1..=8192).contains(&t.width) || !(1..=8192).contains(&t.height) {
+            return Err(err(format!(
+                "targets.{name}: {}x{} is not a size from 1 to 8192",
+                t.width, t.height
+            )));
+        }
+        let float = match t.format.as_deref() {
+            None | Some("rgba8") => false,
+            Some("rgba32f") => true,
+            Some(f) => {
+                return Err(err(format!("targets.{name}: format = \"{f}\": formats are rgba8, rgba32f")))
+            }
+        };
+        let viewport_scale = t.viewport_scale.unwrap_or([1.0, 1.0]);
+        if !viewport_scale.iter().all(|k| k.is_finite() && (1.0 / 64.0..=4.0).contains(k)) {
+            return Err(err(format!(
+                "targets.{name}: viewport_scale = {viewport_scale:?}: each share from 1/64 to 4"
+            )));
+        }
+        targets.push(RenderTarget {
+            name: name.clone(),
+            viewport_scale,
+            width: t.width,
+            height: t.height,
+            clear_color: t.clear_color,
+            float,
+            viewport: t.viewport,
+        });
+    }
+    let known = |n: &str| targets.iter().any(|t| t.name == n);
+    for (k, pass) in passes.iter().enumerate() {
+        if let Some(t) = pass.target.as_deref().filter(|t| !known(t)) {
+            return Err(err(format!("passes[{k}].target = \"{t}\": no [targets.{t}]")));
+        }
+        for b in &pass.textures {
+            if let TextureSource::Target(t) = &b.source {
+                if !known(t) {
+                    return Err(err(format!("textures.{}: target = \"{t}\": no [targets.{t}]", b.uniform)));
+                }
+                if pass.target.as_deref() == Some(t.as_str()) {
+                    return Err(err(format!(
+                        "textures.{}: a pass cannot sample the target `{t}` it draws into",
+                        b.uniform
+                    )));
+                }
+            }
+        }
+    }
+
+    // A mesh subdivided for the technique (displacement mapping): a count, or an int variable.
+    let subdivide = match &file.subdivide {
+        None => None,
+        Some(toml::Value::Integer(n)) if (1..=512).contains(n) => Some(Param::Value(*n as f32)),
+        Some(toml::Value::String(var)) => {
+            let ok = variables.iter().any(|v| {
+                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Int)
+            });
+            if !ok {
+                return Err(err(format!("subdivide = \"{var}\" names no int variable of this technique")));
+            }
+            Some(Param::Variable(var.clone()))
+        }
+        Some(v) => {
+            return Err(err(format!(
+                "subdivide: expected a count from 1 to 512 or an int variable's name, found {v}"
+            )))
+        }
+    };
+
+    if let Some(t) = &file.table1 {
+        for (key, score) in [("speed", t.speed), ("quality", t.quality)] {
+            if !(1..=5).contains(&score) {
+                return Err(err(format!("table1.{key}: {score} is not a score from 1 to 5")));
+            }
+        }
+    }
+
+    let camera = match &file.camera {
+        None => None,
+        Some(c) if c.yaw.is_finite() && c.pitch.is_finite() && (-90.0..=90.0).contains(&c.pitch) => {
+            Some([c.yaw, c.pitch])
+        }
+        Some(c) => {
+            return Err(err(format!(
+                "camera: yaw {} and pitch {} must be numbers, the pitch from -90 to 90 degrees",
+                c.yaw, c.pitch
+            )))
+        }
+    };
+    let mut lights = Vec::new();
+    for (index, light) in &file.lights {
+        let k: usize = match index.parse() {
+            Ok(k) if k < 8 => k,
+            _ => return Err(err(format!("lights.{index}: a light is numbered 0 to 7, as gl_LightSource[]"))),
+        };
+        let numbers =
+            light.ambient.iter().chain(&light.diffuse).chain(&light.specular).chain(&light.position);
+        if !numbers.chain(&light.attenuation).all(|x| x.is_finite()) {
+            return Err(err(format!("lights.{index}: every value must be a finite number")));
+        }
+        lights.push((k, *light));
+    }
+    Ok(Effect {
+        id: id.to_owned(),
+        source: path.to_owned(),
+        name: file.name,
+        section: file.section,
+        paper: file.paper,
+        summary: file.summary,
+        material: file.material.unwrap_or_else(|| "bricks".into()),
+        model: file.model.unwrap_or_else(|| "plane".into()),
+        variables,
+        passes,
+        table1: file.table1,
+        subdivide,
+        targets,
+        origin: None,
+        warnings: Vec::new(),
+        camera,
+        lights,
+        front_material: file.front_material,
+    })
+}
+
+fn variable(name: &str, spec: &VariableSpec) -> Result<Variable, String> {
+    let kind = match (&spec.ty, &spec.semantic) {
+        (Some(_), Some(_)) => {
+            return Err("give either `type` (artist-editable) or `semantic` (predefined), not both".into())
+        }
+        (None, None) => return Err("needs a `type` (artist-editable) or a `semantic` (predefined)".into()),
+        (None, Some(semantic)) => {
+            if spec.default.is_some() || spec.min.is_some() || spec.max.is_some() || spec.count.is_some() {
+                return Err("a predefined variable takes no default, min, max or count".into());
+            }
+            VariableKind::Predefined(Semantic::parse(semantic).ok_or_else(|| {
+                format!("unknown semantic `{semantic}`; known: {}", Semantic::names().join(", "))
+            })?)
+        }
+        (Some(ty), None) => {
+            let ty = ValueType::parse(ty)
+                .ok_or_else(|| format!("unknown type `{ty}`; types are: {}", TYPE_NAMES.join(", ")))?;
+            if let Some(count) = spec.count {
+                return Ok(Variable { name: name.to_owned(), kind: array(ty, count, spec)? });
+            }
+            let convert = |key: &str, v: &Option<toml::Value>| -> Result<Option<_>, String> {
+                v.as_ref().map(|v| ty.from_toml(v).map_err(|e| format!("{key}: {e}"))).transpose()
+            };
+            let default =
+                convert("default", &spec.default)?.ok_or("an artist-editable variable needs a `default`")?;
+            let min = convert("min", &spec.min)?;
+            let max = convert("max", &spec.max)?;
+            if let (Some(lo), Some(hi)) = (&min, &max) {
+                check_range(lo, None, Some(hi)).map_err(|_| format!("min {lo} is above max {hi}"))?;
+            }
+            check_range(&default, min.as_ref(), max.as_ref()).map_err(|e| format!("default: {e}"))?;
+            VariableKind::Editable(Editable { ty, default, min, max, doc: spec.doc.clone().unwrap_or_default() })
+        }
+    };
+    Ok(Variable { name: name.to_owned(), kind })
+}
+
+/// A uniform array of `count` values of `ty`: its flat `default` (bools as 0 and 1), if any.
+fn array(ty: ValueType, count: u32, spec: &VariableSpec) -> Result<VariableKind, String> {
+    if !(1..=4096).contains(&count) {
+        return Err(format!("count = {count}: an array has 1 to 4096 elements"));
+    }
+    if spec.min.is_some() || spec.max.is_some() {
+        return Err("an array takes no min or max".into());
+    }
+    let values = match &spec.default {
+        None => None,
+        Some(toml::Value::Array(items)) => {
+            let numbers = items
+                .iter()
+                .map(|v| match v {
+                    toml::Value::Boolean(b) => Ok(if *b { 1.0 } else { 0.0 }),
+                    v => crate::effect::value::toml_number(v).map_err(|e| format!("default: {e}")),
+                })
+                .collect::<Result<Vec<f32>, String>>()?;
+            let want = count as usize * ty.width();
+            if numbers.len() != want {
+                return Err(format!(
+                    "default: {} numbers for an array of {count} {} (that is {want} numbers)",
+                    numbers.len(),
+                    ty.name()
+                ));
+            }
+            Some(numbers)
+        }
+        Some(other) => return Err(format!("default: `{other}` is not a list of numbers")),
+    };
+    Ok(VariableKind::Array { ty, count, values, doc: spec.doc.clone().unwrap_or_default() })
+}
+
+fn texture(
+    name: &str,
+    unit: u32,
+    spec: &TextureSpec,
+    variables: &[Variable],
+    dir: &Path,
+) -> Result<TextureBinding, String> {
+    let source = TextureSource::parse(&spec.source, &spec.params, variables, dir)?;
+    let anisotropy = spec.anisotropy.unwrap_or(1.0);
+    if !(anisotropy.is_finite() && (1.0..=16.0).contains(&anisotropy)) {
+        return Err(format!("anisotropy: {anisotropy} is not a number in [1, 16]"));
+    }
+    Ok(TextureBinding {
+        uniform: name.to_owned(),
+        unit,
+        source,
+        sampler: SamplerState {
+            filter: spec.filter.unwrap_or_default(),
+            wrap: spec.wrap.unwrap_or_default(),
+            anisotropy,
+        },
+    })
+}

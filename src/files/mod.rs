@@ -1,0 +1,67 @@
+//! The one writer of every file relieflab produces (pictures, sheets, baked maps, media,
+//! golden images, and later EXR and CSV): nothing that was there is lost.
+//!
+//! - [`Output::check`] validates a path **before** any work is done: a known extension for
+//!   what is being written, not an existing folder, a parent folder that exists or can be
+//!   made, and a folder we may write into.
+//! - [`Output::write`] writes the bytes to a temporary file in the same folder and renames
+//!   it over the target only when every byte is on disk, so a full disk or a crash leaves
+//!   the previous file as it was (and no half-written file that looks whole).
+//!
+//! It also holds the one rule for what a user's name-or-path argument means
+//! ([`lookup`]): paths first, names second; the cache folder ([`cache_dir`]); and the
+//! viewer's file watch ([`Watch`]).
+
+use std::path::{Path, PathBuf};
+
+mod lookup;
+mod output;
+mod watch;
+
+pub use lookup::{cache_dir, describe, lookup, Named};
+pub use output::{ensure_dir, png_bytes, write_bytes, write_png, Output};
+pub use watch::{Wake, Watch};
+
+/// A file format relieflab writes, known by its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Png,
+    /// OpenEXR, 32-bit float RGBA (the `hit` output).
+    Exr,
+    Obj,
+    /// Comma-separated values (the bench's rows).
+    Csv,
+    /// Markdown text (the bench's Table 1).
+    Md,
+}
+
+impl Format {
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Png => "png",
+            Format::Exr => "exr",
+            Format::Obj => "obj",
+            Format::Csv => "csv",
+            Format::Md => "md",
+        }
+    }
+
+    pub(crate) fn of(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        [Format::Png, Format::Exr, Format::Obj, Format::Csv, Format::Md]
+            .into_iter()
+            .find(|f| f.extension() == ext)
+    }
+}
+
+/// What can go wrong with an output path. Every message names the path.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct OutputError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+pub(crate) fn error(path: &Path, message: impl Into<String>) -> OutputError {
+    OutputError { path: path.to_owned(), message: message.into() }
+}
