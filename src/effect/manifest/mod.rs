@@ -81,7 +81,6 @@
 
 use std::path::{Path, PathBuf};
 
-
 use super::{Effect, EffectError};
 
 mod parse;

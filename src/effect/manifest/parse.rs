@@ -9,8 +9,8 @@ use super::schema::{Manifest, TextureSpec, VariableSpec};
 use super::STREAM_NAMES;
 use crate::effect::value::TYPE_NAMES;
 use crate::effect::{
-    check_range, Editable, Effect, EffectError, Param, Pass, RenderStates, RenderTarget, Semantic, TextureBinding,
-    TextureSource, ValueType, Variable, VariableKind,
+    check_range, Editable, Effect, EffectError, Param, Pass, RenderStates, RenderTarget, Semantic,
+    TextureBinding, TextureSource, ValueType, Variable, VariableKind,
 };
 use crate::gl::{SamplerState, ShaderSource};
 
@@ -46,15 +46,16 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             _ => Err(err(format!("defines.{k}: expected a string or a number"))),
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let textures_of = |table: &IndexMap<String, TextureSpec>, at: &str| -> Result<Vec<TextureBinding>, EffectError> {
-        let mut textures = Vec::new();
-        for (unit, (name, spec)) in table.iter().enumerate() {
-            let binding = texture(name, unit as u32, spec, &variables, dir)
-                .map_err(|m| err(format!("{at}textures.{name}: {m}")))?;
-            textures.push(binding);
-        }
-        Ok(textures)
-    };
+    let textures_of =
+        |table: &IndexMap<String, TextureSpec>, at: &str| -> Result<Vec<TextureBinding>, EffectError> {
+            let mut textures = Vec::new();
+            for (unit, (name, spec)) in table.iter().enumerate() {
+                let binding = texture(name, unit as u32, spec, &variables, dir)
+                    .map_err(|m| err(format!("{at}textures.{name}: {m}")))?;
+                textures.push(binding);
+            }
+            Ok(textures)
+        };
     let streams_of =
         |map: &IndexMap<String, String>, at: &str| -> Result<Vec<(String, String)>, EffectError> {
             map.iter()
@@ -277,7 +278,13 @@ fn variable(name: &str, spec: &VariableSpec) -> Result<Variable, String> {
                 check_range(lo, None, Some(hi)).map_err(|_| format!("min {lo} is above max {hi}"))?;
             }
             check_range(&default, min.as_ref(), max.as_ref()).map_err(|e| format!("default: {e}"))?;
-            VariableKind::Editable(Editable { ty, default, min, max, doc: spec.doc.clone().unwrap_or_default() })
+            VariableKind::Editable(Editable {
+                ty,
+                default,
+                min,
+                max,
+                doc: spec.doc.clone().unwrap_or_default(),
+            })
         }
     };
     Ok(Variable { name: name.to_owned(), kind })

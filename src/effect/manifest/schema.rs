@@ -301,7 +301,8 @@ fn named<'de, D: Deserializer<'de>, T: DeserializeOwned>(
     let raw = IndexMap::<String, toml::Value>::deserialize(d)?;
     raw.into_iter()
         .map(|(key, v)| {
-            let entry = T::deserialize(v).map_err(|e| D::Error::custom(format!("{table}.{key}: {}", e.message())))?;
+            let entry =
+                T::deserialize(v).map_err(|e| D::Error::custom(format!("{table}.{key}: {}", e.message())))?;
             Ok((key, entry))
         })
         .collect()
@@ -338,7 +339,11 @@ mod tests {
         };
         m.variables.insert(
             "odd name]\nfile = \"x\"".into(),
-            VariableSpec { ty: Some("float".into()), default: Some(toml::Value::Float(0.1f32 as f64)), ..Default::default() },
+            VariableSpec {
+                ty: Some("float".into()),
+                default: Some(toml::Value::Float(0.1f32 as f64)),
+                ..Default::default()
+            },
         );
         let mut pass = PassSpec::new("a.vert".into(), "a.frag".into());
         pass.textures.insert(

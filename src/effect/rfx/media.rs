@@ -1,0 +1,149 @@
+//! Media a workspace names: found near it on this machine, or replaced by stand-ins; models
+//! mapped onto the built-ins.
+
+use std::path::{Path, PathBuf};
+
+/// Where a media file a workspace names is on this machine: the path as written (Windows
+/// separators turned), relative to the workspace; else a file of the same name, in any
+/// letter case (Windows paths are case-blind), in the workspace's folder or the folder above
+/// it, each with its subfolders two deep — where repositories keep the media
+/// that RenderMonkey found at `..\..\Media\Textures\` or `C:\Program Files\…`. The
+/// path as written when nothing is found (the caller says it is missing).
+pub(super) fn find_media(workspace_dir: &Path, file: &str) -> PathBuf {
+    let workspace_dir = if workspace_dir.as_os_str().is_empty() { Path::new(".") } else { workspace_dir };
+    let written = workspace_dir.join(file.replace('\\', "/"));
+    if file.is_empty() || written.is_file() {
+        return written;
+    }
+    let Some(name) = file.rsplit(['\\', '/']).next().filter(|n| !n.is_empty()) else {
+        return written;
+    };
+    let listing = |d: &Path| -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(d)
+            .map(|r| r.flatten().take(4096).map(|e| e.path()).collect())
+            .unwrap_or_default();
+        v.sort();
+        v
+    };
+    let named = |p: &PathBuf| {
+        p.is_file() && p.file_name().is_some_and(|n| n.to_string_lossy().eq_ignore_ascii_case(name))
+    };
+    // Breadth first, two deep, each folder listed once: the workspace's folder, then the one
+    // above it (at most 512 folders a tree, 1024 in all).
+    let mut searched = 0;
+    let mut search = |top: &Path, skip: Option<&Path>| -> Option<PathBuf> {
+        let mut queue = vec![(top.to_owned(), 0)];
+        let mut k = 0;
+        while k < queue.len() && searched < 1024 {
+            let (folder, depth) = queue[k].clone();
+            k += 1;
+            searched += 1;
+            let entries = listing(&folder);
+            if let Some(found) = entries.iter().find(|p| named(p)) {
+                return Some(found.clone());
+            }
+            if depth < 2 {
+                for p in entries {
+                    if queue.len() < 512 && p.is_dir() && Some(p.as_path()) != skip {
+                        queue.push((p, depth + 1));
+                    }
+                }
+            }
+        }
+        None
+    };
+    if let Some(found) = search(workspace_dir, None) {
+        return found;
+    }
+    if let Some(parent) = workspace_dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if let Some(found) = search(parent, Some(workspace_dir)) {
+            return found;
+        }
+    }
+    written
+}
+
+/// Our built-in model for a RenderMonkey model file.
+pub(super) fn model_for(file: &str, workspace_dir: &Path, warnings: &mut Vec<String>) -> String {
+    // The file itself when it is beside the workspace (even RenderMonkey's own Teapot.3ds:
+    // then it is the very mesh), checked now so that a broken one is a warning, not a
+    // failure later.
+    let beside = find_media(workspace_dir, file);
+    let loadable =
+        ["obj", "3ds"].iter().any(|x| beside.extension().is_some_and(|e| e.eq_ignore_ascii_case(x)));
+    let mut broken = None;
+    if loadable && beside.is_file() {
+        match crate::assets::resolve_model(&beside.to_string_lossy()) {
+            Ok(_) => return beside.to_string_lossy().into_owned(),
+            Err(e) => broken = Some(e.to_string()),
+        }
+    }
+    let base = file.rsplit(['\\', '/']).next().unwrap_or(file);
+    let stem = base.rsplit_once('.').map_or(base, |(s, _)| s).to_ascii_lowercase();
+    let builtin = match stem.as_str() {
+        s if s.contains("sphere") => "sphere",
+        s if s.contains("teapot") => "teapot",
+        s if s.contains("torus") => "torus",
+        s if s.contains("cube") => "cube",
+        s if s.contains("screenalignedquad") || s.contains("quad") => "plane",
+        s if s.contains("disc") || s.contains("plane") || s.contains("terrain") => "plane",
+        _ => {
+            warnings.push(match broken {
+                Some(e) => format!("model `{file}`: {e}: drawn on the sphere"),
+                None => format!("model `{file}` is not a RenderMonkey built-in relieflab has, nor an .obj or .3ds beside the workspace: drawn on the sphere"),
+            });
+            return "sphere".to_owned();
+        }
+    };
+    if let Some(e) = broken {
+        warnings.push(format!("model `{file}`: {e}: drawn on the built-in {builtin}"));
+    }
+    builtin.to_owned()
+}
+
+/// `img` as PNG bytes (empty if encoding failed, which an in-memory RGBA8 image does not).
+pub(super) fn png(img: &image::RgbaImage) -> Vec<u8> {
+    crate::files::png_bytes(img.as_raw(), img.width(), img.height(), image::ExtendedColorType::Rgba8)
+        .unwrap_or_default()
+}
+
+/// A stand-in texture: a grey checker (2D; cube and 3D samplers get one too, noted).
+pub(super) fn checker() -> Vec<u8> {
+    let img = image::RgbaImage::from_fn(64, 64, |x, y| {
+        if (x / 8 + y / 8) % 2 == 0 {
+            image::Rgba([200, 200, 200, 255])
+        } else {
+            image::Rgba([90, 90, 100, 255])
+        }
+    });
+    png(&img)
+}
+
+/// The shader with the import's comment after its `#version` (drivers want `#version` on
+/// the first line; blank lines before it are dropped). A shader without one is given
+/// `#version 120`: RenderMonkey's drivers compiled such code as GLSL 1.20 would (implicit
+/// int-to-float conversions, `5 * PI`), where a strict GLSL 1.10 compiler refuses it.
+pub(super) fn with_header(header: &str, code: &str) -> String {
+    let trimmed = code.trim_start();
+    if trimmed.starts_with("#version") {
+        let (version, rest) = trimmed.split_once('\n').unwrap_or((trimmed, ""));
+        format!("{}\n{header}{rest}", version.trim_end())
+    } else {
+        format!("#version 120\n{header}// (no #version in the workspace: compiled as GLSL 1.20, as RenderMonkey's drivers did)\n{code}")
+    }
+}
+
+/// A stand-in cube map: a 6:1 strip of faces (+X −X +Y −Y +Z −Z), each its own colour
+/// with a grid, so that reflections and refractions visibly turn with the view.
+pub(super) fn cube_strip() -> Vec<u8> {
+    const COLOURS: [[u8; 3]; 6] =
+        [[200, 80, 70], [70, 160, 200], [230, 220, 200], [90, 80, 60], [120, 190, 90], [170, 110, 200]];
+    let n = 64u32;
+    let img = image::RgbaImage::from_fn(6 * n, n, |x, y| {
+        let c = COLOURS[(x / n) as usize];
+        let line = (x % n) % 16 == 0 || y % 16 == 0;
+        let k = if line { 0.6 } else { 1.0 };
+        image::Rgba([(c[0] as f32 * k) as u8, (c[1] as f32 * k) as u8, (c[2] as f32 * k) as u8, 255])
+    });
+    png(&img)
+}
