@@ -304,19 +304,15 @@ fn figure_12(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
 /// horizontal pass, the vertical pass (the pre-warped texture) and the final picture —
 /// for one camera, from `render::prewarp` itself.
 fn figure_37(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
-    use crate::render::prewarp::{prewarp, Constants, Quad};
+    use crate::render::prewarp::Relief;
     let material = Material::resolve("bricks")?;
     let plane = assets::resolve_model("plane")?;
     let camera = Camera { pitch: 50.0, yaw: 35.0, distance: 3.0, ..Camera::default() };
     let depth_scale = 0.12;
-    let quad = Quad::of(&plane).map_err(anyhow::Error::msg)?;
-    let f = -quad.normal() * depth_scale * quad.a.length();
-    let k = Constants::new(&quad, f, camera.eye());
-    let h = &material.height;
-    let color =
-        image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle);
-    let displ: Vec<f32> = h.data.iter().map(|v| 1.0 - v).collect();
-    let warped = prewarp(&[&color], &displ, h.width, h.height, k);
+    let relief = Relief::new(&plane, &material).map_err(anyhow::Error::msg)?;
+    let k = relief.constants(camera.eye(), depth_scale);
+    let color = &relief.color;
+    let warped = relief.warp(&[color], camera.eye(), depth_scale);
     // Empty texels shown in the background's grey.
     let on_grey = |img: &RgbaImage| {
         let mut out = RgbaImage::from_pixel(img.width(), img.height(), image::Rgba([26, 26, 30, 255]));
@@ -335,7 +331,7 @@ fn figure_37(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
     let scene = Scene { camera, ..Scene::default() };
     let shot = Shot { effect: &effect, material: &material, model: &plane, scene, values, size };
     let panels = vec![
-        ("a) source texture".to_owned(), on_grey(&color)),
+        ("a) source texture".to_owned(), on_grey(color)),
         ("b) after the row pass".to_owned(), on_grey(&warped.horizontal)),
         ("c) after the column pass".to_owned(), on_grey(&warped.images[0])),
         ("d) texture-mapped".to_owned(), offscreen::render(renderer, &shot)?),

@@ -40,6 +40,15 @@ impl Tolerance {
         Tolerance { mean, p99, fuzzy: None }
     }
 
+    /// The bounds a technique's `[check]` states.
+    pub fn of(check: &crate::effect::Check) -> Tolerance {
+        Tolerance {
+            mean: check.flip[0],
+            p99: check.flip[1],
+            fuzzy: check.fuzzy.map(|[d, n]| Fuzzy { max_diff: d.min(255) as u8, pixels: n as usize }),
+        }
+    }
+
     /// FLIP bounds and a fuzzy bound.
     pub const fn fuzzy(mean: f32, p99: f32, max_diff: u8, pixels: usize) -> Tolerance {
         Tolerance { mean, p99, fuzzy: Some(Fuzzy { max_diff, pixels }) }
@@ -64,17 +73,25 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
 }
 
 /// Compares `actual` with the golden PNG at `path`. With `UPDATE_GOLDEN=1` in the
-/// environment, (re)writes the golden instead. On a mismatch writes `<stem>.actual.png` and
+/// environment, (re)writes the golden instead — refused where `CI` is set, so that CI
+/// cannot bless its own pictures. On a mismatch writes `<stem>.actual.png` and
 /// `<stem>.diff.png` beside it and returns a message with the statistics.
 pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<FlipStats, String> {
     if std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v == "1") {
+        if std::env::var_os("CI").is_some() {
+            return Err(format!(
+                "{}: UPDATE_GOLDEN=1 is refused where CI is set: golden images are made on a \
+                 developer's machine and committed, never rewritten by CI",
+                path.display()
+            ));
+        }
         files::write_png(path, actual).map_err(|e| e.to_string())?;
         return Ok(FlipStats { mean: 0.0, p99: 0.0, max: 0.0 });
     }
     let reference = image::open(path)
         .map_err(|e| {
             format!(
-                "{}: cannot read golden image ({e}); run with UPDATE_GOLDEN=1 to create it",
+                "{}: cannot read golden image ({e}); make it with UPDATE_GOLDEN=1 cargo test --test golden",
                 path.display()
             )
         })?

@@ -379,7 +379,7 @@ fn the_readme_figures_are_what_figure_draws() {
     // docs/figure_<n>.png, shown in the README, must be today's output of `relieflab figure`
     // (regenerate with `cargo run --release -- figure all --out docs`).
     let (_context, mut renderer) = common::renderer();
-    for n in relieflab::figures::FIGURES {
+    for (n, _) in relieflab::figures::FIGURES {
         let drawn = relieflab::figures::draw(&mut renderer, n, 320).unwrap();
         let path = common::root().join(format!("docs/figure_{n}.png"));
         let shown = image::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8();

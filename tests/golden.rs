@@ -1,115 +1,89 @@
-//! Golden images: every technique on the plane and the sphere from the three views, 256²,
-//! compared with NVIDIA FLIP and, for the ray tracers, a WebRender-style fuzzy bound.
-//! `UPDATE_GOLDEN=1 cargo test --test golden` rewrites the references; a mismatch writes
-//! `tests/golden/<name>.actual.png` and `<name>.diff.png` (git-ignored).
+//! Golden images, made from the catalog: for every technique folder under `glsl/`, one case
+//! per model of its `[check]` (default: the plane and the sphere) and per view preset
+//! (front, oblique, grazing), rendered at 256² and compared with
+//! `tests/golden/<technique>_<model>_<view>.png` by NVIDIA FLIP and, where `[check]` gives
+//! one, a WebRender-style fuzzy bound. A technique without its golden images fails, naming
+//! the command that makes them; a folder whose manifest does not load fails too.
 //!
-//! Tolerances, each stated with its test. Set on Mesa 22.3 llvmpipe (LLVM 15, 256 bits),
-//! where repeated runs are bit-identical (FLIP 0, no pixel differs); the margins are for
-//! other llvmpipe builds, whose rasterisation and filtering differ in the last bits.
-//! - `SHADED` (texture, bump, the parallax pair, displacement: one fetch, smooth images): FLIP mean ≤
-//!   0.01, 99th percentile ≤ 0.15.
-//! - `TRACED` (steep parallax, POM, relief, the cone tracers, dual-depth relief): FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most
-//!   64 of the 65 536 pixels differ at all, by at most 48 per channel. One binary step more
-//!   or fewer in relief changes thousands of pixels (`an_off_by_one_in_the_search_fails_
-//!   the_golden` in tests/tracers.rs checks that this bound catches it).
+//! `UPDATE_GOLDEN=1 cargo test --test golden` rewrites the references (refused where `CI`
+//! is set); a mismatch writes `tests/golden/<name>.actual.png` and `<name>.diff.png`
+//! (git-ignored). Filter as with any test: `cargo test --test golden -- relief::`.
+//!
+//! Tolerances are each technique's `[check]`, with its reason. Set on Mesa 22.3 llvmpipe
+//! (LLVM 15, 256 bits), where repeated runs are bit-identical (FLIP 0, no pixel differs);
+//! the margins are for other llvmpipe builds, whose rasterisation and filtering differ in
+//! the last bits.
+//! - The default (texture, bump, the parallax pair, displacement: one fetch, smooth
+//!   images): FLIP mean ≤ 0.01, 99th percentile ≤ 0.15.
+//! - The ray tracers (steep parallax, POM, relief, the cone tracers, dual-depth relief):
+//!   FLIP mean ≤ 0.004, p99 ≤ 0.08, and at most 64 of the 65 536 pixels differ at all, by
+//!   at most 48 per channel. One binary step more or fewer in relief changes thousands of
+//!   pixels (`an_off_by_one_in_the_search_fails_the_golden` in tests/tracers.rs checks that
+//!   this bound catches it).
 
 mod common;
 
-use common::{SHADED, TRACED};
+use libtest_mimic::{Arguments, Failed, Trial};
+use relieflab::effect::{manifest, Effect};
 use relieflab::golden::{self, Tolerance};
 use relieflab::picture::luminance_stats;
 use relieflab::render::{Scene, Values, View};
 
-fn golden_case(id: &str, model: &str, view: View, tolerance: Tolerance) {
-    golden_case_spread(id, model, view, tolerance, 10.0)
+/// The command that makes (or remakes) a technique's golden images.
+fn make_command(id: &str) -> String {
+    format!("UPDATE_GOLDEN=1 cargo test --test golden -- {id}::")
 }
 
-/// `golden_case` for a technique whose picture is one flat colour on the background (the
-/// temperature shader): it is not blank when the object stands out by `spread`.
-fn golden_case_spread(id: &str, model: &str, view: View, tolerance: Tolerance, min_spread: f32) {
+/// Renders `effect` on `model` from `view` and compares it with its golden image.
+fn golden_case(effect: &Effect, model: &str, view: View) -> Result<(), Failed> {
+    let id = &effect.id;
+    let path = common::root().join("tests/golden").join(format!("{id}_{model}_{}.png", view.name()));
+    let updating = std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v == "1");
+    if !path.is_file() && !updating {
+        return Err(format!(
+            "technique `{id}` has no golden image {}: make its golden images with `{}`, look at \
+             them, and commit them",
+            path.display(),
+            make_command(id)
+        )
+        .into());
+    }
     let (_context, mut renderer) = common::renderer();
-    let effect = common::technique(id);
-    let mesh = relieflab::assets::resolve_model(model).unwrap();
+    let mesh = relieflab::assets::resolve_model(model).map_err(|e| e.to_string())?;
     let scene = Scene { camera: view.framing(&mesh), ..Scene::default() };
     let image = common::render(&mut renderer, id, &effect.material, model, scene, &Values::new(), 256);
     // Not a blank frame: the object covers much of it and has texture.
     let (_, spread) = luminance_stats(&image, 0, 256);
-    assert!(spread > min_spread, "{id}/{model}/{}: picture looks blank (luminance σ {spread})", view.name());
-    let path = common::root().join("tests/golden").join(format!("{id}_{model}_{}.png", view.name()));
-    let stats = golden::check(&path, &image, tolerance).unwrap_or_else(|e| panic!("{e}"));
+    let min = effect.check.min_spread;
+    if spread <= min {
+        return Err(format!(
+            "{id}/{model}/{}: picture looks blank (luminance σ {spread} ≤ {min})",
+            view.name()
+        )
+        .into());
+    }
+    let stats = golden::check(&path, &image, Tolerance::of(&effect.check))?;
     eprintln!("{}: FLIP mean {:.5}, p99 {:.5}", path.display(), stats.mean, stats.p99);
+    Ok(())
 }
 
-macro_rules! golden_tests {
-    ($($id:ident: $tolerance:expr;)*) => {
-        $( mod $id {
-            use super::*;
-            #[test] fn plane_front() { golden_case(stringify!($id), "plane", View::Front, $tolerance); }
-            #[test] fn plane_oblique() { golden_case(stringify!($id), "plane", View::Oblique, $tolerance); }
-            #[test] fn plane_grazing() { golden_case(stringify!($id), "plane", View::Grazing, $tolerance); }
-            #[test] fn sphere_front() { golden_case(stringify!($id), "sphere", View::Front, $tolerance); }
-            #[test] fn sphere_oblique() { golden_case(stringify!($id), "sphere", View::Oblique, $tolerance); }
-            #[test] fn sphere_grazing() { golden_case(stringify!($id), "sphere", View::Grazing, $tolerance); }
-        } )*
-    };
-}
-
-/// Techniques that draw on one flat polygon only (relief texture mapping's pre-warp).
-macro_rules! golden_tests_plane {
-    ($($id:ident: $tolerance:expr;)*) => {
-        $( mod $id {
-            use super::*;
-            #[test] fn plane_front() { golden_case(stringify!($id), "plane", View::Front, $tolerance); }
-            #[test] fn plane_oblique() { golden_case(stringify!($id), "plane", View::Oblique, $tolerance); }
-            #[test] fn plane_grazing() { golden_case(stringify!($id), "plane", View::Grazing, $tolerance); }
-        } )*
-    };
-}
-
-golden_tests_plane! {
-    relief_texture: SHADED;
-}
-
-golden_tests! {
-    texture: SHADED;
-    bump: SHADED;
-    parallax: SHADED;
-    parallax_limited: SHADED;
-    steep_parallax: TRACED;
-    pom: TRACED;
-    relief: TRACED;
-    cone_step: TRACED;
-    relaxed_cone: TRACED;
-    displacement: SHADED;
-    dual_depth: TRACED;
-    parallax_scroll: SHADED;
-}
-
-/// One flat colour: the object against the background.
-mod temperature {
-    use super::*;
-    #[test]
-    fn plane_front() {
-        golden_case_spread("temperature", "plane", View::Front, SHADED, 3.0);
+fn main() {
+    let args = Arguments::from_args();
+    let glsl = common::root().join("glsl");
+    let catalog = manifest::catalog(&glsl).unwrap_or_else(|e| panic!("{e}"));
+    let mut trials = Vec::new();
+    for broken in catalog.broken {
+        let message = format!("glsl/{}: {}", broken.id, broken.error);
+        trials.push(Trial::test(format!("{}::loads", broken.id), move || Err(message.into())));
     }
-    #[test]
-    fn plane_oblique() {
-        golden_case_spread("temperature", "plane", View::Oblique, SHADED, 3.0);
+    for effect in catalog.effects {
+        for model in effect.check.models.clone() {
+            for view in View::ALL {
+                let (effect, model) = (effect.clone(), model.clone());
+                let name = format!("{}::{model}_{}", effect.id, view.name());
+                trials.push(Trial::test(name, move || golden_case(&effect, &model, view)));
+            }
+        }
     }
-    #[test]
-    fn plane_grazing() {
-        golden_case_spread("temperature", "plane", View::Grazing, SHADED, 3.0);
-    }
-    #[test]
-    fn sphere_front() {
-        golden_case_spread("temperature", "sphere", View::Front, SHADED, 3.0);
-    }
-    #[test]
-    fn sphere_oblique() {
-        golden_case_spread("temperature", "sphere", View::Oblique, SHADED, 3.0);
-    }
-    #[test]
-    fn sphere_grazing() {
-        golden_case_spread("temperature", "sphere", View::Grazing, SHADED, 3.0);
-    }
+    libtest_mimic::run(&args, trials).exit();
 }

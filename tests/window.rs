@@ -1,16 +1,25 @@
 //! The windowed path (glutin-winit) draws what the headless path (EGL device) draws: the
 //! same `Renderer` on a window's framebuffer. Runs under the session's display, or under
-//! `xvfb-run` when there is none (CI installs Xvfb for this).
+//! `xvfb-run` when there is none (CI installs Xvfb for this). With neither, every test
+//! here reports itself *ignored* (the closing line counts it), never passed; where `CI` is
+//! set they run and fail instead, so a broken window path cannot hide behind a skip.
 
 mod common;
 
 use std::process::Command;
 
-use relieflab::golden::{self, flip, Tolerance};
+use relieflab::golden::{flip, Tolerance};
 use relieflab::render::{OutputMode, Scene, Values, View};
 
+/// Whether a window can be opened here: a display, or xvfb-run to make one.
+fn can_open_windows() -> bool {
+    std::env::var_os("DISPLAY").is_some()
+        || std::env::var_os("WAYLAND_DISPLAY").is_some()
+        || Command::new("xvfb-run").arg("--help").output().is_ok()
+}
+
 /// `relieflab show` with `args`, under the display or Xvfb; None when neither exists
-/// outside CI (a skip).
+/// outside CI (the test is then reported ignored, see `main`).
 fn show_command(args: &[&str]) -> Option<Command> {
     let exe = env!("CARGO_BIN_EXE_relieflab");
     let has_display = std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
@@ -26,7 +35,6 @@ fn show_command(args: &[&str]) -> Option<Command> {
         // .ci/run installs Xvfb: a skip there would hide a broken window path.
         panic!("CI is set but there is no display and no xvfb-run: the window test cannot run");
     } else {
-        eprintln!("SKIPPED: no display and no xvfb-run (apt-get install xvfb); .ci/run installs it");
         None
     }
 }
@@ -94,7 +102,6 @@ fn offscreen_with(
     relieflab::picture::picture(mode, &image, &format!("{id}: {}", mode.quantity()))
 }
 
-#[test]
 fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     let dir = common::scratch("window");
     let shot = dir.join("window.png");
@@ -145,7 +152,6 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     );
 }
 
-#[test]
 fn every_technique_draws_in_the_window() {
     let dir = common::scratch("window-all");
     let glsl = common::root().join("glsl");
@@ -172,7 +178,6 @@ fn every_technique_draws_in_the_window() {
     }
 }
 
-#[test]
 fn the_split_view_shows_two_techniques_with_one_camera() {
     let dir = common::scratch("window-split");
     let shot = dir.join("split.png");
@@ -204,7 +209,6 @@ fn the_split_view_shows_two_techniques_with_one_camera() {
     }
 }
 
-#[test]
 fn hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values() {
     // A copy of `bump`, driven by a script: a slider moved, then the fragment shader broken
     // on disk (the error is reported with its line, the last good program keeps drawing),
@@ -281,7 +285,6 @@ fn hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values() {
     assert!(reds > fixed.pixels().count() / 3, "the fixed shader draws: {reds} red pixels");
 }
 
-#[test]
 fn the_debug_views_in_the_window_are_the_offscreen_debug_outputs() {
     let dir = common::scratch("window-debug");
     let modes = [OutputMode::Normal, OutputMode::Steps, OutputMode::Shadow, OutputMode::Hit];
@@ -311,4 +314,43 @@ fn the_debug_views_in_the_window_are_the_offscreen_debug_outputs() {
         let (differs, _) = flip(&picture, &small);
         assert!(differs.mean > 0.05, "{}: the debug view is not the picture: {differs:?}", mode.name());
     }
+}
+
+/// Each test, ignored (and said so) where no window can be opened outside CI.
+fn main() {
+    let args = libtest_mimic::Arguments::from_args();
+    let ignored = !can_open_windows() && std::env::var_os("CI").is_none();
+    if ignored {
+        eprintln!("no display and no xvfb-run (apt-get install xvfb): the window tests are ignored");
+    }
+    let tests: [(&str, fn()); 5] = [
+        (
+            "a_window_shows_the_same_picture_as_offscreen_rendering",
+            a_window_shows_the_same_picture_as_offscreen_rendering,
+        ),
+        ("every_technique_draws_in_the_window", every_technique_draws_in_the_window),
+        (
+            "the_split_view_shows_two_techniques_with_one_camera",
+            the_split_view_shows_two_techniques_with_one_camera,
+        ),
+        (
+            "hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values",
+            hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values,
+        ),
+        (
+            "the_debug_views_in_the_window_are_the_offscreen_debug_outputs",
+            the_debug_views_in_the_window_are_the_offscreen_debug_outputs,
+        ),
+    ];
+    let trials = tests
+        .into_iter()
+        .map(|(name, f)| {
+            libtest_mimic::Trial::test(name, move || {
+                std::panic::catch_unwind(f)
+                    .map_err(|_| libtest_mimic::Failed::from("the test panicked (above)"))
+            })
+            .with_ignored_flag(ignored)
+        })
+        .collect();
+    libtest_mimic::run(&args, trials).exit();
 }

@@ -525,23 +525,18 @@ fn rule(name: &str, bounds: [f64; 4]) -> String {
 /// GPU's, the eye held still) leaves out: the warp's own median time on the first material,
 /// beside texture mapping's frame, as a line for the table.
 fn prewarp_cost(effects: &[Effect], materials: &[&str], runs: usize) -> Result<Option<String>> {
-    use crate::render::prewarp::{prewarp, Constants, Quad};
+    use crate::render::prewarp::Relief;
     if !effects.iter().any(|e| e.id == "relief_texture") {
         return Ok(None);
     }
     let material = Material::resolve(materials[0])?;
     let plane = assets::resolve_model("plane")?;
-    let quad = Quad::of(&plane).map_err(anyhow::Error::msg)?;
-    let h = &material.height;
-    let color =
-        image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle);
-    let displ: Vec<f32> = h.data.iter().map(|v| 1.0 - v).collect();
+    let relief = Relief::new(&plane, &material).map_err(anyhow::Error::msg)?;
     let mut times = Vec::new();
     for k in 0..runs.max(3) {
         let eye = camera_at(45.0).eye() + glam::Vec3::X * (k as f32 * 0.01);
-        let constants = Constants::new(&quad, -quad.normal() * 0.06 * quad.a.length(), eye);
         let start = Instant::now();
-        let warped = prewarp(&[&color, &color], &displ, h.width, h.height, constants);
+        let warped = relief.warp(&[&relief.color, &relief.color], eye, 0.06);
         times.push(start.elapsed().as_secs_f64() * 1000.0);
         std::hint::black_box(warped);
     }
@@ -551,8 +546,8 @@ fn prewarp_cost(effects: &[Effect], materials: &[&str], runs: usize) -> Result<O
          for colour and normals at {}x{} on this machine's CPU, single-threaded.",
         times[times.len() / 2],
         times.len(),
-        h.width,
-        h.height
+        relief.width,
+        relief.height
     )))
 }
 

@@ -66,6 +66,36 @@ pub struct Effect {
     /// What loading it noticed that did not stop it (an imported workspace's stand-ins and
     /// left-out states): returned, never printed, so each program tells it its own way.
     pub warnings: Vec<String>,
+    /// How its golden pictures are checked (`[check]`).
+    pub check: Check,
+}
+
+/// The golden pictures of a technique and how close a render must come to them (`[check]`
+/// of its manifest; `tests/golden.rs` makes one case per model and view).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// The built-in models it is checked on.
+    pub models: Vec<String>,
+    /// FLIP mean and 99th percentile bounds.
+    pub flip: [f32; 2],
+    /// (largest channel difference, number of differing pixels), when bounded too.
+    pub fuzzy: Option<[u32; 2]>,
+    /// The luminance spread (σ, 0–255) a picture must exceed not to count as blank.
+    pub min_spread: f32,
+    /// Why the bounds are what they are, when they are not the defaults.
+    pub reason: String,
+}
+
+impl Default for Check {
+    fn default() -> Self {
+        Check {
+            models: vec!["plane".into(), "sphere".into()],
+            flip: [0.01, 0.15],
+            fuzzy: None,
+            min_spread: 10.0,
+            reason: String::new(),
+        }
+    }
 }
 
 /// A row of the thesis's Table 1 (§8), as the thesis scored it from impressions in

@@ -35,7 +35,50 @@
 use glam::Vec3;
 use image::RgbaImage;
 
-use crate::assets::Mesh;
+use crate::assets::{Material, Mesh};
+
+/// What relief texture mapping warps, set up once for a material on a polygon: the
+/// material's colour at its height map's size, the displacement `1 − h` of each texel, the
+/// polygon. The renderer, the figures and the bench all warp through it.
+#[derive(Debug, Clone)]
+pub struct Relief {
+    pub quad: Quad,
+    pub width: u32,
+    pub height: u32,
+    /// The material's colour, resized to the height map's size when it differs.
+    pub color: RgbaImage,
+    /// depth = 1 − h per texel, h clamped to [0, 1].
+    pub displ: Vec<f32>,
+}
+
+impl Relief {
+    /// `material` on `mesh`, which must be one flat polygon ([`Quad::of`]).
+    pub fn new(mesh: &Mesh, material: &Material) -> Result<Relief, String> {
+        let quad = Quad::of(mesh)?;
+        let h = &material.height;
+        let color = if material.color.dimensions() == (h.width, h.height) {
+            material.color.clone()
+        } else {
+            image::imageops::resize(&material.color, h.width, h.height, image::imageops::FilterType::Triangle)
+        };
+        let displ = h.data.iter().map(|v| 1.0 - v.clamp(0.0, 1.0)).collect();
+        Ok(Relief { quad, width: h.width, height: h.height, color, displ })
+    }
+
+    /// The pre-warp's constants for `eye` (object space) and `depth_scale`: a unit of
+    /// displacement moves a point `depth_scale` texture units down (the tracers'
+    /// convention), |a| object units per texture unit along u.
+    pub fn constants(&self, eye: Vec3, depth_scale: f32) -> Constants {
+        let f = -self.quad.normal() * depth_scale * self.quad.a.length();
+        Constants::new(&self.quad, f, eye)
+    }
+
+    /// `layers` (each at the height map's size: the colour, a normal map) pre-warped for
+    /// `eye` and `depth_scale`.
+    pub fn warp(&self, layers: &[&RgbaImage], eye: Vec3, depth_scale: f32) -> Warped {
+        prewarp(layers, &self.displ, self.width, self.height, self.constants(eye, depth_scale))
+    }
+}
 
 /// A planar polygon with affine texture coordinates: p(u, v) = origin + a·u + b·v.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -212,6 +212,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             )))
         }
     };
+    let check = check(file.check.as_ref()).map_err(|m| err(format!("check: {m}")))?;
     let mut lights = Vec::new();
     for (index, light) in &file.lights {
         let k: usize = match index.parse() {
@@ -241,6 +242,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         targets,
         origin: None,
         warnings: Vec::new(),
+        check,
         camera,
         lights,
         front_material: file.front_material,
@@ -345,4 +347,36 @@ fn texture(
             anisotropy,
         },
     })
+}
+
+/// `[check]` with the defaults filled in, each bound a finite number in range.
+fn check(spec: Option<&super::schema::CheckSpec>) -> Result<crate::effect::Check, String> {
+    let mut c = crate::effect::Check::default();
+    let Some(spec) = spec else { return Ok(c) };
+    if let Some(models) = &spec.models {
+        if models.is_empty() {
+            return Err("models: name at least one model".into());
+        }
+        c.models = models.clone();
+    }
+    if let Some(flip) = spec.flip {
+        if !flip.iter().all(|f| f.is_finite() && (0.0..=1.0).contains(f)) {
+            return Err(format!("flip = {flip:?}: FLIP bounds are from 0 to 1"));
+        }
+        c.flip = flip;
+    }
+    if let Some(fuzzy) = spec.fuzzy {
+        if fuzzy[0] > 255 {
+            return Err(format!("fuzzy = {fuzzy:?}: a channel differs by at most 255"));
+        }
+        c.fuzzy = Some(fuzzy);
+    }
+    if let Some(spread) = spec.min_spread {
+        if !(spread.is_finite() && (0.0..=128.0).contains(&spread)) {
+            return Err(format!("min_spread = {spread}: a luminance spread from 0 to 128"));
+        }
+        c.min_spread = spread;
+    }
+    c.reason = spec.reason.clone().unwrap_or_default();
+    Ok(c)
 }
