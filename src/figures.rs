@@ -16,7 +16,7 @@ use glam::Mat4;
 use image::RgbaImage;
 
 use crate::assets::{self, Material};
-use crate::effect::{manifest, Effect};
+use crate::effect::{catalog, Effect};
 use crate::files::{self, Format};
 use crate::offscreen::{self, glsl_dir, Shot};
 use crate::picture::figure_panel;
@@ -221,7 +221,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
     let scene = Scene { camera: (fig.camera)(&model), ..Scene::default() };
     let mut panels = Vec::new();
     for p in &fig.panels {
-        let effect: Effect = manifest::find(&glsl, p.technique)?;
+        let effect: Effect = catalog::find(&glsl, p.technique)?;
         let mut values = Values::new();
         for (name, value) in &p.set {
             let (name, value) =
@@ -236,7 +236,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
                 offscreen::render(renderer, &shot)?
             }
             Some(o) => {
-                let other = manifest::find(&glsl, o.technique)?;
+                let other = catalog::find(&glsl, o.technique)?;
                 let other_material = Material::resolve(o.material)?;
                 let none = Values::new();
                 let layers = [
@@ -261,7 +261,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
 /// viewer moves: the pivot layer (the hills) stands still, nearer layers run against the
 /// motion, farther ones with it.
 fn figure_12(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
-    let effect = manifest::find(&glsl_dir()?, "parallax_scroll")?;
+    let effect = catalog::find(&glsl_dir()?, "parallax_scroll")?;
     let material = Material::resolve("tiles")?;
     let plane = assets::resolve_model("plane")?;
     let camera = View::Front.framing(&plane);
@@ -323,7 +323,7 @@ fn figure_37(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
         }
         image::imageops::resize(&out, size, size, image::imageops::FilterType::Triangle)
     };
-    let effect = manifest::find(&glsl_dir()?, "relief_texture")?;
+    let effect = catalog::find(&glsl_dir()?, "relief_texture")?;
     let values: Values =
         [effect.parse_assignment(&format!("depth_scale={depth_scale}")).map_err(anyhow::Error::msg)?]
             .into_iter()

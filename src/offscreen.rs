@@ -7,7 +7,7 @@ use anyhow::{bail, Result};
 use image::RgbaImage;
 
 use crate::assets::{self, AssetError, Material};
-use crate::effect::{manifest, Effect, EffectError};
+use crate::effect::{catalog, Effect, EffectError};
 use crate::picture::contact_sheet;
 use crate::render::{FloatImage, OutputMode, Renderer, Scene, Values, View, NO_HIT};
 use crate::{files, gl, picture};
@@ -108,7 +108,7 @@ pub fn main_job(out: &Path, size: u32) -> Result<JobReport> {
     // Check where the pictures go before rendering anything.
     let sheet_path = out.join("sheet.png");
     files::Output::check(&sheet_path, &[files::Format::Png])?;
-    let catalog = manifest::catalog(&glsl_dir()?)?;
+    let catalog = catalog::catalog(&glsl_dir()?)?;
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
     let mut report = JobReport::default();

@@ -24,7 +24,7 @@
 mod common;
 
 use libtest_mimic::{Arguments, Failed, Trial};
-use relieflab::effect::{manifest, Effect};
+use relieflab::effect::{catalog, Effect};
 use relieflab::golden::{self, Tolerance};
 use relieflab::picture::luminance_stats;
 use relieflab::render::{Scene, Values, View};
@@ -70,7 +70,7 @@ fn golden_case(effect: &Effect, model: &str, view: View) -> Result<(), Failed> {
 fn main() {
     let args = Arguments::from_args();
     let glsl = common::root().join("glsl");
-    let catalog = manifest::catalog(&glsl).unwrap_or_else(|e| panic!("{e}"));
+    let catalog = catalog::catalog(&glsl).unwrap_or_else(|e| panic!("{e}"));
     let mut trials = Vec::new();
     for broken in catalog.broken {
         let message = format!("glsl/{}: {}", broken.id, broken.error);

@@ -4,7 +4,7 @@
 mod common;
 
 use relieflab::assets::procedural;
-use relieflab::effect::manifest;
+use relieflab::effect::catalog;
 
 #[test]
 fn every_technique_folder_has_exactly_its_stem() {
@@ -28,7 +28,7 @@ fn every_technique_folder_has_exactly_its_stem() {
         ids.push(id);
     }
     ids.sort();
-    let catalog = manifest::catalog(&glsl).unwrap();
+    let catalog = catalog::catalog(&glsl).unwrap();
     assert!(catalog.broken.is_empty(), "broken techniques: {:?}", catalog.broken);
     let mut loaded = catalog.ids();
     loaded.sort();
@@ -39,7 +39,7 @@ fn every_technique_folder_has_exactly_its_stem() {
 #[test]
 fn every_glsl_file_starts_with_its_own_version() {
     let glsl = common::root().join("glsl");
-    for effect in manifest::catalog(&glsl).unwrap().effects {
+    for effect in catalog::catalog(&glsl).unwrap().effects {
         for pass in &effect.passes {
             for source in [&pass.vertex, &pass.fragment] {
                 let first = source.text.lines().next().unwrap_or("");
@@ -70,7 +70,7 @@ fn every_technique_has_golden_pictures() {
     let golden = common::root().join("tests/golden");
     let (_context, mut renderer) = common::renderer();
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
-    for id in manifest::catalog(&common::root().join("glsl")).unwrap().ids() {
+    for id in catalog::catalog(&common::root().join("glsl")).unwrap().ids() {
         for model in ["plane", "sphere"] {
             let mesh = relieflab::assets::resolve_model(model).unwrap();
             let effect = common::technique(&id);

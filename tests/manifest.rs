@@ -4,7 +4,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use relieflab::effect::{manifest, EffectError, Value, VariableKind};
+use relieflab::effect::{catalog, manifest, EffectError, Value, VariableKind};
 use relieflab::render::{RenderError, Values};
 
 const VERT: &str = "#version 110\nattribute vec4 rm_Vertex;\nuniform mat4 world_view_projection;\nvoid main()\n{\n    gl_Position = world_view_projection * rm_Vertex;\n}\n";
@@ -197,7 +197,7 @@ fn set_checks_names_types_and_ranges() {
     assert!(e.contains("above the maximum"), "{e}");
     let e = bump.parse_assignment("ambient=0.1,0.2").unwrap_err();
     assert!(e.contains("components"), "{e}");
-    assert!(matches!(manifest::find(&common::root().join("glsl"), "nope"), Err(EffectError::Unknown { .. })));
+    assert!(matches!(catalog::find(&common::root().join("glsl"), "nope"), Err(EffectError::Unknown { .. })));
 }
 
 #[test]

@@ -72,7 +72,7 @@ fn an_imported_effect_renders_its_passes_in_order_and_the_es_one_samples_its_cub
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Two Passes", fixture("features.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     assert_eq!(effect.passes.len(), 2);
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
     let teapot = relieflab::assets::resolve_model(&effect.model).unwrap();
@@ -84,7 +84,7 @@ fn an_imported_effect_renders_its_passes_in_order_and_the_es_one_samples_its_cub
     assert!(green > 400 && red == 0, "{green} green, {red} red pixels");
     // The ES effect (#version 100, precision qualifiers) on the screen-aligned quad.
     let arg = format!("{}:es_quad", fixture("features.rfx").display());
-    let es = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let es = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     let quad = relieflab::assets::resolve_model(&es.model).unwrap();
     let img = renderer.render_image(&es, &material, &quad, &scene, &Values::new(), (32, 32)).unwrap();
     let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 32);
@@ -100,12 +100,12 @@ fn bad_workspaces_name_the_file_and_what_is_wrong() {
     let ws = rfx::read(&fixture("directx_only.rfx")).unwrap();
     assert!(ws.effects.is_empty() && ws.refused.len() == 2);
     let glsl = common::root().join("glsl");
-    let e = relieflab::effect::manifest::find(&glsl, &fixture("directx_only.rfx").display().to_string())
+    let e = relieflab::effect::catalog::find(&glsl, &fixture("directx_only.rfx").display().to_string())
         .unwrap_err()
         .to_string();
     assert!(e.contains("no OpenGL effect") && e.contains("Bumpy HLSL: a DirectX"), "{e}");
     let arg = format!("{}:Nope", fixture("features.rfx").display());
-    let e = relieflab::effect::manifest::find(&glsl, &arg).unwrap_err().to_string();
+    let e = relieflab::effect::catalog::find(&glsl, &arg).unwrap_err().to_string();
     assert!(e.contains("no OpenGL effect `Nope`") && e.contains("Two Passes (two_passes)"), "{e}");
     let e = rfx::read(&fixture("absent.rfx")).unwrap_err().to_string();
     assert!(e.contains("absent.rfx") && e.contains("cannot read"), "{e}");
@@ -129,7 +129,7 @@ fn export_then_import_gives_back_the_same_picture() {
     let dir = common::scratch("rfx-export");
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
-    let catalog = relieflab::effect::manifest::catalog(&glsl).unwrap();
+    let catalog = relieflab::effect::catalog::catalog(&glsl).unwrap();
     for direct in &catalog.effects {
         let out = dir.join(format!("{}.rfx", direct.id));
         let run = std::process::Command::new(exe)
@@ -147,7 +147,7 @@ fn export_then_import_gives_back_the_same_picture() {
             assert!(err.contains("no subdivision"), "{err}");
             continue;
         }
-        let back = relieflab::effect::manifest::find(&glsl, out.to_str().unwrap()).unwrap();
+        let back = relieflab::effect::catalog::find(&glsl, out.to_str().unwrap()).unwrap();
         let material = relieflab::assets::Material::resolve(&direct.material).unwrap();
         let mesh = relieflab::assets::resolve_model(&direct.model).unwrap();
         assert_eq!(back.model, direct.model, "{}: the model survives", direct.id);
@@ -164,7 +164,7 @@ fn a_pass_renders_into_a_texture_that_a_later_pass_samples() {
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let effect =
-        relieflab::effect::manifest::find(&glsl, fixture("render_target.rfx").to_str().unwrap()).unwrap();
+        relieflab::effect::catalog::find(&glsl, fixture("render_target.rfx").to_str().unwrap()).unwrap();
     assert_eq!(effect.targets.len(), 1);
     assert_eq!((effect.targets[0].width, effect.targets[0].height), (64, 64));
     assert_eq!(
@@ -198,7 +198,7 @@ fn a_pass_draws_its_own_model_into_a_target_that_the_quad_shows() {
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Teapot Through A Target", fixture("states.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     assert_eq!(effect.model, "plane", "the picture's model: the last pass's quad");
     assert_eq!(effect.passes[0].model.as_deref(), Some("teapot"), "pass 0 draws the teapot");
     assert_eq!(effect.passes[1].model, None);
@@ -209,7 +209,7 @@ fn a_pass_draws_its_own_model_into_a_target_that_the_quad_shows() {
     let img = renderer.render_image(&effect, &material, &quad, &scene, &Values::new(), (64, 64)).unwrap();
     // Independently: the teapot drawn by a built-in technique from the same camera, into a
     // frame of the target's size; its silhouette is the white of the imported picture.
-    let plain = relieflab::effect::manifest::find(&glsl, "texture").unwrap();
+    let plain = relieflab::effect::catalog::find(&glsl, "texture").unwrap();
     let direct = renderer.render_image(&plain, &material, &teapot, &scene, &Values::new(), (64, 64)).unwrap();
     let white = covered(&img, [0, 0, 255]);
     let teapot_mask = covered(&direct, [26, 26, 31]);
@@ -226,7 +226,7 @@ fn numbered_render_states_alpha_test_and_blend_as_rendermonkey_stores_them() {
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Alpha Test And Blend", fixture("states.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     let st = effect.passes[0].states;
     assert_eq!((st.alpha_func, st.alpha_ref), (Some(Compare::Greater), 0.5));
     assert_eq!(st.blend_factors, Some([BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha]));
@@ -270,7 +270,7 @@ fn predefined_variables_are_fed_and_arrays_keep_their_initialiser() {
     );
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Predefined And Arrays", fixture("states.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
     let quad = relieflab::assets::resolve_model(&effect.model).unwrap();
     // At 60 s of RenderMonkey's 120 s cycle Time0_1 is 0.5; 1/64 × 64 = 1.
@@ -452,7 +452,7 @@ void main() {{ gl_Position = ftransform(); n = gl_Normal; }}]]></RmShaderCode></
     // And it renders (the cube map loads from the strip).
     let (_context, mut renderer) = common::renderer();
     let effect =
-        relieflab::effect::manifest::find(&common::root().join("glsl"), path.to_str().unwrap()).unwrap();
+        relieflab::effect::catalog::find(&common::root().join("glsl"), path.to_str().unwrap()).unwrap();
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
     let sphere = relieflab::assets::resolve_model("sphere").unwrap();
     let scene = Scene { camera: View::Oblique.framing(&sphere), ..Scene::default() };
@@ -464,7 +464,7 @@ fn a_float_target_the_frames_size_accumulates_passes_that_do_not_clear_it() {
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Float Target Accumulates", fixture("states.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     assert!(effect.targets[0].float && effect.targets[0].viewport);
     assert_eq!(effect.targets[0].viewport_scale, [0.5, 1.0]);
     assert_eq!(effect.passes[1].target_clear, relieflab::effect::TargetClear::Depth);
@@ -512,7 +512,7 @@ fn a_3ds_model_beside_the_workspace_is_drawn_and_a_broken_one_is_said() {
     let toml = file(&ws.effects[0], "technique.toml");
     assert!(toml.contains("Tetra.3ds"), "{toml}");
     let effect =
-        relieflab::effect::manifest::find(&common::root().join("glsl"), path.to_str().unwrap()).unwrap();
+        relieflab::effect::catalog::find(&common::root().join("glsl"), path.to_str().unwrap()).unwrap();
     let mesh = relieflab::assets::resolve_model_in(&effect.model, &effect.dir()).unwrap();
     assert_eq!(mesh.triangle_count(), 4);
     let (_context, mut renderer) = common::renderer();
@@ -562,7 +562,7 @@ fn the_stencil_test_masks_a_later_pass() {
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Stencil Mask", fixture("states.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     assert!(effect.passes.iter().all(|p| p.states.stencil.is_some()));
     assert_eq!(effect.passes[0].states.color_write, [false; 4]);
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
@@ -582,7 +582,7 @@ fn light_and_material_objects_feed_the_legacy_built_ins() {
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Light And Material Objects", fixture("states.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     assert_eq!(effect.lights.len(), 2);
     let sun = effect.lights.iter().find(|(k, _)| *k == 1).unwrap().1;
     assert_eq!(sun.position, [0.0, 1.0, 0.0, 0.0], "towards the light, as OpenGL's directional position");
@@ -602,7 +602,7 @@ fn the_depth_range_moves_a_pass_nearer() {
     let (_context, mut renderer) = common::renderer();
     let glsl = common::root().join("glsl");
     let arg = format!("{}:Depth Range", fixture("states.rfx").display());
-    let effect = relieflab::effect::manifest::find(&glsl, &arg).unwrap();
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap();
     assert_eq!(effect.passes[0].states.depth_range, [0.5, 1.0]);
     assert_eq!(effect.passes[1].states.depth_range, [0.0, 0.5]);
     let material = relieflab::assets::Material::resolve("tiles").unwrap();

@@ -358,7 +358,9 @@ fn an_off_by_one_in_the_search_fails_the_golden() {
         image::open(common::root().join("tests/golden/relief_plane_oblique.png")).unwrap().to_rgba8();
     let (worst, differing) = relieflab::picture::pixel_difference(&reference, &image);
     eprintln!("binary_steps 4 vs 5: {differing} pixels differ, by up to {worst}");
-    let fuzzy = common::TRACED.fuzzy.unwrap();
+    // The bound relief's golden cases use: its manifest's [check].
+    let fuzzy =
+        relieflab::golden::Tolerance::of(&effect.check).fuzzy.expect("relief's [check] has a fuzzy bound");
     assert!(worst > fuzzy.max_diff || differing > fuzzy.pixels, "the golden bound would not notice");
 }
 

@@ -155,7 +155,7 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
 fn every_technique_draws_in_the_window() {
     let dir = common::scratch("window-all");
     let glsl = common::root().join("glsl");
-    let catalog = relieflab::effect::manifest::catalog(&glsl).unwrap();
+    let catalog = relieflab::effect::catalog::catalog(&glsl).unwrap();
     for effect in &catalog.effects {
         let shot = dir.join(format!("{}.png", effect.id));
         let args = [

@@ -1,7 +1,7 @@
 //! The options `render`, `show` and `compare` share, and what they resolve to.
 
 use crate::assets::{self, Material, Mesh};
-use crate::effect::{manifest, Effect};
+use crate::effect::{catalog, Effect};
 use crate::offscreen::{self, glsl_dir};
 use crate::render::{OutputMode, Scene, Values, View, DEFAULT_LIGHT};
 use anyhow::{anyhow, bail, Result};
@@ -127,7 +127,7 @@ pub(super) struct Resolved {
 }
 
 pub(super) fn resolve(args: &ShotArgs) -> Result<Resolved> {
-    let effect = manifest::find(&glsl_dir()?, &args.technique)?;
+    let effect = catalog::find(&glsl_dir()?, &args.technique)?;
     for w in &effect.warnings {
         warn(w);
     }

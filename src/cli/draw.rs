@@ -1,6 +1,6 @@
 //! `render`, `compare`, `show` and `sheet`: the commands that draw pictures.
 
-use crate::effect::manifest;
+use crate::effect::catalog;
 use crate::files::{Format, Output};
 use crate::gl;
 use crate::offscreen::{self, glsl_dir, Shot};
@@ -63,7 +63,7 @@ pub(super) fn compare(args: CompareArgs) -> Result<()> {
         ShotArgs { technique: a_id, scene: args.scene.clone(), set: args.set_a.clone(), size: args.size };
     let a = resolve(&shot_args)?;
     // B sees A's scene: the same material, model, camera and light.
-    let b_effect = manifest::find(&glsl_dir()?, &b_id)?;
+    let b_effect = catalog::find(&glsl_dir()?, &b_id)?;
     let mut b_values = Values::new();
     for assignment in &args.set_b {
         let (name, value) =
@@ -131,7 +131,7 @@ pub(super) fn show(args: ShowArgs) -> Result<()> {
         warn(&offscreen::unseen(&r.model));
     }
     let split = match args.split.as_deref() {
-        Some(t) => Some(manifest::find(&glsl_dir()?, t).map_err(|e| anyhow!("--split: {e}"))?.dir()),
+        Some(t) => Some(catalog::find(&glsl_dir()?, t).map_err(|e| anyhow!("--split: {e}"))?.dir()),
         None => None,
     };
     viewer::run(viewer::Show {

@@ -6,7 +6,7 @@ use anyhow::Result;
 
 use super::warn;
 use crate::assets::{self, material, shapes};
-use crate::effect::{manifest, sources, VariableKind};
+use crate::effect::{catalog, sources, VariableKind};
 use crate::gl;
 use crate::offscreen::glsl_dir;
 use crate::render::{OutputMode, Renderer, View};
@@ -81,7 +81,7 @@ pub(super) fn list(args: &ListArgs) -> Result<()> {
 /// Names only, one a line.
 fn plain(what: What) -> Result<()> {
     let lines: Vec<String> = match what {
-        What::All | What::Techniques => manifest::catalog(&glsl_dir()?)?.ids(),
+        What::All | What::Techniques => catalog::catalog(&glsl_dir()?)?.ids(),
         What::Materials => material::builtin_names().iter().map(|s| s.to_string()).collect(),
         What::Models => shapes::BUILTIN.iter().map(|s| s.to_string()).collect(),
         What::Bakers => assets::bakers::names().iter().map(|s| s.to_string()).collect(),
@@ -100,7 +100,7 @@ fn plain(what: What) -> Result<()> {
 
 /// Every technique with its variables and textures; a broken one says why.
 fn techniques() -> Result<()> {
-    let catalog = manifest::catalog(&glsl_dir()?)?;
+    let catalog = catalog::catalog(&glsl_dir()?)?;
     // Compile the shaders too when OpenGL is there: a technique that does not compile is
     // as broken as one whose manifest does not load.
     let context = gl::headless();

@@ -1,7 +1,7 @@
 //! `import` and `export`: RenderMonkey workspaces in and out.
 
 use crate::assets::{self, Material};
-use crate::effect::manifest;
+use crate::effect::catalog;
 use crate::files::{Format, Output};
 use crate::gl;
 use crate::offscreen::{self, glsl_dir, Shot};
@@ -61,7 +61,7 @@ pub(super) fn import(
             }
             let (_, renderer) = renderer.as_mut().expect("made above");
             let result = (|| -> Result<PathBuf> {
-                let effect = manifest::load(dir)?;
+                let effect = crate::effect::manifest::load(dir)?;
                 let material = Material::resolve(&effect.material)?;
                 let model = assets::resolve_model_in(&effect.model, &effect.dir())?;
                 let mut camera = View::Oblique.framing(&model);
@@ -131,7 +131,7 @@ pub(super) fn export(technique: &str, material: Option<&str>, out: &std::path::P
     if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("rfx")) {
         bail!("{}: a RenderMonkey workspace is written as .rfx", out.display());
     }
-    let effect = manifest::find(&glsl_dir()?, technique)?;
+    let effect = catalog::find(&glsl_dir()?, technique)?;
     let material = match material {
         Some(m) => Material::resolve(m)?,
         None => Material::resolve_in(&effect.material, &effect.dir())?,

@@ -3,6 +3,7 @@
 //! predefined by a semantic. `technique.toml` manifests (and, later, `.rfx` workspaces)
 //! load into it; the renderer draws it.
 
+pub mod catalog;
 pub mod manifest;
 pub mod rfx;
 pub mod semantic;

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use super::{OutputMode, Prepared, RenderError, Renderer, Values};
 use crate::assets::{Material, Mesh};
-use crate::effect::{manifest, Effect};
+use crate::effect::{catalog, Effect};
 use crate::files::{Wake, Watch};
 
 /// An effect, prepared (in an output mode: the picture, or a debug view), and the state of
@@ -82,7 +82,7 @@ impl LiveEffect {
         values: &Values,
         mode: OutputMode,
     ) -> Result<LiveEffect, RenderError> {
-        let effect = manifest::find(Path::new(""), &dir.to_string_lossy())?;
+        let effect = catalog::find(Path::new(""), &dir.to_string_lossy())?;
         let prepared = renderer.prepare_mode(&effect, material, mesh, values, mode)?;
         let seen = seen(&effect);
         let watch = Watch::new(&seen.iter().map(|(p, _)| p.clone()).collect::<Vec<_>>(), None);
@@ -178,7 +178,7 @@ impl LiveEffect {
     ) -> Result<(), String> {
         // An imported workspace is imported again (its folder is keyed by its contents).
         let spec = self.effect().origin.clone().unwrap_or_else(|| self.dir.to_string_lossy().into_owned());
-        let attempt = manifest::find(Path::new(""), &spec).map_err(RenderError::from).and_then(|effect| {
+        let attempt = catalog::find(Path::new(""), &spec).map_err(RenderError::from).and_then(|effect| {
             let values = LiveEffect::keep_values(&effect, values);
             renderer.prepare_mode(&effect, material, mesh, &values, self.prepared.mode())
         });

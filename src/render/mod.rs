@@ -400,11 +400,11 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<(), RenderError> {
-        let clear = match prepared.mode {
-            OutputMode::Color | OutputMode::Normal | OutputMode::Shadow => {
-                prepared.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4])
-            }
-            OutputMode::Hit | OutputMode::Steps => [NO_HIT; 4],
+        // Float targets start as "nothing drawn", the others as the background.
+        let clear = if prepared.mode.is_float() {
+            [NO_HIT; 4]
+        } else {
+            prepared.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4])
         };
         // SAFETY: clearing the bound target.
         unsafe {

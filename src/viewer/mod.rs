@@ -39,7 +39,7 @@ use winit::keyboard::{Key, ModifiersState, NamedKey};
 use winit::window::{Window, WindowId};
 
 use crate::assets::{self, Material, Mesh};
-use crate::effect::{manifest, Effect, Value, ValueType, VariableKind};
+use crate::effect::{catalog, Effect, Value, ValueType, VariableKind};
 use crate::files::{Format, Output, Wake, Watch};
 use crate::gl::context::Windowed;
 use crate::gl::framebuffer::read_default_rgba8;
@@ -219,7 +219,7 @@ pub fn run(show: Show) -> Result<()> {
 fn menu() -> Menu {
     let mut techniques = Vec::new();
     if let Ok(glsl) = crate::offscreen::glsl_dir() {
-        if let Ok(catalog) = manifest::catalog(&glsl) {
+        if let Ok(catalog) = catalog::catalog(&glsl) {
             let mut effects = catalog.effects;
             let key = |e: &Effect| -> Vec<u32> {
                 e.section.split(['.', '–', '-']).filter_map(|p| p.trim().parse().ok()).collect()
@@ -239,7 +239,7 @@ fn menu() -> Menu {
 fn technique_dir(name: &str) -> Result<PathBuf, String> {
     let glsl = crate::offscreen::glsl_dir().map_err(|e| e.to_string())?;
     // A workspace is opened by its argument, so that editing it imports it again.
-    manifest::find(&glsl, name)
+    catalog::find(&glsl, name)
         .map(|e| e.origin.clone().map(PathBuf::from).unwrap_or_else(|| e.dir()))
         .map_err(|e| e.to_string())
 }

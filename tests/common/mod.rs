@@ -6,22 +6,16 @@ use std::path::PathBuf;
 
 use image::RgbaImage;
 use relieflab::assets::{self, Material};
-use relieflab::effect::{manifest, Effect};
+use relieflab::effect::{catalog, Effect};
 use relieflab::gl::{self, Headless};
-use relieflab::golden;
 use relieflab::render::{Renderer, Scene, Values};
-
-/// Golden tolerance of the one-fetch techniques (texture, bump, parallax): see tests/golden.rs.
-pub const SHADED: golden::Tolerance = golden::Tolerance::flip(0.01, 0.15);
-/// Golden tolerance of the ray tracers (steep parallax, POM, relief): see tests/golden.rs.
-pub const TRACED: golden::Tolerance = golden::Tolerance::fuzzy(0.004, 0.08, 48, 64);
 
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 pub fn technique(id: &str) -> Effect {
-    manifest::find(&root().join("glsl"), id).unwrap_or_else(|e| panic!("{e}"))
+    catalog::find(&root().join("glsl"), id).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// A headless context and a renderer on it; keep both alive together. Pinned to Mesa's

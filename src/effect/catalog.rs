@@ -1,0 +1,129 @@
+//! The techniques a user can name: every folder under `glsl/` ([`catalog`]), and one
+//! technique from a name, a folder or a RenderMonkey workspace ([`find`]). Above both front
+//! ends: it loads manifests ([`manifest::load`]) and imports workspaces ([`rfx`]).
+
+use std::path::{Path, PathBuf};
+
+use super::manifest::{self, load, MANIFEST};
+use super::{rfx, Effect, EffectError};
+
+/// What `glsl/` holds: the techniques that load, in thesis order (by section number), and
+/// the folders that do not, each with its error. One broken folder hides nothing else.
+#[derive(Debug, Default)]
+pub struct Catalog {
+    pub effects: Vec<Effect>,
+    pub broken: Vec<Broken>,
+}
+
+/// A technique folder that does not load.
+#[derive(Debug)]
+pub struct Broken {
+    pub id: String,
+    pub error: EffectError,
+}
+
+impl Catalog {
+    pub fn ids(&self) -> Vec<String> {
+        self.effects.iter().map(|e| e.id.clone()).collect()
+    }
+
+    /// "techniques are: a, b (and broken: c)", for messages about unknown names.
+    pub fn describe(&self) -> String {
+        let mut text = match self.effects.len() {
+            0 => "no technique loads".to_owned(),
+            _ => format!("techniques are: {}", self.ids().join(", ")),
+        };
+        if !self.broken.is_empty() {
+            let broken: Vec<&str> = self.broken.iter().map(|b| b.id.as_str()).collect();
+            text.push_str(&format!(" (broken, see `relieflab list`: {})", broken.join(", ")));
+        }
+        text
+    }
+}
+
+/// Loads every folder under `glsl` (hidden ones excepted). Fails only when `glsl` itself
+/// cannot be listed.
+pub fn catalog(glsl: &Path) -> Result<Catalog, EffectError> {
+    let entries = std::fs::read_dir(glsl).map_err(|e| {
+        EffectError::manifest(
+            glsl,
+            format!("cannot list the techniques folder: {}", crate::files::describe(&e)),
+        )
+    })?;
+    let mut dirs: Vec<PathBuf> = entries
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.is_dir() && !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
+        .collect();
+    dirs.sort();
+    let mut catalog = Catalog::default();
+    for dir in dirs {
+        match load(&dir) {
+            Ok(effect) => catalog.effects.push(effect),
+            Err(error) => catalog.broken.push(Broken { id: manifest::folder_name(&dir), error }),
+        }
+    }
+    catalog
+        .effects
+        .sort_by(|a, b| section_key(&a.section).cmp(&section_key(&b.section)).then(a.id.cmp(&b.id)));
+    Ok(catalog)
+}
+
+/// The technique a user names: a folder path (that exists), else a built-in id under
+/// `glsl`. Loads only that one folder, so a broken neighbour does not stand in the way;
+/// an unknown name lists the ones that load.
+pub fn find(glsl: &Path, arg: &str) -> Result<Effect, EffectError> {
+    // A RenderMonkey workspace, `file.rfx` or `file.rfx:Effect`: imported, then loaded.
+    if let Some((path, effect)) = rfx::split_arg(arg) {
+        let (dir, warnings) = rfx::import_for_use(&path, effect.as_deref())
+            .map_err(|e| EffectError::manifest(&e.path, e.message))?;
+        let mut loaded = load_folder(&dir)?;
+        loaded.origin = Some(arg.to_owned());
+        loaded.warnings = warnings.iter().map(|w| format!("{}: {w}", path.display())).collect();
+        return Ok(loaded);
+    }
+    let unknown = |reason: String| {
+        let known = catalog(glsl).map(|c| c.describe()).unwrap_or_else(|e| e.to_string());
+        EffectError::Unknown { name: arg.to_owned(), reason, known }
+    };
+    match crate::files::lookup(arg, Path::new("")) {
+        Err(reason) => Err(unknown(reason)),
+        Ok(crate::files::Named::Path(path)) => load_folder(&path),
+        Ok(crate::files::Named::Name(name)) => {
+            let dir = glsl.join(name);
+            if dir.is_dir() {
+                load_folder(&dir)
+            } else {
+                Err(unknown("no such folder here, and no built-in technique of that name".into()))
+            }
+        }
+    }
+}
+
+/// Loads a technique folder, saying what is wrong with a path that is not one.
+fn load_folder(path: &Path) -> Result<Effect, EffectError> {
+    if !path.is_dir() {
+        return Err(EffectError::manifest(
+            path,
+            "is a file, not a technique folder (one holding technique.toml)",
+        ));
+    }
+    if !path.join(MANIFEST).is_file() {
+        return Err(EffectError::manifest(
+            path,
+            format!("is not a technique folder: it has no {MANIFEST} (next to <id>.vert and <id>.frag)"),
+        ));
+    }
+    load(path)
+}
+
+/// `"6.1.2"` → `[6, 1, 2]`, for sorting.
+fn section_key(section: &str) -> Vec<u32> {
+    section
+        .split(|c: char| !c.is_ascii_digit() && c != '.')
+        .next()
+        .unwrap_or("")
+        .split('.')
+        .filter_map(|p| p.parse().ok())
+        .collect()
+}
