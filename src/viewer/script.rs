@@ -19,11 +19,14 @@
 //! ```
 //! The window closes after the last command.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, bail, Result};
 
+use super::technique_dir;
+use crate::files::{Format, Output};
 use crate::render::{OutputMode, View};
 
 /// What a `wait` waits for.
@@ -178,6 +181,102 @@ fn command(line: &str) -> Result<Command> {
              view, debug, difference, screenshot, window-screenshot, wait, time, print"
         ),
     })
+}
+
+impl super::App {
+    /// Runs the script's commands up to the next that needs a frame drawn.
+    pub(super) fn step_script(&mut self) -> Result<()> {
+        while let Some(step) = self.script.steps.front().cloned() {
+            let at = |e: String| anyhow!("{}: {e}", step.at);
+            match &step.command {
+                Command::Frames(n) => {
+                    if self.script.frames < *n {
+                        self.script.frames += 1;
+                        return Ok(());
+                    }
+                    self.script.frames = 0;
+                }
+                Command::Set { b, assignment } => {
+                    // A technique or split asked for by an earlier line comes first.
+                    self.apply()?;
+                    let Some(live) = &self.live else { return Ok(()) };
+                    let effect = match (b, &live.other) {
+                        (false, _) => live.effect.effect(),
+                        (true, Some(o)) => o.effect(),
+                        (true, None) => {
+                            return Err(at("set-b needs the split view (split TECHNIQUE first)".into()))
+                        }
+                    };
+                    let (name, value) = effect.parse_assignment(assignment).map_err(at)?;
+                    if *b {
+                        self.split.other_values.insert(name, value);
+                        self.requests.other_values = true;
+                    } else {
+                        self.show.values.insert(name, value);
+                        self.requests.values = true;
+                    }
+                }
+                Command::Technique(t) => self.requests.technique = Some(technique_dir(t).map_err(at)?),
+                Command::Split(t) => {
+                    self.requests.split = Some(t.as_deref().map(technique_dir).transpose().map_err(at)?)
+                }
+                Command::Material(m) => self.requests.material = Some(m.clone()),
+                Command::Model(m) => self.requests.model = Some(m.clone()),
+                Command::View(v) => self.show.scene.camera = v.framing(&self.show.mesh),
+                Command::Debug(m) => self.requests.mode = Some(*m),
+                Command::Difference(on) => self.split.difference = *on,
+                Command::Screenshot(path) | Command::WindowScreenshot(path) => {
+                    let output = Output::check(path, &[Format::Png]).map_err(|e| at(e.to_string()))?;
+                    let whole = matches!(step.command, Command::WindowScreenshot(_));
+                    // Taken while this frame is drawn; the command is done when it is written.
+                    self.script.shot = Some((output, whole));
+                    return Ok(());
+                }
+                Command::Wait { until, timeout } => {
+                    let started = *self.script.wait_started.get_or_insert_with(Instant::now);
+                    let Some(live) = &self.live else { return Ok(()) };
+                    let done = match until {
+                        WaitFor::Error => {
+                            live.effect.error.is_some()
+                                || live.other.as_ref().is_some_and(|o| o.error.is_some())
+                        }
+                        WaitFor::Reload => self.reloads > self.script.reload_mark,
+                    };
+                    if !done {
+                        if started.elapsed() > *timeout {
+                            return Err(at(format!(
+                                "waited {:.0} s and it did not happen",
+                                timeout.as_secs_f64()
+                            )));
+                        }
+                        return Ok(());
+                    }
+                    self.script.wait_started = None;
+                }
+                Command::Time(t) => {
+                    self.show.clock = false;
+                    self.show.scene.time = *t;
+                }
+                Command::PrintValues => {
+                    let mut values: Vec<String> =
+                        self.show.values.iter().map(|(k, v)| format!("{k}={}", v)).collect();
+                    values.sort();
+                    println!("values: {}", values.join(" "));
+                }
+            }
+            self.finish_step();
+        }
+        Ok(())
+    }
+
+    /// The script's current command is done: say so, and go on to the next.
+    pub(super) fn finish_step(&mut self) {
+        if let Some(step) = self.script.steps.pop_front() {
+            println!("script: {}", step.text);
+            let _ = std::io::stdout().flush();
+            self.script.reload_mark = self.reloads;
+        }
+    }
 }
 
 #[cfg(test)]

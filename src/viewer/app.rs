@@ -1,0 +1,241 @@
+//! The viewer's state: what it shows, the pointer, the clock, the split view and the
+//! script, and what it does between frames (open, switch, apply what the panel asked).
+
+use std::collections::VecDeque;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Result;
+use winit::dpi::PhysicalSize;
+use winit::event_loop::ActiveEventLoop;
+use winit::keyboard::ModifiersState;
+use winit::window::Window;
+
+use crate::assets::{self, Material};
+use crate::files::{Output, Wake, Watch};
+use crate::gl::context::Windowed;
+use crate::render::live::LiveEffect;
+use crate::render::{OutputMode, Renderer, Values};
+use script::Step;
+
+use super::*;
+
+pub(super) struct App {
+    pub(super) show: Show,
+    pub(super) live: Option<Live>,
+    pub(super) menu: Menu,
+    pub(super) error: Option<anyhow::Error>,
+    /// A message for the status line (a reload, a screenshot, a failed switch).
+    pub(super) status: String,
+    pub(super) screenshots: u32,
+    pub(super) requests: Requests,
+    /// The 3D view's rectangle in window pixels (x, y from the bottom, width, height): what
+    /// the panels left free last frame.
+    pub(super) view_rect: Option<(u32, u32, u32, u32)>,
+    /// What the 3D view shows.
+    pub(super) mode: OutputMode,
+    /// The debug pictures of this frame (float modes), painted by egui in the view.
+    pub(super) debug_pictures: Vec<(egui::Rect, egui::TextureHandle)>,
+    /// Wakes the event loop from notify's thread.
+    pub(super) wake: Wake,
+    /// Successful reloads of A.
+    pub(super) reloads: u32,
+    pub(super) pointer: Pointer,
+    pub(super) timing: Timing,
+    pub(super) split: Split,
+    pub(super) script: Scripting,
+}
+
+/// The mouse and keyboard as the last events left them.
+pub(super) struct Pointer {
+    pub(super) dragging: Option<(f64, f64)>,
+    pub(super) cursor: (f64, f64),
+    pub(super) modifiers: ModifiersState,
+    /// The left, middle and right mouse buttons held (RenderMonkey's mouse variables).
+    pub(super) buttons: [bool; 3],
+}
+
+/// Frames drawn and how long they take.
+pub(super) struct Timing {
+    pub(super) frames: u32,
+    pub(super) last_frame: Option<Instant>,
+    /// The smoothed frame time.
+    pub(super) frame_ms: f32,
+    /// When the clock started (it gives `scene.time` while it runs).
+    pub(super) started: Instant,
+}
+
+/// The split view's own state.
+#[derive(Default)]
+pub(super) struct Split {
+    /// B's variables.
+    pub(super) other_values: Values,
+    /// Show the FLIP difference of A and B, and its last result.
+    pub(super) difference: bool,
+    pub(super) flip: Option<(crate::golden::FlipStats, egui::TextureHandle)>,
+}
+
+/// Where the script is.
+#[derive(Default)]
+pub(super) struct Scripting {
+    /// The commands still to run, and whether there was a script at all.
+    pub(super) steps: VecDeque<Step>,
+    pub(super) scripted: bool,
+    /// Frames drawn for the current `frames` command.
+    pub(super) frames: u32,
+    /// When the current `wait` began.
+    pub(super) wait_started: Option<Instant>,
+    /// A screenshot the script asked for (the whole window?): taken this frame, then the
+    /// command is done.
+    pub(super) shot: Option<(Output, bool)>,
+    /// The count of reloads when the last command finished.
+    pub(super) reload_mark: u32,
+}
+
+impl App {
+    pub(super) fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
+        self.error = Some(e);
+        event_loop.exit();
+    }
+
+    pub(super) fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let attributes = Window::default_attributes()
+            .with_title(title(&self.show.effect))
+            .with_inner_size(PhysicalSize::new(self.show.size, self.show.size));
+        let windowed = Windowed::open(event_loop, attributes)?;
+        let mut renderer = Renderer::new(windowed.gl.clone());
+        let s = &self.show;
+        let opened = s.effect.origin.as_ref().map(PathBuf::from).unwrap_or_else(|| s.effect.dir());
+        let mut effect =
+            LiveEffect::open_mode(&mut renderer, &opened, &s.material, &s.mesh, &s.values, self.mode)?;
+        effect.on_change(self.wake.clone());
+        if let Some(e) = effect.watch_error() {
+            eprintln!("relieflab show: {e}");
+        }
+        let egui = egui_glow::EguiGlow::new(event_loop, windowed.gl.glow(), None, None, true);
+        windowed.window().request_redraw();
+        let other = match &s.split {
+            Some(dir) => Some(self.open(&mut renderer, dir, &Values::new())?),
+            None => None,
+        };
+        let material_watch = Watch::new(&s.material.files(), Some(self.wake.clone()));
+        self.live = Some(Live { effect, other, material_watch, egui, renderer, windowed });
+        Ok(())
+    }
+
+    /// Opens a technique folder in the current output mode, following its files.
+    pub(super) fn open(
+        &self,
+        renderer: &mut Renderer,
+        dir: &std::path::Path,
+        values: &Values,
+    ) -> Result<LiveEffect> {
+        let s = &self.show;
+        let mut live = LiveEffect::open_mode(renderer, dir, &s.material, &s.mesh, values, self.mode)?;
+        live.on_change(self.wake.clone());
+        Ok(live)
+    }
+
+    /// Carries out what the panel (or the script) asked for.
+    pub(super) fn apply(&mut self) -> Result<()> {
+        if self.live.is_none() {
+            return Ok(());
+        }
+        let r = std::mem::take(&mut self.requests);
+        self.requests.screenshot = r.screenshot;
+        let mut reopen = None;
+        let mut scene_changed = r.material.is_some() || r.model.is_some() || r.material_reloaded;
+        let current = self.live.as_ref().map(|l| l.effect.dir().to_owned()).expect("live");
+        if let Some(name) = &r.material {
+            match Material::resolve(name) {
+                Ok(m) => {
+                    self.show.material = m;
+                    let live = self.live.as_mut().expect("live");
+                    live.material_watch = Watch::new(&self.show.material.files(), Some(self.wake.clone()));
+                    reopen = Some(current.clone());
+                }
+                Err(e) => {
+                    self.status = e.to_string();
+                    scene_changed = false;
+                }
+            }
+        }
+        if r.material_reloaded {
+            reopen = Some(current.clone());
+            self.status = format!("reloaded material {}", self.show.material.dir.display());
+        }
+        if let Some(name) = &r.model {
+            match assets::resolve_model(name) {
+                Ok(m) => {
+                    self.show.mesh = m;
+                    reopen = Some(current.clone());
+                }
+                Err(e) => self.status = e.to_string(),
+            }
+        }
+        if let Some(mode) = r.mode {
+            self.mode = mode;
+            reopen = reopen.or(Some(current.clone()));
+            scene_changed = true;
+        }
+        if let Some(dir) = r.technique.clone() {
+            reopen = Some(dir);
+        }
+        let mut live = self.live.take().expect("live");
+        if let Some(dir) = reopen {
+            match self.open(&mut live.renderer, &dir, &self.show.values) {
+                Ok(new) => {
+                    self.show.values = LiveEffect::keep_values(new.effect(), &self.show.values);
+                    live.effect = new;
+                }
+                Err(e) => self.status = e.to_string(),
+            }
+        } else if r.values {
+            let s = &self.show;
+            if let Err(e) = live.renderer.refresh(&mut live.effect.prepared, &s.material, &s.values) {
+                self.status = e.to_string();
+            }
+        }
+        // The split view's B: opened on request, and again when the scene's material, model
+        // or output mode changed; its values refreshed like A's.
+        let b_dir = match r.split {
+            Some(Some(dir)) => Some(dir),
+            Some(None) => {
+                live.other = None;
+                None
+            }
+            None => live.other.as_ref().filter(|_| scene_changed).map(|o| o.dir().to_owned()),
+        };
+        if let Some(dir) = b_dir {
+            match self.open(&mut live.renderer, &dir, &self.split.other_values) {
+                Ok(b) => {
+                    self.split.other_values = LiveEffect::keep_values(b.effect(), &self.split.other_values);
+                    live.other = Some(b);
+                }
+                Err(e) => self.status = e.to_string(),
+            }
+        } else if r.other_values {
+            if let Some(b) = &mut live.other {
+                if let Err(e) =
+                    live.renderer.refresh(&mut b.prepared, &self.show.material, &self.split.other_values)
+                {
+                    self.status = e.to_string();
+                }
+            }
+        }
+        if let Some(b) = &mut live.other {
+            let s = &self.show;
+            if let Some(Err(m)) = b.poll(&mut live.renderer, &s.material, &s.mesh, &self.split.other_values) {
+                eprintln!("relieflab show (B): {m}");
+            }
+        }
+        self.live = Some(live);
+        Ok(())
+    }
+
+    pub(super) fn redraw_soon(&self) {
+        if let Some(live) = &self.live {
+            live.windowed.window().request_redraw();
+        }
+    }
+}

@@ -1,0 +1,368 @@
+//! One frame of the window, in stages: the frame's inputs (the clock, files changed on
+//! disk, the mouse), the 3D view (one technique, or A | B with one camera and light), what
+//! is read back of it (screenshots, the FLIP difference), the panel, and the end of the
+//! frame (the window screenshot, the swap, the next redraw).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Result;
+use image::RgbaImage;
+use winit::event_loop::ActiveEventLoop;
+
+use super::*;
+use crate::assets::Material;
+use crate::effect::{Effect, VariableKind};
+use crate::files::{Format, Output};
+use crate::gl::framebuffer::read_default_rgba8;
+use crate::render::live::LiveEffect;
+use crate::render::Values;
+
+/// The window and the 3D view's place in it this frame.
+struct Layout {
+    /// The window's size in pixels.
+    w: u32,
+    h: u32,
+    /// The 3D view: x, y from the bottom, width, height.
+    view: (u32, u32, u32, u32),
+    /// Each half's x and width (one half without the split view).
+    halves: Vec<(u32, u32)>,
+}
+
+impl App {
+    pub(super) fn redraw(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        // The script's commands for this frame, carried out before it is drawn.
+        self.step_script()?;
+        self.apply()?;
+        let Some(animating) = self.begin_frame() else {
+            return Ok(());
+        };
+        let layout = self.layout();
+        let debug = self.draw_view(&layout);
+        self.timing.tick();
+        let s = &self.show;
+        let last = (s.frames > 0 && self.timing.frames >= s.frames)
+            || (self.script.scripted && self.script.steps.is_empty());
+        let wanted = std::mem::take(&mut self.requests.screenshot);
+        let script_view = matches!(self.script.shot, Some((_, false)));
+        let shot = (last && s.screenshot.is_some()) || wanted || script_view;
+        // What each half shows, as images: for the difference map and the screenshots
+        // (the 3D view alone: read before the panel is painted).
+        let pictures = if (self.split.difference && layout.halves.len() == 2) || shot {
+            self.pictures(&layout, &debug)
+        } else {
+            Vec::new()
+        };
+        self.difference(&pictures);
+        if shot {
+            self.screenshot(&layout, &pictures, last, script_view)?;
+        }
+        self.debug_pictures(&layout, &debug);
+        let requests = self.paint_panel(&layout);
+        self.end_frame(&layout, last, requests)?;
+        let live = self.live.as_ref().expect("live");
+        if last {
+            event_loop.exit();
+        } else if self.show.frames > 0
+            || self.script.scripted
+            || animating
+            || live.egui.egui_ctx.has_requested_repaint()
+        {
+            live.windowed.window().request_redraw();
+        }
+        Ok(())
+    }
+
+    /// The frame's inputs: the clock, a material or a shader changed on disk, the title.
+    /// None before the window is open; else whether the picture animates.
+    fn begin_frame(&mut self) -> Option<bool> {
+        let live = self.live.as_mut()?;
+        let s = &mut self.show;
+        // The clock, for techniques that read Time0_X (they animate: redraw continuously).
+        let animated = |e: &Effect| {
+            e.variables.iter().any(|v| matches!(v.kind, VariableKind::Predefined(s) if s.follows_clock()))
+        };
+        let animating = s.clock
+            && (animated(live.effect.effect()) || live.other.as_ref().is_some_and(|o| animated(o.effect())));
+        if s.clock {
+            s.scene.time = self.timing.started.elapsed().as_secs_f32();
+        }
+        // A material whose files changed on disk is loaded again; its new revision makes
+        // the renderer upload its textures (and rebake its maps) again.
+        if live.material_watch.dirty() {
+            live.material_watch.clear();
+            if let Ok(m) = Material::load(&s.material.dir) {
+                if m.revision != s.material.revision {
+                    s.material = m;
+                    self.requests.material_reloaded = true;
+                }
+            }
+        }
+        match live.effect.poll(&mut live.renderer, &s.material, &s.mesh, &s.values) {
+            Some(Ok(())) => {
+                self.reloads += 1;
+                self.status = format!("reloaded {}", live.effect.effect().source.display());
+                println!("relieflab show: {}", self.status);
+            }
+            Some(Err(message)) => {
+                eprintln!("relieflab show: {message}\n(the last good program keeps drawing)")
+            }
+            None => {}
+        }
+        live.windowed.window().set_title(&title(live.effect.effect()));
+        Some(animating)
+    }
+
+    /// Where the 3D view goes: what the panels left free last frame (the whole window
+    /// until then), halved for the split view; and RenderMonkey's mouse and frame-time
+    /// variables for it.
+    fn layout(&mut self) -> Layout {
+        let live = self.live.as_ref().expect("open");
+        let size = live.windowed.window().inner_size();
+        let (w, h) = (size.width.max(1), size.height.max(1));
+        let (rx, ry, rw, rh) =
+            self.view_rect.filter(|r| r.0 + r.2 <= w && r.1 + r.3 <= h).unwrap_or((0, 0, w, h));
+        let s = &mut self.show;
+        // The cursor from the picture's top-left corner, the buttons held, the smoothed
+        // frame time.
+        let (cx, cy) = self.pointer.cursor;
+        s.scene.mouse = crate::render::Mouse {
+            x: cx as f32 - rx as f32,
+            y: cy as f32 - h.saturating_sub(ry + rh) as f32,
+            buttons: self.pointer.buttons,
+        };
+        if self.timing.frame_ms > 0.0 {
+            s.scene.frame_time = self.timing.frame_ms / 1000.0;
+        }
+        let halves = match live.other {
+            None => vec![(rx, rw)],
+            Some(_) => vec![(rx, rw / 2), (rx + rw / 2, rw - rw / 2)],
+        };
+        Layout { w, h, view: (rx, ry, rw, rh), halves }
+    }
+
+    /// Draws each half. Float debug views (steps, hit depth) are drawn offscreen and come
+    /// back as pictures with their scale; the others draw straight into the window.
+    fn draw_view(&mut self, layout: &Layout) -> Vec<RgbaImage> {
+        let live = self.live.as_mut().expect("open");
+        let (w, h) = (layout.w, layout.h);
+        let (_, ry, _, rh) = layout.view;
+        let gl = live.windowed.gl.clone();
+        // SAFETY: drawing into the window's own framebuffer.
+        unsafe {
+            use glow::HasContext;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            gl.viewport(0, 0, w as i32, h as i32);
+            gl.clear_color(0.1, 0.1, 0.11, 1.0);
+            gl.stencil_mask(0xff);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT | glow::STENCIL_BUFFER_BIT);
+        }
+        let mut debug = Vec::new();
+        for (k, (x, vw)) in layout.halves.iter().enumerate() {
+            let (l, values): (&LiveEffect, &Values) = match (k, &live.other) {
+                (1, Some(b)) => (b, &self.split.other_values),
+                _ => (&live.effect, &self.show.values),
+            };
+            let vw = (*vw).max(1);
+            let scene = &self.show.scene;
+            let drawn = if self.mode.is_float() {
+                let height = rh.saturating_sub(crate::picture::LEGEND).max(1);
+                live.renderer.draw_float(&l.prepared, scene, values, (vw, height)).map(|image| {
+                    let title = format!("{}: {}", l.effect().id, self.mode.quantity());
+                    debug.push(crate::picture::picture(self.mode, &image, &title));
+                })
+            } else {
+                // SAFETY: viewport and scissor on the window's framebuffer.
+                unsafe {
+                    use glow::HasContext;
+                    gl.viewport(*x as i32, ry as i32, vw as i32, rh as i32);
+                    gl.scissor(*x as i32, ry as i32, vw as i32, rh as i32);
+                    gl.enable(glow::SCISSOR_TEST);
+                }
+                live.renderer.draw(&l.prepared, scene, values, vw, rh)
+            };
+            if let Err(e) = drawn {
+                self.status = format!("drawing failed: {e}");
+            }
+        }
+        // SAFETY: back to the whole window.
+        unsafe {
+            use glow::HasContext;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            gl.disable(glow::SCISSOR_TEST);
+            gl.viewport(0, 0, w as i32, h as i32);
+        }
+        debug
+    }
+
+    /// What each half shows as an image: the debug pictures, or the window's pixels.
+    fn pictures(&self, layout: &Layout, debug: &[RgbaImage]) -> Vec<RgbaImage> {
+        if debug.len() == layout.halves.len() {
+            return debug.to_vec();
+        }
+        let live = self.live.as_ref().expect("open");
+        let (w, h) = (layout.w, layout.h);
+        let (_, ry, _, rh) = layout.view;
+        let pixels = read_default_rgba8(&live.windowed.gl, w, h);
+        let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
+        let top = h - (ry + rh);
+        layout
+            .halves
+            .iter()
+            .map(|(x, vw)| image::imageops::crop_imm(&full, *x, top, *vw, rh).to_image())
+            .collect()
+    }
+
+    /// The FLIP difference of A and B, when asked for, as a texture for the panel.
+    fn difference(&mut self, pictures: &[RgbaImage]) {
+        let live = self.live.as_ref().expect("open");
+        if let ([a, b], true) = (pictures, self.split.difference) {
+            let b = if b.dimensions() == a.dimensions() {
+                b.clone()
+            } else {
+                image::imageops::resize(b, a.width(), a.height(), image::imageops::FilterType::Nearest)
+            };
+            let (stats, map) = crate::golden::flip(a, &b);
+            let size = [map.width() as usize, map.height() as usize];
+            let image = egui::ColorImage::from_rgb(size, map.as_raw());
+            let texture = live.egui.egui_ctx.load_texture("flip", image, egui::TextureOptions::LINEAR);
+            self.split.flip = Some((stats, texture));
+        } else if !self.split.difference || live.other.is_none() {
+            self.split.flip = None;
+        }
+    }
+
+    /// Writes the 3D view (both halves) where the command line, the script or the panel
+    /// asked. A failed write ends the run when it was the last frame's or the script's.
+    fn screenshot(
+        &mut self,
+        layout: &Layout,
+        pictures: &[RgbaImage],
+        last: bool,
+        script_view: bool,
+    ) -> Result<()> {
+        let (rx, _, rw, rh) = layout.view;
+        let mut view = RgbaImage::new(rw, rh);
+        for (picture, (x, _)) in pictures.iter().zip(&layout.halves) {
+            image::imageops::replace(&mut view, picture, (*x - rx) as i64, 0);
+        }
+        let output = match (&self.show.screenshot, last, &self.script.shot) {
+            (_, _, Some((o, false))) => Ok(o.clone()),
+            (Some(o), true, _) => Ok(o.clone()),
+            _ => {
+                self.screenshots += 1;
+                Output::check(&PathBuf::from(format!("screenshot-{}.png", self.screenshots)), &[Format::Png])
+            }
+        };
+        match output.and_then(|o| o.write_png(&view).map(|_| o)) {
+            Ok(o) => {
+                println!("wrote {}", o.path().display());
+                self.status = format!("wrote {}", o.path().display());
+            }
+            Err(e) if last || script_view => return Err(e.into()),
+            Err(e) => self.status = format!("screenshot failed: {e}"),
+        }
+        Ok(())
+    }
+
+    /// The debug pictures as egui textures, each in its half's place.
+    fn debug_pictures(&mut self, layout: &Layout, debug: &[RgbaImage]) {
+        let live = self.live.as_ref().expect("open");
+        let (_, ry, _, rh) = layout.view;
+        let ppp = live.egui.egui_ctx.pixels_per_point();
+        self.debug_pictures = debug
+            .iter()
+            .zip(&layout.halves)
+            .enumerate()
+            .map(|(k, (picture, (x, vw)))| {
+                let size = [picture.width() as usize, picture.height() as usize];
+                let image = egui::ColorImage::from_rgba_unmultiplied(size, picture.as_raw());
+                let texture = live.egui.egui_ctx.load_texture(
+                    format!("debug-{k}"),
+                    image,
+                    egui::TextureOptions::NEAREST,
+                );
+                let min = egui::pos2(*x as f32 / ppp, (layout.h - (ry + rh)) as f32 / ppp);
+                (egui::Rect::from_min_size(min, egui::vec2(*vw as f32 / ppp, rh as f32 / ppp)), texture)
+            })
+            .collect();
+    }
+
+    /// Paints the panels over the window and measures what they leave for the 3D view;
+    /// returns what they asked for.
+    fn paint_panel(&mut self, layout: &Layout) -> Requests {
+        let live = self.live.as_mut().expect("open");
+        let (_, _, rw, rh) = layout.view;
+        let mut requests = Requests::default();
+        let (menu, status, frame_ms, mode) = (&self.menu, &self.status, self.timing.frame_ms, self.mode);
+        let window = live.windowed.window();
+        let error = live.effect.error.clone().or_else(|| live.other.as_ref().and_then(|o| o.error.clone()));
+        let effect = live.effect.effect();
+        let other = live.other.as_ref().map(|o| o.effect());
+        let split = &mut self.split;
+        let debug_pictures = &self.debug_pictures;
+        let s = &mut self.show;
+        let mut central = egui::Rect::NOTHING;
+        let mut ppp = 1.0;
+        live.egui.run(window, |ui| {
+            panel(ui, menu, effect, s, &mut requests, status, frame_ms, error.as_deref(), (rw, rh), mode);
+            let (values, difference) = (&mut split.other_values, &mut split.difference);
+            split_panel(ui, menu, effect, other, values, difference, &split.flip, &mut requests);
+            central = ui.available_rect_before_wrap();
+            ppp = ui.ctx().pixels_per_point();
+            let painter = ui.ctx().layer_painter(egui::LayerId::background());
+            for (rect, texture) in debug_pictures {
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                painter.image(texture.id(), *rect, uv, egui::Color32::WHITE);
+            }
+            light_marker(ui, &s.scene, central);
+        });
+        live.egui.paint(window);
+        let (w, h) = (layout.w, layout.h);
+        if central.is_positive() {
+            let x0 = (central.min.x * ppp).round().max(0.0) as u32;
+            let x1 = ((central.max.x * ppp).round() as u32).min(w);
+            let y0 = (central.min.y * ppp).round().max(0.0) as u32;
+            let y1 = ((central.max.y * ppp).round() as u32).min(h);
+            if x1 > x0 + 16 && y1 > y0 + 16 {
+                self.view_rect = Some((x0, h - y1, x1 - x0, y1 - y0));
+            }
+        }
+        requests
+    }
+
+    /// The whole window's screenshot when asked for, the swap, and what the panel asked.
+    fn end_frame(&mut self, layout: &Layout, last: bool, mut requests: Requests) -> Result<()> {
+        let live = self.live.as_ref().expect("open");
+        let whole = match (&self.script.shot, last, &self.show.window_screenshot) {
+            (Some((o, true)), _, _) => Some(o.clone()),
+            (_, true, Some(o)) => Some(o.clone()),
+            _ => None,
+        };
+        if let Some(o) = whole {
+            let pixels = read_default_rgba8(&live.windowed.gl, layout.w, layout.h);
+            o.write_png(&RgbaImage::from_raw(layout.w, layout.h, pixels).expect("size matches"))?;
+            println!("wrote {}", o.path().display());
+        }
+        live.windowed.swap()?;
+        if self.script.shot.take().is_some() {
+            self.finish_step();
+        }
+        requests.material_reloaded = self.requests.material_reloaded;
+        requests.screenshot |= self.requests.screenshot;
+        self.requests = requests;
+        self.apply()
+    }
+}
+
+impl Timing {
+    /// One more frame drawn: its count, and the smoothed frame time.
+    fn tick(&mut self) {
+        self.frames += 1;
+        let now = Instant::now();
+        if let Some(t) = self.last_frame {
+            self.frame_ms = 0.9 * self.frame_ms + 0.1 * (now - t).as_secs_f32() * 1000.0;
+        }
+        self.last_frame = Some(now);
+    }
+}

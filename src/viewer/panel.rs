@@ -1,0 +1,250 @@
+//! The panels: the technique, material, model and view pickers, the variables' sliders,
+//! the split view's controls, the light's marker.
+
+use std::path::PathBuf;
+
+use crate::effect::{Effect, Value, ValueType, VariableKind};
+use crate::render::{OutputMode, Scene, Values};
+
+use super::*;
+
+/// Draws the workspace panel, noting what it asks for in `requests`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn panel(
+    ui: &mut egui::Ui,
+    menu: &Menu,
+    effect: &Effect,
+    show: &mut Show,
+    requests: &mut Requests,
+    status: &str,
+    frame_ms: f32,
+    error: Option<&str>,
+    (w, h): (u32, u32),
+    mode: OutputMode,
+) {
+    if let Some(message) = error {
+        egui::Panel::bottom("errors").show(ui, |ui| {
+            ui.colored_label(
+                egui::Color32::from_rgb(255, 110, 110),
+                "Shader or manifest error (the last good program keeps drawing):",
+            );
+            egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
+                ui.monospace(message);
+            });
+        });
+    }
+    egui::Panel::left("workspace").default_size(300.0).show(ui, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.heading(&effect.name);
+            ui.label(format!("§{} — {}", effect.section, effect.paper));
+            ui.small(&effect.summary);
+            ui.separator();
+            egui::ComboBox::from_label("technique").selected_text(&effect.id).show_ui(ui, |ui| {
+                for (label, dir) in &menu.techniques {
+                    if ui.selectable_label(*dir == effect.dir(), label).clicked() && *dir != effect.dir() {
+                        requests.technique = Some(dir.clone());
+                    }
+                }
+            });
+            egui::ComboBox::from_label("material").selected_text(&show.material.name).show_ui(ui, |ui| {
+                for name in &menu.materials {
+                    if ui.selectable_label(*name == show.material.name, name).clicked() {
+                        requests.material = Some(name.clone());
+                    }
+                }
+            });
+            egui::ComboBox::from_label("model").selected_text(&show.mesh.name).show_ui(ui, |ui| {
+                for name in &menu.models {
+                    if ui.selectable_label(*name == show.mesh.name, name).clicked() {
+                        requests.model = Some(name.clone());
+                    }
+                }
+            });
+            let label = |m: OutputMode| m.title();
+            egui::ComboBox::from_label("view").selected_text(label(mode)).show_ui(ui, |ui| {
+                for m in OutputMode::ALL {
+                    if ui.selectable_label(m == mode, label(m)).clicked() && m != mode {
+                        requests.mode = Some(m);
+                    }
+                }
+            });
+            ui.separator();
+            ui.strong("Variables");
+            for (name, editable) in effect.editable() {
+                let mut value = show.values.get(name).cloned().unwrap_or_else(|| editable.default.clone());
+                if variable(ui, name, editable, &mut value).on_hover_text(&editable.doc).changed() {
+                    show.values.insert(name.to_owned(), value);
+                    requests.values = true;
+                }
+            }
+            if ui.button("Reset to defaults").clicked() {
+                show.values.clear();
+                requests.values = true;
+            }
+            ui.separator();
+            ui.strong("Predefined");
+            for v in &effect.variables {
+                if let VariableKind::Predefined(semantic) = &v.kind {
+                    ui.label(format!("{} = {}", v.name, semantic.name()));
+                }
+            }
+            let c = show.scene.camera;
+            ui.label(format!("camera: yaw {:.0}°, pitch {:.0}°, distance {:.2}", c.yaw, c.pitch, c.distance));
+            ui.horizontal(|ui| {
+                ui.label("light");
+                let l = &mut show.scene.light;
+                ui.add(egui::DragValue::new(&mut l.x).speed(0.05).prefix("x "));
+                ui.add(egui::DragValue::new(&mut l.y).speed(0.05).prefix("y "));
+                ui.add(egui::DragValue::new(&mut l.z).speed(0.05).prefix("z "));
+            });
+            ui.separator();
+            ui.label(format!("{:.1} ms per frame, {w}×{h}", frame_ms));
+            if ui.button("Screenshot (F12)").clicked() {
+                requests.screenshot = true;
+            }
+            if !status.is_empty() {
+                ui.small(status);
+            }
+            ui.small("Drag: orbit · Shift+drag: light · wheel: zoom · 1–4: views · Esc: close");
+        });
+    });
+}
+
+/// The light's marker, where it projects in the 3D view's rectangle `view` (points).
+pub(super) fn light_marker(ui: &egui::Ui, scene: &Scene, view: egui::Rect) {
+    let aspect = view.width() / view.height().max(1.0);
+    let clip = scene.camera.projection(aspect) * scene.camera.view() * scene.light.extend(1.0);
+    if clip.w <= 0.0 {
+        return;
+    }
+    let ndc = clip.truncate() / clip.w;
+    let pos = egui::pos2(
+        view.min.x + (ndc.x + 1.0) * 0.5 * view.width(),
+        view.min.y + (1.0 - ndc.y) * 0.5 * view.height(),
+    );
+    if view.contains(pos) {
+        let painter = ui.ctx().debug_painter();
+        painter.circle_filled(pos, 6.0, egui::Color32::from_rgb(255, 230, 90));
+        painter.circle_stroke(pos, 9.0, egui::Stroke::new(1.5, egui::Color32::BLACK));
+    }
+}
+
+/// The split view: B's technique (or A's again) with its own variables, and the FLIP
+/// difference of the two halves.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn split_panel(
+    ui: &mut egui::Ui,
+    menu: &Menu,
+    a: &Effect,
+    b: Option<&Effect>,
+    values: &mut Values,
+    difference: &mut bool,
+    flip: &Option<(crate::golden::FlipStats, egui::TextureHandle)>,
+    requests: &mut Requests,
+) {
+    egui::Panel::right("split").default_size(260.0).show(ui, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.strong("Side by side");
+            let mut on = b.is_some();
+            if ui.checkbox(&mut on, "split view: A | B, one camera and light").changed() {
+                requests.split = Some(on.then(|| a.dir()));
+            }
+            let Some(b) = b else {
+                ui.small("B starts as A's technique with its own variables: two parameter sets, or pick another technique.");
+                return;
+            };
+            egui::ComboBox::from_label("B").selected_text(&b.id).show_ui(ui, |ui| {
+                for (label, dir) in &menu.techniques {
+                    if ui.selectable_label(*dir == b.dir(), label).clicked() && *dir != b.dir() {
+                        requests.split = Some(Some(dir.clone()));
+                    }
+                }
+            });
+            for (name, editable) in b.editable() {
+                let mut value = values.get(name).cloned().unwrap_or_else(|| editable.default.clone());
+                if variable(ui, name, editable, &mut value).on_hover_text(&editable.doc).changed() {
+                    values.insert(name.to_owned(), value);
+                    requests.other_values = true;
+                }
+            }
+            if ui.button("Reset B to defaults").clicked() {
+                values.clear();
+                requests.other_values = true;
+            }
+            ui.separator();
+            ui.checkbox(difference, "difference (FLIP, A vs B)");
+            if let (true, Some((stats, texture))) = (*difference, flip) {
+                ui.label(format!("FLIP mean {:.4}, p99 {:.4}", stats.mean, stats.p99));
+                let width = ui.available_width();
+                let size = texture.size_vec2();
+                ui.image((texture.id(), egui::vec2(width, width * size.y / size.x.max(1.0))));
+            }
+        });
+    });
+}
+
+/// One editable variable's widget, by its type, within its manifest range.
+pub(super) fn variable(
+    ui: &mut egui::Ui,
+    name: &str,
+    e: &crate::effect::Editable,
+    value: &mut Value,
+) -> egui::Response {
+    let range = |v: &Option<Value>, fallback: f32| v.as_ref().map(|v| v.as_f32()).unwrap_or(fallback);
+    match (e.ty, value) {
+        (ValueType::Float, Value::Float(f)) => {
+            ui.add(egui::Slider::new(f, range(&e.min, 0.0)..=range(&e.max, 1.0)).text(name))
+        }
+        (ValueType::Int, Value::Int(i)) => {
+            let (lo, hi) = (range(&e.min, 0.0) as i32, range(&e.max, 64.0) as i32);
+            ui.add(egui::Slider::new(i, lo..=hi).text(name))
+        }
+        (ValueType::Bool, Value::Bool(b)) => ui.checkbox(b, name),
+        (ValueType::Color, Value::Vector(v)) if v.len() == 4 => {
+            ui.horizontal(|ui| {
+                let mut rgba = [v[0], v[1], v[2], v[3]];
+                let r = ui.color_edit_button_rgba_unmultiplied(&mut rgba);
+                v.copy_from_slice(&rgba);
+                ui.label(name);
+                r
+            })
+            .inner
+        }
+        (_, Value::Vector(v)) => {
+            ui.horizontal(|ui| {
+                let mut changed = ui.label(name);
+                for c in v.iter_mut() {
+                    changed = changed.union(ui.add(egui::DragValue::new(c).speed(0.01)));
+                }
+                changed
+            })
+            .inner
+        }
+        (_, other) => ui.label(format!("{name} = {other:?}")),
+    }
+}
+
+/// What the panel offers: the catalog in the thesis's order, the built-in media.
+pub(super) struct Menu {
+    /// (label, technique folder).
+    pub(super) techniques: Vec<(String, PathBuf)>,
+    pub(super) materials: Vec<String>,
+    pub(super) models: Vec<String>,
+}
+
+/// What the panel asked for this frame, applied after it is drawn.
+#[derive(Default)]
+pub(super) struct Requests {
+    pub(super) technique: Option<PathBuf>,
+    /// Split view: turn on (with B's technique) or off.
+    pub(super) split: Option<Option<PathBuf>>,
+    pub(super) other_values: bool,
+    pub(super) material: Option<String>,
+    pub(super) model: Option<String>,
+    pub(super) values: bool,
+    pub(super) screenshot: bool,
+    /// Another output mode for the 3D view.
+    pub(super) mode: Option<OutputMode>,
+    /// The material's files changed on disk and it was loaded again.
+    pub(super) material_reloaded: bool,
+}
