@@ -23,175 +23,13 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
     if let Some(c) = file.states.clear_color.iter().find(|c| !c.is_finite()) {
         return Err(err(format!("states.clear_color: {c} is not a finite number")));
     }
-
-    let shader = |key: &str, given: &Option<String>, ext: &str| -> Result<ShaderSource, EffectError> {
-        let name = given.clone().unwrap_or_else(|| format!("{id}.{ext}"));
-        let shader_path = dir.join(&name);
-        ShaderSource::read(&shader_path)
-            .map_err(|e| err(format!("{key} = \"{name}\": cannot read {}: {e}", shader_path.display())))
-    };
-
     let mut variables = Vec::new();
     for (name, spec) in &file.variables {
         variables.push(variable(name, spec).map_err(|m| err(format!("variables.{name}: {m}")))?);
     }
-    let defines = file
-        .defines
-        .iter()
-        .map(|(k, v)| match v {
-            toml::Value::String(s) => Ok((k.clone(), s.clone())),
-            toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::Boolean(_) => {
-                Ok((k.clone(), v.to_string()))
-            }
-            _ => Err(err(format!("defines.{k}: expected a string or a number"))),
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let textures_of =
-        |table: &IndexMap<String, TextureSpec>, at: &str| -> Result<Vec<TextureBinding>, EffectError> {
-            let mut textures = Vec::new();
-            for (unit, (name, spec)) in table.iter().enumerate() {
-                let binding = texture(name, unit as u32, spec, &variables, dir)
-                    .map_err(|m| err(format!("{at}textures.{name}: {m}")))?;
-                textures.push(binding);
-            }
-            Ok(textures)
-        };
-    let streams_of =
-        |map: &IndexMap<String, String>, at: &str| -> Result<Vec<(String, String)>, EffectError> {
-            map.iter()
-                .map(|(attribute, stream)| {
-                    let known = STREAM_NAMES.iter().find(|(n, rm)| n == stream || rm == stream);
-                    known.map(|(_, rm)| (attribute.clone(), rm.to_string())).ok_or_else(|| {
-                        let names: Vec<&str> = STREAM_NAMES.iter().map(|(n, _)| *n).collect();
-                        err(format!(
-                            "{at}streams.{attribute}: unknown stream `{stream}`; streams are: {}",
-                            names.join(", ")
-                        ))
-                    })
-                })
-                .collect()
-        };
-    let passes = match &file.passes {
-        None => vec![Pass {
-            name: "main".into(),
-            vertex: shader("vertex", &file.vertex, "vert")?,
-            fragment: shader("fragment", &file.fragment, "frag")?,
-            defines: defines.clone(),
-            states: file.states,
-            textures: textures_of(&file.textures, "")?,
-            streams: streams_of(&file.streams, "")?,
-            target: None,
-            target_clear: Default::default(),
-            model: None,
-        }],
-        Some(specs) => {
-            let single = file.vertex.is_some()
-                || file.fragment.is_some()
-                || !file.textures.is_empty()
-                || !file.streams.is_empty()
-                || file.states != RenderStates::default();
-            if single {
-                return Err(err(
-                    "with [[passes]], shaders, states, textures and streams belong to each pass, not the top level"
-                        .into(),
-                ));
-            }
-            let mut passes = Vec::new();
-            for (k, spec) in specs.iter().enumerate().filter(|(_, p)| p.enabled) {
-                let at = format!("passes[{k}].");
-                passes.push(Pass {
-                    name: spec.name.clone().unwrap_or_else(|| format!("pass {k}")),
-                    vertex: shader(&format!("{at}vertex"), &Some(spec.vertex.clone()), "vert")?,
-                    fragment: shader(&format!("{at}fragment"), &Some(spec.fragment.clone()), "frag")?,
-                    defines: defines.clone(),
-                    states: spec.states,
-                    textures: textures_of(&spec.textures, &at)?,
-                    streams: streams_of(&spec.streams, &at)?,
-                    target: spec.target.clone(),
-                    target_clear: spec.target_clear,
-                    model: spec.model.clone(),
-                });
-            }
-            if passes.is_empty() {
-                return Err(err("every pass is disabled (enabled = false): nothing would be drawn".into()));
-            }
-            passes
-        }
-    };
-
-    // Render targets: sized, named by the passes that draw into them and the textures that
-    // sample them; a pass may not sample the target it draws into.
-    let mut targets = Vec::new();
-    for (name, t) in &file.targets {
-        if !(1..=8192).contains(&t.width) || !(1..=8192).contains(&t.height) {
-            return Err(err(format!(
-                "targets.{name}: {}x{} is not a size from 1 to 8192",
-                t.width, t.height
-            )));
-        }
-        let float = match t.format.as_deref() {
-            None | Some("rgba8") => false,
-            Some("rgba32f") => true,
-            Some(f) => {
-                return Err(err(format!("targets.{name}: format = \"{f}\": formats are rgba8, rgba32f")))
-            }
-        };
-        let viewport_scale = t.viewport_scale.unwrap_or([1.0, 1.0]);
-        if !viewport_scale.iter().all(|k| k.is_finite() && (1.0 / 64.0..=4.0).contains(k)) {
-            return Err(err(format!(
-                "targets.{name}: viewport_scale = {viewport_scale:?}: each share from 1/64 to 4"
-            )));
-        }
-        targets.push(RenderTarget {
-            name: name.clone(),
-            viewport_scale,
-            width: t.width,
-            height: t.height,
-            clear_color: t.clear_color,
-            float,
-            viewport: t.viewport,
-        });
-    }
-    let known = |n: &str| targets.iter().any(|t| t.name == n);
-    for (k, pass) in passes.iter().enumerate() {
-        if let Some(t) = pass.target.as_deref().filter(|t| !known(t)) {
-            return Err(err(format!("passes[{k}].target = \"{t}\": no [targets.{t}]")));
-        }
-        for b in &pass.textures {
-            if let TextureSource::Target(t) = &b.source {
-                if !known(t) {
-                    return Err(err(format!("textures.{}: target = \"{t}\": no [targets.{t}]", b.uniform)));
-                }
-                if pass.target.as_deref() == Some(t.as_str()) {
-                    return Err(err(format!(
-                        "textures.{}: a pass cannot sample the target `{t}` it draws into",
-                        b.uniform
-                    )));
-                }
-            }
-        }
-    }
-
-    // A mesh subdivided for the technique (displacement mapping): a count, or an int variable.
-    let subdivide = match &file.subdivide {
-        None => None,
-        Some(toml::Value::Integer(n)) if (1..=512).contains(n) => Some(Param::Value(*n as f32)),
-        Some(toml::Value::String(var)) => {
-            let ok = variables.iter().any(|v| {
-                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Int)
-            });
-            if !ok {
-                return Err(err(format!("subdivide = \"{var}\" names no int variable of this technique")));
-            }
-            Some(Param::Variable(var.clone()))
-        }
-        Some(v) => {
-            return Err(err(format!(
-                "subdivide: expected a count from 1 to 512 or an int variable's name, found {v}"
-            )))
-        }
-    };
-
+    let passes = passes(&file, id, dir, &variables).map_err(err)?;
+    let targets = targets(&file, &passes).map_err(err)?;
+    let subdivide = subdivide(file.subdivide.as_ref(), &variables).map_err(err)?;
     if let Some(t) = &file.table1 {
         for (key, score) in [("speed", t.speed), ("quality", t.quality)] {
             if !(1..=5).contains(&score) {
@@ -199,7 +37,6 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
             }
         }
     }
-
     let camera = match &file.camera {
         None => None,
         Some(c) if c.yaw.is_finite() && c.pitch.is_finite() && (-90.0..=90.0).contains(&c.pitch) => {
@@ -213,19 +50,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         }
     };
     let check = check(file.check.as_ref()).map_err(|m| err(format!("check: {m}")))?;
-    let mut lights = Vec::new();
-    for (index, light) in &file.lights {
-        let k: usize = match index.parse() {
-            Ok(k) if k < 8 => k,
-            _ => return Err(err(format!("lights.{index}: a light is numbered 0 to 7, as gl_LightSource[]"))),
-        };
-        let numbers =
-            light.ambient.iter().chain(&light.diffuse).chain(&light.specular).chain(&light.position);
-        if !numbers.chain(&light.attenuation).all(|x| x.is_finite()) {
-            return Err(err(format!("lights.{index}: every value must be a finite number")));
-        }
-        lights.push((k, *light));
-    }
+    let lights = lights(&file).map_err(err)?;
     Ok(Effect {
         id: id.to_owned(),
         source: path.to_owned(),
@@ -247,6 +72,192 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         lights,
         front_material: file.front_material,
     })
+}
+
+/// `[defines]` as (name, text) pairs.
+fn defines(file: &Manifest) -> Result<Vec<(String, String)>, String> {
+    file.defines
+        .iter()
+        .map(|(k, v)| match v {
+            toml::Value::String(s) => Ok((k.clone(), s.clone())),
+            toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::Boolean(_) => {
+                Ok((k.clone(), v.to_string()))
+            }
+            _ => Err(format!("defines.{k}: expected a string or a number")),
+        })
+        .collect()
+}
+
+/// The passes: the top level's one, or the enabled `[[passes]]`, with their shaders read.
+fn passes(file: &Manifest, id: &str, dir: &Path, variables: &[Variable]) -> Result<Vec<Pass>, String> {
+    let defines = defines(file)?;
+    let shader = |key: &str, given: Option<&str>, ext: &str| -> Result<ShaderSource, String> {
+        let name = given.map(str::to_owned).unwrap_or_else(|| format!("{id}.{ext}"));
+        let shader_path = dir.join(&name);
+        ShaderSource::read(&shader_path)
+            .map_err(|e| format!("{key} = \"{name}\": cannot read {}: {e}", shader_path.display()))
+    };
+    let textures_of =
+        |table: &IndexMap<String, TextureSpec>, at: &str| -> Result<Vec<TextureBinding>, String> {
+            let mut textures = Vec::new();
+            for (unit, (name, spec)) in table.iter().enumerate() {
+                textures.push(
+                    texture(name, unit as u32, spec, variables, dir)
+                        .map_err(|m| format!("{at}textures.{name}: {m}"))?,
+                );
+            }
+            Ok(textures)
+        };
+    let Some(specs) = &file.passes else {
+        return Ok(vec![Pass {
+            name: "main".into(),
+            vertex: shader("vertex", file.vertex.as_deref(), "vert")?,
+            fragment: shader("fragment", file.fragment.as_deref(), "frag")?,
+            defines,
+            states: file.states,
+            textures: textures_of(&file.textures, "")?,
+            streams: streams(&file.streams, "")?,
+            target: None,
+            target_clear: Default::default(),
+            model: None,
+        }]);
+    };
+    let single = file.vertex.is_some()
+        || file.fragment.is_some()
+        || !file.textures.is_empty()
+        || !file.streams.is_empty()
+        || file.states != RenderStates::default();
+    if single {
+        return Err(
+            "with [[passes]], shaders, states, textures and streams belong to each pass, not the top level"
+                .into(),
+        );
+    }
+    let mut passes = Vec::new();
+    for (k, spec) in specs.iter().enumerate().filter(|(_, p)| p.enabled) {
+        let at = format!("passes[{k}].");
+        passes.push(Pass {
+            name: spec.name.clone().unwrap_or_else(|| format!("pass {k}")),
+            vertex: shader(&format!("{at}vertex"), Some(&spec.vertex), "vert")?,
+            fragment: shader(&format!("{at}fragment"), Some(&spec.fragment), "frag")?,
+            defines: defines.clone(),
+            states: spec.states,
+            textures: textures_of(&spec.textures, &at)?,
+            streams: streams(&spec.streams, &at)?,
+            target: spec.target.clone(),
+            target_clear: spec.target_clear,
+            model: spec.model.clone(),
+        });
+    }
+    if passes.is_empty() {
+        return Err("every pass is disabled (enabled = false): nothing would be drawn".into());
+    }
+    Ok(passes)
+}
+
+/// A `[streams]` table as (attribute, mesh stream) pairs.
+fn streams(map: &IndexMap<String, String>, at: &str) -> Result<Vec<(String, String)>, String> {
+    map.iter()
+        .map(|(attribute, stream)| {
+            let known = STREAM_NAMES.iter().find(|(n, rm)| n == stream || rm == stream);
+            known.map(|(_, rm)| (attribute.clone(), rm.to_string())).ok_or_else(|| {
+                let names: Vec<&str> = STREAM_NAMES.iter().map(|(n, _)| *n).collect();
+                format!(
+                    "{at}streams.{attribute}: unknown stream `{stream}`; streams are: {}",
+                    names.join(", ")
+                )
+            })
+        })
+        .collect()
+}
+
+/// Render targets: sized, named by the passes that draw into them and the textures that
+/// sample them; a pass may not sample the target it draws into.
+fn targets(file: &Manifest, passes: &[Pass]) -> Result<Vec<RenderTarget>, String> {
+    let mut targets = Vec::new();
+    for (name, t) in &file.targets {
+        if !(1..=8192).contains(&t.width) || !(1..=8192).contains(&t.height) {
+            return Err(format!("targets.{name}: {}x{} is not a size from 1 to 8192", t.width, t.height));
+        }
+        let float = match t.format.as_deref() {
+            None | Some("rgba8") => false,
+            Some("rgba32f") => true,
+            Some(f) => return Err(format!("targets.{name}: format = \"{f}\": formats are rgba8, rgba32f")),
+        };
+        let viewport_scale = t.viewport_scale.unwrap_or([1.0, 1.0]);
+        if !viewport_scale.iter().all(|k| k.is_finite() && (1.0 / 64.0..=4.0).contains(k)) {
+            return Err(format!(
+                "targets.{name}: viewport_scale = {viewport_scale:?}: each share from 1/64 to 4"
+            ));
+        }
+        targets.push(RenderTarget {
+            name: name.clone(),
+            viewport_scale,
+            width: t.width,
+            height: t.height,
+            clear_color: t.clear_color,
+            float,
+            viewport: t.viewport,
+        });
+    }
+    let known = |n: &str| targets.iter().any(|t| t.name == n);
+    for (k, pass) in passes.iter().enumerate() {
+        if let Some(t) = pass.target.as_deref().filter(|t| !known(t)) {
+            return Err(format!("passes[{k}].target = \"{t}\": no [targets.{t}]"));
+        }
+        for b in &pass.textures {
+            if let TextureSource::Target(t) = &b.source {
+                if !known(t) {
+                    return Err(format!("textures.{}: target = \"{t}\": no [targets.{t}]", b.uniform));
+                }
+                if pass.target.as_deref() == Some(t.as_str()) {
+                    return Err(format!(
+                        "textures.{}: a pass cannot sample the target `{t}` it draws into",
+                        b.uniform
+                    ));
+                }
+            }
+        }
+    }
+    Ok(targets)
+}
+
+/// A mesh subdivided for the technique (displacement mapping): a count, or an int variable.
+fn subdivide(value: Option<&toml::Value>, variables: &[Variable]) -> Result<Option<Param>, String> {
+    match value {
+        None => Ok(None),
+        Some(toml::Value::Integer(n)) if (1..=512).contains(n) => Ok(Some(Param::Value(*n as f32))),
+        Some(toml::Value::String(var)) => {
+            let ok = variables.iter().any(|v| {
+                &v.name == var && matches!(&v.kind, VariableKind::Editable(e) if e.ty == ValueType::Int)
+            });
+            if !ok {
+                return Err(format!("subdivide = \"{var}\" names no int variable of this technique"));
+            }
+            Ok(Some(Param::Variable(var.clone())))
+        }
+        Some(v) => {
+            Err(format!("subdivide: expected a count from 1 to 512 or an int variable's name, found {v}"))
+        }
+    }
+}
+
+/// `[lights.N]`: numbered 0 to 7, every value finite.
+fn lights(file: &Manifest) -> Result<Vec<(usize, crate::effect::FixedLight)>, String> {
+    let mut lights = Vec::new();
+    for (index, light) in &file.lights {
+        let k: usize = match index.parse() {
+            Ok(k) if k < 8 => k,
+            _ => return Err(format!("lights.{index}: a light is numbered 0 to 7, as gl_LightSource[]")),
+        };
+        let numbers =
+            light.ambient.iter().chain(&light.diffuse).chain(&light.specular).chain(&light.position);
+        if !numbers.chain(&light.attenuation).all(|x| x.is_finite()) {
+            return Err(format!("lights.{index}: every value must be a finite number"));
+        }
+        lights.push((k, *light));
+    }
+    Ok(lights)
 }
 
 fn variable(name: &str, spec: &VariableSpec) -> Result<Variable, String> {
