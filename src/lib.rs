@@ -4,7 +4,8 @@
 //!
 //! The layers, each calling only those above it in this list (ARCHITECTURE.md draws them):
 //!
-//! 1. [`files`]: the one writer, path lookup, the cache folder.
+//! 1. [`files`], [`number`]: the one writer, path lookup, the cache folder; the rule for
+//!    numbers people give.
 //! 2. [`gl`]: glow wrappers (programs, textures, buffers, framebuffers); contexts (native).
 //! 3. [`effect`]: the effect model, `technique.toml` both ways, RenderMonkey import/export.
 //! 4. [`assets`]: meshes, images, materials, bakers.
@@ -20,6 +21,7 @@ pub mod assets;
 pub mod effect;
 pub mod files;
 pub mod gl;
+pub mod number;
 pub mod picture;
 pub mod render;
 pub mod truth;

@@ -322,7 +322,7 @@ fn check_obj(text: &str) -> Result<ObjStats, (usize, String)> {
             }
             let values = values[..values.len().min(max)]
                 .iter()
-                .map(|t| crate::effect::value::parse_number(t).map_err(|e| (n, format!("{what}: {e}"))))
+                .map(|t| crate::number::parse(t).map_err(|e| (n, format!("{what}: {e}"))))
                 .collect::<Result<Vec<f32>, _>>()?;
             if let Some(big) = values.iter().find(|x| x.abs() > MAX_COORDINATE) {
                 return Err((n, format!("{what}: {big:e} is too large (at most {MAX_COORDINATE:e})")));

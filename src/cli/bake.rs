@@ -1,7 +1,6 @@
 //! `bake` and `media`: maps and built-in media from the command line.
 
 use crate::assets::{self, procedural, Material};
-use crate::effect::value;
 use crate::files::{Format, Output};
 use anyhow::{anyhow, bail, Result};
 use std::path::PathBuf;
@@ -16,7 +15,7 @@ pub(super) fn bake(name: &str, input: &str, set: &[String], out: Option<PathBuf>
     for assignment in set {
         let (key, text) =
             assignment.split_once('=').ok_or_else(|| anyhow!("--set {assignment}: not name=value"))?;
-        let v = value::parse_number(text).map_err(|e| anyhow!("--set {assignment}: {e}"))?;
+        let v = crate::number::parse(text).map_err(|e| anyhow!("--set {assignment}: {e}"))?;
         given.push((key.trim().to_owned(), v));
     }
     let params = assets::bakers::resolve_params(baker, &given).map_err(|e| anyhow!("--set: {e}"))?;

@@ -14,7 +14,6 @@ use list::{list, ListArgs};
 pub use progress::install_progress_bars;
 use rfx::{export, import};
 
-use crate::effect::value;
 use anyhow::{anyhow, bail, Result};
 use clap::{Parser, Subcommand};
 use glam::Vec3;
@@ -176,17 +175,17 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// The command line's number rule: [`value::parse_number`] (finite, or an error that clap
+/// The command line's number rule: [`crate::number::parse`] (finite, or an error that clap
 /// prefixes with the option's name).
-fn finite(text: &str) -> Result<f32, String> {
-    value::parse_number(text)
+fn finite(text: &str) -> Result<f32, crate::number::NumberError> {
+    crate::number::parse(text)
 }
 
 /// `x,y,z`, three finite numbers; `what` names the option in messages.
 fn parse_vec3(what: &str, text: &str) -> Result<Vec3> {
     let parts = text
         .split(',')
-        .map(value::parse_number)
+        .map(crate::number::parse)
         .collect::<Result<Vec<f32>, _>>()
         .map_err(|e| anyhow!("{what} {text}: {e}; expected x,y,z"))?;
     match parts.as_slice() {

@@ -128,7 +128,7 @@ impl ValueType {
     pub fn parse_text(self, text: &str) -> Result<Value, String> {
         let text = text.trim();
         match self {
-            ValueType::Float => parse_number(text).map(Value::Float),
+            ValueType::Float => crate::number::parse(text).map(Value::Float).map_err(|e| e.to_string()),
             ValueType::Int => text.parse().map(Value::Int).map_err(|_| format!("`{text}` is not an int")),
             ValueType::Bool => match text {
                 "true" | "1" | "on" => Ok(Value::Bool(true)),
@@ -136,30 +136,14 @@ impl ValueType {
                 _ => Err(format!("`{text}` is not a bool (true/false)")),
             },
             _ => {
-                let floats = text.split(',').map(parse_number).collect::<Result<Vec<_>, _>>()?;
+                let floats = text
+                    .split(',')
+                    .map(crate::number::parse)
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| e.to_string())?;
                 self.value_of_components(&floats)
             }
         }
-    }
-}
-
-/// The one rule for every number a user gives (command line, `--set`, manifests, files):
-/// a decimal number that is finite. NaN and infinities slip past every range check and
-/// make blank pictures, so they are refused here, once, with the text that was given.
-///
-/// ```
-/// use relieflab::effect::value::parse_number;
-/// assert_eq!(parse_number(" -30 "), Ok(-30.0));
-/// assert!(parse_number("nan").unwrap_err().contains("not a finite number"));
-/// assert!(parse_number("1e40").is_err()); // overflows f32 to infinity
-/// assert!(parse_number("ten").unwrap_err().contains("not a number"));
-/// ```
-pub fn parse_number(text: &str) -> Result<f32, String> {
-    let text = text.trim();
-    match text.parse::<f32>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => Err(format!("`{text}` is not a finite number")),
-        Err(_) => Err(format!("`{text}` is not a number")),
     }
 }
 

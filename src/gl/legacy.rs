@@ -10,7 +10,7 @@
 //! Built-in *varyings* (`gl_TexCoord[]`, `gl_FrontColor`, `gl_Color` in a fragment shader)
 //! stay: every compatibility context has them.
 
-use super::program::Stage;
+use super::stage::Stage;
 
 /// A built-in the prelude declares: its GLSL name, its declaration (using `rl_` + the name
 /// without `gl_`) and the stage(s) it is rewritten in.

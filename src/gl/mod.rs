@@ -10,6 +10,7 @@ pub mod current;
 pub mod framebuffer;
 pub mod legacy;
 pub mod program;
+pub mod stage;
 pub mod texture;
 
 pub use buffer::GpuMesh;
@@ -17,7 +18,8 @@ pub use buffer::GpuMesh;
 pub use context::{headless, headless_on_device, Device, Headless, Windowed};
 pub use current::{GlInfo, Owner};
 pub use framebuffer::{ColorFormat, Framebuffer};
-pub use program::{Program, ShaderError, ShaderSource, Stage};
+pub use program::{Program, ShaderError, ShaderSource};
+pub use stage::Stage;
 pub use texture::{Filter, SamplerState, Texture, Wrap};
 
 /// The one OpenGL handle every wrapper shares. Resources keep a clone so that `Drop` can

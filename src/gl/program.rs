@@ -3,36 +3,13 @@
 //! error names the file, the stage and the line, with the numbered source around it.
 
 use std::fmt;
+
+use super::Stage;
 use std::path::{Path, PathBuf};
 
 use glow::HasContext;
 
 use super::Gl;
-
-/// A shader stage.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Stage {
-    Vertex,
-    Fragment,
-}
-
-impl Stage {
-    fn gl_enum(self) -> u32 {
-        match self {
-            Stage::Vertex => glow::VERTEX_SHADER,
-            Stage::Fragment => glow::FRAGMENT_SHADER,
-        }
-    }
-}
-
-impl fmt::Display for Stage {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Stage::Vertex => "vertex",
-            Stage::Fragment => "fragment",
-        })
-    }
-}
 
 /// Shader text and the file it came from (used in messages only).
 #[derive(Debug, Clone)]

@@ -459,6 +459,33 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
 }
 
 /// Small height fields the bakers' tests share.
+/// The conservative bound: a cell reaching shallower than the apex bounds the cone by its
+/// distance over that rise; one of the four cells around the apex (distance 0) by the
+/// steepest gradient of its patch.
+pub struct Conservative;
+
+impl CellBound for Conservative {
+    fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, _best: f64) -> f64 {
+        let k = cells.index(p.i, p.j, a, b);
+        let dp = p.depth;
+        let rise = dp - cells.min[k];
+        if rise <= 0.0 {
+            return MAX_RATIO;
+        }
+        let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
+        if gx == 0.0 && gy == 0.0 {
+            let steepest = (0..4).map(|c| cells.slope(cells.gradient(k, c))).fold(0.0, f64::max);
+            if steepest > 0.0 {
+                (1.0 / steepest).min(MAX_RATIO)
+            } else {
+                MAX_RATIO
+            }
+        } else {
+            (cells.distance(gx, gy) / rise).min(MAX_RATIO)
+        }
+    }
+}
+
 #[cfg(test)]
 pub mod samples {
     use crate::assets::HeightMap;

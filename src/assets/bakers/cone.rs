@@ -29,7 +29,7 @@
 use image::RgbaImage;
 
 pub use super::cells::MAX_RATIO;
-use super::cells::{gap, min_by_search, min_over_all_cells, stored, Apex, CellBound, Cells};
+use super::cells::{min_by_search, min_over_all_cells, stored, Cells, Conservative};
 use super::{Baked, Baker, ParamSpec, Progress, TexelFormat};
 use crate::assets::{DepthField, HeightMap};
 
@@ -54,33 +54,6 @@ impl Baker for Cone {
     }
     fn bake(&self, height: &HeightMap, _params: &[f32], progress: &Progress) -> Baked {
         Baked::Rgba8(encode(&DepthField::from_height(height), &cone_ratios(height, progress)))
-    }
-}
-
-/// The conservative bound: a cell reaching shallower than the apex bounds the cone by its
-/// distance over that rise; one of the four cells around the apex (distance 0) by the
-/// steepest gradient of its patch.
-pub struct Conservative;
-
-impl CellBound for Conservative {
-    fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, _best: f64) -> f64 {
-        let k = cells.index(p.i, p.j, a, b);
-        let dp = p.depth;
-        let rise = dp - cells.min[k];
-        if rise <= 0.0 {
-            return MAX_RATIO;
-        }
-        let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
-        if gx == 0.0 && gy == 0.0 {
-            let steepest = (0..4).map(|c| cells.slope(cells.gradient(k, c))).fold(0.0, f64::max);
-            if steepest > 0.0 {
-                (1.0 / steepest).min(MAX_RATIO)
-            } else {
-                MAX_RATIO
-            }
-        } else {
-            (cells.distance(gx, gy) / rise).min(MAX_RATIO)
-        }
     }
 }
 

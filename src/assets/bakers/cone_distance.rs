@@ -24,8 +24,8 @@
 
 use rayon::prelude::*;
 
+use super::cells::Conservative;
 use super::cells::{offsets, Apex, CellBound, Cells, MAX_RATIO};
-use super::cone::Conservative;
 use super::Progress;
 use crate::assets::DepthField;
 
