@@ -2,13 +2,15 @@
 //! (*Reljefne tehnike teksturiranja*, FER Zagreb), as GLSL 1.x shader pairs on a small
 //! OpenGL 2-class harness.
 //!
-//! The layers, each calling only those above it in this list (ARCHITECTURE.md draws them):
+//! The layers, each calling only those above it in this list (ARCHITECTURE.md draws them
+//! and says what each may import):
 //!
-//! 1. [`files`], [`number`]: the one writer, path lookup, the cache folder; the rule for
-//!    numbers people give.
+//! 1. [`files`], [`number`]: the one writer, path lookup, the cache folder, the file watch;
+//!    the rule for numbers people give.
 //! 2. [`gl`]: glow wrappers (programs, textures, buffers, framebuffers); contexts (native).
-//! 3. [`effect`]: the effect model, `technique.toml` both ways, RenderMonkey import/export.
-//! 4. [`assets`]: meshes, images, materials, bakers.
+//! 3. [`assets`]: meshes, images, materials, bakers.
+//! 4. [`effect`]: the effect model, `technique.toml` both ways, RenderMonkey import/export,
+//!    the catalog of techniques.
 //! 5. [`render`]: draws an effect; output modes, views, the pre-warp.
 //! 6. [`truth`], [`picture`]: the exact ray hits; pictures for people.
 //! 7. The programs (feature `native`): [`golden`], [`offscreen`], [`figures`], [`bench`],

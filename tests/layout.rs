@@ -1,4 +1,4 @@
-//! The project's layout conventions (DESIGN.md §3): one stem per technique, a manifest that
+//! The project's layout conventions (ARCHITECTURE.md, "Conventions"): one stem per technique, a manifest that
 //! loads, GLSL files that start with their own `#version`, golden pictures for each.
 
 mod common;

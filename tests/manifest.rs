@@ -4,7 +4,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use relieflab::effect::{catalog, manifest, EffectError, Value, VariableKind};
+use relieflab::effect::{catalog, manifest, AssignmentError, EffectError, Value, ValueError, VariableKind};
 use relieflab::render::{RenderError, Values};
 
 const VERT: &str = "#version 110\nattribute vec4 rm_Vertex;\nuniform mat4 world_view_projection;\nvoid main()\n{\n    gl_Position = world_view_projection * rm_Vertex;\n}\n";
@@ -192,11 +192,17 @@ fn set_checks_names_types_and_ranges() {
     let bump = common::technique("bump");
     assert_eq!(bump.parse_assignment("shininess=64").unwrap().1, Value::Float(64.0));
     let e = bump.parse_assignment("shine=3").unwrap_err();
-    assert!(e.contains("no variable `shine`") && e.contains("shininess"), "{e}");
+    assert!(
+        matches!(&e, AssignmentError::NoVariable { name, known, .. } if name == "shine" && known.contains("shininess")),
+        "{e}"
+    );
     let e = bump.parse_assignment("shininess=1000").unwrap_err();
-    assert!(e.contains("above the maximum"), "{e}");
+    assert!(matches!(&e, AssignmentError::Value { error: ValueError::AboveMaximum { .. }, .. }), "{e}");
     let e = bump.parse_assignment("ambient=0.1,0.2").unwrap_err();
-    assert!(e.contains("components"), "{e}");
+    assert!(matches!(&e, AssignmentError::Value { error: ValueError::ColorComponents(2), .. }), "{e}");
+        matches!(&e, AssignmentError::Value { error: ValueError::Components { want: 3, found: 2, .. }, .. }),
+        "{e}"
+    );
     assert!(matches!(catalog::find(&common::root().join("glsl"), "nope"), Err(EffectError::Unknown { .. })));
 }
 

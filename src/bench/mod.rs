@@ -82,7 +82,7 @@ pub struct Options {
 }
 
 /// Techniques measured again with other settings: (technique, label, assignments).
-/// `relief 64+8` is the accuracy `relaxed_cone` is held to (issue 8); `relaxed_cone 60+8`
+/// `relief 64+8` is the accuracy `relaxed_cone` is held to (nearly converged relief); `relaxed_cone 60+8`
 /// is relaxed cone stepping given the steps to reach it.
 pub const VARIANTS: &[(&str, &str, &[&str])] = &[
     ("relief", "relief 64+8", &["linear_steps=64", "binary_steps=8"]),

@@ -21,7 +21,7 @@ pub use states::{
     Blend, BlendEquation, BlendFactor, Compare, Cull, FrontFace, PolygonMode, RenderStates, Stencil,
     StencilOp, TargetClear,
 };
-pub use value::{Value, ValueType};
+pub use value::{Value, ValueError, ValueType};
 
 use crate::gl::program::ActiveVar;
 use crate::gl::{SamplerState, ShaderError, ShaderSource};
@@ -299,21 +299,22 @@ impl Effect {
     }
 
     /// Parses `name=value` for an editable variable, checking its range.
-    pub fn parse_assignment(&self, assignment: &str) -> Result<(String, Value), String> {
-        let (name, text) =
-            assignment.split_once('=').ok_or_else(|| format!("`{assignment}` is not name=value"))?;
+    pub fn parse_assignment(&self, assignment: &str) -> Result<(String, Value), AssignmentError> {
+        let (name, text) = assignment
+            .split_once('=')
+            .ok_or_else(|| AssignmentError::NotAnAssignment(assignment.to_owned()))?;
         let name = name.trim();
         let Some((_, editable)) = self.editable().find(|(n, _)| *n == name) else {
             let known: Vec<&str> = self.editable().map(|(n, _)| n).collect();
-            return Err(format!(
-                "technique `{}` has no variable `{name}`; its variables are: {}",
-                self.id,
-                known.join(", ")
-            ));
+            return Err(AssignmentError::NoVariable {
+                technique: self.id.clone(),
+                name: name.to_owned(),
+                known: known.join(", "),
+            });
         };
-        let value = editable.ty.parse_text(text).map_err(|e| format!("{name}: {e}"))?;
-        check_range(&value, editable.min.as_ref(), editable.max.as_ref())
-            .map_err(|e| format!("{name}: {e}"))?;
+        let bad = |error| AssignmentError::Value { name: name.to_owned(), error };
+        let value = editable.ty.parse_text(text).map_err(bad)?;
+        check_range(&value, editable.min.as_ref(), editable.max.as_ref()).map_err(bad)?;
         Ok((name.to_owned(), value))
     }
 
@@ -402,19 +403,30 @@ impl Effect {
 }
 
 /// Checks min ≤ value ≤ max component-wise.
-pub fn check_range(value: &Value, min: Option<&Value>, max: Option<&Value>) -> Result<(), String> {
+pub fn check_range(value: &Value, min: Option<&Value>, max: Option<&Value>) -> Result<(), ValueError> {
     let v = value.components();
     if let Some(min) = min {
         if v.iter().zip(min.components()).any(|(a, b)| *a < b) {
-            return Err(format!("{value} is below the minimum {min}"));
+            return Err(ValueError::BelowMinimum { value: value.to_string(), min: min.to_string() });
         }
     }
     if let Some(max) = max {
         if v.iter().zip(max.components()).any(|(a, b)| *a > b) {
-            return Err(format!("{value} is above the maximum {max}"));
+            return Err(ValueError::AboveMaximum { value: value.to_string(), max: max.to_string() });
         }
     }
     Ok(())
+}
+
+/// What is wrong with a `name=value` a user gives a technique.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AssignmentError {
+    #[error("`{0}` is not name=value")]
+    NotAnAssignment(String),
+    #[error("technique `{technique}` has no variable `{name}`; its variables are: {known}")]
+    NoVariable { technique: String, name: String, known: String },
+    #[error("{name}: {error}")]
+    Value { name: String, error: ValueError },
 }
 
 fn file_name(p: &Path) -> String {

@@ -89,30 +89,28 @@ impl ValueType {
     }
 
     /// Converts a TOML value; vectors are arrays of numbers, a colour may omit alpha.
-    pub fn from_toml(self, v: &toml::Value) -> Result<Value, String> {
+    pub fn from_toml(self, v: &toml::Value) -> Result<Value, ValueError> {
         match (self, v) {
             (ValueType::Float, v) => toml_number(v).map(Value::Float),
             (ValueType::Int, toml::Value::Integer(i)) => {
-                i32::try_from(*i).map(Value::Int).map_err(|_| format!("{i} does not fit an int"))
+                i32::try_from(*i).map(Value::Int).map_err(|_| ValueError::IntRange(*i))
             }
             (ValueType::Bool, toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
             (t, toml::Value::Array(items)) if t.components().is_some() => {
                 let floats = items.iter().map(toml_number).collect::<Result<Vec<f32>, _>>()?;
                 self.value_of_components(&floats)
             }
-            (t, v) => Err(format!("expected a {} value, found {v}", t.name())),
+            (t, v) => Err(ValueError::WrongType { ty: t.name(), found: v.to_string() }),
         }
     }
 
-    fn value_of_components(self, c: &[f32]) -> Result<Value, String> {
+    fn value_of_components(self, c: &[f32]) -> Result<Value, ValueError> {
         let want = self.components().unwrap_or(1);
         match (self, c.len()) {
             (ValueType::Color, 3) => Ok(Value::Vector(vec![c[0], c[1], c[2], 1.0])),
             (_, n) if n == want => Ok(Value::Vector(c.to_vec())),
-            (ValueType::Color, n) => {
-                Err(format!("a color takes 3 or 4 components (r,g,b or r,g,b,a), found {n}"))
-            }
-            (_, n) => Err(format!("a {} takes {want} components, found {n}", self.name())),
+            (ValueType::Color, n) => Err(ValueError::ColorComponents(n)),
+            (_, n) => Err(ValueError::Components { ty: self.name(), want, found: n }),
         }
     }
 
@@ -125,22 +123,18 @@ impl ValueType {
     /// assert_eq!(ValueType::Color.parse_text("1,0,0"), Ok(Value::Vector(vec![1.0, 0.0, 0.0, 1.0])));
     /// assert!(ValueType::Vec3.parse_text("1,2").is_err());
     /// ```
-    pub fn parse_text(self, text: &str) -> Result<Value, String> {
+    pub fn parse_text(self, text: &str) -> Result<Value, ValueError> {
         let text = text.trim();
         match self {
-            ValueType::Float => crate::number::parse(text).map(Value::Float).map_err(|e| e.to_string()),
-            ValueType::Int => text.parse().map(Value::Int).map_err(|_| format!("`{text}` is not an int")),
+            ValueType::Float => Ok(Value::Float(crate::number::parse(text)?)),
+            ValueType::Int => text.parse().map(Value::Int).map_err(|_| ValueError::NotAnInt(text.to_owned())),
             ValueType::Bool => match text {
                 "true" | "1" | "on" => Ok(Value::Bool(true)),
                 "false" | "0" | "off" => Ok(Value::Bool(false)),
-                _ => Err(format!("`{text}` is not a bool (true/false)")),
+                _ => Err(ValueError::NotABool(text.to_owned())),
             },
             _ => {
-                let floats = text
-                    .split(',')
-                    .map(crate::number::parse)
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(|e| e.to_string())?;
+                let floats = text.split(',').map(crate::number::parse).collect::<Result<Vec<_>, _>>()?;
                 self.value_of_components(&floats)
             }
         }
@@ -148,13 +142,40 @@ impl ValueType {
 }
 
 /// A finite number from TOML (integer or float).
-pub fn toml_number(v: &toml::Value) -> Result<f32, String> {
+pub fn toml_number(v: &toml::Value) -> Result<f32, ValueError> {
     match v {
         toml::Value::Float(f) if (*f as f32).is_finite() => Ok(*f as f32),
-        toml::Value::Float(f) => Err(format!("{f} is not a finite number")),
+        toml::Value::Float(f) => Err(ValueError::NotFinite(*f)),
         toml::Value::Integer(i) => Ok(*i as f32),
-        _ => Err(format!("expected a number, found {v}")),
+        _ => Err(ValueError::NotANumber(v.to_string())),
     }
+}
+
+/// What is wrong with a variable's value (a manifest's, or `--set`'s).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ValueError {
+    #[error(transparent)]
+    Number(#[from] crate::number::NumberError),
+    #[error("{0} is not a finite number")]
+    NotFinite(f64),
+    #[error("expected a number, found {0}")]
+    NotANumber(String),
+    #[error("{0} does not fit an int")]
+    IntRange(i64),
+    #[error("`{0}` is not an int")]
+    NotAnInt(String),
+    #[error("`{0}` is not a bool (true/false)")]
+    NotABool(String),
+    #[error("expected a {ty} value, found {found}")]
+    WrongType { ty: &'static str, found: String },
+    #[error("a color takes 3 or 4 components (r,g,b or r,g,b,a), found {0}")]
+    ColorComponents(usize),
+    #[error("a {ty} takes {want} components, found {found}")]
+    Components { ty: &'static str, want: usize, found: usize },
+    #[error("{value} is below the minimum {min}")]
+    BelowMinimum { value: String, min: String },
+    #[error("{value} is above the maximum {max}")]
+    AboveMaximum { value: String, max: String },
 }
 
 /// A variable's value.
@@ -207,10 +228,19 @@ mod tests {
         let a = t.parse_text("0.5, 1, 2").unwrap();
         let b = t.from_toml(&toml::Value::Array(vec![0.5.into(), 1.into(), 2.0.into()])).unwrap();
         assert_eq!(a, b);
-        assert!(ValueType::Vec3.parse_text("1,2").unwrap_err().contains("3 components"));
-        assert!(ValueType::Color.parse_text("0.5").unwrap_err().contains("3 or 4 components"));
-        assert!(ValueType::Float.from_toml(&toml::Value::Float(f64::NAN)).unwrap_err().contains("finite"));
-        assert!(ValueType::Vec2.parse_text("1,inf").unwrap_err().contains("finite"));
+        assert_eq!(
+            ValueType::Vec3.parse_text("1,2"),
+            Err(ValueError::Components { ty: "vec3", want: 3, found: 2 })
+        );
+        assert_eq!(ValueType::Color.parse_text("0.5"), Err(ValueError::ColorComponents(1)));
+        assert!(matches!(
+            ValueType::Float.from_toml(&toml::Value::Float(f64::NAN)),
+            Err(ValueError::NotFinite(f)) if f.is_nan()
+        ));
+        assert!(matches!(
+            ValueType::Vec2.parse_text("1,inf"),
+            Err(ValueError::Number(crate::number::NumberError::NotFinite(_)))
+        ));
         assert_eq!(ValueType::Color.parse_text("1,0,0").unwrap(), Value::Vector(vec![1.0, 0.0, 0.0, 1.0]));
         assert!(ValueType::Int.from_toml(&toml::Value::Float(1.5)).is_err());
     }

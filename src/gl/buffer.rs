@@ -67,7 +67,7 @@ impl GpuMesh {
     /// Draws the triangles with `program`, feeding each active attribute from the stream
     /// `streams` maps it to (attribute name → stream name), or else the stream of the same
     /// name. An attribute no stream provides is an error naming it.
-    pub fn draw(&self, program: &Program, streams: &[(String, String)]) -> Result<(), String> {
+    pub fn draw(&self, program: &Program, streams: &[(String, String)]) -> Result<(), super::GlError> {
         let gl = &self.gl;
         let mut enabled = Vec::new();
         // SAFETY: buffers and program are alive; attribute arrays are disabled afterwards.
@@ -97,11 +97,11 @@ impl GpuMesh {
                     continue;
                 }
                 let stream = self.streams.iter().find(|s| s.name == wanted).ok_or_else(|| {
-                    format!(
+                    super::GlError::Resource(format!(
                         "attribute `{}` is not a stream this mesh provides (it has: {})",
                         attribute.name,
                         self.stream_names().join(", ")
-                    )
+                    ))
                 })?;
                 let Some(location) = program.attribute_location(&attribute.name) else {
                     continue;

@@ -1,4 +1,4 @@
-//! An effect that follows its files: the hot reload of the viewer (issue 9), kept free of
+//! An effect that follows its files: the hot reload of the viewer, kept free of
 //! windows so it is tested offscreen.
 //!
 //! A [`LiveEffect`] holds the effect last loaded and prepared without error, and follows

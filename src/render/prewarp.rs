@@ -37,6 +37,13 @@ use image::RgbaImage;
 
 use crate::assets::{Material, Mesh};
 
+/// The model relief texture mapping was asked to pre-warp for is not one flat polygon.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("relief texture mapping pre-warps the texture of one flat polygon with affine texture coordinates; model `{model}` is not one (use the plane)")]
+pub struct NotPlanar {
+    pub model: String,
+}
+
 /// What relief texture mapping warps, set up once for a material on a polygon: the
 /// material's colour at its height map's size, the displacement `1 − h` of each texel, the
 /// polygon. The renderer, the figures and the bench all warp through it.
@@ -53,7 +60,7 @@ pub struct Relief {
 
 impl Relief {
     /// `material` on `mesh`, which must be one flat polygon ([`Quad::of`]).
-    pub fn new(mesh: &Mesh, material: &Material) -> Result<Relief, String> {
+    pub fn new(mesh: &Mesh, material: &Material) -> Result<Relief, NotPlanar> {
         let quad = Quad::of(mesh)?;
         let h = &material.height;
         let color = if material.color.dimensions() == (h.width, h.height) {
@@ -91,14 +98,8 @@ pub struct Quad {
 impl Quad {
     /// The plane of `mesh`'s texture coordinates, from its first triangle; an error unless
     /// every vertex lies on it (relief texture mapping pre-warps for one planar polygon).
-    pub fn of(mesh: &Mesh) -> Result<Quad, String> {
-        let planar_error = || {
-            format!(
-                "relief texture mapping pre-warps the texture of one flat polygon with affine texture \
-                 coordinates; model `{}` is not one (use the plane)",
-                mesh.name
-            )
-        };
+    pub fn of(mesh: &Mesh) -> Result<Quad, NotPlanar> {
+        let planar_error = || NotPlanar { model: mesh.name.clone() };
         let t = mesh.indices.get(..3).ok_or_else(planar_error)?;
         let [p0, p1, p2] = [0, 1, 2].map(|k| Vec3::from(mesh.positions[t[k] as usize]));
         let [t0, t1, t2] = [0, 1, 2].map(|k| glam::Vec2::from(mesh.uvs[t[k] as usize]));
@@ -347,7 +348,7 @@ mod tests {
         assert!((q.a.length() - 2.0).abs() < 1e-5 && (q.b.length() - 2.0).abs() < 1e-5, "{q:?}");
         assert!((q.normal() - Vec3::Z).length() < 1e-5);
         let sphere = crate::assets::resolve_model("sphere").unwrap();
-        assert!(Quad::of(&sphere).unwrap_err().contains("not one"));
+        assert_eq!(Quad::of(&sphere), Err(NotPlanar { model: sphere.name.clone() }));
     }
 
     #[test]

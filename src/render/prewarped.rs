@@ -33,8 +33,8 @@ impl Renderer {
         values: &Values,
         depth_scale: &Param,
     ) -> Result<PreWarpState, RenderError> {
-        let relief =
-            prewarp::Relief::new(mesh, material).map_err(|m| EffectError::manifest(&effect.source, m))?;
+        let relief = prewarp::Relief::new(mesh, material)
+            .map_err(|m| EffectError::manifest(&effect.source, m.to_string()))?;
         let ds = param(effect, values, depth_scale);
         let normal = self.normal_image(material, ds);
         Ok(PreWarpState {

@@ -207,7 +207,7 @@ impl super::App {
                             return Err(at("set-b needs the split view (split TECHNIQUE first)".into()))
                         }
                     };
-                    let (name, value) = effect.parse_assignment(assignment).map_err(at)?;
+                    let (name, value) = effect.parse_assignment(assignment).map_err(|e| at(e.to_string()))?;
                     if *b {
                         self.split.other_values.insert(name, value);
                         self.requests.other_values = true;
