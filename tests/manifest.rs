@@ -200,9 +200,6 @@ fn set_checks_names_types_and_ranges() {
     assert!(matches!(&e, AssignmentError::Value { error: ValueError::AboveMaximum { .. }, .. }), "{e}");
     let e = bump.parse_assignment("ambient=0.1,0.2").unwrap_err();
     assert!(matches!(&e, AssignmentError::Value { error: ValueError::ColorComponents(2), .. }), "{e}");
-        matches!(&e, AssignmentError::Value { error: ValueError::Components { want: 3, found: 2, .. }, .. }),
-        "{e}"
-    );
     assert!(matches!(catalog::find(&common::root().join("glsl"), "nope"), Err(EffectError::Unknown { .. })));
 }
 
