@@ -1,4 +1,4 @@
-//! The ground truth (`src/bench/truth.rs`) against the GPU: its sampler is the driver's
+//! The ground truth (`src/truth.rs`) against the GPU: its sampler is the driver's
 //! `GL_LINEAR` + `GL_REPEAT`, and the tracers converge on its hits.
 
 mod common;

@@ -7,7 +7,7 @@
 //
 // The "perfect relief mapping" picture every technique is judged by: each pixel is shaded
 // with the same Phong model as every technique (eq. 4.2.1.5), at the hit the CPU found
-// exactly (src/bench/truth.rs), lit or in shadow as the exact light ray says. Drawn on the
+// exactly (src/truth.rs), lit or in shadow as the exact light ray says. Drawn on the
 // same plane with bump mapping's vertex shader, so the vectors and the texture filtering
 // are the techniques' own.
 // =====================================================================================
