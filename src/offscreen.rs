@@ -39,7 +39,7 @@ pub fn render(renderer: &mut Renderer, shot: &Shot) -> Result<RgbaImage> {
         &shot.values,
         (shot.size, shot.size),
     )?;
-    let background = shot.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
+    let background = shot.effect.background();
     if picture::only_background(&image, background) {
         let why = if shot.scene.sees(shot.model, 1.0) {
             "the model is in view, so the technique's shaders drew nothing (or only the background colour), \
@@ -69,7 +69,7 @@ pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> R
     let empty = if mode.is_float() {
         image.pixels().all(|p| p[0] == NO_HIT)
     } else {
-        let background = shot.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4]);
+        let background = shot.effect.background();
         picture::only_background(&picture::picture(mode, &image, ""), background)
     };
     if empty {

@@ -81,8 +81,8 @@ pub(super) struct SceneArgs {
     pub(super) model: Option<String>,
     /// View preset: front (0°), oblique (45°), grazing (80°) [default: oblique, turned to
     /// the technique's [camera] direction when it has one].
-    #[arg(long)]
-    pub(super) view: Option<String>,
+    #[arg(long, value_enum)]
+    pub(super) view: Option<View>,
     /// Camera yaw about Y in degrees (overrides the preset's).
     #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     pub(super) yaw: Option<f32>,
@@ -131,10 +131,7 @@ pub(super) fn resolve(args: &ShotArgs) -> Result<Resolved> {
     for w in &effect.warnings {
         warn(w);
     }
-    let view_name = args.scene.view.as_deref().unwrap_or("oblique");
-    let Some(view) = View::parse(view_name) else {
-        bail!("unknown view `{view_name}`; views are: {}", View::names());
-    };
+    let view = args.scene.view.unwrap_or(View::Oblique);
     if !(16..=8192).contains(&args.size) {
         bail!("--size must be between 16 and 8192, got {}", args.size);
     }

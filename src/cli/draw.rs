@@ -104,7 +104,7 @@ pub(super) fn compare(args: CompareArgs) -> Result<()> {
             "{} / {}, {} view, {size}x{size}; {flip_line}",
             a.material.name,
             a.model.name,
-            args.scene.view.as_deref().unwrap_or("oblique")
+            args.scene.view.unwrap_or(crate::render::View::Oblique).name()
         ),
     ];
     let panels = [(la, picture_a), (lb, picture_b), ("FLIP error A vs B".to_owned(), error)];

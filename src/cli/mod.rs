@@ -32,6 +32,21 @@ pub struct Cli {
     command: Option<Command>,
 }
 
+/// The names `relieflab figure` takes: each of [`crate::figures::FIGURES`], and `all`.
+fn figure_names() -> clap::builder::PossibleValuesParser {
+    let names = crate::figures::FIGURES.iter().map(|(name, _)| *name).chain(["all"]);
+    clap::builder::PossibleValuesParser::new(names)
+}
+
+/// What `relieflab bench` measures.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Suite {
+    /// Every technique against the exact ground truth: Table 1 as numbers.
+    Techniques,
+    /// The cone bakers, fast against brute force.
+    Bake,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// List the techniques with their variables (defaults and ranges), and every other
@@ -55,7 +70,8 @@ enum Command {
     /// Run a baker on a height field: `normal` is the thesis's relief texture (eq. 4.1.1,
     /// packed by eq. 4.1.2, depth 1 - h in alpha).
     Bake {
-        /// The baker (`relieflab list` shows them with their parameters).
+        /// The baker (`relieflab list bakers` shows them with their parameters).
+        #[arg(value_parser = clap::builder::PossibleValuesParser::new(crate::assets::bakers::names()))]
         baker: String,
         /// A height-map image, a built-in material's name, or a material folder.
         input: String,
@@ -68,7 +84,8 @@ enum Command {
     },
     /// Draw one of the thesis's figures, relieflab's own, or all of them as labelled PNG panels.
     Figure {
-        /// A figure (`relieflab list figures` shows them), or `all`.
+        /// A figure (`relieflab list figures` says what each shows), or `all`.
+        #[arg(value_parser = figure_names())]
         which: String,
         /// Folder for figure_<n>.png.
         #[arg(long, default_value = "out")]
@@ -81,9 +98,9 @@ enum Command {
     /// CSV of every row, a chart of error against cost and hit-error heat-maps. `bench bake`
     /// times the cone bakers instead (fast against brute force).
     Bench {
-        /// What to measure: `techniques` (default) or `bake`.
-        #[arg(default_value = "techniques")]
-        suite: String,
+        /// What to measure.
+        #[arg(value_enum, default_value_t = Suite::Techniques)]
+        suite: Suite,
         /// A short run: two materials at 128², three timed frames (bake: small sizes).
         #[arg(long)]
         quick: bool,
@@ -146,12 +163,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Compare(args)) => compare(args),
         Some(Command::Media { check, dir }) => media(check, dir),
         Some(Command::Bench { suite, quick, out, material }) => {
-            if suite == "bake" {
+            if suite == Suite::Bake {
                 println!("{}", crate::bench::bake::run(&material, quick)?.1);
                 return Ok(());
-            }
-            if suite != "techniques" {
-                bail!("unknown bench `{suite}`; there are: techniques, bake");
             }
             let (_, table) = crate::bench::run(&crate::bench::Options { quick, out: out.clone() })?;
             println!("{table}");

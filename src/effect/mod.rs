@@ -287,6 +287,11 @@ impl Effect {
         self.source.parent().map(Path::to_owned).unwrap_or_default()
     }
 
+    /// The colour the frame is cleared to: the first pass's `clear_color`.
+    pub fn background(&self) -> [f32; 4] {
+        self.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4])
+    }
+
     pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }

@@ -65,3 +65,12 @@ pub struct OutputError {
 pub(crate) fn error(path: &Path, message: impl Into<String>) -> OutputError {
     OutputError { path: path.to_owned(), message: message.into() }
 }
+
+/// A fresh, empty folder for one unit test of this module's files.
+#[cfg(test)]
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("relieflab-files-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}

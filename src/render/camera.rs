@@ -6,6 +6,7 @@ use crate::assets::Mesh;
 
 /// The named views: the angle between the line of sight and the plane's normal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "native", derive(clap::ValueEnum))]
 pub enum View {
     /// 0°: looking straight at the surface.
     Front,

@@ -401,11 +401,7 @@ impl Renderer {
         height: u32,
     ) -> Result<(), RenderError> {
         // Float targets start as "nothing drawn", the others as the background.
-        let clear = if prepared.mode.is_float() {
-            [NO_HIT; 4]
-        } else {
-            prepared.effect.passes.first().map(|p| p.states.clear_color).unwrap_or([0.0; 4])
-        };
+        let clear = if prepared.mode.is_float() { [NO_HIT; 4] } else { prepared.effect.background() };
         // SAFETY: clearing the bound target.
         unsafe {
             self.gl.clear_color(clear[0], clear[1], clear[2], clear[3]);

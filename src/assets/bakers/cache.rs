@@ -121,16 +121,11 @@ fn decode(bytes: &[u8], height: &HeightMap) -> Option<Baked> {
     RgbaImage::from_raw(w, h, texels.to_vec()).map(Baked::Rgba8)
 }
 
-/// Writes the entry beside its final name and renames it into place, so a reader never sees
-/// half an entry.
-fn store(path: &Path, baked: &Baked) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let tmp = path.with_extension(format!("{}.tmp", std::process::id()));
-    std::fs::write(&tmp, encode(baked))?;
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
+/// Writes the entry through the one writer (a temporary file renamed into place), so a
+/// reader never sees half an entry.
+fn store(path: &Path, baked: &Baked) -> Result<(), crate::files::OutputError> {
+    crate::files::ensure_dir(path.parent().unwrap_or(Path::new(".")))?;
+    crate::files::write_bytes(path, &encode(baked))
 }
 
 #[cfg(test)]
