@@ -205,7 +205,7 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
     }
     progress.finish_and_clear();
 
-    csv.write(to_csv(&measured.rows).as_bytes())?;
+    csv.write(to_csv(&measured.rows)?.as_bytes())?;
     let device = format!("{}, timed by {}", context.info, clock.describe());
     let mut table = table1(&entries, &measured.rows, &device, options.quick);
     for (id, why) in &left_out {

@@ -6,28 +6,43 @@ use image::RgbaImage;
 
 use super::*;
 
-pub(super) fn to_csv(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "technique,view_deg,material,hit_mean_texels,hit_p95_texels,hit_over_1_texel,flip_mean,fetches_mean,fetches_max,time_ms,time_ratio\n",
-    );
+/// One line of `bench.csv`: the numbers as the table prints them (fixed decimals; empty
+/// where a technique has no hit or no fetches).
+#[derive(serde::Serialize)]
+struct CsvRow<'a> {
+    technique: &'a str,
+    view_deg: f32,
+    material: &'a str,
+    hit_mean_texels: String,
+    hit_p95_texels: String,
+    hit_over_1_texel: String,
+    flip_mean: String,
+    fetches_mean: String,
+    fetches_max: String,
+    time_ms: String,
+    time_ratio: String,
+}
+
+/// Every row as CSV (the `csv` crate, a header first).
+pub(super) fn to_csv(rows: &[Row]) -> Result<String> {
     let opt = |v: Option<f64>| v.map(|v| format!("{v:.6}")).unwrap_or_default();
+    let mut writer = csv::Writer::from_writer(Vec::new());
     for r in rows {
-        s.push_str(&format!(
-            "{},{},{},{},{},{},{:.6},{},{},{:.4},{:.4}\n",
-            r.technique,
-            r.view,
-            r.material,
-            opt(r.hit.map(|h| h.mean)),
-            opt(r.hit.map(|h| h.p95)),
-            opt(r.hit.map(|h| h.over_one)),
-            r.flip,
-            opt(r.fetches.map(|f| f.0)),
-            opt(r.fetches.map(|f| f.1)),
-            r.time_ms,
-            r.time_ratio
-        ));
+        writer.serialize(CsvRow {
+            technique: &r.technique,
+            view_deg: r.view,
+            material: &r.material,
+            hit_mean_texels: opt(r.hit.map(|h| h.mean)),
+            hit_p95_texels: opt(r.hit.map(|h| h.p95)),
+            hit_over_1_texel: opt(r.hit.map(|h| h.over_one)),
+            flip_mean: format!("{:.6}", r.flip),
+            fetches_mean: opt(r.fetches.map(|f| f.0)),
+            fetches_max: opt(r.fetches.map(|f| f.1)),
+            time_ms: format!("{:.4}", r.time_ms),
+            time_ratio: format!("{:.4}", r.time_ratio),
+        })?;
     }
-    s
+    Ok(String::from_utf8(writer.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?)?)
 }
 
 /// Upper bounds of the scores 5, 4, 3 and 2 (anything larger scores 1): for speed, the

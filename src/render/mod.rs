@@ -185,28 +185,26 @@ pub struct Renderer {
     gl: Gl,
     /// Keyed by what the texels are and how they are sampled: OpenGL 2 keeps the sampler
     /// state in the texture object, so two samplings of one image are two textures.
-    /// Each entry remembers when it was last used; past [`TEXTURE_CACHE`] entries the least
-    /// recently used goes (a prepared effect keeps its own textures alive).
-    /// The third part of the key is the texels' revision: the material's hash, or a file's
-    /// size and modification time, so a changed file is read again.
-    textures: HashMap<CacheKey, (Rc<Texture>, u64)>,
-    /// Counts texture lookups, for the cache's "last used".
-    uses: u64,
+    /// Past [`TEXTURE_CACHE`] entries the least recently used goes (a prepared effect keeps
+    /// its own textures alive). The third part of the key is the texels' revision: the
+    /// material's hash, or a file's size and modification time, so a changed file is read
+    /// again.
+    textures: lru::LruCache<CacheKey, Rc<Texture>>,
     /// Baked maps on disk, shared by every run.
     bake_cache: bakers::cache::BakeCache,
     /// Meshes uploaded lately, by a hash of their streams: a re-prepare (a reload, another
-    /// technique, a debug view) on the same mesh uploads nothing. Most recent last.
-    meshes: Vec<(blake3::Hash, Rc<GpuMesh>)>,
+    /// technique, a debug view) on the same mesh uploads nothing; past [`MESH_CACHE`] the
+    /// least recently used goes.
+    meshes: lru::LruCache<blake3::Hash, Rc<GpuMesh>>,
 }
 
 impl Renderer {
     pub fn new(gl: Gl) -> Renderer {
         Renderer {
             gl,
-            textures: HashMap::new(),
-            uses: 0,
+            textures: lru::LruCache::new(TEXTURE_CACHE.try_into().expect("not zero")),
             bake_cache: bakers::cache::BakeCache::user(),
-            meshes: Vec::new(),
+            meshes: lru::LruCache::new(MESH_CACHE.try_into().expect("not zero")),
         }
     }
 
@@ -372,17 +370,11 @@ impl Renderer {
             hasher.update(&i.to_le_bytes());
         }
         let key = hasher.finalize();
-        if let Some(k) = self.meshes.iter().position(|(h, _)| *h == key) {
-            let entry = self.meshes.remove(k);
-            let gpu = entry.1.clone();
-            self.meshes.push(entry);
-            return Ok(gpu);
+        if let Some(gpu) = self.meshes.get(&key) {
+            return Ok(gpu.clone());
         }
         let gpu = Rc::new(GpuMesh::new(&self.gl, &streams, &mesh.indices)?);
-        if self.meshes.len() >= MESH_CACHE {
-            self.meshes.remove(0);
-        }
-        self.meshes.push((key, gpu.clone()));
+        self.meshes.put(key, gpu.clone());
         Ok(gpu)
     }
 

@@ -160,9 +160,7 @@ impl Renderer {
             TextureKey::BakedModel(model, ..) => file_stamp(Path::new(model)),
             _ => *material.revision.as_bytes(),
         };
-        self.uses += 1;
-        if let Some((t, used)) = self.textures.get_mut(&(key.clone(), sampling, revision)) {
-            *used = self.uses;
+        if let Some(t) = self.textures.get(&(key.clone(), sampling, revision)) {
             return Ok(t.clone());
         }
         // Where the texels come from, for messages.
@@ -279,14 +277,7 @@ impl Renderer {
 
     /// Caches `texture`, dropping the least recently used past [`TEXTURE_CACHE`].
     pub(super) fn insert_texture(&mut self, key: CacheKey, texture: Rc<Texture>) {
-        if self.textures.len() >= TEXTURE_CACHE {
-            if let Some(oldest) =
-                self.textures.iter().min_by_key(|(_, (_, used))| *used).map(|(k, _)| k.clone())
-            {
-                self.textures.remove(&oldest);
-            }
-        }
-        self.textures.insert(key, (texture, self.uses));
+        self.textures.put(key, texture);
     }
 
     /// Brings `prepared`'s textures up to date with `values`: a baked map whose parameters

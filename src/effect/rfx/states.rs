@@ -337,7 +337,7 @@ pub fn render_states(pass: roxmltree::Node) -> (RenderStates, Vec<String>) {
 
 /// A pass's render states as an `RmRenderStateBlock` that [`render_states`] (and
 /// RenderMonkey) reads back.
-pub fn write_render_states(st: &RenderStates) -> String {
+pub fn write_render_states(st: &RenderStates) -> Vec<StateOut> {
     let position = |f: Compare| Compare::ALL.iter().position(|c| *c == f).unwrap_or(1) as u32 + 1;
     let factor = |f: BlendFactor| BlendFactor::ALL.iter().position(|c| *c == f).unwrap_or(0) as u32 + 1;
     let mut list: Vec<(u32, i64)> = vec![
@@ -398,20 +398,13 @@ pub fn write_render_states(st: &RenderStates) -> String {
         ]);
     }
     let name = |id: u32| RENDER_STATES.iter().find(|(i, _)| *i == id).map(|(_, n)| *n).unwrap_or("?");
-    let mut x = String::from("<RmRenderStateBlock NAME=\"Render State Block\" API=\"OpenGL\">");
-    for (id, value) in list {
-        x.push_str(&format!(
-            "<RmState NAME=\"{}\" API=\"OpenGL\" STATE=\"{id}\" VALUE=\"{value}\" USAGE=\"RENDER_STATE\"/>",
-            name(id)
-        ));
-    }
+    let mut out: Vec<StateOut> = list
+        .into_iter()
+        .map(|(id, value)| StateOut { name: name(id), state: id, value: value.to_string() })
+        .collect();
     // Real numbers as decimals (the reader takes either).
-    let mut real = |id: u32, v: f32| {
-        x.push_str(&format!(
-            "<RmState NAME=\"{}\" API=\"OpenGL\" STATE=\"{id}\" VALUE=\"{v:?}\" USAGE=\"RENDER_STATE\"/>",
-            name(id)
-        ))
-    };
+    let mut real =
+        |id: u32, v: f32| out.push(StateOut { name: name(id), state: id, value: format!("{v:?}") });
     if st.alpha_func.is_some() {
         real(43, st.alpha_ref);
     }
@@ -425,10 +418,17 @@ pub fn write_render_states(st: &RenderStates) -> String {
     if let Some([factor, units]) = st.polygon_offset {
         real(31, factor);
         real(32, units);
-        x.push_str("<RmState NAME=\"GL_PolyOffsetFill\" API=\"OpenGL\" STATE=\"35\" VALUE=\"1\" USAGE=\"RENDER_STATE\"/>");
+        out.push(StateOut { name: "GL_PolyOffsetFill", state: 35, value: "1".into() });
     }
-    x.push_str("</RmRenderStateBlock>");
-    x
+    out
+}
+
+/// One `RmState` to write: its name, RenderMonkey's number for it, and its value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateOut {
+    pub name: &'static str,
+    pub state: u32,
+    pub value: String,
 }
 
 /// The sampler a texture object's `RmState`s ask for (wrap from S; R and T when they differ
@@ -481,7 +481,7 @@ pub fn sampler_states(object: roxmltree::Node) -> (SamplerState, Vec<String>) {
 }
 
 /// A sampler as a texture object's `RmState`s, as [`sampler_states`] reads them.
-pub fn write_sampler_states(sampler: &SamplerState) -> String {
+pub fn write_sampler_states(sampler: &SamplerState) -> Vec<StateOut> {
     let (min, mag) = match sampler.filter {
         Filter::Nearest => (0, 0),
         Filter::Linear => (1, 1),
@@ -494,16 +494,30 @@ pub fn write_sampler_states(sampler: &SamplerState) -> String {
     };
     let state = |id: u32, value: String| {
         let name = SAMPLER_STATES.iter().find(|(i, _)| *i == id).map(|(_, n)| *n).unwrap_or("?");
-        format!("<RmState NAME=\"{name}\" API=\"OpenGL\" STATE=\"{id}\" VALUE=\"{value}\" USAGE=\"SAMPLER_STATE\"/>")
+        StateOut { name, state: id, value }
     };
-    [
+    vec![
         state(1, wrap.to_string()),
         state(2, wrap.to_string()),
         state(4, min.to_string()),
         state(5, mag.to_string()),
         state(7, format!("{:?}", sampler.anisotropy)),
     ]
-    .concat()
+}
+
+/// `states` as the `RmState` elements of `usage` (`RENDER_STATE`, `SAMPLER_STATE`), as
+/// text: what the tests read back.
+#[cfg(test)]
+fn xml(states: &[StateOut], usage: &str) -> String {
+    states
+        .iter()
+        .map(|s| {
+            format!(
+                "<RmState NAME=\"{}\" API=\"OpenGL\" STATE=\"{}\" VALUE=\"{}\" USAGE=\"{usage}\"/>",
+                s.name, s.state, s.value
+            )
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -592,7 +606,10 @@ mod tests {
             }),
             ..RenderStates::default()
         };
-        let xml = format!("<RmGLPass>{}</RmGLPass>", write_render_states(&st));
+        let xml = format!(
+            "<RmGLPass><RmRenderStateBlock>{}</RmRenderStateBlock></RmGLPass>",
+            super::xml(&write_render_states(&st), "RENDER_STATE")
+        );
         let doc = roxmltree::Document::parse(&xml).unwrap();
         let (back, warnings) = render_states(doc.root_element());
         assert!(warnings.is_empty(), "{warnings:?}");
@@ -618,7 +635,10 @@ mod tests {
             SamplerState { filter: Filter::Linear, wrap: Wrap::Clamp, anisotropy: 4.0 },
             SamplerState::default(),
         ] {
-            let xml = format!("<RmTextureObject>{}</RmTextureObject>", write_sampler_states(&sampler));
+            let xml = format!(
+                "<RmTextureObject>{}</RmTextureObject>",
+                super::xml(&write_sampler_states(&sampler), "SAMPLER_STATE")
+            );
             let doc = roxmltree::Document::parse(&xml).unwrap();
             assert_eq!(sampler_states(doc.root_element()), (sampler, vec![]));
         }
