@@ -300,20 +300,28 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
     }
     let levels = &pyramids[0].levels;
     let (ew, eh) = (levels[0].0, levels[0].1);
-    // Cells per block side, per level.
-    let spans: Vec<(usize, usize)> = levels.iter().map(|(lw, lh, _)| (ew / lw, eh / lh)).collect();
     let top = levels.len() - 1;
-    let shallowest_cell = levels[top].2[0] as f64;
-    let (hw, hh) = (-wx.start, -wy.start);
-    let (lx, ly) = ((wx.end - wx.start) as usize, (wy.end - wy.start) as usize);
-    let (iw2, ih2) = (1.0 / (w * w) as f64, 1.0 / (h * h) as f64);
-    // The pyramid for a block by the side of p it lies on along x and y (−1, 0, +1).
-    let subset_of: Vec<&Pyramid> = (0..9)
-        .map(|k| {
-            let (qx, qy) = ((k / 3) as i8 - 1, (k % 3) as i8 - 1);
-            &pyramids[if qx != 0 && qy != 0 { rule.subset(qx, qy) } else { 0 }]
-        })
-        .collect();
+    let search = Search {
+        d,
+        cells,
+        rule,
+        levels,
+        // Cells per block side, per level.
+        spans: levels.iter().map(|(lw, lh, _)| (ew / lw, eh / lh)).collect(),
+        top,
+        shallowest_cell: levels[top].2[0] as f64,
+        half: (-wx.start, -wy.start),
+        length: ((wx.end - wx.start) as usize, (wy.end - wy.start) as usize),
+        inverse_squares: (1.0 / (w * w) as f64, 1.0 / (h * h) as f64),
+        // The pyramid for a block by the side of p it lies on along x and y (−1, 0, +1).
+        subset_of: (0..9)
+            .map(|k| {
+                let (qx, qy) = ((k / 3) as i8 - 1, (k % 3) as i8 - 1);
+                &pyramids[if qx != 0 && qy != 0 { rule.subset(qx, qy) } else { 0 }]
+            })
+            .collect(),
+        window: (wx.clone(), wy.clone()),
+    };
     let mut out = vec![0.0; w * h];
     progress.start(h as u64);
     // Bands of rows, each searched in order so texels can start from their neighbours'.
@@ -325,140 +333,180 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
         for (r, row) in rows.chunks_mut(w).enumerate() {
             let pj = band * BAND + r;
             progress.advance(1);
-            let (oy, wy1) = (hh + pj as i64, pj + ly);
             // The cell that bounded the previous texel's cone, as an offset from that texel.
             let mut witness: Option<(i64, i64)> = None;
             for (pi, slot) in row.iter_mut().enumerate() {
-                let dp = d.data[pj * w + pi];
-                let apex = Apex { i: pi, j: pj, depth: dp };
-                let (ox, wx1) = (hw + pi as i64, pi + lx);
-                // A head start: neighbouring texels are mostly bounded by the same cell, so its
-                // bound here (one of the candidates, so never below the answer) lets the search
-                // prune from the first block on.
-                let mut best = MAX_RATIO;
-                let mut bounded_by = None;
-                // Blocks are searched only for cells bounding the cone below `bar`, the least
-                // ratio stored as the byte `best` is stored as.
-                let mut bar = bucket_floor(best);
-                let left = witness.map(|(a, b)| (a - 1, b));
-                let down = below[pi].map(|(a, b)| (a, b - 1));
-                for (a, b) in [left, down].into_iter().flatten() {
-                    if wx.contains(&a) && wy.contains(&b) {
-                        let v = rule.bound(cells, apex, a, b, bar);
-                        if v < best {
-                            best = v;
-                            bar = bucket_floor(best);
-                            bounded_by = Some((a, b));
-                        }
-                    }
-                }
-                // Block (level, x, y) clipped to this texel's window, as offsets of its cells
-                // from the texel, a in [a0, a1), b in [b0, b1); the square of its lower bound
-                // (distance over the rise of its shallowest cell among those of the subset that
-                // can constrain p from where it lies), None when it cannot narrow `best`.
-                let lower = |level: usize, x: usize, y: usize, best: f64| -> Option<(f64, i64, i64)> {
-                    let (sx, sy) = spans[level];
-                    let (x0, x1) = ((x * sx).max(pi), ((x + 1) * sx).min(wx1));
-                    let (y0, y1) = ((y * sy).max(pj), ((y + 1) * sy).min(wy1));
-                    if x0 >= x1 || y0 >= y1 {
-                        return None;
-                    }
-                    let (a0, a1) = (x0 as i64 - ox, x1 as i64 - ox);
-                    let (b0, b1) = (y0 as i64 - oy, y1 as i64 - oy);
-                    let side = |lo: i64, hi: i64| {
-                        if lo >= 0 {
-                            2
-                        } else if hi <= 0 {
-                            0
-                        } else {
-                            1
-                        }
-                    };
-                    let rise = dp - subset_of[side(a0, a1) * 3 + side(b0, b1)].min_at(level, x, y) as f64;
-                    if rise <= 0.0 {
-                        return None;
-                    }
-                    // Gaps in whole texels: max(a0, −a1, 0) is gap() without branches.
-                    let (ga, gb) = (a0.max(-a1).max(0) as f64, b0.max(-b1).max(0) as f64);
-                    let dist2 = ga * ga * iw2 + gb * gb * ih2;
-                    let limit = best * rise;
-                    (dist2 < limit * limit * SLACK).then(|| (dist2 / (rise * rise), a0, b0))
-                };
-                heap.clear();
-                // Only cells within best · (dp − shallowest anywhere) of p can narrow the cone:
-                // start from the blocks of the level whose blocks are about half that reach,
-                // rather than from the top of the pyramid.
-                let reach = bar * (dp - shallowest_cell);
-                if reach <= 0.0 {
-                    *slot = best;
-                    witness = None;
-                    below[pi] = None;
-                    continue;
-                }
-                let (rx, ry) = ((reach * w as f64).ceil() as i64 + 1, (reach * h as f64).ceil() as i64 + 1);
-                let level = (0..=top)
-                    .find(|&l| spans[l].0 as i64 * 2 >= rx && spans[l].1 as i64 * 2 >= ry)
-                    .unwrap_or(top);
-                let (sx, sy) = spans[level];
-                let clamp_x = |a: i64| (a + ox).clamp(pi as i64, wx1 as i64 - 1) as usize / sx;
-                let clamp_y = |b: i64| (b + oy).clamp(pj as i64, wy1 as i64 - 1) as usize / sy;
-                for y in clamp_y(-ry - 1)..=clamp_y(ry) {
-                    for x in clamp_x(-rx - 1)..=clamp_x(rx) {
-                        if let Some((key, ..)) = lower(level, x, y, bar) {
-                            heap.push(Pending { key, level: level as u32, x: x as u32, y: y as u32 });
-                        }
-                    }
-                }
-                while let Some(node) = heap.pop() {
-                    if node.key >= bar * bar * SLACK {
-                        break;
-                    }
-                    let (level, x, y) = (node.level as usize, node.x as usize, node.y as usize);
-                    // Small blocks: every cell directly (cheaper than two more levels of heap).
-                    if level <= DIRECT {
-                        let (sx, sy) = spans[level];
-                        let (x0, x1) = ((x * sx).max(pi), ((x + 1) * sx).min(wx1));
-                        let (y0, y1) = ((y * sy).max(pj), ((y + 1) * sy).min(wy1));
-                        for ey in y0..y1 {
-                            for ex in x0..x1 {
-                                let (a, b) = (ex as i64 - ox, ey as i64 - oy);
-                                let v = rule.bound(cells, apex, a, b, bar);
-                                if v < best {
-                                    best = v;
-                                    bar = bucket_floor(best);
-                                    bounded_by = Some((a, b));
-                                }
-                            }
-                        }
-                        continue;
-                    }
-                    let (lw, lh, _) = &levels[level];
-                    let (cw, ch, _) = &levels[level - 1];
-                    let xs = if cw > lw { 2 } else { 1 };
-                    let ys = if ch > lh { 2 } else { 1 };
-                    for cy in (y * ys)..(y * ys + ys) {
-                        for cx in (x * xs)..(x * xs + xs) {
-                            if let Some((key, ..)) = lower(level - 1, cx, cy, bar) {
-                                heap.push(Pending {
-                                    key,
-                                    level: level as u32 - 1,
-                                    x: cx as u32,
-                                    y: cy as u32,
-                                });
-                            }
-                        }
-                    }
-                }
+                let hints = [witness.map(|(a, b)| (a - 1, b)), below[pi].map(|(a, b)| (a, b - 1))];
+                let (ratio, bounded_by) = search.texel(pi, pj, hints, &mut heap);
                 witness = bounded_by;
                 below[pi] = bounded_by;
-                *slot = best;
+                *slot = ratio;
             }
         }
     });
     out
 }
 
-/// Small height fields the bakers' tests share.
+/// What every texel's search shares: the field, its cells and their min-depth pyramids.
+struct Search<'a, R: CellBound> {
+    d: &'a DepthField,
+    cells: &'a Cells,
+    rule: &'a R,
+    levels: &'a [(usize, usize, Vec<f32>)],
+    spans: Vec<(usize, usize)>,
+    top: usize,
+    shallowest_cell: f64,
+    /// The window's reach before the texel, and its length, along x and y.
+    half: (i64, i64),
+    length: (usize, usize),
+    /// 1/w² and 1/h²: texels to texture units, squared.
+    inverse_squares: (f64, f64),
+    subset_of: Vec<&'a Pyramid>,
+    window: (std::ops::Range<i64>, std::ops::Range<i64>),
+}
+
+/// The best bound found so far for one texel: the ratio, the least ratio stored as the same
+/// byte (blocks are searched only for cells bounding the cone below it), and its cell.
+struct Best {
+    ratio: f64,
+    bar: f64,
+    by: Option<(i64, i64)>,
+}
+
+impl Best {
+    fn offer(&mut self, v: f64, cell: (i64, i64)) {
+        if v < self.ratio {
+            self.ratio = v;
+            self.bar = bucket_floor(v);
+            self.by = Some(cell);
+        }
+    }
+}
+
+impl<R: CellBound> Search<'_, R> {
+    /// The cone ratio of texel (pi, pj) and the cell that bounds it. `hints` are cells that
+    /// bounded the neighbours' cones: mostly the same cell bounds this one, so its bound
+    /// (one of the candidates, so never below the answer) lets the search prune from the
+    /// first block on.
+    fn texel(
+        &self,
+        pi: usize,
+        pj: usize,
+        hints: [Option<(i64, i64)>; 2],
+        heap: &mut std::collections::BinaryHeap<Pending>,
+    ) -> (f64, Option<(i64, i64)>) {
+        let dp = self.d.data[pj * self.d.width + pi];
+        let apex = Apex { i: pi, j: pj, depth: dp };
+        let (wx, wy) = &self.window;
+        let mut best = Best { ratio: MAX_RATIO, bar: bucket_floor(MAX_RATIO), by: None };
+        for (a, b) in hints.into_iter().flatten() {
+            if wx.contains(&a) && wy.contains(&b) {
+                best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+            }
+        }
+        heap.clear();
+        // Only cells within best · (dp − shallowest anywhere) of p can narrow the cone: start
+        // from the blocks of the level whose blocks are about half that reach, rather than
+        // from the top of the pyramid.
+        let reach = best.bar * (dp - self.shallowest_cell);
+        if reach <= 0.0 {
+            return (best.ratio, None);
+        }
+        let (w, h) = (self.d.width as f64, self.d.height as f64);
+        let (rx, ry) = ((reach * w).ceil() as i64 + 1, (reach * h).ceil() as i64 + 1);
+        let level = (0..=self.top)
+            .find(|&l| self.spans[l].0 as i64 * 2 >= rx && self.spans[l].1 as i64 * 2 >= ry)
+            .unwrap_or(self.top);
+        let (sx, sy) = self.spans[level];
+        let (ox, oy) = (self.half.0 + pi as i64, self.half.1 + pj as i64);
+        let (wx1, wy1) = (pi + self.length.0, pj + self.length.1);
+        let clamp_x = |a: i64| (a + ox).clamp(pi as i64, wx1 as i64 - 1) as usize / sx;
+        let clamp_y = |b: i64| (b + oy).clamp(pj as i64, wy1 as i64 - 1) as usize / sy;
+        for y in clamp_y(-ry - 1)..=clamp_y(ry) {
+            for x in clamp_x(-rx - 1)..=clamp_x(rx) {
+                if let Some(key) = self.lower(pi, pj, dp, level, x, y, best.bar) {
+                    heap.push(Pending { key, level: level as u32, x: x as u32, y: y as u32 });
+                }
+            }
+        }
+        while let Some(node) = heap.pop() {
+            if node.key >= best.bar * best.bar * SLACK {
+                break;
+            }
+            let (level, x, y) = (node.level as usize, node.x as usize, node.y as usize);
+            // Small blocks: every cell directly (cheaper than two more levels of heap).
+            if level <= DIRECT {
+                let (sx, sy) = self.spans[level];
+                let (x0, x1) = ((x * sx).max(pi), ((x + 1) * sx).min(wx1));
+                let (y0, y1) = ((y * sy).max(pj), ((y + 1) * sy).min(wy1));
+                for ey in y0..y1 {
+                    for ex in x0..x1 {
+                        let (a, b) = (ex as i64 - ox, ey as i64 - oy);
+                        best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+                    }
+                }
+                continue;
+            }
+            let (lw, lh, _) = &self.levels[level];
+            let (cw, ch, _) = &self.levels[level - 1];
+            let xs = if cw > lw { 2 } else { 1 };
+            let ys = if ch > lh { 2 } else { 1 };
+            for cy in (y * ys)..(y * ys + ys) {
+                for cx in (x * xs)..(x * xs + xs) {
+                    if let Some(key) = self.lower(pi, pj, dp, level - 1, cx, cy, best.bar) {
+                        heap.push(Pending { key, level: level as u32 - 1, x: cx as u32, y: cy as u32 });
+                    }
+                }
+            }
+        }
+        (best.ratio, best.by)
+    }
+
+    /// Block (level, x, y) clipped to texel (pi, pj)'s window: the square of its lower bound
+    /// (distance over the rise of its shallowest cell among those of the subset that can
+    /// constrain p from where it lies), None when it cannot narrow `best`.
+    #[allow(clippy::too_many_arguments)]
+    fn lower(
+        &self,
+        pi: usize,
+        pj: usize,
+        dp: f64,
+        level: usize,
+        x: usize,
+        y: usize,
+        best: f64,
+    ) -> Option<f64> {
+        let (sx, sy) = self.spans[level];
+        let (ox, oy) = (self.half.0 + pi as i64, self.half.1 + pj as i64);
+        let (wx1, wy1) = (pi + self.length.0, pj + self.length.1);
+        let (x0, x1) = ((x * sx).max(pi), ((x + 1) * sx).min(wx1));
+        let (y0, y1) = ((y * sy).max(pj), ((y + 1) * sy).min(wy1));
+        if x0 >= x1 || y0 >= y1 {
+            return None;
+        }
+        let (a0, a1) = (x0 as i64 - ox, x1 as i64 - ox);
+        let (b0, b1) = (y0 as i64 - oy, y1 as i64 - oy);
+        let side = |lo: i64, hi: i64| {
+            if lo >= 0 {
+                2
+            } else if hi <= 0 {
+                0
+            } else {
+                1
+            }
+        };
+        let rise = dp - self.subset_of[side(a0, a1) * 3 + side(b0, b1)].min_at(level, x, y) as f64;
+        if rise <= 0.0 {
+            return None;
+        }
+        // Gaps in whole texels: max(a0, −a1, 0) is gap() without branches.
+        let (ga, gb) = (a0.max(-a1).max(0) as f64, b0.max(-b1).max(0) as f64);
+        let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
+        let limit = best * rise;
+        (dist2 < limit * limit * SLACK).then(|| dist2 / (rise * rise))
+    }
+}
+
 /// The conservative bound: a cell reaching shallower than the apex bounds the cone by its
 /// distance over that rise; one of the four cells around the apex (distance 0) by the
 /// steepest gradient of its patch.
@@ -486,6 +534,7 @@ impl CellBound for Conservative {
     }
 }
 
+/// Small height fields the bakers' tests share.
 #[cfg(test)]
 pub mod samples {
     use crate::assets::HeightMap;
