@@ -84,7 +84,7 @@ pub struct SourceSpec {
 }
 
 /// Every kind of texture source a manifest can name.
-pub const SOURCES: [SourceSpec; 9] = [
+pub const SOURCES: &[SourceSpec] = &[
     SourceSpec { spelling: "map = \"color\"", doc: "the material's color.png" },
     SourceSpec { spelling: "map = \"height\"", doc: "the material's height.png (height in every channel)" },
     SourceSpec { spelling: "map = \"depth\"", doc: "the material's depth, 1 - height, in every channel" },
