@@ -10,6 +10,7 @@
 //! Built-in *varyings* (`gl_TexCoord[]`, `gl_FrontColor`, `gl_Color` in a fragment shader)
 //! stay: every compatibility context has them.
 
+use super::glsl::{find_token, replace_token};
 use super::stage::Stage;
 
 /// A built-in the prelude declares: its GLSL name, its declaration (using `rl_` + the name
@@ -96,29 +97,6 @@ pub fn constant_attribute(attribute: &str) -> Option<[f32; 4]> {
 /// Whether a uniform or attribute name is legacy state the harness feeds.
 pub fn is_legacy(name: &str) -> bool {
     name.starts_with("rl_")
-}
-
-/// Replaces the whole-word occurrences of `from` in `text` by `to`.
-fn replace_token(text: &str, from: &str, to: &str) -> (String, bool) {
-    let mut out = String::with_capacity(text.len());
-    let mut found = false;
-    let mut rest = text;
-    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
-    while let Some(i) = rest.find(from) {
-        let before = rest[..i].chars().next_back();
-        let after = rest[i + from.len()..].chars().next();
-        let whole = !before.is_some_and(is_ident) && !after.is_some_and(is_ident);
-        out.push_str(&rest[..i]);
-        if whole {
-            out.push_str(to);
-            found = true;
-        } else {
-            out.push_str(from);
-        }
-        rest = &rest[i + from.len()..];
-    }
-    out.push_str(rest);
-    (out, found)
 }
 
 /// `ftransform()` with any spacing inside the parentheses.
@@ -263,22 +241,6 @@ pub fn alpha_test(text: &str, op: &str, reference: f32) -> String {
     };
     out.push_str(&format!("\nvoid main()\n{{\n    rl_alpha_tested_main();\n    if ({fails}) discard;\n}}\n"));
     out
-}
-
-/// The byte offset of the first whole-token `name` in `text`.
-fn find_token(text: &str, name: &str) -> Option<usize> {
-    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
-    let mut from = 0;
-    while let Some(k) = text[from..].find(name) {
-        let i = from + k;
-        let before_ok = text[..i].chars().next_back().is_none_or(|c| !ident(c));
-        let after_ok = text[i + name.len()..].chars().next().is_none_or(|c| !ident(c));
-        if before_ok && after_ok {
-            return Some(i);
-        }
-        from = i + name.len();
-    }
-    None
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ pub mod buffer;
 pub mod context;
 pub mod current;
 pub mod framebuffer;
+pub mod glsl;
 pub mod legacy;
 pub mod program;
 pub mod stage;

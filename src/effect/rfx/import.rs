@@ -7,7 +7,6 @@ use std::path::Path;
 
 use indexmap::IndexMap;
 
-use super::glsl::{declarations, uniforms, Uniform};
 use super::media::{checker, cube_strip, find_media, model_for, png, with_header};
 use super::xml::{camera_direction, is_true, stream_for, variables, Var};
 use super::{sanitize, states, Imported, TextureKind};
@@ -17,6 +16,7 @@ use crate::effect::manifest::schema::{
 use crate::effect::manifest::STREAM_NAMES;
 use crate::effect::sources::SourceKeys;
 use crate::effect::{FixedLight, FixedMaterial, Semantic, TargetClear};
+use crate::gl::glsl::{declarations, uniforms, Uniform};
 
 /// What one effect's passes add up to while they are read.
 #[derive(Default)]

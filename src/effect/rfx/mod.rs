@@ -24,7 +24,6 @@
 use std::path::{Path, PathBuf};
 
 mod export;
-mod glsl;
 mod import;
 mod media;
 mod states;

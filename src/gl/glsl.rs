@@ -1,18 +1,19 @@
-//! The declarations an imported shader makes (uniforms, attributes), found without a GLSL
-//! compiler: comments stripped, statements split at `;`.
+//! GLSL source text without a compiler, the one scanner the harness shares: whole-word
+//! tokens (the legacy rewriter), comments stripped and declarations found (the importer's
+//! uniforms and attributes: statements split at `;`).
 
 /// A uniform a shader declares: its GLSL type, name and array length.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) struct Uniform {
-    pub(super) ty: String,
-    pub(super) name: String,
-    pub(super) array: Option<u32>,
+pub struct Uniform {
+    pub ty: String,
+    pub name: String,
+    pub array: Option<u32>,
     /// Declared with an initialiser (`uniform float k = 2.0;`, GLSL 1.20).
-    pub(super) initialised: bool,
+    pub initialised: bool,
 }
 
 /// The source without comments (lines kept).
-pub(super) fn strip_comments(text: &str) -> String {
+pub fn strip_comments(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut chars = text.chars().peekable();
     while let Some(c) = chars.next() {
@@ -43,12 +44,12 @@ pub(super) fn strip_comments(text: &str) -> String {
 }
 
 /// The uniforms `text` declares (`uniform [precision] type a, b[4];`).
-pub(super) fn uniforms(text: &str) -> Vec<Uniform> {
+pub fn uniforms(text: &str) -> Vec<Uniform> {
     declarations(text, "uniform")
 }
 
 /// The variables `text` declares with `keyword` (`uniform`, `attribute`).
-pub(super) fn declarations(text: &str, keyword: &str) -> Vec<Uniform> {
+pub fn declarations(text: &str, keyword: &str) -> Vec<Uniform> {
     let mut out = Vec::new();
     let word = format!("{keyword} ");
     for statement in strip_comments(text).split(';') {
@@ -93,6 +94,41 @@ pub(super) fn declarations(text: &str, keyword: &str) -> Vec<Uniform> {
         }
     }
     out
+}
+
+/// Whether `c` can be part of an identifier.
+pub fn is_ident(c: char) -> bool {
+    c.is_ascii_alphanumeric() || c == '_'
+}
+
+/// The byte offset of the first whole-token `name` in `text`.
+pub fn find_token(text: &str, name: &str) -> Option<usize> {
+    let mut from = 0;
+    while let Some(k) = text[from..].find(name) {
+        let i = from + k;
+        let before_ok = text[..i].chars().next_back().is_none_or(|c| !is_ident(c));
+        let after_ok = text[i + name.len()..].chars().next().is_none_or(|c| !is_ident(c));
+        if before_ok && after_ok {
+            return Some(i);
+        }
+        from = i + name.len();
+    }
+    None
+}
+
+/// Replaces the whole-word occurrences of `from` in `text` by `to`; says whether any was.
+pub fn replace_token(text: &str, from: &str, to: &str) -> (String, bool) {
+    let mut out = String::with_capacity(text.len());
+    let mut found = false;
+    let mut rest = text;
+    while let Some(i) = find_token(rest, from) {
+        out.push_str(&rest[..i]);
+        out.push_str(to);
+        found = true;
+        rest = &rest[i + from.len()..];
+    }
+    out.push_str(rest);
+    (out, found)
 }
 
 #[cfg(test)]
