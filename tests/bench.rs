@@ -53,5 +53,7 @@ fn the_quick_bench_is_repeatable_and_ranks_by_measurement() {
     };
     assert!(mean_at("relief", 45.0) < 0.5, "relief at 45°: {}", mean_at("relief", 45.0));
     assert!(mean_at("parallax", 80.0) > 10.0 * mean_at("relief", 80.0));
-    assert!(first.iter().filter(|r| r.technique == "texture").all(|r| r.hit.is_none()));
+    let texture: Vec<_> = first.iter().filter(|r| r.technique == "texture").collect();
+    assert!(!texture.is_empty(), "the bench measured no texture mapping");
+    assert!(texture.iter().all(|r| r.hit.is_none()));
 }

@@ -229,11 +229,15 @@ fn the_steps_output_counts_linear_then_binary_fetches() {
             &[("linear_steps", l), ("binary_steps", b), no_shadow[0]],
             OutputMode::Steps,
         );
-        assert!(s.pixels().filter(|p| p[0] != NO_HIT).all(|p| p[0] == want), "{l} + {b}");
+        let drawn: Vec<f32> = s.pixels().filter(|p| p[0] != NO_HIT).map(|p| p[0]).collect();
+        assert!(drawn.len() > 4000, "{l} + {b}: only {} pixels drawn", drawn.len());
+        assert!(drawn.iter().all(|&c| c == want), "{l} + {b}");
     }
     // The hit output carries the same count in its alpha.
     let h = hit(&mut renderer, "relief", &half, "plane", &scene, &no_shadow, OutputMode::Hit);
-    assert!(h.pixels().filter(|p| p[0] != NO_HIT).all(|p| p[3] == 11.0));
+    let drawn: Vec<f32> = h.pixels().filter(|p| p[0] != NO_HIT).map(|p| p[3]).collect();
+    assert!(drawn.len() > 4000, "only {} pixels drawn", drawn.len());
+    assert!(drawn.iter().all(|&c| c == 11.0));
     // The cone tracers count their cone-map reads the same way: at the top the first read
     // is already inside, then the binary search: 1 + 6, or 1 + 3.
     for id in ["cone_step", "relaxed_cone"] {
