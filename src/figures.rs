@@ -16,9 +16,10 @@ use glam::Mat4;
 use image::RgbaImage;
 
 use crate::assets::{self, Material};
+use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, Effect};
 use crate::files::{self, Format};
-use crate::offscreen::{self, glsl_dir, Shot};
+use crate::offscreen::{self, Shot};
 use crate::picture::figure_panel;
 use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 

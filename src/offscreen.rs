@@ -12,11 +12,6 @@ use crate::picture::contact_sheet;
 use crate::render::{FloatImage, OutputMode, Renderer, Scene, Values, View, NO_HIT};
 use crate::{files, gl, picture};
 
-/// `glsl/` under the project root, or an error naming the root and what it lacks.
-pub fn glsl_dir() -> Result<PathBuf, AssetError> {
-    assets::root_dir("glsl")
-}
-
 /// What one picture is: technique, material, model, scene, variable overrides, size.
 pub struct Shot<'a> {
     pub effect: &'a Effect,
@@ -108,7 +103,7 @@ pub fn main_job(out: &Path, size: u32) -> Result<JobReport> {
     // Check where the pictures go before rendering anything.
     let sheet_path = out.join("sheet.png");
     files::Output::check(&sheet_path, &[files::Format::Png])?;
-    let catalog = catalog::catalog(&glsl_dir()?)?;
+    let catalog = catalog::catalog(&catalog::glsl_dir()?)?;
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
     let mut report = JobReport::default();

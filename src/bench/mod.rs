@@ -56,10 +56,10 @@ use anyhow::{Context, Result};
 use image::RgbaImage;
 
 use crate::assets::{self, Material};
+use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, Effect, TextureSource, VariableKind};
 use crate::files::{Format, Output};
 use crate::gl::Wrap;
-use crate::offscreen::glsl_dir;
 use crate::picture::heat_map;
 use crate::render::{FloatImage, OutputMode, Renderer, Scene, Values};
 

@@ -1,8 +1,9 @@
 //! The options `render`, `show` and `compare` share, and what they resolve to.
 
 use crate::assets::{self, Material, Mesh};
+use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, Effect};
-use crate::offscreen::{self, glsl_dir};
+use crate::offscreen;
 use crate::render::{OutputMode, Scene, Values, View, DEFAULT_LIGHT};
 use anyhow::{anyhow, bail, Result};
 use std::path::PathBuf;

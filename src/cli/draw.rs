@@ -1,9 +1,10 @@
 //! `render`, `compare`, `show` and `sheet`: the commands that draw pictures.
 
 use crate::effect::catalog;
+use crate::effect::catalog::glsl_dir;
 use crate::files::{Format, Output};
 use crate::gl;
-use crate::offscreen::{self, glsl_dir, Shot};
+use crate::offscreen::{self, Shot};
 use crate::render::{OutputMode, Renderer, Values};
 use crate::viewer;
 use anyhow::{anyhow, bail, Result};

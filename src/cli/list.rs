@@ -6,9 +6,9 @@ use anyhow::Result;
 
 use super::warn;
 use crate::assets::{self, material, shapes};
+use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, sources, VariableKind};
 use crate::gl;
-use crate::offscreen::glsl_dir;
 use crate::render::{OutputMode, Renderer, View};
 
 /// What `relieflab list` shows.

@@ -2,9 +2,10 @@
 
 use crate::assets::{self, Material};
 use crate::effect::catalog;
+use crate::effect::catalog::glsl_dir;
 use crate::files::{Format, Output};
 use crate::gl;
-use crate::offscreen::{self, glsl_dir, Shot};
+use crate::offscreen::{self, Shot};
 use crate::render::{Renderer, Scene, Values, View};
 use anyhow::{bail, Result};
 use std::path::PathBuf;

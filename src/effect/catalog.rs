@@ -6,6 +6,12 @@ use std::path::{Path, PathBuf};
 
 use super::manifest::{self, load, MANIFEST};
 use super::{rfx, Effect, EffectError};
+use crate::assets::{self, AssetError};
+
+/// `glsl/` under the project root, or an error naming the root and what it lacks.
+pub fn glsl_dir() -> Result<PathBuf, AssetError> {
+    assets::root_dir("glsl")
+}
 
 /// What `glsl/` holds: the techniques that load, in thesis order (by section number), and
 /// the folders that do not, each with its error. One broken folder hides nothing else.

@@ -140,7 +140,7 @@ pub fn run(show: Show) -> Result<()> {
 /// The techniques sorted by thesis section, the built-in materials and models.
 fn menu() -> Menu {
     let mut techniques = Vec::new();
-    if let Ok(glsl) = crate::offscreen::glsl_dir() {
+    if let Ok(glsl) = crate::effect::catalog::glsl_dir() {
         if let Ok(catalog) = catalog::catalog(&glsl) {
             let mut effects = catalog.effects;
             let key = |e: &Effect| -> Vec<u32> {
@@ -159,7 +159,7 @@ fn menu() -> Menu {
 
 /// A technique's folder by name or path, as `--technique` takes it.
 fn technique_dir(name: &str) -> Result<PathBuf, String> {
-    let glsl = crate::offscreen::glsl_dir().map_err(|e| e.to_string())?;
+    let glsl = crate::effect::catalog::glsl_dir().map_err(|e| e.to_string())?;
     // A workspace is opened by its argument, so that editing it imports it again.
     catalog::find(&glsl, name)
         .map(|e| e.origin.clone().map(PathBuf::from).unwrap_or_else(|| e.dir()))
