@@ -456,3 +456,15 @@ pub fn gl_type_name(gl_type: u32) -> &'static str {
         _ => "another type",
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// An effect can be loaded on one thread and drawn on another (a loader thread, a web
+    /// worker): nothing in it is `Rc` or a GL handle.
+    #[test]
+    fn an_effect_is_send_and_sync() {
+        fn send_sync<T: Send + Sync>() {}
+        send_sync::<super::Effect>();
+        send_sync::<super::EffectError>();
+    }
+}
