@@ -94,6 +94,84 @@ pub fn constant_attribute(attribute: &str) -> Option<[f32; 4]> {
     }
 }
 
+/// A matrix the fixed-function state holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegacyMatrix {
+    ModelViewProjection,
+    ModelView,
+    Projection,
+}
+
+/// How a legacy matrix is given: as it is, inverted, transposed, or both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MatrixForm {
+    Plain,
+    Inverse,
+    Transpose,
+    InverseTranspose,
+}
+
+/// A legacy uniform the rewritten shaders read, decoded from the name the driver lists
+/// (`rl_LightSource[0].diffuse`): the one place that knows those names, so the renderer
+/// matches on what it is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LegacyUniform {
+    Matrix(LegacyMatrix, MatrixForm),
+    NormalMatrix,
+    NormalScale,
+    /// All eight texture matrices.
+    TextureMatrix,
+    LightModelAmbient,
+    /// A field of `gl_LightSource[index]` (`diffuse`, `position`, `spotCutoff`, …).
+    Light {
+        index: usize,
+        field: String,
+    },
+    /// A field of `gl_FrontMaterial` or `gl_BackMaterial` (`emission`, `shininess`, …).
+    Material {
+        field: String,
+    },
+}
+
+impl LegacyUniform {
+    /// What the active uniform `name` is, or None when it is no legacy uniform.
+    pub fn parse(name: &str) -> Option<LegacyUniform> {
+        let form = |suffix: &str| match suffix {
+            "" => Some(MatrixForm::Plain),
+            "Inverse" => Some(MatrixForm::Inverse),
+            "Transpose" => Some(MatrixForm::Transpose),
+            "InverseTranspose" => Some(MatrixForm::InverseTranspose),
+            _ => None,
+        };
+        let matrices = [
+            ("rl_ModelViewProjectionMatrix", LegacyMatrix::ModelViewProjection),
+            ("rl_ModelViewMatrix", LegacyMatrix::ModelView),
+            ("rl_ProjectionMatrix", LegacyMatrix::Projection),
+        ];
+        for (prefix, matrix) in matrices {
+            if let Some(rest) = name.strip_prefix(prefix) {
+                return form(rest).map(|f| LegacyUniform::Matrix(matrix, f));
+            }
+        }
+        Some(match name {
+            "rl_NormalMatrix" => LegacyUniform::NormalMatrix,
+            "rl_NormalScale" => LegacyUniform::NormalScale,
+            "rl_TextureMatrix" => LegacyUniform::TextureMatrix,
+            "rl_LightModel.ambient" => LegacyUniform::LightModelAmbient,
+            _ => {
+                if let Some(rest) = name.strip_prefix("rl_LightSource[") {
+                    let (k, field) = rest.split_once("].")?;
+                    return Some(LegacyUniform::Light { index: k.parse().ok()?, field: field.to_owned() });
+                }
+                let field = name
+                    .strip_prefix("rl_FrontMaterial.")
+                    .or_else(|| name.strip_prefix("rl_BackMaterial."))?;
+                LegacyUniform::Material { field: field.to_owned() }
+            }
+        })
+    }
+}
+
 /// Whether a uniform or attribute name is legacy state the harness feeds.
 pub fn is_legacy(name: &str) -> bool {
     name.starts_with("rl_")

@@ -74,26 +74,22 @@ impl Frame {
     /// light — OpenGL's defaults where the scene says nothing (light 0 white, the others
     /// dark; the default material; the light in eye space, as `glLightfv` stores it).
     pub(super) fn legacy(&self, name: &str, effect: &Effect) -> Option<Vec<f32>> {
+        use crate::gl::legacy::{LegacyMatrix, LegacyUniform, MatrixForm};
         let m = |m: Mat4| m.to_cols_array().to_vec();
         let model_view = self.view * self.world;
-        let mvp = self.projection * model_view;
-        let matrix = |base: Mat4, suffix: &str| -> Option<Vec<f32>> {
-            Some(match suffix {
-                "" => m(base),
-                "Inverse" => m(base.inverse()),
-                "Transpose" => m(base.transpose()),
-                "InverseTranspose" => m(base.inverse().transpose()),
-                _ => return None,
-            })
-        };
-        if let Some(rest) = name.strip_prefix("rl_ModelViewProjectionMatrix") {
-            return matrix(mvp, rest);
-        }
-        if let Some(rest) = name.strip_prefix("rl_ModelViewMatrix") {
-            return matrix(model_view, rest);
-        }
-        if let Some(rest) = name.strip_prefix("rl_ProjectionMatrix") {
-            return matrix(self.projection, rest);
+        let uniform = LegacyUniform::parse(name)?;
+        if let LegacyUniform::Matrix(which, form) = uniform {
+            let base = match which {
+                LegacyMatrix::ModelViewProjection => self.projection * model_view,
+                LegacyMatrix::ModelView => model_view,
+                LegacyMatrix::Projection => self.projection,
+            };
+            return Some(m(match form {
+                MatrixForm::Plain => base,
+                MatrixForm::Inverse => base.inverse(),
+                MatrixForm::Transpose => base.transpose(),
+                MatrixForm::InverseTranspose => base.inverse().transpose(),
+            }));
         }
         let light_eye = self.view.transform_point3(self.light);
         // A light the effect sets (a workspace's light object), as glLightfv stores it: the
@@ -160,23 +156,16 @@ impl Frame {
                 _ => return None,
             })
         };
-        match name {
-            "rl_NormalMatrix" => {
+        match uniform {
+            LegacyUniform::NormalMatrix => {
                 Some(glam::Mat3::from_mat4(model_view).inverse().transpose().to_cols_array().to_vec())
             }
-            "rl_NormalScale" => Some(vec![1.0]),
-            "rl_TextureMatrix" => Some(m(Mat4::IDENTITY).repeat(8)),
-            "rl_LightModel.ambient" => Some(vec![0.2, 0.2, 0.2, 1.0]),
-            _ => {
-                if let Some(rest) = name.strip_prefix("rl_LightSource[") {
-                    let (k, field) = rest.split_once("].")?;
-                    return default_light(k.parse().ok()?, field);
-                }
-                let field = name
-                    .strip_prefix("rl_FrontMaterial.")
-                    .or_else(|| name.strip_prefix("rl_BackMaterial."))?;
-                material(field)
-            }
+            LegacyUniform::NormalScale => Some(vec![1.0]),
+            LegacyUniform::TextureMatrix => Some(m(Mat4::IDENTITY).repeat(8)),
+            LegacyUniform::LightModelAmbient => Some(vec![0.2, 0.2, 0.2, 1.0]),
+            LegacyUniform::Light { index, field } => default_light(index, &field),
+            LegacyUniform::Material { field } => material(&field),
+            LegacyUniform::Matrix(..) => None,
         }
     }
 
