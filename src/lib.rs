@@ -13,7 +13,7 @@
 //!    the catalog of techniques.
 //! 5. [`render`]: draws an effect; output modes, views, the pre-warp.
 //! 6. [`truth`], [`picture`]: the exact ray hits; pictures for people.
-//! 7. The programs (feature `native`): [`golden`], [`offscreen`], [`figures`], [`bench`],
+//! 7. The programs (feature `native`): [`golden`], [`offscreen`], [`figures`], [`bench`](mod@bench),
 //!    [`viewer`], [`cli`].
 //!
 //! Layers 1–6 are the core: with `--no-default-features` they build for

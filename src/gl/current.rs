@@ -38,7 +38,7 @@ impl std::fmt::Display for GlInfo {
     }
 }
 
-/// What a [`Gl`] keeps alive, and how it makes its context current again: a glutin
+/// What a [`Gl`](super::Gl) keeps alive, and how it makes its context current again: a glutin
 /// context on the desktop; on the web, where a canvas has one context, nothing to do.
 pub trait Owner {
     fn make_current(&self);

@@ -1,5 +1,5 @@
 //! The `relaxed_cone` baker: a relaxed cone map for relaxed cone stepping (thesis §6.4.1 and
-//! its reference [9]: F. Policarpo, M. M. Oliveira, "Relaxed Cone Stepping for Relief
+//! its reference \[9\]: F. Policarpo, M. M. Oliveira, "Relaxed Cone Stepping for Relief
 //! Mapping", GPU Gems 3 ch. 18, 2007), built as R. Bán, G. Valasek et al. ("Robust Cone Step
 //! Mapping", EGSR 2024) show it must be for the bilinear field.
 //!

@@ -42,6 +42,13 @@
 //! quality = 2                    # 1-5
 //! parallax = false               # correct parallax
 //!
+//! [check]                        # optional: its golden pictures (tests/golden.rs)
+//! models = ["plane"]             # built-in models (default: plane and sphere)
+//! flip = [0.004, 0.08]           # FLIP mean and 99th percentile bounds (default 0.01, 0.15)
+//! fuzzy = [48, 64]               # and at most 64 pixels off, by at most 48 (default: none)
+//! min_spread = 3.0               # luminance σ below which a picture is blank (default 10)
+//! reason = "why the bounds are not the defaults"
+//!
 //! subdivide = "grid_resolution"  # optional: each triangle of the model cut into n² (a count
 //!                                # or an int variable): geometry for displacement mapping
 //!
