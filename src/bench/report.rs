@@ -11,7 +11,7 @@ use super::*;
 #[derive(serde::Serialize)]
 struct CsvRow<'a> {
     technique: &'a str,
-    view_deg: f32,
+    view_deg: String,
     material: &'a str,
     hit_mean_texels: String,
     hit_p95_texels: String,
@@ -30,7 +30,7 @@ pub(super) fn to_csv(rows: &[Row]) -> Result<String> {
     for r in rows {
         writer.serialize(CsvRow {
             technique: &r.technique,
-            view_deg: r.view,
+            view_deg: r.view.to_string(),
             material: &r.material,
             hit_mean_texels: opt(r.hit.map(|h| h.mean)),
             hit_p95_texels: opt(r.hit.map(|h| h.p95)),
