@@ -11,8 +11,11 @@ use crate::files::Named;
 /// A height field, top image row first, values in [0, 1].
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeightMap {
+    /// Texels per row.
     pub width: u32,
+    /// Rows.
     pub height: u32,
+    /// `width × height` heights, row by row.
     pub data: Vec<f32>,
 }
 
@@ -25,13 +28,19 @@ impl HeightMap {
     }
 }
 
+/// A material: a colour texture and a height field, from a folder holding `color.png` and
+/// `height.png` (a built-in under `media/materials/`, or the user's).
 #[derive(Debug, Clone)]
 pub struct Material {
+    /// The folder's name (a built-in's name).
     pub name: String,
+    /// The folder it was read from.
     pub dir: PathBuf,
+    /// `color.png`.
     pub color: RgbaImage,
+    /// `height.png`, 0 low and 1 high.
     pub height: HeightMap,
-    /// Things worth telling the user that do not stop rendering (printed on stderr).
+    /// Things worth telling the user that do not stop rendering (the program prints them).
     pub warnings: Vec<String>,
     /// BLAKE3 of the texels: the renderer's texture cache keys on it, so a material whose
     /// files changed on disk and were loaded again is uploaded again.

@@ -12,16 +12,25 @@ use super::AssetError;
 /// RenderMonkey's default stream names, the attribute names our shaders use.
 pub const STREAMS: [&str; 5] = ["rm_Vertex", "rm_Normal", "rm_TexCoord0", "rm_Tangent", "rm_Binormal"];
 
+/// A triangle mesh with the streams the shaders read (`rm_Vertex`, `rm_Normal`,
+/// `rm_TexCoord0`, `rm_Tangent`, `rm_Binormal`), one entry per vertex in each.
 #[derive(Debug, Clone, Default)]
 pub struct Mesh {
+    /// A built-in's name or the file it came from.
     pub name: String,
+    /// Object-space positions.
     pub positions: Vec<[f32; 3]>,
+    /// Unit normals.
     pub normals: Vec<[f32; 3]>,
+    /// Texture coordinates.
     pub uvs: Vec<[f32; 2]>,
+    /// MikkTSpace tangents, along +u.
     pub tangents: Vec<[f32; 3]>,
+    /// Binormals, along +v (N × T, signed by MikkTSpace's handedness).
     pub binormals: Vec<[f32; 3]>,
+    /// Three vertex indices per triangle, counter-clockwise from the front.
     pub indices: Vec<u32>,
-    /// Things worth telling the user that do not stop rendering (printed on stderr).
+    /// Things worth telling the user that do not stop rendering (the program prints them).
     pub warnings: Vec<String>,
 }
 

@@ -17,18 +17,23 @@ pub fn glsl_dir() -> Result<PathBuf, AssetError> {
 /// the folders that do not, each with its error. One broken folder hides nothing else.
 #[derive(Debug, Default)]
 pub struct Catalog {
+    /// The techniques that load, in thesis order.
     pub effects: Vec<Effect>,
+    /// The folders that do not, each with why.
     pub broken: Vec<Broken>,
 }
 
 /// A technique folder that does not load.
 #[derive(Debug)]
 pub struct Broken {
+    /// The folder's name.
     pub id: String,
+    /// Why it does not load.
     pub error: EffectError,
 }
 
 impl Catalog {
+    /// The ids of the techniques that load.
     pub fn ids(&self) -> Vec<String> {
         self.effects.iter().map(|e| e.id.clone()).collect()
     }

@@ -20,10 +20,15 @@ use super::HeightMap;
 /// range and meaning.
 #[derive(Debug, Clone, Copy)]
 pub struct ParamSpec {
+    /// The manifest key and `--set` name.
     pub name: &'static str,
+    /// Its value when the manifest gives none.
     pub default: f32,
+    /// The smallest value it takes.
     pub min: f32,
+    /// The largest value it takes.
     pub max: f32,
+    /// What it does, in a sentence.
     pub doc: &'static str,
 }
 
