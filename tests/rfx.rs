@@ -553,8 +553,11 @@ void main() { gl_FragColor = texture2D(stone, gl_TexCoord[0].st); }]]></RmShader
     let ws = rfx::read(&path).unwrap();
     let e = &ws.effects[0];
     assert!(!e.warnings.iter().any(|w| w.contains("stand-in")), "{:?}", e.warnings);
-    let copied = &e.files.iter().find(|(n, _)| n == "stone.png").expect("the texture copied").1;
-    assert_eq!(copied, &std::fs::read(fixture("textures/checker.png")).unwrap());
+    // Decoded and written again as PNG (never a byte copy): the same pixels.
+    let copied = &e.files.iter().find(|(n, _)| n == "stone.png").expect("the texture written").1;
+    let written = image::load_from_memory(copied).unwrap().to_rgba8();
+    let original = image::open(fixture("textures/checker.png")).unwrap().to_rgba8();
+    assert_eq!(written, original);
 }
 
 #[test]

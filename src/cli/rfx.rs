@@ -28,6 +28,7 @@ pub(super) fn import(
         |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let mut renderer = None;
     let (mut effects, mut rendered, mut refused, mut failed) = (0usize, 0usize, 0usize, 0usize);
+    let mut folders: Vec<String> = Vec::new();
     for path in workspaces {
         let ws = match rfx::read(path) {
             Ok(ws) => ws,
@@ -38,8 +39,19 @@ pub(super) fn import(
                 continue;
             }
         };
+        // Workspaces of one name from different folders (`a/same.rfx`, `b/Same.rfx`) get
+        // folders of their own: `same`, `same_2`, …
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        let folder = out.join(crate::effect::rfx::sanitize_name(&stem));
+        let base = crate::effect::rfx::sanitize_name(&stem);
+        let mut name = base.clone();
+        for k in 2.. {
+            if !folders.contains(&name) {
+                break;
+            }
+            name = format!("{base}_{k}");
+        }
+        folders.push(name.clone());
+        let folder = out.join(name);
         let dirs = rfx::write(&ws, &folder)?;
         for (name, why) in &ws.refused {
             println!("refused  {} : {name}: {why}", path.display());

@@ -30,6 +30,9 @@ struct Gathered {
     targets: IndexMap<String, TargetSpec>,
     /// The targets whose clear colour a pass has given (the first that clears colour does).
     coloured: Vec<String>,
+    /// The shader file stems given out: two passes whose names sanitise alike (`P/0`,
+    /// `P_0`) get `p_0` and `p_0_2`, so neither's code is lost.
+    stems: Vec<String>,
     lights: BTreeMap<usize, FixedLight>,
     front_material: Option<FixedMaterial>,
 }
@@ -163,7 +166,15 @@ impl PassReader<'_, '_> {
             g.warnings.push(format!("pass `{pass_name}` has no vertex and fragment shader pair: left out"));
             return Ok(());
         };
-        let stem = format!("{}.{}", self.id, sanitize(pass_name));
+        let base = format!("{}.{}", self.id, sanitize(pass_name));
+        let mut stem = base.clone();
+        for k in 2.. {
+            if !g.stems.contains(&stem) {
+                break;
+            }
+            stem = format!("{base}_{k}");
+        }
+        g.stems.push(stem.clone());
         let mut spec = PassSpec::new(format!("{stem}.vert"), format!("{stem}.frag"));
         spec.name = Some(pass_name.to_owned());
         self.target(pass, pass_name, &mut spec, g)?;
@@ -283,17 +294,21 @@ impl PassReader<'_, '_> {
     /// The file a texture variable names, decoded and written beside the manifest, or a
     /// stand-in of its kind with a warning saying why.
     fn texture_source(&self, sampler: &str, kind: TextureKind, file: &str, g: &mut Gathered) -> SourceKeys {
-        let source = find_media(self.dir(), file);
-        let ext = |x: &str| source.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
-        let readable = ["png", "jpg", "jpeg", "bmp", "tga"].iter().any(|e| ext(e));
-        // RenderMonkey's own media are DirectDraw Surfaces: decoded here and written as PNG
-        // (a cube map as its six faces side by side).
-        let dds = (ext("dds") && source.is_file()).then(|| crate::assets::dds::read(&source));
         let mut missing = if file.is_empty() {
             "no file".to_owned()
         } else {
             format!("`{file}` is not beside the workspace")
         };
+        let source = find_media(self.dir(), file).unwrap_or_else(|outside| {
+            missing =
+                format!("`{file}` leads to {}, outside the workspace's folders: not read", outside.display());
+            std::path::PathBuf::new()
+        });
+        let ext = |x: &str| source.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
+        let readable = ["png", "jpg", "jpeg", "bmp", "tga"].iter().any(|e| ext(e));
+        // RenderMonkey's own media are DirectDraw Surfaces: decoded here and written as PNG
+        // (a cube map as its six faces side by side).
+        let dds = (ext("dds") && source.is_file()).then(|| crate::assets::dds::read(&source));
         let decoded = match dds {
             Some(Ok(image)) => {
                 let fits = match kind {
@@ -341,11 +356,24 @@ impl PassReader<'_, '_> {
                 g.files.push((out.clone(), png(&strip)));
                 file_source(out, true)
             }
+            // Decoded, and what was decoded written: a file that only looks like an image
+            // by its name becomes a stand-in below, never a copy of its bytes.
             (TextureKind::Flat, None) if readable && source.is_file() => {
-                let ext = source.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
-                let out = format!("{sampler_file}.{ext}");
-                g.files.push((out.clone(), std::fs::read(&source).unwrap_or_default()));
-                file_source(out, false)
+                match crate::assets::image_io::load_rgba(&source) {
+                    Ok(image) => {
+                        let out = format!("{sampler_file}.png");
+                        g.files.push((out.clone(), png(&image)));
+                        file_source(out, false)
+                    }
+                    Err(e) => {
+                        let out = format!("{sampler_file}.standin.png");
+                        g.warnings.push(format!(
+                            "sampler `{sampler}`: 2D texture: {e}; a checker stand-in is used ({out})"
+                        ));
+                        g.files.push((out.clone(), checker()));
+                        file_source(out, false)
+                    }
+                }
             }
             (TextureKind::Flat, None) => {
                 let out = format!("{sampler_file}.standin.png");

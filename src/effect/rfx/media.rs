@@ -9,7 +9,38 @@ use std::path::{Path, PathBuf};
 /// it, each with its subfolders two deep — where repositories keep the media
 /// that RenderMonkey found at `..\..\Media\Textures\` or `C:\Program Files\…`. The
 /// path as written when nothing is found (the caller says it is missing).
-pub(super) fn find_media(workspace_dir: &Path, file: &str) -> PathBuf {
+///
+/// A workspace is a file from anywhere: what it names is read only from inside its folder's
+/// tree or the folder above it (RenderMonkey's `..\Media` convention). A path that lands
+/// elsewhere — absolute, climbing out with `..`, or through a link — is `Err` with where it
+/// led, and nothing of it is read.
+pub(super) fn find_media(workspace_dir: &Path, file: &str) -> Result<PathBuf, PathBuf> {
+    let found = search_media(workspace_dir, file);
+    if !found.exists() {
+        return Ok(found);
+    }
+    let dir = if workspace_dir.as_os_str().is_empty() { Path::new(".") } else { workspace_dir };
+    let roots: Vec<PathBuf> = [Some(dir), dir.parent().filter(|p| !p.as_os_str().is_empty())]
+        .into_iter()
+        .flatten()
+        .filter_map(|d| std::fs::canonicalize(d).ok())
+        .collect();
+    let real = std::fs::canonicalize(&found).map_err(|_| found.clone())?;
+    // The folder above only when the workspace's own folder has one (not `/`).
+    let allowed = match roots.as_slice() {
+        [own, above] if above.parent().is_some() => vec![own, above],
+        [own, ..] => vec![own],
+        [] => vec![],
+    };
+    if allowed.iter().any(|root| real.starts_with(root)) {
+        Ok(found)
+    } else {
+        Err(real)
+    }
+}
+
+/// [`find_media`]'s search, before the path is confined.
+fn search_media(workspace_dir: &Path, file: &str) -> PathBuf {
     let workspace_dir = if workspace_dir.as_os_str().is_empty() { Path::new(".") } else { workspace_dir };
     let written = workspace_dir.join(file.replace('\\', "/"));
     if file.is_empty() || written.is_file() {
@@ -68,7 +99,16 @@ pub(super) fn model_for(file: &str, workspace_dir: &Path, warnings: &mut Vec<Str
     // The file itself when it is beside the workspace (even RenderMonkey's own Teapot.3ds:
     // then it is the very mesh), checked now so that a broken one is a warning, not a
     // failure later.
-    let beside = find_media(workspace_dir, file);
+    let beside = match find_media(workspace_dir, file) {
+        Ok(path) => path,
+        Err(outside) => {
+            warnings.push(format!(
+                "model `{file}` leads to {}, outside the workspace's folders: not read",
+                outside.display()
+            ));
+            PathBuf::new()
+        }
+    };
     let loadable =
         ["obj", "3ds"].iter().any(|x| beside.extension().is_some_and(|e| e.eq_ignore_ascii_case(x)));
     let mut broken = None;

@@ -74,9 +74,9 @@ enum TextureKind {
 
 /// Reads `path` and converts every OpenGL / OpenGL ES effect.
 pub fn read(path: &Path) -> Result<Workspace, RfxError> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| fail(path, format!("cannot read: {}", crate::files::describe(&e))))?;
+    let bytes = read_bounded(path)?;
     let text = String::from_utf8_lossy(&bytes);
+    guard(&text).map_err(|m| fail(path, m))?;
     let options = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     let doc = roxmltree::Document::parse_with_options(&text, options).map_err(|e| {
         let pos = e.pos();
@@ -132,6 +132,105 @@ pub fn read(path: &Path) -> Result<Workspace, RfxError> {
         }
     }
     Ok(Workspace { path: path.to_owned(), effects, refused })
+}
+
+/// The most bytes a workspace may have (RenderMonkey's largest are a few MB).
+pub const MAX_WORKSPACE_BYTES: u64 = 64 << 20;
+
+/// The most text a workspace's entities may expand to.
+pub const MAX_EXPANDED_BYTES: usize = 64 << 20;
+
+/// The deepest element nesting a workspace may have (RenderMonkey's are under 20 deep).
+pub const MAX_DEPTH: usize = 256;
+
+/// The bytes of `path`, which must be a regular file of at most [`MAX_WORKSPACE_BYTES`]: a
+/// device (`/dev/zero`), a FIFO or a folder is refused at once, not read until memory runs
+/// out or forever.
+fn read_bounded(path: &Path) -> Result<Vec<u8>, RfxError> {
+    use std::io::Read;
+    let cannot = |e: std::io::Error| fail(path, format!("cannot read: {}", crate::files::describe(&e)));
+    let meta = std::fs::metadata(path).map_err(cannot)?;
+    if !meta.is_file() {
+        return Err(fail(path, "is not a regular file (a folder, a device or a pipe): not a workspace"));
+    }
+    if meta.len() > MAX_WORKSPACE_BYTES {
+        return Err(fail(
+            path,
+            format!("is {} bytes; a workspace has at most {MAX_WORKSPACE_BYTES}", meta.len()),
+        ));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(cannot)?
+        .take(MAX_WORKSPACE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > MAX_WORKSPACE_BYTES {
+        return Err(fail(path, format!("grew past {MAX_WORKSPACE_BYTES} bytes while being read")));
+    }
+    Ok(bytes)
+}
+
+/// Refuses, before parsing, XML that would cost more than a workspace can: elements nested
+/// deeper than [`MAX_DEPTH`] (the parser would overflow its stack) and internal entities
+/// that expand past [`MAX_EXPANDED_BYTES`] (a flood of one large entity).
+fn guard(text: &str) -> Result<(), String> {
+    // Nesting: count start and end tags outside comments, CDATA, declarations and
+    // processing instructions.
+    let (mut depth, mut deepest, mut rest) = (0usize, 0usize, text);
+    while let Some(i) = rest.find('<') {
+        rest = &rest[i..];
+        if let Some(r) = skip(rest, "<!--", "-->")
+            .or_else(|| skip(rest, "<![CDATA[", "]]>"))
+            .or_else(|| skip(rest, "<?", "?>"))
+        {
+            rest = r;
+            continue;
+        }
+        if rest.starts_with("<!") {
+            rest = &rest[2..];
+            continue;
+        }
+        let end = rest.find('>').unwrap_or(rest.len());
+        let tag = &rest[..end];
+        if tag.starts_with("</") {
+            depth = depth.saturating_sub(1);
+        } else if !tag.ends_with('/') {
+            depth += 1;
+            deepest = deepest.max(depth);
+            if deepest > MAX_DEPTH {
+                return Err(format!(
+                    "elements are nested more than {MAX_DEPTH} deep: too deeply nested for a workspace"
+                ));
+            }
+        }
+        rest = &rest[end.min(rest.len())..];
+        rest = rest.get(1..).unwrap_or("");
+    }
+    // Entities: each declared internal entity's text, times its references.
+    let mut expanded = 0usize;
+    for decl in text.split("<!ENTITY").skip(1) {
+        let decl = decl.trim_start();
+        let Some((name, value)) = decl.split_once(char::is_whitespace) else { continue };
+        let value = value.trim_start();
+        let Some(quote) = value.chars().next().filter(|q| *q == '"' || *q == '\'') else { continue };
+        let len = value[1..].find(quote).unwrap_or(0);
+        let uses = text.matches(&format!("&{name};")).count();
+        expanded = expanded.saturating_add(len.saturating_mul(uses));
+        if expanded > MAX_EXPANDED_BYTES {
+            return Err(format!(
+                "its entities expand to more than {MAX_EXPANDED_BYTES} bytes (`{name}` used {uses} times): refused"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `r` past a construct that starts with `open` and ends with `close` (all of it when it
+/// never ends), or None when `r` does not start with `open`.
+fn skip<'a>(r: &'a str, open: &str, close: &str) -> Option<&'a str> {
+    let t = r.strip_prefix(open)?;
+    Some(t.find(close).map(|k| &t[k + close.len()..]).unwrap_or(""))
 }
 
 /// A folder-safe, lower-case name (an effect's id, a workspace's folder).

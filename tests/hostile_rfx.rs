@@ -1,0 +1,192 @@
+//! Workspaces made to hurt, written by the tests themselves: nothing outside a workspace's
+//! folders reaches the import, a file that only looks like an image is not copied, names
+//! cannot write keys into the manifest, and deep nesting, entity floods, pipes and devices
+//! end in a clear error at once.
+
+mod common;
+
+use relieflab::effect::rfx;
+
+/// A one-pass workspace whose texture variable names `file` and whose effect is `name`.
+fn workspace(name: &str, file: &str) -> String {
+    format!(
+        r#"<?xml version="1.0"?>
+<RENDER_MONKEY>
+ <RmEffectWorkspace NAME="ws" XML_VERSION="RenderMonkey 1.82">
+  <RmOpenGLEffect NAME="{name}">
+   <Rm2DTextureVariable NAME="Tex" FILE_NAME="{file}"/>
+   <RmGLPass NAME="P" PASS_INDEX="0">
+    <RmGLShader NAME="v" PIXEL_SHADER="FALSE"><RmShaderCode><![CDATA[#version 110
+void main() {{ gl_Position = ftransform(); gl_TexCoord[0] = gl_MultiTexCoord0; }}]]></RmShaderCode></RmGLShader>
+    <RmGLShader NAME="f" PIXEL_SHADER="TRUE"><RmShaderCode><![CDATA[#version 110
+uniform sampler2D Tex;
+void main() {{ gl_FragColor = texture2D(Tex, gl_TexCoord[0].xy); }}]]></RmShaderCode></RmGLShader>
+    <RmTextureObject NAME="Tex"><RmTextureReference NAME="Tex"/></RmTextureObject>
+   </RmGLPass>
+  </RmOpenGLEffect>
+ </RmEffectWorkspace>
+</RENDER_MONKEY>
+"#
+    )
+}
+
+/// A PNG whose bytes are easy to recognise.
+fn secret_png(path: &std::path::Path) -> Vec<u8> {
+    let img = image::RgbaImage::from_pixel(3, 5, image::Rgba([1, 2, 3, 4]));
+    img.save(path).unwrap();
+    std::fs::read(path).unwrap()
+}
+
+#[test]
+fn nothing_outside_the_workspace_folders_is_read() {
+    let dir = common::scratch("hostile-outside");
+    // The workspace lives two folders down; the secret sits beside the tree, outside both
+    // the workspace's folder and the folder above it.
+    let ws_dir = dir.join("projects/ws");
+    std::fs::create_dir_all(&ws_dir).unwrap();
+    std::fs::create_dir_all(dir.join("secret")).unwrap();
+    let secret = secret_png(&dir.join("secret/key.png"));
+    for (k, file) in [
+        "../../secret/key.png".to_owned(),
+        "..\\..\\secret\\key.png".to_owned(),
+        dir.join("secret/key.png").display().to_string(),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let path = ws_dir.join(format!("w{k}.rfx"));
+        std::fs::write(&path, workspace("E", file)).unwrap();
+        let ws = rfx::read(&path).unwrap();
+        let e = &ws.effects[0];
+        assert!(e.files.iter().all(|(_, bytes)| *bytes != secret), "{file}: the secret was copied");
+        assert!(
+            e.warnings.iter().any(|w| w.contains("outside the workspace's folders")),
+            "{file}: {:?}",
+            e.warnings
+        );
+    }
+    // A link inside the tree that points out of it is refused the same way.
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(dir.join("secret/key.png"), ws_dir.join("link.png")).unwrap();
+        let path = ws_dir.join("link.rfx");
+        std::fs::write(&path, workspace("E", "link.png")).unwrap();
+        let e = &rfx::read(&path).unwrap().effects[0];
+        assert!(e.files.iter().all(|(_, bytes)| *bytes != secret), "the link's target was copied");
+    }
+    // The folder above the workspace's is RenderMonkey's media convention: read from.
+    std::fs::copy(dir.join("secret/key.png"), dir.join("projects/shared.png")).unwrap();
+    let path = ws_dir.join("above.rfx");
+    std::fs::write(&path, workspace("E", "..\\shared.png")).unwrap();
+    let e = &rfx::read(&path).unwrap().effects[0];
+    assert!(e.files.iter().any(|(n, _)| n == "tex.png"), "{:?}", e.warnings);
+}
+
+#[test]
+fn a_file_that_only_looks_like_an_image_is_not_copied() {
+    let dir = common::scratch("hostile-text");
+    let text = b"password=hunter2\n".repeat(10);
+    std::fs::write(dir.join("notes.tga"), &text).unwrap();
+    let path = dir.join("w.rfx");
+    std::fs::write(&path, workspace("E", "notes.tga")).unwrap();
+    let e = &rfx::read(&path).unwrap().effects[0];
+    assert!(e.files.iter().all(|(_, bytes)| !bytes.windows(8).any(|w| w == b"hunter2\n")));
+    assert!(
+        e.files.iter().any(|(n, _)| n == "tex.standin.png"),
+        "{:?}",
+        e.files.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn names_cannot_write_keys_into_the_manifest() {
+    let dir = common::scratch("hostile-names");
+    let path = dir.join("w.rfx");
+    let name = "E&#10;file = &quot;/elsewhere/secret.png&quot;&#10;[x]";
+    std::fs::write(&path, workspace(name, "")).unwrap();
+    let ws = rfx::read(&path).unwrap();
+    let out = dir.join("out");
+    let folders = rfx::write(&ws, &out).unwrap();
+    let toml = std::fs::read_to_string(folders[0].join("technique.toml")).unwrap();
+    let manifest = relieflab::effect::manifest::Manifest::from_toml(&toml).unwrap();
+    assert!(manifest.name.contains("/elsewhere/secret.png"), "the name is kept as text: {}", manifest.name);
+    assert!(manifest.textures.values().all(|t| t.source.file.as_deref() != Some("/elsewhere/secret.png")));
+    relieflab::effect::manifest::load(&folders[0]).unwrap();
+}
+
+#[test]
+fn floods_depth_pipes_and_devices_end_in_a_clear_error() {
+    let dir = common::scratch("hostile-size");
+    let deep = dir.join("deep.rfx");
+    std::fs::write(
+        &deep,
+        format!("<RENDER_MONKEY>{}{}</RENDER_MONKEY>", "<a>".repeat(15_000), "</a>".repeat(15_000)),
+    )
+    .unwrap();
+    let e = rfx::read(&deep).unwrap_err().to_string();
+    assert!(e.contains("too deeply nested"), "{e}");
+    let flood = dir.join("flood.rfx");
+    let big = "x".repeat(1 << 20);
+    let uses = "&big;".repeat(2000);
+    std::fs::write(
+        &flood,
+        format!("<!DOCTYPE R [<!ENTITY big \"{big}\">]><RENDER_MONKEY>{uses}</RENDER_MONKEY>"),
+    )
+    .unwrap();
+    let e = rfx::read(&flood).unwrap_err().to_string();
+    assert!(e.contains("entities expand"), "{e}");
+    for device in ["/dev/zero", "/dev/urandom"] {
+        if std::path::Path::new(device).exists() {
+            let e = rfx::read(std::path::Path::new(device)).unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+    }
+    #[cfg(unix)]
+    {
+        let fifo = dir.join("pipe.rfx");
+        if std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+            let e = rfx::read(&fifo).unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+    }
+}
+
+#[test]
+fn passes_and_workspaces_whose_names_sanitise_alike_all_survive() {
+    let dir = common::scratch("hostile-same");
+    // Two passes, `P/0` and `P_0`: each keeps its own shader code.
+    let one = workspace("E", "");
+    let two =
+        one.replacen("<RmGLPass NAME=\"P\" PASS_INDEX=\"0\">", "<RmGLPass NAME=\"P/0\" PASS_INDEX=\"0\">", 1);
+    let second_pass = two[two.find("<RmGLPass").unwrap()..two.find("</RmGLPass>").unwrap() + 11]
+        .replace("NAME=\"P/0\" PASS_INDEX=\"0\"", "NAME=\"P_0\" PASS_INDEX=\"1\"")
+        .replace("gl_FragColor = texture2D", "gl_FragColor = 0.5 * texture2D");
+    let both = two.replace("</RmGLPass>", &format!("</RmGLPass>{second_pass}"));
+    let path = dir.join("passes.rfx");
+    std::fs::write(&path, &both).unwrap();
+    let e = &rfx::read(&path).unwrap().effects[0];
+    let frags: Vec<&(String, Vec<u8>)> = e.files.iter().filter(|(n, _)| n.ends_with(".frag")).collect();
+    assert_eq!(frags.len(), 2, "{:?}", e.files.iter().map(|f| &f.0).collect::<Vec<_>>());
+    assert_ne!(frags[0].0, frags[1].0);
+    assert!(frags.iter().any(|(_, b)| String::from_utf8_lossy(b).contains("0.5 * texture2D")));
+    // Three workspaces of one name in two folders: three technique folders.
+    for (sub, file) in [("a", "same.rfx"), ("b", "same.rfx"), ("b", "Same.rfx")] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        std::fs::write(dir.join(sub).join(file), workspace(&format!("{sub}{file}"), "")).unwrap();
+    }
+    let out = dir.join("out");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_relieflab"))
+        .arg("import")
+        .args(["a/same.rfx", "b/same.rfx", "b/Same.rfx"].map(|p| dir.join(p)))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let mut folders: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    folders.sort();
+    assert_eq!(folders.len(), 3, "{folders:?}");
+}
