@@ -42,14 +42,7 @@ pub(super) fn import(
         // Workspaces of one name from different folders (`a/same.rfx`, `b/Same.rfx`) get
         // folders of their own: `same`, `same_2`, …
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        let base = crate::effect::rfx::sanitize_name(&stem);
-        let mut name = base.clone();
-        for k in 2.. {
-            if !folders.contains(&name) {
-                break;
-            }
-            name = format!("{base}_{k}");
-        }
+        let name = rfx::numbered(&rfx::sanitize_name(&stem), &folders);
         folders.push(name.clone());
         let folder = out.join(name);
         let dirs = rfx::write(&ws, &folder)?;

@@ -166,14 +166,7 @@ impl PassReader<'_, '_> {
             g.warnings.push(format!("pass `{pass_name}` has no vertex and fragment shader pair: left out"));
             return Ok(());
         };
-        let base = format!("{}.{}", self.id, sanitize(pass_name));
-        let mut stem = base.clone();
-        for k in 2.. {
-            if !g.stems.contains(&stem) {
-                break;
-            }
-            stem = format!("{base}_{k}");
-        }
+        let stem = super::numbered(&format!("{}.{}", self.id, sanitize(pass_name)), &g.stems);
         g.stems.push(stem.clone());
         let mut spec = PassSpec::new(format!("{stem}.vert"), format!("{stem}.frag"));
         spec.name = Some(pass_name.to_owned());

@@ -113,13 +113,7 @@ pub fn read(path: &Path) -> Result<Workspace, RfxError> {
                 refused.push((name, "a DirectX (HLSL) effect: relieflab runs OpenGL GLSL only".to_owned()))
             }
             "RmOpenGLEffect" | "RmOpenGLESEffect" => {
-                let mut id = sanitize(&name);
-                let base = id.clone();
-                let mut k = 2;
-                while ids.contains(&id) {
-                    id = format!("{base}_{k}");
-                    k += 1;
-                }
+                let id = numbered(&sanitize(&name), &ids);
                 match import::effect(path, &workspace_name, &version, node, &id) {
                     Ok(imported) => {
                         ids.push(id);
@@ -231,6 +225,18 @@ fn guard(text: &str) -> Result<(), String> {
 fn skip<'a>(r: &'a str, open: &str, close: &str) -> Option<&'a str> {
     let t = r.strip_prefix(open)?;
     Some(t.find(close).map(|k| &t[k + close.len()..]).unwrap_or(""))
+}
+
+/// `base`, or `base_2`, `base_3`, … — the first that `taken` does not hold: one spelling per
+/// name, collisions numbered (effect ids, shader stems, workspace folders).
+pub fn numbered(base: &str, taken: &[String]) -> String {
+    let mut name = base.to_owned();
+    let mut k = 2;
+    while taken.contains(&name) {
+        name = format!("{base}_{k}");
+        k += 1;
+    }
+    name
 }
 
 /// A folder-safe, lower-case name (an effect's id, a workspace's folder).
