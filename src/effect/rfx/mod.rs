@@ -29,7 +29,7 @@ mod media;
 mod states;
 mod xml;
 
-pub use export::export;
+pub use export::{export, ExportError};
 
 /// What became of one effect of a workspace.
 #[derive(Debug, Clone)]
