@@ -190,3 +190,35 @@ fn passes_and_workspaces_whose_names_sanitise_alike_all_survive() {
     folders.sort();
     assert_eq!(folders.len(), 3, "{folders:?}");
 }
+
+#[test]
+fn import_exits_non_zero_when_an_input_fails_or_nothing_is_imported() {
+    let dir = common::scratch("hostile-exit");
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_relieflab"))
+            .arg("import")
+            .args(args)
+            .arg("--out")
+            .arg(dir.join("out"))
+            .output()
+            .unwrap();
+        (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let missing = dir.join("missing.rfx");
+    let (ok, err) = run(&[missing.to_str().unwrap()]);
+    assert!(!ok && err.contains("could not be read"), "{err}");
+    std::fs::write(dir.join("empty.rfx"), "").unwrap();
+    let (ok, err) = run(&[dir.join("empty.rfx").to_str().unwrap()]);
+    assert!(!ok && err.contains("failed"), "{err}");
+    let directx = common::root().join("tests/fixtures/rfx/directx_only.rfx");
+    let (ok, err) = run(&[directx.to_str().unwrap()]);
+    assert!(!ok && err.contains("no OpenGL effect was imported"), "{err}");
+    let good = dir.join("good.rfx");
+    std::fs::write(&good, workspace("E", "")).unwrap();
+    let (ok, err) = run(&[good.to_str().unwrap(), "--require", "nan"]);
+    assert!(!ok && err.contains("a share from 0 to 1"), "{err}");
+    let (ok, err) = run(&[good.to_str().unwrap(), "--require", "0.5"]);
+    assert!(!ok && err.contains("give --render"), "{err}");
+    let (ok, err) = run(&[good.to_str().unwrap()]);
+    assert!(ok, "{err}");
+}

@@ -22,6 +22,14 @@ pub(super) fn import(
     table: Option<&std::path::Path>,
 ) -> Result<()> {
     use crate::effect::rfx;
+    if let Some(share) = require {
+        if !(share.is_finite() && (0.0..=1.0).contains(&share)) {
+            bail!("--require {share}: a share from 0 to 1 (0.9 = 90 % of the OpenGL effects)");
+        }
+        if !render {
+            bail!("--require counts the effects that render a picture: give --render too");
+        }
+    }
     let table_output = table.map(|t| Output::check(t, &[Format::Md])).transpose()?;
     let mut rows: Vec<String> = Vec::new();
     let file_name =
@@ -29,13 +37,16 @@ pub(super) fn import(
     let mut renderer = None;
     let (mut effects, mut rendered, mut refused, mut failed) = (0usize, 0usize, 0usize, 0usize);
     let mut folders: Vec<String> = Vec::new();
+    // Workspaces that could not be read at all: any makes the run fail.
+    let mut unreadable = 0usize;
     for path in workspaces {
         let ws = match rfx::read(path) {
             Ok(ws) => ws,
             Err(e) => {
-                println!("failed   {}: {}", path.display(), e.message);
+                eprintln!("failed   {}: {}", path.display(), e.message);
                 rows.push(format!("| `{}` | — | failed: {} |", file_name(path), e.message));
                 failed += 1;
+                unreadable += 1;
                 continue;
             }
         };
@@ -103,16 +114,20 @@ pub(super) fn import(
                 Err(e) => {
                     failed += 1;
                     let why = message(&e).replace('\n', " ");
-                    println!("failed   {} : {}: {why}", path.display(), imported.name);
+                    eprintln!("failed   {} : {}: {why}", path.display(), imported.name);
                     let short: String = why.chars().take(160).collect();
                     rows.push(format!("| `{}` | {} | failed: {short} |", file_name(path), imported.name));
                 }
             }
         }
     }
-    if let Some(o) = &table_output {
-        let head = "| workspace | effect | result |\n| --- | --- | --- |\n";
-        o.write(format!("{head}{}\n", rows.join("\n")).as_bytes())?;
+    match &table_output {
+        Some(_) if rows.is_empty() => warn("--table: no workspace gave a line, so no table was written"),
+        Some(o) => {
+            let head = "| workspace | effect | result |\n| --- | --- | --- |\n";
+            o.write(format!("{head}{}\n", rows.join("\n")).as_bytes())?;
+        }
+        None => {}
     }
     let total = effects + refused;
     println!(
@@ -120,6 +135,12 @@ pub(super) fn import(
         workspaces.len(),
         effects
     );
+    if unreadable > 0 {
+        bail!("{unreadable} of {} workspaces could not be read (above)", workspaces.len());
+    }
+    if effects == 0 {
+        bail!("no OpenGL effect was imported from {} workspace(s)", workspaces.len());
+    }
     if let (Some(share), true) = (require, render) {
         let opengl = effects.max(1) as f64;
         if (rendered as f64) / opengl < share {
