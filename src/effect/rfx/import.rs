@@ -327,19 +327,36 @@ impl PassReader<'_, '_> {
             }
             None => None,
         };
+        // A flat texture's pixels: the DDS's, or the file's decoded (a file that only looks
+        // like an image by its name becomes a stand-in, never a copy of its bytes).
+        let (flat, cube) = match (kind, decoded) {
+            (TextureKind::Flat, Some(image)) => (image.images.into_iter().next(), None),
+            (TextureKind::Flat, None) if readable && source.is_file() => {
+                (crate::assets::image_io::load_rgba(&source).map_err(|e| missing = e.to_string()).ok(), None)
+            }
+            (_, decoded) => (None, decoded),
+        };
         let sampler_file = sanitize(sampler);
         let file_source = |name: String, cube: bool| SourceKeys {
             file: Some(name),
             kind: cube.then(|| "cube".to_owned()),
             ..Default::default()
         };
-        match (kind, decoded) {
-            (TextureKind::Flat, Some(image)) => {
+        match (kind, flat, cube) {
+            (TextureKind::Flat, Some(image), _) => {
                 let out = format!("{sampler_file}.png");
-                g.files.push((out.clone(), png(&image.images[0])));
+                g.files.push((out.clone(), png(&image)));
                 file_source(out, false)
             }
-            (TextureKind::Cube, Some(image)) => {
+            (TextureKind::Flat, None, _) => {
+                let out = format!("{sampler_file}.standin.png");
+                g.warnings.push(format!(
+                    "sampler `{sampler}`: 2D texture: {missing}; a checker stand-in is used ({out})"
+                ));
+                g.files.push((out.clone(), checker()));
+                file_source(out, false)
+            }
+            (TextureKind::Cube, _, Some(image)) => {
                 let out = format!("{sampler_file}.cube.png");
                 let n = image.images[0].width();
                 let mut strip = image::RgbaImage::new(6 * n, image.images[0].height());
@@ -349,34 +366,7 @@ impl PassReader<'_, '_> {
                 g.files.push((out.clone(), png(&strip)));
                 file_source(out, true)
             }
-            // Decoded, and what was decoded written: a file that only looks like an image
-            // by its name becomes a stand-in below, never a copy of its bytes.
-            (TextureKind::Flat, None) if readable && source.is_file() => {
-                match crate::assets::image_io::load_rgba(&source) {
-                    Ok(image) => {
-                        let out = format!("{sampler_file}.png");
-                        g.files.push((out.clone(), png(&image)));
-                        file_source(out, false)
-                    }
-                    Err(e) => {
-                        let out = format!("{sampler_file}.standin.png");
-                        g.warnings.push(format!(
-                            "sampler `{sampler}`: 2D texture: {e}; a checker stand-in is used ({out})"
-                        ));
-                        g.files.push((out.clone(), checker()));
-                        file_source(out, false)
-                    }
-                }
-            }
-            (TextureKind::Flat, None) => {
-                let out = format!("{sampler_file}.standin.png");
-                g.warnings.push(format!(
-                    "sampler `{sampler}`: 2D texture: {missing}; a checker stand-in is used ({out})"
-                ));
-                g.files.push((out.clone(), checker()));
-                file_source(out, false)
-            }
-            (TextureKind::Cube, None) => {
+            (TextureKind::Cube, _, None) => {
                 let out = format!("{sampler_file}.standin_cube.png");
                 g.warnings.push(format!(
                     "sampler `{sampler}`: cube map: {missing}; a stand-in cube of six coloured faces is used ({out})"
@@ -384,7 +374,7 @@ impl PassReader<'_, '_> {
                 g.files.push((out.clone(), cube_strip()));
                 file_source(out, true)
             }
-            (TextureKind::Volume, _) => {
+            (TextureKind::Volume, ..) => {
                 g.warnings
                     .push(format!("sampler `{sampler}`: 3D texture: {missing}; generated 3D noise is used"));
                 SourceKeys { map: Some("noise3d".into()), ..Default::default() }
