@@ -137,8 +137,7 @@ fn command(line: &str) -> Result<Command> {
         "debug" => {
             let name = need("an output mode")?;
             Command::Debug(OutputMode::parse(&name).ok_or_else(|| {
-                let names: Vec<&str> = OutputMode::ALL.iter().map(|m| m.name()).collect();
-                anyhow!("unknown output mode `{name}`; modes are: {}", names.join(", "))
+                anyhow!("unknown output mode `{name}`; modes are: {}", OutputMode::names().join(", "))
             })?)
         }
         "difference" => Command::Difference(on_off(&need("on or off")?)?),

@@ -20,19 +20,16 @@ pub(super) fn find_media(workspace_dir: &Path, file: &str) -> Result<PathBuf, Pa
         return Ok(found);
     }
     let dir = if workspace_dir.as_os_str().is_empty() { Path::new(".") } else { workspace_dir };
-    let roots: Vec<PathBuf> = [Some(dir), dir.parent().filter(|p| !p.as_os_str().is_empty())]
-        .into_iter()
-        .flatten()
-        .filter_map(|d| std::fs::canonicalize(d).ok())
-        .collect();
+    let own = std::fs::canonicalize(dir).ok();
+    // The folder above, when the workspace's own folder has one that is not `/`.
+    let above = dir
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .and_then(|p| std::fs::canonicalize(p).ok())
+        .filter(|p| p.parent().is_some());
     let real = std::fs::canonicalize(&found).map_err(|_| found.clone())?;
-    // The folder above only when the workspace's own folder has one (not `/`).
-    let allowed = match roots.as_slice() {
-        [own, above] if above.parent().is_some() => vec![own, above],
-        [own, ..] => vec![own],
-        [] => vec![],
-    };
-    if allowed.iter().any(|root| real.starts_with(root)) {
+    let allowed = [own, above];
+    if allowed.iter().flatten().any(|root| real.starts_with(root)) {
         Ok(found)
     } else {
         Err(real)
