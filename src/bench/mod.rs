@@ -197,8 +197,7 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
                     )?),
                 };
                 let at = Place { material: &material, name, first, plane: &plane, scene: &scene, view, size };
-                let row = measure(&mut renderer, entry, &at, reference, &mut measured)?;
-                measured.rows.push(Row { time_ms, time_ratio: time_ms / base_time, ..row });
+                measure(&mut renderer, entry, &at, reference, (time_ms, base_time), &mut measured)?;
                 progress.inc(1);
             }
         }
@@ -265,15 +264,16 @@ struct Place<'a> {
     size: u32,
 }
 
-/// One entry measured at one place against its reference: the picture's FLIP, the hit
-/// errors and fetches (for a tracer); the time is the caller's.
+/// One entry measured at one place against its reference — the picture's FLIP, the hit
+/// errors and fetches (for a tracer) — with its frame time and texture mapping's, as a row.
 fn measure(
     renderer: &mut Renderer,
     entry: &Entry,
     at: &Place,
     reference: &Reference,
+    (time_ms, base_time): (f64, f64),
     measured: &mut Measured,
-) -> Result<Row> {
+) -> Result<()> {
     let (effect, values, size) = (entry.effect, &entry.values, at.size);
     if entry.label == "relief" && at.first {
         measured.truths.push((at.view, reference.color.clone()));
@@ -300,16 +300,17 @@ fn measure(
     } else {
         (None, None)
     };
-    Ok(Row {
+    measured.rows.push(Row {
         technique: entry.label.clone(),
         view: at.view,
         material: at.name.to_string(),
         hit: hit_error,
         flip: flip.mean as f64,
         fetches,
-        time_ms: 0.0,
-        time_ratio: 0.0,
-    })
+        time_ms,
+        time_ratio: time_ms / base_time,
+    });
+    Ok(())
 }
 
 /// The default of a float variable.
