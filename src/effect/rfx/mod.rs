@@ -198,8 +198,7 @@ fn guard(text: &str) -> Result<(), String> {
                 ));
             }
         }
-        rest = &rest[end.min(rest.len())..];
-        rest = rest.get(1..).unwrap_or("");
+        rest = rest.get(end + 1..).unwrap_or("");
     }
     // Entities: each declared internal entity's text, times its references.
     let mut expanded = 0usize;
