@@ -205,8 +205,50 @@ pub fn read(path: &Path) -> Result<DdsImage, AssetError> {
     Ok(DdsImage { images, cube, volume })
 }
 
+/// A cube map as an uncompressed DDS file (8-bit RGBA, faces +X −X +Y −Y +Z −Z, no
+/// mipmaps): what `relieflab export` writes beside a workspace, as RenderMonkey's own cube
+/// maps were. `faces` are six square images of one size.
+pub fn write_cube(faces: &[RgbaImage]) -> Result<Vec<u8>, String> {
+    let side = faces.first().map(|f| f.width()).unwrap_or(0);
+    if faces.len() != 6 || side == 0 || faces.iter().any(|f| f.dimensions() != (side, side)) {
+        return Err("a cube map needs six square faces of one size".into());
+    }
+    let mut dds = Dds::new_d3d(ddsfile::NewD3dParams {
+        height: side,
+        width: side,
+        depth: None,
+        format: D3DFormat::A8B8G8R8,
+        mipmap_levels: None,
+        caps2: Some(ddsfile::Caps2::CUBEMAP | ddsfile::Caps2::CUBEMAP_ALLFACES),
+    })
+    .map_err(|e| e.to_string())?;
+    dds.data = faces.iter().flat_map(|f| f.as_raw().iter().copied()).collect();
+    let mut bytes = Vec::new();
+    dds.write(&mut bytes).map_err(|e| e.to_string())?;
+    Ok(bytes)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_cube_written_is_read_back_face_for_face() {
+        let faces: Vec<image::RgbaImage> = (0..6u8)
+            .map(|k| {
+                image::RgbaImage::from_fn(4, 4, |x, y| {
+                    image::Rgba([k * 40, x as u8 * 60, y as u8 * 60, 255 - k])
+                })
+            })
+            .collect();
+        let bytes = super::write_cube(&faces).unwrap();
+        let dir = crate::files::scratch("dds-cube");
+        let path = dir.join("cube.dds");
+        std::fs::write(&path, bytes).unwrap();
+        let back = super::read(&path).unwrap();
+        assert!(back.cube && !back.volume);
+        assert_eq!(back.images, faces);
+        assert!(super::write_cube(&faces[..5]).is_err());
+    }
+
     use super::*;
 
     #[test]

@@ -48,6 +48,19 @@ pub fn load_rgba(path: &Path) -> Result<RgbaImage, AssetError> {
     Ok(open(path)?.to_rgba8())
 }
 
+/// The six faces (+X −X +Y −Y +Z −Z) of a cube map stored as one image: a 6:1 strip of
+/// faces, or any other image as the one face on every side (its square corner).
+pub fn cube_faces(path: &Path) -> Result<Vec<RgbaImage>, AssetError> {
+    let image = load_rgba(path)?;
+    let (w, h) = image.dimensions();
+    Ok(if w == 6 * h {
+        (0..6).map(|k| image::imageops::crop_imm(&image, k * h, 0, h, h).to_image()).collect()
+    } else {
+        let side = w.min(h);
+        vec![image::imageops::crop_imm(&image, 0, 0, side, side).to_image(); 6]
+    })
+}
+
 /// Loads a height map from any greyscale or colour image (luminance), 0 = lowest.
 pub fn load_height(path: &Path) -> Result<HeightMap, AssetError> {
     let luma = open(path)?.to_luma32f();

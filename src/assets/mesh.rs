@@ -35,6 +35,29 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// The mesh as Wavefront OBJ text (positions, texture coordinates, normals, one face per
+    /// triangle): what `relieflab export` writes for a model that is no built-in, and what
+    /// [`crate::assets::resolve_model`] reads back as the same triangles.
+    pub fn to_obj(&self) -> String {
+        use std::fmt::Write;
+        let mut out =
+            format!("# {} ({} triangles), written by relieflab\n", self.name, self.triangle_count());
+        for p in &self.positions {
+            let _ = writeln!(out, "v {} {} {}", p[0], p[1], p[2]);
+        }
+        for t in &self.uvs {
+            let _ = writeln!(out, "vt {} {}", t[0], t[1]);
+        }
+        for n in &self.normals {
+            let _ = writeln!(out, "vn {} {} {}", n[0], n[1], n[2]);
+        }
+        for f in self.indices.chunks_exact(3) {
+            let [a, b, c] = [f[0] + 1, f[1] + 1, f[2] + 1];
+            let _ = writeln!(out, "f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}");
+        }
+        out
+    }
+
     /// The streams as (name, components, flat data), in [`STREAMS`] order.
     pub fn streams(&self) -> Vec<(&'static str, usize, &[f32])> {
         vec![

@@ -142,6 +142,10 @@ enum Command {
         material: Option<String>,
         #[arg(short = 'o', long = "out", default_value = "out.rfx")]
         out: PathBuf,
+        /// Replace the workspace and its textures when they exist already (by default a
+        /// file already there stops the export before anything is written).
+        #[arg(long)]
+        force: bool,
     },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
@@ -182,7 +186,9 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Bake { baker, input, set, out }) => bake(&baker, &input, &set, out),
-        Some(Command::Export { technique, material, out }) => export(&technique, material.as_deref(), &out),
+        Some(Command::Export { technique, material, out, force }) => {
+            export(&technique, material.as_deref(), &out, force)
+        }
         Some(Command::Import { workspaces, out, render, require, table }) => {
             import(&workspaces, &out, render, require, table.as_deref())
         }

@@ -1,8 +1,8 @@
 //! `import` and `export`: RenderMonkey workspaces in and out.
 
 use crate::assets::{self, Material};
-use crate::effect::catalog;
 use crate::effect::catalog::glsl_dir;
+use crate::effect::{catalog, TextureSource};
 use crate::files::{Format, Output};
 use crate::gl;
 use crate::offscreen::{self, Shot};
@@ -37,7 +37,7 @@ pub(super) fn import(
     let mut renderer = None;
     let (mut effects, mut rendered, mut refused, mut failed) = (0usize, 0usize, 0usize, 0usize);
     let mut folders: Vec<String> = Vec::new();
-    // Workspaces that could not be read at all: any makes the run fail.
+    // Workspaces that could not be read or written at all: any makes the run fail.
     let mut unreadable = 0usize;
     for path in workspaces {
         let ws = match rfx::read(path) {
@@ -56,7 +56,22 @@ pub(super) fn import(
         let name = rfx::numbered(&rfx::sanitize_name(&stem), &folders);
         folders.push(name.clone());
         let folder = out.join(name);
-        let dirs = rfx::write(&ws, &folder)?;
+        let existed = folder.exists();
+        let dirs = match rfx::write(&ws, &folder) {
+            Ok(dirs) => dirs,
+            Err(e) => {
+                // One workspace that cannot be written (a full disk, a name the file system
+                // refuses) is a failure of its own: what it left is removed, the batch goes on.
+                if !existed {
+                    let _ = std::fs::remove_dir_all(&folder);
+                }
+                eprintln!("failed   {}: cannot write its effects: {e}", path.display());
+                rows.push(format!("| `{}` | — | failed: cannot write: {e} |", file_name(path)));
+                failed += 1;
+                unreadable += 1;
+                continue;
+            }
+        };
         for (name, why) in &ws.refused {
             println!("refused  {} : {name}: {why}", path.display());
             rows.push(format!("| `{}` | {name} | refused: {why} |", file_name(path)));
@@ -136,7 +151,7 @@ pub(super) fn import(
         effects
     );
     if unreadable > 0 {
-        bail!("{unreadable} of {} workspaces could not be read (above)", workspaces.len());
+        bail!("{unreadable} of {} workspaces could not be read or written (above)", workspaces.len());
     }
     if effects == 0 {
         bail!("no OpenGL effect was imported from {} workspace(s)", workspaces.len());
@@ -153,30 +168,69 @@ pub(super) fn import(
     Ok(())
 }
 
-/// `relieflab export`: the technique as a workspace, its textures beside it.
-pub(super) fn export(technique: &str, material: Option<&str>, out: &std::path::Path) -> Result<()> {
+/// `relieflab export`: the technique as a workspace, its textures beside it. Every file is
+/// made in memory first and written as one batch ([`crate::files::write_all`]): a file
+/// already there (unless `force`) or a failure half-way leaves nothing behind.
+pub(super) fn export(
+    technique: &str,
+    material: Option<&str>,
+    out: &std::path::Path,
+    force: bool,
+) -> Result<()> {
     if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("rfx")) {
         bail!("{}: a RenderMonkey workspace is written as .rfx", out.display());
+    }
+    if out.is_dir() {
+        bail!("{}: is a folder; give a file name ending in .rfx", out.display());
     }
     let effect = catalog::find(&glsl_dir()?, technique)?;
     let material = match material {
         Some(m) => Material::resolve(m)?,
         None => Material::resolve_in(&effect.material, &effect.dir())?,
     };
-    let dir = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
-    crate::files::ensure_dir(dir)?;
     let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
-    let mut textures = Vec::new();
-    for pass in &effect.passes {
-        for binding in &pass.textures {
-            let image = renderer.texture_image(&effect, &material, &binding.source, &Values::new())?;
-            let file = format!("{stem}_{}.png", binding.uniform);
-            crate::files::write_png(&dir.join(&file), &image)?;
-            println!("wrote {}", dir.join(&file).display());
-            textures.push((binding.uniform.clone(), file));
+    let mut media = crate::effect::rfx::Media::default();
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    for binding in effect.passes.iter().flat_map(|p| &p.textures) {
+        // A sampler that two passes read is written once; targets and 3D noise are made
+        // by the workspace itself.
+        if media.textures.iter().any(|(u, _)| *u == binding.uniform)
+            || matches!(binding.source, TextureSource::Target(_) | TextureSource::Noise3D)
+        {
+            continue;
         }
+        let (file, bytes) = match &binding.source {
+            TextureSource::CubeFile(path) => {
+                let faces = crate::assets::image_io::cube_faces(path)?;
+                let dds = crate::assets::dds::write_cube(&faces)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+                (format!("{stem}_{}.dds", binding.uniform), dds)
+            }
+            source => {
+                let image = renderer.texture_image(&effect, &material, source, &Values::new())?;
+                let (w, h) = image.dimensions();
+                let png = crate::files::png_bytes(image.as_raw(), w, h, image::ExtendedColorType::Rgba8)?;
+                (format!("{stem}_{}.png", binding.uniform), png)
+            }
+        };
+        files.push((out.with_file_name(&file), bytes));
+        media.textures.push((binding.uniform.clone(), file));
+    }
+    // Models that are files (an OBJ or 3DS of the technique's): written as OBJ beside the
+    // workspace, from the mesh as loaded.
+    let models = std::iter::once(&effect.model).chain(effect.passes.iter().filter_map(|p| p.model.as_ref()));
+    for model in models {
+        if crate::assets::shapes::BUILTIN.contains(&model.as_str())
+            || media.models.iter().any(|(m, _)| m == model)
+        {
+            continue;
+        }
+        let mesh = crate::assets::resolve_model_in(model, &effect.dir())?;
+        let file = format!("{stem}_model_{}.obj", media.models.len());
+        files.push((out.with_file_name(&file), mesh.to_obj().into_bytes()));
+        media.models.push((model.clone(), file));
     }
     if effect.subdivide.is_some() {
         warn(&format!(
@@ -185,14 +239,19 @@ pub(super) fn export(technique: &str, material: Option<&str>, out: &std::path::P
             effect.id
         ));
     }
-    let text = crate::effect::rfx::export(&effect, &textures, Scene::default().light.to_array())
+    let text = crate::effect::rfx::export(&effect, &media, Scene::default().light.to_array())
         .map_err(anyhow::Error::msg)?;
-    crate::files::write_bytes(out, text.as_bytes())?;
+    files.push((out.to_owned(), text.into_bytes()));
+    let existing = if force { crate::files::Existing::Replace } else { crate::files::Existing::Keep };
+    crate::files::write_all(&files, existing)?;
+    for (path, _) in &files {
+        println!("wrote {}", path.display());
+    }
     println!(
-        "wrote {} ({} as a RenderMonkey 1.82 workspace, material {})",
-        out.display(),
+        "exported {} as a RenderMonkey 1.82 workspace (material {}): {} files",
         effect.id,
-        material.name
+        material.name,
+        files.len()
     );
     Ok(())
 }

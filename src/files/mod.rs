@@ -19,7 +19,7 @@ mod output;
 mod watch;
 
 pub use lookup::{cache_dir, describe, lookup, Named};
-pub use output::{ensure_dir, png_bytes, write_bytes, write_png, Output};
+pub use output::{ensure_dir, png_bytes, write_all, write_bytes, write_png, Existing, Output};
 pub use watch::{Wake, Watch};
 
 /// A file format relieflab writes, known by its extension.
@@ -66,9 +66,9 @@ pub(crate) fn error(path: &Path, message: impl Into<String>) -> OutputError {
     OutputError { path: path.to_owned(), message: message.into() }
 }
 
-/// A fresh, empty folder for one unit test of this module's files.
+/// A fresh, empty folder for one unit test.
 #[cfg(test)]
-fn scratch(name: &str) -> PathBuf {
+pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("relieflab-files-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

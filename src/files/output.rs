@@ -139,6 +139,96 @@ fn parent(path: &Path) -> &Path {
     path.parent().unwrap_or(Path::new(""))
 }
 
+/// Whether [`write_all`] may replace files that are already there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Existing {
+    /// A file already at a target stops the whole batch before anything is written.
+    Keep,
+    /// Files already there are replaced (the folder is the program's own output).
+    Replace,
+}
+
+/// Writes several files as one: every target is checked first (a folder, or with
+/// [`Existing::Keep`] a file already there, stops the batch before anything is written),
+/// each is written to a temporary file, and only when all are written are they renamed
+/// into place. On any failure nothing of the batch is left: temporary files are removed,
+/// and so are the files it had already put where none was.
+pub fn write_all(files: &[(PathBuf, Vec<u8>)], existing: Existing) -> Result<(), OutputError> {
+    let mut made: Vec<PathBuf> = Vec::new();
+    let result = write_batch(files, existing, &mut made);
+    if result.is_err() {
+        // The folders the batch made, deepest first, where they are empty again.
+        for dir in made.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+    result
+}
+
+fn write_batch(
+    files: &[(PathBuf, Vec<u8>)],
+    existing: Existing,
+    made: &mut Vec<PathBuf>,
+) -> Result<(), OutputError> {
+    for (k, (path, _)) in files.iter().enumerate() {
+        if path.is_dir() {
+            return Err(error(path, "is a folder: nothing was written"));
+        }
+        if existing == Existing::Keep && (path.exists() || path.is_symlink()) {
+            return Err(error(
+                path,
+                "exists already and this run did not write it: nothing was written (remove it, \
+                 choose another name, or give --force to replace it)",
+            ));
+        }
+        if files[..k].iter().any(|(p, _)| p == path) {
+            return Err(error(path, "would be written twice by one batch: nothing was written"));
+        }
+        let mut missing: Vec<PathBuf> = parent(path)
+            .ancestors()
+            .filter(|d| !d.as_os_str().is_empty() && !d.exists())
+            .map(Path::to_owned)
+            .collect();
+        missing.reverse();
+        ensure_dir(parent(path))?;
+        made.extend(missing);
+    }
+    let mut temporaries: Vec<PathBuf> = Vec::new();
+    let clean = |temporaries: &[PathBuf]| {
+        for t in temporaries {
+            let _ = std::fs::remove_file(t);
+        }
+    };
+    for (path, bytes) in files {
+        let tmp = temporary(path);
+        let written = (|| {
+            let mut file = std::fs::File::create(&tmp)?;
+            file.write_all(bytes)?;
+            file.sync_all()
+        })();
+        temporaries.push(tmp);
+        if let Err(e) = written {
+            clean(&temporaries);
+            return Err(error(path, format!("cannot write: {}; nothing was written", describe(&e))));
+        }
+    }
+    let mut placed: Vec<&Path> = Vec::new();
+    for ((path, _), tmp) in files.iter().zip(&temporaries) {
+        let new = !path.exists();
+        if let Err(e) = std::fs::rename(tmp, path) {
+            clean(&temporaries);
+            for p in &placed {
+                let _ = std::fs::remove_file(p);
+            }
+            return Err(error(path, format!("cannot write: {}; nothing was written", describe(&e))));
+        }
+        if new {
+            placed.push(path);
+        }
+    }
+    Ok(())
+}
+
 /// `dir/.name.<pid>.tmp`: same folder (so rename is atomic), hidden, per process.
 fn temporary(path: &Path) -> PathBuf {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
@@ -151,6 +241,28 @@ fn temporary(path: &Path) -> PathBuf {
 mod tests {
     use super::*;
     use crate::files::scratch;
+
+    #[test]
+    fn a_batch_is_written_whole_or_not_at_all() {
+        let dir = scratch("write-all");
+        let (a, b) = (dir.join("a.txt"), dir.join("sub/b.txt"));
+        write_all(&[(a.clone(), b"1".to_vec()), (b.clone(), b"2".to_vec())], Existing::Keep).unwrap();
+        assert_eq!(std::fs::read(&b).unwrap(), b"2");
+        // `a` exists: with Keep nothing of the batch is written, not even the new file.
+        let c = dir.join("c.txt");
+        let e = write_all(&[(c.clone(), b"3".to_vec()), (a.clone(), b"4".to_vec())], Existing::Keep);
+        assert!(e.unwrap_err().to_string().contains("exists already"));
+        assert!(!c.exists());
+        assert_eq!(std::fs::read(&a).unwrap(), b"1");
+        // A folder as a target stops it too; Replace replaces.
+        std::fs::create_dir_all(dir.join("d.txt")).unwrap();
+        assert!(write_all(&[(c.clone(), vec![]), (dir.join("d.txt"), vec![])], Existing::Replace).is_err());
+        assert!(!c.exists());
+        write_all(&[(a.clone(), b"5".to_vec())], Existing::Replace).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"5");
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name()).collect();
+        assert!(left.iter().all(|n| !n.to_string_lossy().ends_with(".tmp")), "{left:?}");
+    }
     use crate::files::Format;
 
     #[test]

@@ -254,6 +254,20 @@ impl Renderer {
         values: &Values,
         mode: OutputMode,
     ) -> Result<Prepared, RenderError> {
+        if !mode.drawn_by(effect) {
+            return Err(EffectError::manifest(
+                &effect.source,
+                format!(
+                    "`{}` has only the colour output: no shader of it tests `{}` (as `#if defined({})`), \
+                     so it cannot draw the `{}` output",
+                    effect.id,
+                    OutputMode::DEFINE,
+                    mode.define(),
+                    mode.name()
+                ),
+            )
+            .into());
+        }
         let (gpu_mesh, subdivided) = match &effect.subdivide {
             Some(p) => {
                 let n = subdivision(effect, values, p, mesh.triangle_count());

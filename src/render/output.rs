@@ -108,6 +108,18 @@ impl OutputMode {
         [(Self::DEFINE.to_owned(), value.clone()), (self.define(), value)]
     }
 
+    /// Whether `effect`'s shaders can draw this mode: the colour always; the others only
+    /// when a shader tests [`OutputMode::DEFINE`] (the catalog's techniques do; imported
+    /// RenderMonkey effects and most users' own shaders do not, and would draw their
+    /// colour as if it were hits).
+    pub fn drawn_by(self, effect: &crate::effect::Effect) -> bool {
+        self == OutputMode::Color
+            || effect
+                .passes
+                .iter()
+                .any(|p| p.vertex.text.contains(Self::DEFINE) || p.fragment.text.contains(Self::DEFINE))
+    }
+
     /// Whether the mode's pixels are floats beyond [0, 1] (an RGBA32F target).
     pub fn is_float(self) -> bool {
         matches!(self, OutputMode::Hit | OutputMode::Steps)

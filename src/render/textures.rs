@@ -65,22 +65,15 @@ pub(super) fn key_of(
     }))
 }
 
-/// A cube map from an image: a 6:1 strip of faces (+X −X +Y −Y +Z −Z), or the one image
-/// on every face.
+/// A cube map from an image ([`image_io::cube_faces`]: a 6:1 strip, or one image on every
+/// face).
 pub(super) fn cube_map(
     gl: &Gl,
     path: &Path,
     sampler: crate::gl::SamplerState,
 ) -> Result<Texture, RenderError> {
-    let image = image_io::load_rgba(path)?;
-    let (w, h) = image.dimensions();
-    let side = if w == 6 * h { h } else { w.min(h) };
-    let faces: Vec<RgbaImage> = if w == 6 * h {
-        (0..6).map(|k| image::imageops::crop_imm(&image, k * h, 0, h, h).to_image()).collect()
-    } else {
-        let square = image::imageops::crop_imm(&image, 0, 0, side, side).to_image();
-        vec![square; 6]
-    };
+    let faces = image_io::cube_faces(path)?;
+    let side = faces[0].width();
     let raws: Vec<&[u8]> = faces.iter().map(|f| f.as_raw().as_slice()).collect();
     let faces: [&[u8]; 6] = raws.try_into().expect("six faces");
     Texture::cube(gl, side, faces, sampler).map_err(|e| AssetError::file(path, e.to_string()).into())

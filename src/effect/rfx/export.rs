@@ -4,7 +4,7 @@
 use quick_xml::events::{BytesCData, BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 
 use super::states::{self, StateOut};
-use crate::effect::{Effect, Semantic, Value, ValueType, Variable, VariableKind};
+use crate::effect::{Effect, Semantic, TextureSource, Value, ValueType, Variable, VariableKind};
 
 /// Why a technique cannot be written as a workspace.
 #[derive(Debug, thiserror::Error)]
@@ -13,8 +13,34 @@ pub enum ExportError {
     Array(String),
     #[error("{0}: holds `]]>`, which a CDATA section cannot")]
     Cdata(String),
+    #[error("sampler `{0}` has no file to write: its texture cannot travel in a workspace")]
+    Texture(String),
     #[error("cannot write the workspace's XML: {0}")]
     Xml(String),
+}
+
+/// `text` without the characters XML 1.0 cannot hold (NUL, other C0 controls but tab, line
+/// feed and carriage return; U+FFFE, U+FFFF).
+fn xml_text(text: &str) -> String {
+    text.chars()
+        .filter(|c| (*c as u32) >= 0x20 || matches!(c, '\t' | '\n' | '\r'))
+        .filter(|c| !matches!(c, '\u{FFFE}' | '\u{FFFF}'))
+        .collect()
+}
+
+/// `text` as a comment's content: no `--` anywhere and no `-` at its end (XML forbids both).
+fn comment_text(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in xml_text(text).chars() {
+        if c == '-' && out.ends_with('-') {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    if out.ends_with('-') {
+        out.push(' ');
+    }
+    out
 }
 
 /// The RenderMonkey name of one of our built-in models.
@@ -43,9 +69,13 @@ impl Xml {
         self.writer.write_event(event).map_err(|e| ExportError::Xml(e.to_string()))
     }
 
+    /// An element's start; attribute values lose what XML 1.0 cannot hold even escaped
+    /// (NUL and the other control characters but tab and line breaks).
     fn start<'a>(tag: &'a str, attributes: &[(&str, &str)]) -> BytesStart<'a> {
         let mut start = BytesStart::new(tag);
-        start.extend_attributes(attributes.iter().copied());
+        for (key, value) in attributes {
+            start.push_attribute((*key, xml_text(value).as_str()));
+        }
         start
     }
 
@@ -79,17 +109,21 @@ impl Xml {
     }
 }
 
+/// The files a workspace refers to, written beside it by the caller.
+#[derive(Debug, Clone, Default)]
+pub struct Media {
+    /// Sampler uniform → image file: a PNG for a 2D texture, a DDS for a cube map.
+    pub textures: Vec<(String, String)>,
+    /// Model name (as the manifest gives it) → file, for models that are no built-in.
+    pub models: Vec<(String, String)>,
+}
+
 /// `effect` as a RenderMonkey 1.82 workspace (the format the thesis used): one OpenGL
 /// effect with its variables (semantics as RenderMonkey's, relieflab's own `LightPosition`
-/// as a vector holding `light`), its passes' shaders and their textures, named by `textures`
-/// (uniform → the image file written beside the workspace), a stream map of RenderMonkey's
-/// stream names and the model by RenderMonkey's name. [`super::read`] of the result gives
-/// the effect back.
-pub fn export(
-    effect: &Effect,
-    textures: &[(String, String)],
-    light: [f32; 3],
-) -> Result<String, ExportError> {
+/// as a vector holding `light`), its render targets, fixed-function lights and material,
+/// its passes' shaders, stream maps, models, targets and textures (files named by `media`),
+/// and the camera. [`super::read`] of the result gives the effect back.
+pub fn export(effect: &Effect, media: &Media, light: [f32; 3]) -> Result<String, ExportError> {
     let mut x = Xml::new();
     x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), Some("yes"))))?;
     let note = format!(
@@ -98,7 +132,7 @@ pub fn export(
         effect.name,
         effect.section
     );
-    x.event(Event::Comment(BytesText::new(&note.replace("--", "- -"))))?;
+    x.event(Event::Comment(BytesText::new(&comment_text(&note))))?;
     x.open("RENDER_MONKEY", &[])?;
     x.open(
         "RmEffectWorkspace",
@@ -109,21 +143,69 @@ pub fn export(
     for v in &effect.variables {
         variable(&mut x, v, light)?;
     }
-    for (uniform, file) in textures {
-        let name = format!("{uniform}_texture");
+    texture_variables(&mut x, effect, media)?;
+    for t in &effect.targets {
+        let (w, h, format) = (t.width.to_string(), t.height.to_string(), if t.float { "116" } else { "21" });
+        let (rw, rh) = (t.viewport_scale[0].to_string(), t.viewport_scale[1].to_string());
+        let viewport = if t.viewport { "TRUE" } else { "FALSE" };
         let attributes = [
-            ("NAME", name.as_str()),
+            ("NAME", t.name.as_str()),
             ("API", ""),
-            ("ARTIST_EDITABLE", "FALSE"),
-            ("VARIABLE_SEMANTIC", ""),
-            ("FILE_NAME", file),
-            ("ORIGIN", "0"),
+            ("WIDTH", &w),
+            ("HEIGHT", &h),
+            ("FORMAT", format),
+            ("USE_VIEWPORT_DIMENSIONS", viewport),
+            ("WIDTH_RATIO", &rw),
+            ("HEIGHT_RATIO", &rh),
         ];
-        x.empty("Rm2DTextureVariable", &attributes)?;
+        x.empty("RmRenderableTexture", &attributes)?;
     }
-    stream_map(&mut x)?;
-    let model = model_file(&effect.model);
-    x.empty("RmModelData", &[("NAME", "Model"), ("API", ""), ("FILE_NAME", &model), ("ORIENTATION", "0")])?;
+    for (index, l) in &effect.lights {
+        light_variable(&mut x, &format!("Light {index}"), l)?;
+    }
+    if let Some(m) = &effect.front_material {
+        let mut values: Vec<(String, String)> = Vec::new();
+        for (key, c) in [
+            ("AMBIENT", m.ambient),
+            ("DIFFUSE", m.diffuse),
+            ("SPECULAR", m.specular),
+            ("EMISSIVE", m.emission),
+        ] {
+            values.extend(c.iter().enumerate().map(|(k, v)| (format!("{key}_{k}"), v.to_string())));
+        }
+        values.push(("SPECULAR_POWER".into(), m.shininess.to_string()));
+        let mut attributes: Vec<(&str, &str)> =
+            vec![("NAME", "Material"), ("API", ""), ("ARTIST_EDITABLE", "TRUE"), ("VARIABLE_SEMANTIC", "")];
+        attributes.extend(values.iter().map(|(k, v)| (k.as_str(), v.as_str())));
+        x.empty("RmMaterialVariable", &attributes)?;
+    }
+    stream_map(&mut x, "Stream Mapping", &[])?;
+    for (k, pass) in effect.passes.iter().enumerate().filter(|(_, p)| !p.streams.is_empty()) {
+        stream_map(&mut x, &stream_map_name(pass, k), &pass.streams)?;
+    }
+    // The models: the picture's as "Model", a pass's own as "Model 1", "Model 2", ….
+    let mut models: Vec<&str> = vec![effect.model.as_str()];
+    for p in &effect.passes {
+        if let Some(m) = p.model.as_deref().filter(|m| !models.contains(m)) {
+            models.push(m);
+        }
+    }
+    let model_name = |m: &str| match models.iter().position(|x| *x == m) {
+        Some(0) | None => "Model".to_owned(),
+        Some(k) => format!("Model {k}"),
+    };
+    for m in &models {
+        let file = media
+            .models
+            .iter()
+            .find(|(name, _)| name == m)
+            .map(|(_, f)| f.clone())
+            .unwrap_or_else(|| model_file(m));
+        x.empty(
+            "RmModelData",
+            &[("NAME", &model_name(m)), ("API", ""), ("FILE_NAME", &file), ("ORIENTATION", "0")],
+        )?;
+    }
     if let Some([yaw, pitch]) = effect.camera {
         camera(&mut x, yaw, pitch)?;
     }
@@ -133,10 +215,28 @@ pub fn export(
             "RmGLPass",
             &[("NAME", &pass.name), ("API", "OpenGL"), ("PASS_INDEX", &index), ("ENABLED", "TRUE")],
         )?;
-        x.empty("RmModelReference", &[("NAME", "Model"), ("API", "")])?;
-        x.empty("RmStreamMapReference", &[("NAME", "Stream Mapping"), ("API", "")])?;
+        let model = model_name(pass.model.as_deref().unwrap_or(&effect.model));
+        x.empty("RmModelReference", &[("NAME", &model), ("API", "")])?;
+        x.empty("RmStreamMapReference", &[("NAME", &stream_map_name(pass, k)), ("API", "")])?;
         if effect.camera.is_some() {
             x.empty("RmCameraReference", &[("NAME", "Camera"), ("API", "")])?;
+        }
+        if let Some(t) = pass.target.as_deref().and_then(|t| effect.targets.iter().find(|x| x.name == t)) {
+            use crate::effect::TargetClear;
+            let colour = matches!(pass.target_clear, TargetClear::All | TargetClear::Color);
+            let depth = matches!(pass.target_clear, TargetClear::All | TargetClear::Depth);
+            let flag = |b: bool| if b { "TRUE" } else { "FALSE" };
+            let packed =
+                states::encode_color([t.clear_color[0], t.clear_color[1], t.clear_color[2], 0.0]).to_string();
+            let attributes = [
+                ("NAME", t.name.as_str()),
+                ("API", ""),
+                ("RENDER_TO_SCREEN", "FALSE"),
+                ("COLOR_CLEAR", flag(colour)),
+                ("DEPTH_CLEAR", flag(depth)),
+                ("CLEAR_COLOR_VALUE", &packed),
+            ];
+            x.empty("RmRenderTarget", &attributes)?;
         }
         // The render states, as RenderMonkey (and `read`) reads them.
         x.open("RmRenderStateBlock", &[("NAME", "Render State Block"), ("API", "OpenGL")])?;
@@ -150,12 +250,15 @@ pub fn export(
             let pixel = if fragment { "TRUE" } else { "FALSE" };
             x.open("RmGLShader", &[("NAME", name), ("API", "OpenGL"), ("PIXEL_SHADER", pixel)])?;
             x.open("RmShaderCode", &[("TYPE", "TEXT")])?;
-            x.event(Event::CData(BytesCData::new(source.text.as_str())))?;
+            x.event(Event::CData(BytesCData::new(xml_text(&source.text))))?;
             x.close("RmShaderCode")?;
             x.close("RmGLShader")?;
         }
         for binding in &pass.textures {
-            let reference = format!("{}_texture", binding.uniform);
+            let reference = match &binding.source {
+                TextureSource::Target(t) => t.clone(),
+                _ => format!("{}_texture", binding.uniform),
+            };
             x.open(
                 "RmTextureObject",
                 &[("NAME", &binding.uniform), ("API", "OpenGL"), ("STATE_INDEX", "0")],
@@ -164,12 +267,89 @@ pub fn export(
             x.states(&states::write_sampler_states(&binding.sampler), "SAMPLER_STATE")?;
             x.close("RmTextureObject")?;
         }
+        for (index, _) in &effect.lights {
+            let (name, i) = (format!("Light {index}"), index.to_string());
+            x.open("RmLightObject", &[("NAME", &name), ("API", ""), ("INDEX", &i)])?;
+            x.empty("RmLightReference", &[("NAME", &name), ("API", "")])?;
+            x.close("RmLightObject")?;
+        }
+        if effect.front_material.is_some() {
+            x.open("RmMaterialObject", &[("NAME", "Material"), ("API", ""), ("INDEX", "0")])?;
+            x.empty("RmMaterialReference", &[("NAME", "Material"), ("API", "")])?;
+            x.close("RmMaterialObject")?;
+        }
         x.close("RmGLPass")?;
     }
     for tag in ["RmOpenGLEffect", "RmEffectGroup", "RmEffectWorkspace", "RENDER_MONKEY"] {
         x.close(tag)?;
     }
     Ok(x.finish())
+}
+
+/// One texture variable per sampler the passes read from a file (2D or cube, named by
+/// `media`) or from generated 3D noise (a 3D texture without a file, which the import
+/// gives noise again); render targets are renderable textures, written with the targets.
+fn texture_variables(x: &mut Xml, effect: &Effect, media: &Media) -> Result<(), ExportError> {
+    let mut done: Vec<&str> = Vec::new();
+    for binding in effect.passes.iter().flat_map(|p| &p.textures) {
+        if done.contains(&binding.uniform.as_str()) {
+            continue;
+        }
+        done.push(&binding.uniform);
+        let file = media.textures.iter().find(|(u, _)| *u == binding.uniform).map(|(_, f)| f.as_str());
+        let tag = match (&binding.source, file) {
+            (TextureSource::Target(_), _) => continue,
+            (TextureSource::Noise3D, _) => "Rm3DTextureVariable",
+            (TextureSource::CubeFile(_), Some(_)) => "RmCubemapVariable",
+            (_, Some(_)) => "Rm2DTextureVariable",
+            (_, None) => return Err(ExportError::Texture(binding.uniform.clone())),
+        };
+        let name = format!("{}_texture", binding.uniform);
+        let attributes = [
+            ("NAME", name.as_str()),
+            ("API", ""),
+            ("ARTIST_EDITABLE", "FALSE"),
+            ("VARIABLE_SEMANTIC", ""),
+            ("FILE_NAME", file.unwrap_or("")),
+            ("ORIGIN", "0"),
+        ];
+        x.empty(tag, &attributes)?;
+    }
+    Ok(())
+}
+
+/// A fixed-function light as an `RmLightVariable` ([`super::xml::light`] reads it back):
+/// w = 0 is a directional light travelling against its position, a cutoff under 180° a
+/// spotlight (the whole cone in radians), else a positional light.
+fn light_variable(x: &mut Xml, name: &str, l: &crate::effect::FixedLight) -> Result<(), ExportError> {
+    let p = l.position;
+    let (kind, position, direction) = if p[3] == 0.0 {
+        ("DIRECTIONAL", [0.0; 3], [-p[0], -p[1], -p[2]])
+    } else if l.spot_cutoff < 180.0 {
+        ("SPOTLIGHT", [p[0] / p[3], p[1] / p[3], p[2] / p[3]], l.spot_direction)
+    } else {
+        ("POSITIONAL", [p[0] / p[3], p[1] / p[3], p[2] / p[3]], [0.0, 0.0, -1.0])
+    };
+    let mut values: Vec<(String, String)> = Vec::new();
+    for (key, c) in [("AMBIENT", l.ambient), ("DIFFUSE", l.diffuse), ("SPECULAR", l.specular)] {
+        values.extend(c.iter().enumerate().map(|(k, v)| (format!("{key}_{k}"), v.to_string())));
+    }
+    for (key, c) in [("POSITION", position), ("DIRECTION", direction), ("ATTENUATION", l.attenuation)] {
+        values.extend(c.iter().enumerate().map(|(k, v)| (format!("{key}_{k}"), v.to_string())));
+    }
+    let phi = if l.spot_cutoff < 180.0 { (2.0 * l.spot_cutoff).to_radians() } else { std::f32::consts::PI };
+    values.push(("SPOTLIGHT_PHI".into(), phi.to_string()));
+    values.push(("FALLOFF".into(), l.spot_exponent.to_string()));
+    let mut attributes: Vec<(&str, &str)> = vec![
+        ("NAME", name),
+        ("API", ""),
+        ("ARTIST_EDITABLE", "TRUE"),
+        ("VARIABLE_SEMANTIC", ""),
+        ("LIGHT_ENABLED", "TRUE"),
+        ("LIGHT_TYPE", kind),
+    ];
+    attributes.extend(values.iter().map(|(k, v)| (k.as_str(), v.as_str())));
+    x.empty("RmLightVariable", &attributes)
 }
 
 /// One variable as RenderMonkey's variable of its kind.
@@ -238,33 +418,52 @@ fn variable(x: &mut Xml, v: &Variable, light: [f32; 3]) -> Result<(), ExportErro
     x.empty(tag, &attributes)
 }
 
-/// The stream map of RenderMonkey's stream names.
-fn stream_map(x: &mut Xml) -> Result<(), ExportError> {
-    x.open("RmStreamMap", &[("NAME", "Stream Mapping"), ("API", "")])?;
-    x.open("RmStream", &[("NAME", "Stream"), ("API", ""), ("STRIDE", "56")])?;
-    let channels = [
-        ("rm_Vertex", 0, 12),
-        ("rm_Normal", 3, 12),
-        ("rm_TexCoord0", 5, 8),
-        ("rm_Tangent", 6, 12),
-        ("rm_Binormal", 7, 12),
-    ];
-    for (k, (stream, usage, size)) in channels.iter().enumerate() {
-        let (name, size, usage) = (format!("Channel_{k}"), size.to_string(), usage.to_string());
+/// RenderMonkey's stream channels of our mesh streams: (stream, usage code, bytes). The
+/// `constant` stream has none: an attribute no channel names reads (0, 0, 0, 1) on import.
+const CHANNELS: [(&str, u32, u32); 6] = [
+    ("rm_Vertex", 0, 12),
+    ("rm_Normal", 3, 12),
+    ("rm_TexCoord0", 5, 8),
+    ("rm_Tangent", 6, 12),
+    ("rm_Binormal", 7, 12),
+    (crate::gl::buffer::COLOR_STREAM, 10, 4),
+];
+
+/// A stream map named `name`: a channel for each of RenderMonkey's stream names, and one for
+/// each of `aliases` (attribute → our stream: a pass whose attributes are named otherwise).
+fn stream_map(x: &mut Xml, name: &str, aliases: &[(String, String)]) -> Result<(), ExportError> {
+    x.open("RmStreamMap", &[("NAME", name), ("API", "")])?;
+    x.open("RmStream", &[("NAME", "Stream"), ("API", ""), ("STRIDE", "60")])?;
+    let standard = CHANNELS.iter().filter(|(s, ..)| s.starts_with("rm_")).map(|(s, ..)| (*s, *s));
+    let aliased = aliases.iter().map(|(a, s)| (a.as_str(), s.as_str()));
+    let mut k = 0;
+    for (attribute, stream) in standard.chain(aliased) {
+        let Some((_, usage, size)) = CHANNELS.iter().find(|(s, ..)| *s == stream) else { continue };
+        let (channel, size, usage) = (format!("Channel_{k}"), size.to_string(), usage.to_string());
+        k += 1;
         let attributes = [
-            ("NAME", name.as_str()),
+            ("NAME", channel.as_str()),
             ("API", ""),
             ("DATA_SIZE", &size),
             ("DATA_TYPE", "2"),
             ("REGISTER", "0"),
             ("USAGE", &usage),
             ("USAGE_INDEX", "0"),
-            ("ATTRIBUTE_NAME", stream),
+            ("ATTRIBUTE_NAME", attribute),
         ];
         x.empty("RmStreamChannel", &attributes)?;
     }
     x.close("RmStream")?;
     x.close("RmStreamMap")
+}
+
+/// The name of pass `k`'s stream map: the shared one, or its own when it maps attributes.
+fn stream_map_name(pass: &crate::effect::Pass, k: usize) -> String {
+    if pass.streams.is_empty() {
+        "Stream Mapping".to_owned()
+    } else {
+        format!("Stream Mapping {k}")
+    }
 }
 
 /// The technique's direction of view as a camera at RenderMonkey's usual 200 units.

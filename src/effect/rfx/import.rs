@@ -37,6 +37,27 @@ struct Gathered {
     front_material: Option<FixedMaterial>,
 }
 
+impl Gathered {
+    /// Adds a file named `name`, or `name` numbered before its extension when the effect
+    /// already has a file of that name (samplers `Tex` and `tex` both want `tex.png`);
+    /// returns the name given.
+    fn add(&mut self, name: String, bytes: Vec<u8>) -> String {
+        let taken: Vec<String> = self.files.iter().map(|(n, _)| n.clone()).collect();
+        let (stem, ext) = match name.split_once('.') {
+            Some((stem, ext)) => (stem.to_owned(), format!(".{ext}")),
+            None => (name.clone(), String::new()),
+        };
+        let mut out = name;
+        let mut k = 2;
+        while taken.contains(&out) || out == "technique.toml" {
+            out = format!("{stem}_{k}{ext}");
+            k += 1;
+        }
+        self.files.push((out.clone(), bytes));
+        out
+    }
+}
+
 /// One effect as a technique folder.
 pub(super) fn effect(
     path: &Path,
@@ -214,12 +235,17 @@ impl PassReader<'_, '_> {
             return Ok(());
         }
         let tname = t.attribute("NAME").unwrap_or("target");
-        let Some((Var::Renderable { width, height, float, viewport, ratio }, _)) = self.vars.get(tname)
+        let Some((Var::Renderable { width, height, float, viewport, ratio, notes }, _)) =
+            self.vars.get(tname)
         else {
             return Err(format!(
                 "pass `{pass_name}` renders into `{tname}`, which is no renderable texture of the workspace"
             ));
         };
+        let key = sanitize(tname);
+        if !g.targets.contains_key(&key) {
+            g.warnings.extend(notes.iter().map(|n| format!("render target `{tname}`: {n}")));
+        }
         // CLEAR_COLOR_VALUE is packed as the render states' colours are (its alpha byte is
         // left 0: the target is cleared opaque). The first pass that clears the target's
         // colour gives it its clear colour.
@@ -227,7 +253,6 @@ impl PassReader<'_, '_> {
         let (colour, depth) = (clears("COLOR_CLEAR"), clears("DEPTH_CLEAR"));
         let packed = t.attribute("CLEAR_COLOR_VALUE").and_then(|v| v.trim().parse::<i64>().ok()).unwrap_or(0);
         let c = states::decode_color(packed);
-        let key = sanitize(tname);
         let target = g.targets.entry(key.clone()).or_insert_with(|| TargetSpec {
             width: *width,
             height: *height,
@@ -345,15 +370,15 @@ impl PassReader<'_, '_> {
         match (kind, flat, cube) {
             (TextureKind::Flat, Some(image), _) => {
                 let out = format!("{sampler_file}.png");
-                g.files.push((out.clone(), png(&image)));
+                let out = g.add(out, png(&image));
                 file_source(out, false)
             }
             (TextureKind::Flat, None, _) => {
                 let out = format!("{sampler_file}.standin.png");
+                let out = g.add(out, checker());
                 g.warnings.push(format!(
                     "sampler `{sampler}`: 2D texture: {missing}; a checker stand-in is used ({out})"
                 ));
-                g.files.push((out.clone(), checker()));
                 file_source(out, false)
             }
             (TextureKind::Cube, _, Some(image)) => {
@@ -363,15 +388,15 @@ impl PassReader<'_, '_> {
                 for (k, face) in image.images.iter().enumerate().take(6) {
                     image::imageops::replace(&mut strip, face, (k as u32 * n) as i64, 0);
                 }
-                g.files.push((out.clone(), png(&strip)));
+                let out = g.add(out, png(&strip));
                 file_source(out, true)
             }
             (TextureKind::Cube, _, None) => {
                 let out = format!("{sampler_file}.standin_cube.png");
+                let out = g.add(out, cube_strip());
                 g.warnings.push(format!(
                     "sampler `{sampler}`: cube map: {missing}; a stand-in cube of six coloured faces is used ({out})"
                 ));
-                g.files.push((out.clone(), cube_strip()));
                 file_source(out, true)
             }
             (TextureKind::Volume, ..) => {
@@ -433,13 +458,13 @@ impl PassReader<'_, '_> {
             let source = match u.ty.as_str() {
                 "samplerCube" => {
                     let out = format!("{}.standin_cube.png", sanitize(&u.name));
-                    g.files.push((out.clone(), cube_strip()));
+                    let out = g.add(out, cube_strip());
                     SourceKeys { file: Some(out), kind: Some("cube".into()), ..Default::default() }
                 }
                 "sampler3D" => SourceKeys { map: Some("noise3d".into()), ..Default::default() },
                 _ => {
                     let out = format!("{}.standin.png", sanitize(&u.name));
-                    g.files.push((out.clone(), checker()));
+                    let out = g.add(out, checker());
                     SourceKeys { file: Some(out), ..Default::default() }
                 }
             };
@@ -595,7 +620,16 @@ fn variable_spec(u: &Uniform, var: Option<&Var>, warnings: &mut Vec<String>) -> 
         }
         "int" => {
             spec.ty = Some("int".into());
-            spec.default = Some(toml::Value::Integer(v[0].round() as i64));
+            // A GLSL int is 32 bits: a stored value past them is clamped, and said.
+            let stored = v[0].round() as f64;
+            let value = stored.clamp(i32::MIN as f64, i32::MAX as f64) as i64;
+            if value as f64 != stored {
+                warnings.push(format!(
+                    "variable `{}`: {stored} does not fit a 32-bit int: {value} is used",
+                    u.name
+                ));
+            }
+            spec.default = Some(toml::Value::Integer(value));
         }
         "bool" => {
             spec.ty = Some("bool".into());

@@ -29,7 +29,7 @@ mod media;
 mod states;
 mod xml;
 
-pub use export::{export, ExportError};
+pub use export::{export, ExportError, Media};
 
 /// What became of one effect of a workspace.
 #[derive(Debug, Clone)]
@@ -243,32 +243,41 @@ pub fn sanitize_name(name: &str) -> String {
     sanitize(name)
 }
 
+/// The longest name [`sanitize`] gives: folder and file names stay far below the 255 bytes
+/// file systems allow, with room for a pass's and a stage's suffix.
+pub const MAX_NAME: usize = 64;
+
 fn sanitize(name: &str) -> String {
-    let mut s: String =
-        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
-    while s.contains("__") {
-        s = s.replace("__", "_");
+    let mut s = String::with_capacity(name.len().min(4 * MAX_NAME));
+    for c in name.chars() {
+        let c = if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' };
+        if !(c == '_' && (s.is_empty() || s.ends_with('_'))) {
+            s.push(c);
+        }
     }
-    let s = s.trim_matches('_').to_owned();
+    let s = s.trim_end_matches('_');
     if s.is_empty() {
-        "effect".into()
-    } else {
-        s
+        return "effect".into();
     }
+    if s.len() <= MAX_NAME {
+        return s.to_owned();
+    }
+    // Shortened, with a hash of the whole name so that long names that begin alike stay
+    // apart.
+    let hash = blake3::hash(name.as_bytes()).to_hex();
+    format!("{}_{}", s[..MAX_NAME - 9].trim_end_matches('_'), &hash[..8])
 }
 
-/// Writes each imported effect as a folder under `out`; returns the folders.
+/// Writes each imported effect as a folder under `out`, as one batch (all or nothing:
+/// [`crate::files::write_all`]); returns the folders.
 pub fn write(ws: &Workspace, out: &Path) -> Result<Vec<PathBuf>, crate::files::OutputError> {
-    let mut folders = Vec::new();
-    for e in &ws.effects {
-        let dir = out.join(&e.id);
-        crate::files::ensure_dir(&dir)?;
-        for (name, bytes) in &e.files {
-            crate::files::write_bytes(&dir.join(name), bytes)?;
-        }
-        folders.push(dir);
-    }
-    Ok(folders)
+    let files: Vec<(PathBuf, Vec<u8>)> = ws
+        .effects
+        .iter()
+        .flat_map(|e| e.files.iter().map(|(name, bytes)| (out.join(&e.id).join(name), bytes.clone())))
+        .collect();
+    crate::files::write_all(&files, crate::files::Existing::Replace)?;
+    Ok(ws.effects.iter().map(|e| out.join(&e.id)).collect())
 }
 
 /// `file.rfx` or `file.rfx:Effect`: the workspace path and the effect asked for.
@@ -325,6 +334,10 @@ mod tests {
     fn names_become_folder_names_and_models_map_to_builtins() {
         assert_eq!(sanitize("Effect Group 1.Position"), "effect_group_1_position");
         assert_eq!(sanitize("  "), "effect");
+        assert_eq!(sanitize("__a__b__"), "a_b");
+        let long = "x".repeat(5000);
+        let (a, b) = (sanitize(&format!("{long}1")), sanitize(&format!("{long}2")));
+        assert!(a.len() <= MAX_NAME && b.len() <= MAX_NAME && a != b, "{a} {b}");
         let mut w = Vec::new();
         assert_eq!(model_for("..\\Models\\Teapot.3ds", Path::new("."), &mut w), "teapot");
         assert_eq!(model_for("ScreenAlignedQuad.3ds", Path::new("."), &mut w), "plane");

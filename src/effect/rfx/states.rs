@@ -364,6 +364,7 @@ pub fn write_render_states(st: &RenderStates) -> Vec<StateOut> {
             },
         ),
         (46, st.blending().is_some() as i64),
+        (4, encode_color([st.clear_color[0], st.clear_color[1], st.clear_color[2], 0.0]) as i32 as i64),
     ];
     if let Some(([s, d], [sa, da])) = st.blending() {
         list.extend([

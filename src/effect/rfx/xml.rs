@@ -36,6 +36,8 @@ pub(super) enum Var {
         /// `USE_VIEWPORT_DIMENSIONS`: the frame's size, times `ratio`.
         viewport: bool,
         ratio: [f32; 2],
+        /// What was wrong with its stored size or ratio, and what is used instead.
+        notes: Vec<String>,
     },
     /// A light (`RmLightVariable`), as the fixed-function light a light object sets.
     Light(crate::effect::FixedLight),
@@ -59,6 +61,9 @@ pub(super) fn attr_f32x4(n: roxmltree::Node, key: &str, default: [f32; 4]) -> [f
 pub(super) fn is_true(n: roxmltree::Node, key: &str) -> bool {
     n.attribute(key).is_some_and(|v| v.eq_ignore_ascii_case("TRUE"))
 }
+
+/// The largest render target side a workspace may ask for (GL 2 drivers' usual limit).
+pub(super) const MAX_TARGET_SIZE: u32 = 8192;
 
 /// The variables visible from `effect`: the workspace's, its group's, its own (nearest last).
 pub(super) fn variables(effect: roxmltree::Node) -> BTreeMap<String, (Var, roxmltree::NodeId)> {
@@ -126,23 +131,48 @@ pub(super) fn variables(effect: roxmltree::Node) -> BTreeMap<String, (Var, roxml
                     })
                 }
                 "RmRenderableTexture" => {
-                    let size = |k| {
-                        n.attribute(k)
-                            .and_then(|v| v.parse().ok())
-                            .filter(|v| (1..=8192).contains(v))
-                            .unwrap_or(512)
+                    let mut notes = Vec::new();
+                    let mut size = |k: &str| {
+                        let stored = n.attribute(k)?.trim();
+                        match stored.parse::<u32>() {
+                            Ok(v) if (1..=MAX_TARGET_SIZE).contains(&v) => Some(v),
+                            _ => {
+                                notes.push(format!(
+                                    "{k} = `{stored}` is no size from 1 to {MAX_TARGET_SIZE}: 512 is used"
+                                ));
+                                None
+                            }
+                        }
                     };
+                    let (width, height) = (size("WIDTH").unwrap_or(512), size("HEIGHT").unwrap_or(512));
                     // Direct3D format numbers: the floating-point ones (16- and 32-bit
                     // R, RG, RGBA: 111–116) become RGBA32F targets.
                     let format =
                         n.attribute("FORMAT").and_then(|v| v.trim().parse::<u32>().ok()).unwrap_or(21);
-                    let ratio = |k| attr_f32(n, k).filter(|r| (1.0 / 64.0..=4.0).contains(r)).unwrap_or(1.0);
+                    let viewport = is_true(n, "USE_VIEWPORT_DIMENSIONS");
+                    let mut ratio = |k: &str| {
+                        let Some(stored) = n.attribute(k) else { return 1.0 };
+                        match stored.trim().parse::<f32>() {
+                            Ok(r) if (1.0 / 64.0..=4.0).contains(&r) => r,
+                            _ => {
+                                if viewport {
+                                    notes.push(format!(
+                                        "{k} = `{}` is no ratio from 1/64 to 4 of the frame: 1 is used",
+                                        stored.trim()
+                                    ));
+                                }
+                                1.0
+                            }
+                        }
+                    };
+                    let ratio = [ratio("WIDTH_RATIO"), ratio("HEIGHT_RATIO")];
                     Var::Renderable {
-                        width: size("WIDTH"),
-                        height: size("HEIGHT"),
+                        width,
+                        height,
                         float: (111..=116).contains(&format),
-                        viewport: is_true(n, "USE_VIEWPORT_DIMENSIONS"),
-                        ratio: [ratio("WIDTH_RATIO"), ratio("HEIGHT_RATIO")],
+                        viewport,
+                        ratio,
+                        notes,
                     }
                 }
                 _ => continue,
