@@ -222,3 +222,134 @@ fn import_exits_non_zero_when_an_input_fails_or_nothing_is_imported() {
     let (ok, err) = run(&[good.to_str().unwrap()]);
     assert!(ok, "{err}");
 }
+
+fn relieflab(args: &[&str], dir: &std::path::Path) -> (bool, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_relieflab")).args(args).current_dir(dir).output().unwrap();
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    (out.status.success(), text)
+}
+
+/// Every file under `dir`, relative, sorted.
+fn tree(dir: &std::path::Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_owned()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p.clone());
+            }
+            out.push(p.strip_prefix(dir).unwrap().display().to_string());
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn export_overwrites_nothing_it_did_not_write_and_leaves_nothing_on_failure() {
+    let dir = common::scratch("hostile-export");
+    // An unrelated file where a texture would go: the export stops before writing anything.
+    std::fs::write(dir.join("mine_color_map.png"), b"my own file").unwrap();
+    let (ok, text) = relieflab(&["export", "-t", "relief", "-o", "mine.rfx"], &dir);
+    assert!(!ok && text.contains("exists already"), "{text}");
+    assert_eq!(std::fs::read(dir.join("mine_color_map.png")).unwrap(), b"my own file");
+    assert_eq!(tree(&dir), ["mine_color_map.png"], "nothing else was written");
+    // The workspace's path is a folder: an error, and no texture left behind.
+    std::fs::create_dir_all(dir.join("folder.rfx")).unwrap();
+    let (ok, text) = relieflab(&["export", "-t", "relief", "-o", "folder.rfx"], &dir);
+    assert!(!ok && text.contains("folder"), "{text}");
+    assert_eq!(tree(&dir), ["folder.rfx", "mine_color_map.png"]);
+    // A fresh name works; the same again refuses, --force replaces what is there.
+    let (ok, text) = relieflab(&["export", "-t", "relief", "-o", "sub/new.rfx"], &dir);
+    assert!(ok, "{text}");
+    assert!(dir.join("sub/new.rfx").is_file() && dir.join("sub/new_color_map.png").is_file());
+    let (ok, text) = relieflab(&["export", "-t", "relief", "-o", "sub/new.rfx"], &dir);
+    assert!(!ok && text.contains("--force"), "{text}");
+    let (ok, text) = relieflab(&["export", "-t", "relief", "-o", "sub/new.rfx", "--force"], &dir);
+    assert!(ok, "{text}");
+    assert!(tree(&dir).iter().all(|f| !f.ends_with(".tmp")), "{:?}", tree(&dir));
+}
+
+#[test]
+fn export_writes_xml_its_import_reads_whatever_the_names_hold() {
+    // A technique whose name holds a NUL, `--` and a newline, and whose pass maps a stream:
+    // the workspace parses, the names survive as far as XML can hold them, the map travels.
+    let dir = common::scratch("hostile-export-names");
+    let tech = dir.join("tech");
+    std::fs::create_dir_all(&tech).unwrap();
+    std::fs::write(
+        tech.join("t.vert"),
+        "#version 110\nattribute vec4 Vertex;\nvoid main() { gl_Position = gl_ModelViewProjectionMatrix * Vertex; }\n",
+    )
+    .unwrap();
+    std::fs::write(tech.join("t.frag"), "#version 110\nvoid main() { gl_FragColor = vec4(1.0, 0.5, 0.0, 1.0); }\n")
+        .unwrap();
+    std::fs::write(
+        tech.join("technique.toml"),
+        "name = \"a\\u0000b -- c---\\nd\"\nsection = \"x\"\npaper = \"p\"\nsummary = \"s\"\nmodel = \"sphere\"\n\
+         vertex = \"t.vert\"\nfragment = \"t.frag\"\n[streams]\nVertex = \"position\"\n",
+    )
+    .unwrap();
+    let (ok, text) = relieflab(&["export", "-t", tech.to_str().unwrap(), "-o", "n.rfx"], &dir);
+    assert!(ok, "{text}");
+    let xml = std::fs::read_to_string(dir.join("n.rfx")).unwrap();
+    assert!(!xml.contains('\0'));
+    let ws = rfx::read(&dir.join("n.rfx")).unwrap_or_else(|e| panic!("{e}\n{xml}"));
+    let e = &ws.effects[0];
+    assert!(e.name.starts_with("ab -- c---"), "{:?}", e.name);
+    let manifest = String::from_utf8_lossy(&e.files.iter().find(|(n, _)| n == "technique.toml").unwrap().1).into_owned();
+    assert!(manifest.contains("Vertex = \"position\""), "the stream map travels:\n{manifest}");
+    assert!(e.warnings.iter().all(|w| !w.contains("Vertex")), "{:?}", e.warnings);
+}
+
+#[test]
+fn out_of_range_numbers_and_long_names_are_said_and_survived() {
+    let dir = common::scratch("hostile-numbers");
+    let long = "N".repeat(5000);
+    let ws = format!(
+        r#"<RENDER_MONKEY><RmEffectWorkspace NAME="ws">
+  <RmOpenGLEffect NAME="{long}">
+   <RmIntegerVariable NAME="Count" VALUE="99999997952"/>
+   <RmRenderableTexture NAME="Big" WIDTH="100000" HEIGHT="-5" USE_VIEWPORT_DIMENSIONS="TRUE" WIDTH_RATIO="1000" HEIGHT_RATIO="NaN"/>
+   <RmGLPass NAME="{long}" PASS_INDEX="0">
+    <RmRenderTarget NAME="Big" RENDER_TO_SCREEN="FALSE"/>
+    <RmGLShader PIXEL_SHADER="FALSE"><RmShaderCode><![CDATA[void main() {{ gl_Position = ftransform(); }}]]></RmShaderCode></RmGLShader>
+    <RmGLShader PIXEL_SHADER="TRUE"><RmShaderCode><![CDATA[uniform int Count;
+void main() {{ gl_FragColor = vec4(float(Count > 0)); }}]]></RmShaderCode></RmGLShader>
+   </RmGLPass>
+   <RmGLPass NAME="Show" PASS_INDEX="1">
+    <RmGLShader PIXEL_SHADER="FALSE"><RmShaderCode><![CDATA[void main() {{ gl_Position = ftransform(); gl_TexCoord[0] = gl_MultiTexCoord0; }}]]></RmShaderCode></RmGLShader>
+    <RmGLShader PIXEL_SHADER="TRUE"><RmShaderCode><![CDATA[uniform sampler2D Big;
+void main() {{ gl_FragColor = texture2D(Big, gl_TexCoord[0].xy); }}]]></RmShaderCode></RmGLShader>
+    <RmTextureObject NAME="Big"><RmTextureReference NAME="Big"/></RmTextureObject>
+   </RmGLPass>
+  </RmOpenGLEffect>
+ </RmEffectWorkspace></RENDER_MONKEY>"#
+    );
+    let path = dir.join("numbers.rfx");
+    std::fs::write(&path, ws).unwrap();
+    let e = &rfx::read(&path).unwrap().effects[0];
+    let said = |what: &str| e.warnings.iter().any(|w| w.contains(what));
+    for value in ["99999997952", "`100000`", "`-5`", "`1000`", "`NaN`"] {
+        assert!(said(value), "{value} is not named: {:?}", e.warnings);
+    }
+    assert!(e.id.len() <= rfx::MAX_NAME && e.files.iter().all(|(n, _)| n.len() < 160), "{}", e.id);
+    let manifest = String::from_utf8_lossy(&e.files.iter().find(|(n, _)| n == "technique.toml").unwrap().1).into_owned();
+    assert!(manifest.contains("default = 2147483647"), "{manifest}");
+    // Imported and rendered with the rest of a batch: the long name neither stops it nor
+    // leaves a folder half written.
+    std::fs::write(dir.join("good.rfx"), workspace("Good", "")).unwrap();
+    let (ok, text) = relieflab(
+        &["import", path.to_str().unwrap(), dir.join("good.rfx").to_str().unwrap(), "--out", "out", "--render"],
+        &dir,
+    );
+    assert!(ok, "{text}");
+    assert!(text.contains("2 rendered"), "{text}");
+    // An imported effect has the colour output only: asked for hits, it says so.
+    let folder = dir.join("out/good/good");
+    let (ok, text) =
+        relieflab(&["render", "-t", folder.to_str().unwrap(), "--output", "hit", "-o", "hit.exr"], &dir);
+    assert!(!ok && text.contains("only the colour output"), "{text}");
+    assert!(!dir.join("hit.exr").exists());
+}
