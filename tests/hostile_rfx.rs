@@ -224,7 +224,11 @@ fn import_exits_non_zero_when_an_input_fails_or_nothing_is_imported() {
 }
 
 fn relieflab(args: &[&str], dir: &std::path::Path) -> (bool, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_relieflab")).args(args).current_dir(dir).output().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_relieflab"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     (out.status.success(), text)
 }
@@ -283,8 +287,11 @@ fn export_writes_xml_its_import_reads_whatever_the_names_hold() {
         "#version 110\nattribute vec4 Vertex;\nvoid main() { gl_Position = gl_ModelViewProjectionMatrix * Vertex; }\n",
     )
     .unwrap();
-    std::fs::write(tech.join("t.frag"), "#version 110\nvoid main() { gl_FragColor = vec4(1.0, 0.5, 0.0, 1.0); }\n")
-        .unwrap();
+    std::fs::write(
+        tech.join("t.frag"),
+        "#version 110\nvoid main() { gl_FragColor = vec4(1.0, 0.5, 0.0, 1.0); }\n",
+    )
+    .unwrap();
     std::fs::write(
         tech.join("technique.toml"),
         "name = \"a\\u0000b -- c---\\nd\"\nsection = \"x\"\npaper = \"p\"\nsummary = \"s\"\nmodel = \"sphere\"\n\
@@ -298,7 +305,8 @@ fn export_writes_xml_its_import_reads_whatever_the_names_hold() {
     let ws = rfx::read(&dir.join("n.rfx")).unwrap_or_else(|e| panic!("{e}\n{xml}"));
     let e = &ws.effects[0];
     assert!(e.name.starts_with("ab -- c---"), "{:?}", e.name);
-    let manifest = String::from_utf8_lossy(&e.files.iter().find(|(n, _)| n == "technique.toml").unwrap().1).into_owned();
+    let manifest =
+        String::from_utf8_lossy(&e.files.iter().find(|(n, _)| n == "technique.toml").unwrap().1).into_owned();
     assert!(manifest.contains("Vertex = \"position\""), "the stream map travels:\n{manifest}");
     assert!(e.warnings.iter().all(|w| !w.contains("Vertex")), "{:?}", e.warnings);
 }
@@ -335,13 +343,21 @@ void main() {{ gl_FragColor = texture2D(Big, gl_TexCoord[0].xy); }}]]></RmShader
         assert!(said(value), "{value} is not named: {:?}", e.warnings);
     }
     assert!(e.id.len() <= rfx::MAX_NAME && e.files.iter().all(|(n, _)| n.len() < 160), "{}", e.id);
-    let manifest = String::from_utf8_lossy(&e.files.iter().find(|(n, _)| n == "technique.toml").unwrap().1).into_owned();
+    let manifest =
+        String::from_utf8_lossy(&e.files.iter().find(|(n, _)| n == "technique.toml").unwrap().1).into_owned();
     assert!(manifest.contains("default = 2147483647"), "{manifest}");
     // Imported and rendered with the rest of a batch: the long name neither stops it nor
     // leaves a folder half written.
     std::fs::write(dir.join("good.rfx"), workspace("Good", "")).unwrap();
     let (ok, text) = relieflab(
-        &["import", path.to_str().unwrap(), dir.join("good.rfx").to_str().unwrap(), "--out", "out", "--render"],
+        &[
+            "import",
+            path.to_str().unwrap(),
+            dir.join("good.rfx").to_str().unwrap(),
+            "--out",
+            "out",
+            "--render",
+        ],
         &dir,
     );
     assert!(ok, "{text}");

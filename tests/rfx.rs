@@ -616,3 +616,133 @@ fn the_depth_range_moves_a_pass_nearer() {
     // Same geometry, less test: only the range lets the green pass through.
     assert_eq!(img.get_pixel(8, 8).0, [0, 255, 0, 255]);
 }
+
+/// The effect `name` of the generality fixture, its picture at 64², and its import.
+fn generality(
+    renderer: &mut relieflab::render::Renderer,
+    name: &str,
+) -> (relieflab::effect::Effect, image::RgbaImage) {
+    let glsl = common::root().join("glsl");
+    let arg = format!("{}:{name}", fixture("generality.rfx").display());
+    let effect = relieflab::effect::catalog::find(&glsl, &arg).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    let model = relieflab::assets::resolve_model(&effect.model).unwrap();
+    let scene = Scene { camera: View::Oblique.framing(&model), ..Scene::default() };
+    let img = renderer
+        .render_image(&effect, &material, &model, &scene, &Values::new(), (64, 64))
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    (effect, img)
+}
+
+#[test]
+fn es_shaders_without_a_version_and_es_syntax_in_a_desktop_effect_compile_as_glsl_es() {
+    let ws = rfx::read(&fixture("generality.rfx")).unwrap();
+    for name in ["ES Without Version", "ES Syntax In A GL Effect"] {
+        let e = ws.effects.iter().find(|e| e.name == name).unwrap();
+        for (file, bytes) in e.files.iter().filter(|(n, _)| n.ends_with(".vert") || n.ends_with(".frag")) {
+            let text = String::from_utf8_lossy(bytes);
+            assert!(text.starts_with("#version 100\n"), "{name}: {file}:\n{text}");
+        }
+    }
+    let (_context, mut renderer) = common::renderer();
+    // Stripes of the tint (0.2, 0.6, 1.0) and half of it, by fwidth (GL_OES_standard_derivatives).
+    let (_, img) = generality(&mut renderer, "ES Without Version");
+    let blue = img.pixels().filter(|p| p[2] > 100 && p[2] > p[0] + 40).count();
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 64);
+    assert!(blue > 1000 && spread > 10.0, "{blue} blue pixels, spread {spread}");
+    // Desktop built-ins beside an ES precision statement: the normals as colours.
+    let (_, img) = generality(&mut renderer, "ES Syntax In A GL Effect");
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 64);
+    assert!(spread > 10.0, "the teapot's normals show: spread {spread}");
+}
+
+#[test]
+fn the_stream_map_a_pass_names_binds_its_attributes_by_usage() {
+    let ws = rfx::read(&fixture("generality.rfx")).unwrap();
+    let e = ws.effects.iter().find(|e| e.name == "Stream Maps").unwrap();
+    let manifest = file(e, "technique.toml");
+    for line in [
+        "Vertex = \"position\"",
+        "Normal = \"normal\"",
+        "rm_MultiTexCoord0 = \"texcoord0\"",
+        "Tan = \"tangent\"",
+    ] {
+        assert!(manifest.contains(line), "{line} missing from:\n{manifest}");
+    }
+    // The other map (which would bind Normal to the position) is not the pass's.
+    assert!(!manifest.contains("Normal = \"position\""), "{manifest}");
+    assert!(
+        e.warnings.iter().any(|w| w.contains("`Second`") && w.contains("texture coordinates 1")),
+        "{:?}",
+        e.warnings
+    );
+    assert!(e.warnings.iter().all(|w| !w.contains("no stream")), "{:?}", e.warnings);
+    let (_context, mut renderer) = common::renderer();
+    let (_, img) = generality(&mut renderer, "Stream Maps");
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 64);
+    assert!(spread > 10.0, "the texture coordinates show: spread {spread}");
+}
+
+#[test]
+fn uniform_arrays_sized_by_macros_are_filled_from_the_workspace() {
+    let (_context, mut renderer) = common::renderer();
+    let (effect, img) = generality(&mut renderer, "Arrays By Macro");
+    let weights = effect.variables.iter().find(|v| v.name == "weights").unwrap();
+    assert!(
+        matches!(&weights.kind, relieflab::effect::VariableKind::Array { count: 4, values: Some(v), .. } if v.len() == 4),
+        "{weights:?}"
+    );
+    let offsets = effect.variables.iter().find(|v| v.name == "offsets").unwrap();
+    assert!(
+        matches!(&offsets.kind, relieflab::effect::VariableKind::Array { count: 3, values: None, .. }),
+        "{offsets:?}"
+    );
+    // Four bands at twice their weights: 0.2, 0.4, 0.6, 0.8.
+    for (band, want) in [0.2f32, 0.4, 0.6, 0.8].iter().enumerate() {
+        let got = img.get_pixel(band as u32 * 16 + 8, 32)[0] as f32 / 255.0;
+        assert!((got - want).abs() < 0.02, "band {band}: {got}, want {want}");
+    }
+}
+
+#[test]
+fn a_pass_that_samples_its_own_target_sees_what_was_there_and_accumulates() {
+    let (_context, mut renderer) = common::renderer();
+    let (effect, img) = generality(&mut renderer, "Feedback");
+    // One frame: the target started empty, the pass added (0.25, 0.125, 0.0625).
+    let p = img.get_pixel(32, 32).0;
+    assert!((p[0] as i32 - 64).abs() <= 2 && (p[1] as i32 - 32).abs() <= 2, "{p:?}");
+    // Frames drawn with one prepared effect (as the window does) keep adding to it.
+    let material = relieflab::assets::Material::resolve("tiles").unwrap();
+    let quad = relieflab::assets::resolve_model(&effect.model).unwrap();
+    let prepared = renderer.prepare(&effect, &material, &quad, &Values::new()).unwrap();
+    let scene = Scene::default();
+    let mut reds = Vec::new();
+    for _ in 0..3 {
+        let frame = renderer.draw_float(&prepared, &scene, &Values::new(), (32, 32)).unwrap();
+        reds.push(frame.data[(16 * 32 + 16) * 4]);
+    }
+    for (k, (got, want)) in reds.iter().zip([0.25f32, 0.5, 0.75]).enumerate() {
+        assert!((got - want).abs() < 0.01, "frame {k}: red {got}, want {want} ({reds:?})");
+    }
+}
+
+#[test]
+fn passes_binding_one_sampler_name_to_different_textures_keep_their_own() {
+    let ws = rfx::read(&fixture("generality.rfx")).unwrap();
+    let e = ws.effects.iter().find(|e| e.name == "Per-Pass Textures").unwrap();
+    let manifest = file(e, "technique.toml");
+    assert!(manifest.matches("[passes.textures.Map]").count() == 2, "{manifest}");
+    let (_context, mut renderer) = common::renderer();
+    let (_, img) = generality(&mut renderer, "Per-Pass Textures");
+    // The left half shows the checker file, the right the stand-in tinted blue.
+    let blue = |x0: u32| {
+        (0..32)
+            .flat_map(|x| (0..64).map(move |y| (x0 + x, y)))
+            .filter(|&(x, y)| {
+                let p = img.get_pixel(x, y).0;
+                p[2] as i32 > p[0] as i32 + 30
+            })
+            .count()
+    };
+    assert!(blue(0) < 50 && blue(32) > 500, "left {} right {} blue pixels", blue(0), blue(32));
+}

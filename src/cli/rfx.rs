@@ -193,30 +193,26 @@ pub(super) fn export(
     let mut renderer = Renderer::new(context.gl.clone());
     let mut media = crate::effect::rfx::Media::default();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    for binding in effect.passes.iter().flat_map(|p| &p.textures) {
-        // A sampler that two passes read is written once; targets and 3D noise are made
-        // by the workspace itself.
-        if media.textures.iter().any(|(u, _)| *u == binding.uniform)
-            || matches!(binding.source, TextureSource::Target(_) | TextureSource::Noise3D)
-        {
-            continue;
-        }
-        let (file, bytes) = match &binding.source {
+    for v in crate::effect::rfx::texture_variables(&effect) {
+        // 3D noise is made by the workspace itself.
+        let stem = format!("{stem}_{}", v.name.trim_end_matches("_texture").replace("_texture_", "_"));
+        let (file, bytes) = match v.source {
+            TextureSource::Noise3D => continue,
             TextureSource::CubeFile(path) => {
                 let faces = crate::assets::image_io::cube_faces(path)?;
                 let dds = crate::assets::dds::write_cube(&faces)
                     .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-                (format!("{stem}_{}.dds", binding.uniform), dds)
+                (format!("{stem}.dds"), dds)
             }
             source => {
                 let image = renderer.texture_image(&effect, &material, source, &Values::new())?;
                 let (w, h) = image.dimensions();
                 let png = crate::files::png_bytes(image.as_raw(), w, h, image::ExtendedColorType::Rgba8)?;
-                (format!("{stem}_{}.png", binding.uniform), png)
+                (format!("{stem}.png"), png)
             }
         };
         files.push((out.with_file_name(&file), bytes));
-        media.textures.push((binding.uniform.clone(), file));
+        media.textures.push((v.name.clone(), file));
     }
     // Models that are files (an OBJ or 3DS of the technique's): written as OBJ beside the
     // workspace, from the mesh as loaded.

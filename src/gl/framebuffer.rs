@@ -175,23 +175,41 @@ pub struct TextureTarget {
     /// Its size now (a target that follows the frame is resized in place by [`fit`]).
     size: std::cell::Cell<(u32, u32)>,
     float: bool,
+    /// For a pass that samples the target it draws into (feedback, ping-pong): a texture
+    /// holding the target's contents from before that pass ([`TextureTarget::keep_previous`]).
+    pub previous: Option<std::rc::Rc<super::Texture>>,
 }
 
 impl TextureTarget {
     /// A `width` × `height` target of RGBA8 texels, or RGBA32F ones when `float`.
     pub fn new(gl: &Gl, width: u32, height: u32, float: bool) -> Result<TextureTarget, GlError> {
+        Self::with_history(gl, width, height, float, false)
+    }
+
+    /// [`TextureTarget::new`], with a [`TextureTarget::previous`] texture when `history`.
+    pub fn with_history(
+        gl: &Gl,
+        width: u32,
+        height: u32,
+        float: bool,
+        history: bool,
+    ) -> Result<TextureTarget, GlError> {
         if width == 0 || height == 0 || width > 8192 || height > 8192 {
             return Err(GlError::Resource(format!("render target size {width}x{height}")));
         }
         let sampler =
             super::SamplerState { filter: super::Filter::Linear, wrap: super::Wrap::Clamp, anisotropy: 1.0 };
-        let texture = if float {
-            let zeros = vec![0f32; (width * height * 4) as usize];
-            super::Texture::new(gl, width, height, super::texture::TexelData::Rgba32F(&zeros), sampler)?
-        } else {
-            let zeros = vec![0u8; (width * height * 4) as usize];
-            super::Texture::new(gl, width, height, super::texture::TexelData::Rgba8(&zeros), sampler)?
+        let make = || {
+            if float {
+                let zeros = vec![0f32; (width * height * 4) as usize];
+                super::Texture::new(gl, width, height, super::texture::TexelData::Rgba32F(&zeros), sampler)
+            } else {
+                let zeros = vec![0u8; (width * height * 4) as usize];
+                super::Texture::new(gl, width, height, super::texture::TexelData::Rgba8(&zeros), sampler)
+            }
         };
+        let texture = make()?;
+        let previous = if history { Some(std::rc::Rc::new(make()?)) } else { None };
         // SAFETY: objects created and attached here.
         unsafe {
             let (raw, depth, status) = attach(gl, texture.raw, width, height)?;
@@ -203,6 +221,7 @@ impl TextureTarget {
                 texture: std::rc::Rc::new(texture),
                 size: std::cell::Cell::new((width, height)),
                 float,
+                previous,
             };
             if status != glow::FRAMEBUFFER_COMPLETE {
                 return Err(GlError::Framebuffer(status));
@@ -231,10 +250,31 @@ impl TextureTarget {
         unsafe {
             let format = if self.float { ColorFormat::Rgba32F } else { ColorFormat::Rgba8 };
             specify(gl, self.texture.raw, width, height, format);
+            if let Some(p) = &self.previous {
+                specify(gl, p.raw, width, height, format);
+            }
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(self.depth));
             gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH24_STENCIL8, width as i32, height as i32);
         }
         self.size.set((width, height));
+    }
+
+    /// Copies the target's colour into [`TextureTarget::previous`] (when it has one), so a
+    /// pass that draws into the target can sample what was there: RenderMonkey let such a
+    /// pass read the target's previous contents.
+    pub fn keep_previous(&self) {
+        let Some(previous) = &self.previous else { return };
+        let gl = &self.gl;
+        let (width, height) = self.size.get();
+        // SAFETY: objects this target owns, the read framebuffer restored after the copy.
+        unsafe {
+            let before = gl.get_parameter_framebuffer(glow::READ_FRAMEBUFFER_BINDING);
+            gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.raw));
+            gl.bind_texture(glow::TEXTURE_2D, Some(previous.raw));
+            gl.copy_tex_sub_image_2d(glow::TEXTURE_2D, 0, 0, 0, 0, 0, width as i32, height as i32);
+            gl.bind_texture(glow::TEXTURE_2D, None);
+            gl.bind_framebuffer(glow::READ_FRAMEBUFFER, before);
+        }
     }
 
     /// Runs `draw` with this target bound (viewport its size, scissor off; its colour

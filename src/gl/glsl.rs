@@ -48,18 +48,19 @@ pub fn uniforms(text: &str) -> Vec<Uniform> {
     declarations(text, "uniform")
 }
 
-/// The variables `text` declares with `keyword` (`uniform`, `attribute`).
+/// The variables `text` declares with `keyword` (`uniform`, `attribute`). An array's length
+/// may be a macro or a constant expression (`w[MAX_LIGHTS]`, `w[N * 2]`): it is worked out
+/// from the `#define`s and `const int`s of `text`; one that cannot be is 1.
 pub fn declarations(text: &str, keyword: &str) -> Vec<Uniform> {
     let mut out = Vec::new();
-    let word = format!("{keyword} ");
-    for statement in strip_comments(text).split(';') {
+    let stripped = strip_comments(text);
+    let constants = constants(&stripped);
+    for statement in stripped.split(';') {
         let s = statement.trim();
-        // A declaration may follow a preprocessor line or a closing brace in the same chunk.
-        let Some(start) = s.rfind(&word).filter(|&i| i == 0 || s[..i].ends_with(['\n', ' ', '}', '{']))
-        else {
-            continue;
-        };
-        let mut words = s[start + word.len()..]
+        // A declaration may follow a preprocessor line or a closing brace in the same chunk;
+        // the keyword is a whole word followed by any white space.
+        let Some(start) = last_keyword(s, keyword) else { continue };
+        let mut words = s[start + keyword.len()..]
             .split_whitespace()
             .filter(|w| !matches!(*w, "lowp" | "mediump" | "highp"));
         let Some(ty) = words.next() else { continue };
@@ -84,8 +85,10 @@ pub fn declarations(text: &str, keyword: &str) -> Vec<Uniform> {
             let initialised = declarator.contains('=');
             let d = declarator.split('=').next().unwrap_or("").trim();
             let (name, array) = match d.split_once('[') {
-                // A length the preprocessor gives (`w[N]`) is unknown here: 1 stands for it.
-                Some((n, len)) => (n.trim(), Some(len.trim_end_matches(']').trim().parse().unwrap_or(1))),
+                Some((n, len)) => {
+                    let len = evaluate(len.trim_end().trim_end_matches(']'), &constants, 0);
+                    (n.trim(), Some(len.and_then(|v| u32::try_from(v).ok()).filter(|v| *v > 0).unwrap_or(1)))
+                }
                 None => (d, None),
             };
             if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
@@ -94,6 +97,141 @@ pub fn declarations(text: &str, keyword: &str) -> Vec<Uniform> {
         }
     }
     out
+}
+
+/// Where the last whole-word `keyword` followed by white space starts in `s`, at the start
+/// of the statement or after white space or a brace.
+fn last_keyword(s: &str, keyword: &str) -> Option<usize> {
+    let mut found = None;
+    let mut from = 0;
+    while let Some(k) = s[from..].find(keyword) {
+        let i = from + k;
+        let before = s[..i].chars().next_back();
+        let after = s[i + keyword.len()..].chars().next();
+        if before.is_none_or(|c| c.is_whitespace() || c == '}' || c == '{')
+            && after.is_some_and(char::is_whitespace)
+        {
+            found = Some(i);
+        }
+        from = i + keyword.len();
+    }
+    found
+}
+
+/// The integer macros (`#define N 4`, `#define N (M * 2)`) and constants (`const int N = 3;`)
+/// of `text`, by name, unevaluated.
+fn constants(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let t = line.trim_start();
+        if let Some(rest) = t.strip_prefix('#').map(str::trim_start).and_then(|r| r.strip_prefix("define")) {
+            let rest = rest.trim_start();
+            let name: String = rest.chars().take_while(|c| is_ident(*c)).collect();
+            // A function-like macro is not a constant.
+            if !name.is_empty() && !rest[name.len()..].starts_with('(') {
+                out.push((name.clone(), rest[name.len()..].trim().to_owned()));
+            }
+        }
+    }
+    for statement in text.split(';') {
+        let s = statement.trim();
+        let Some(i) = last_keyword(s, "const") else { continue };
+        let rest = s[i + "const".len()..].trim_start();
+        let Some(rest) = rest.strip_prefix("int").filter(|r| r.starts_with(char::is_whitespace)) else {
+            continue;
+        };
+        if let Some((name, value)) = rest.split_once('=') {
+            out.push((name.trim().to_owned(), value.trim().to_owned()));
+        }
+    }
+    out
+}
+
+/// An integer constant expression (numbers, names of `constants`, + − * / %, parentheses),
+/// or None when it is not one (`depth` bounds macros that name each other).
+fn evaluate(expr: &str, constants: &[(String, String)], depth: u32) -> Option<i64> {
+    if depth > 16 {
+        return None;
+    }
+    let mut tokens = Vec::new();
+    let mut chars = expr.chars().peekable();
+    while let Some(&c) = chars.peek() {
+        if c.is_whitespace() {
+            chars.next();
+        } else if is_ident(c) {
+            let mut word = String::new();
+            while let Some(&d) = chars.peek().filter(|d| is_ident(**d)) {
+                word.push(d);
+                chars.next();
+            }
+            let value = match word.trim_end_matches(['u', 'U']).parse::<i64>() {
+                Ok(v) => v,
+                Err(_) => {
+                    let (_, body) = constants.iter().rev().find(|(n, _)| *n == word)?;
+                    evaluate(body, constants, depth + 1)?
+                }
+            };
+            tokens.push(Token::Number(value));
+        } else if "+-*/%()".contains(c) {
+            tokens.push(Token::Op(c));
+            chars.next();
+        } else {
+            return None;
+        }
+    }
+    let mut at = 0;
+    let value = sum(&tokens, &mut at)?;
+    (at == tokens.len()).then_some(value)
+}
+
+#[derive(Clone, Copy)]
+enum Token {
+    Number(i64),
+    Op(char),
+}
+
+fn sum(t: &[Token], at: &mut usize) -> Option<i64> {
+    let mut v = product(t, at)?;
+    while let Some(Token::Op(op @ ('+' | '-'))) = t.get(*at).copied() {
+        *at += 1;
+        let r = product(t, at)?;
+        v = if op == '+' { v.checked_add(r)? } else { v.checked_sub(r)? };
+    }
+    Some(v)
+}
+
+fn product(t: &[Token], at: &mut usize) -> Option<i64> {
+    let mut v = unary(t, at)?;
+    while let Some(Token::Op(op @ ('*' | '/' | '%'))) = t.get(*at).copied() {
+        *at += 1;
+        let r = unary(t, at)?;
+        v = match op {
+            '*' => v.checked_mul(r)?,
+            '/' => v.checked_div(r)?,
+            _ => v.checked_rem(r)?,
+        };
+    }
+    Some(v)
+}
+
+fn unary(t: &[Token], at: &mut usize) -> Option<i64> {
+    match t.get(*at).copied()? {
+        Token::Number(v) => {
+            *at += 1;
+            Some(v)
+        }
+        Token::Op('-') => {
+            *at += 1;
+            unary(t, at)?.checked_neg()
+        }
+        Token::Op('(') => {
+            *at += 1;
+            let v = sum(t, at)?;
+            matches!(t.get(*at), Some(Token::Op(')'))).then(|| *at += 1)?;
+            Some(v)
+        }
+        _ => None,
+    }
 }
 
 /// Whether `c` can be part of an identifier.
@@ -152,5 +290,16 @@ mod tests {
             ]
         );
         assert_eq!(u[4].array, Some(2));
+    }
+
+    #[test]
+    fn array_lengths_are_worked_out_from_macros_and_constants() {
+        let src = "#define MAX 4\n#define TWICE (MAX * 2)\n#define F(x) x\nconst int N = 3;\n\
+                   uniform\tfloat a[MAX];\nuniform vec4 b[TWICE - 1], c[N*2+1];\nuniform float d[UNKNOWN];\n\
+                   uniform float e[F(2)];\nuniform float f[1 / 0];";
+        let lengths: Vec<(String, Option<u32>)> =
+            uniforms(src).into_iter().map(|u| (u.name, u.array)).collect();
+        let want = [("a", 4), ("b", 7), ("c", 7), ("d", 1), ("e", 1), ("f", 1)];
+        assert_eq!(lengths, want.map(|(n, l)| (n.to_owned(), Some(l))));
     }
 }

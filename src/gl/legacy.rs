@@ -262,17 +262,7 @@ pub fn translate(text: &str, stage: Stage) -> Option<String> {
         prelude.push('\n');
     }
     if es {
-        body =
-            body.lines()
-                .map(|l| {
-                    if l.trim_start().starts_with("precision ") && l.trim_end().ends_with(';') {
-                        ""
-                    } else {
-                        l
-                    }
-                })
-                .collect::<Vec<_>>()
-                .join("\n");
+        body = desktop_from_es(&body);
     }
     let mut out = String::new();
     if !version.is_empty() {
@@ -284,6 +274,69 @@ pub fn translate(text: &str, stage: Stage) -> Option<String> {
     out.push_str(&format!("#line {}\n", body_line - 1));
     out.push_str(&body);
     Some(out)
+}
+
+/// GLSL ES 1.00 extensions and what desktop GLSL 1.20 has instead: the directive that
+/// replaces the ES one (None: the feature is built in) and the functions renamed.
+const ES_EXTENSIONS: &[(&str, Option<&str>, &[(&str, &str)])] = &[
+    // dFdx, dFdy, fwidth: built into desktop GLSL from 1.10.
+    ("GL_OES_standard_derivatives", None, &[]),
+    // sampler3D, texture3D: desktop GLSL 1.10.
+    ("GL_OES_texture_3D", None, &[]),
+    (
+        "GL_EXT_shader_texture_lod",
+        Some("GL_ARB_shader_texture_lod"),
+        &[
+            ("texture2DLodEXT", "texture2DLod"),
+            ("texture2DProjLodEXT", "texture2DProjLod"),
+            ("textureCubeLodEXT", "textureCubeLod"),
+            ("texture2DGradEXT", "texture2DGradARB"),
+            ("texture2DProjGradEXT", "texture2DProjGradARB"),
+            ("textureCubeGradEXT", "textureCubeGradARB"),
+        ],
+    ),
+    // gl_FragDepthEXT: desktop's gl_FragDepth.
+    ("GL_EXT_frag_depth", None, &[("gl_FragDepthEXT", "gl_FragDepth")]),
+    // gl_FragData[n]: desktop GLSL 1.10.
+    ("GL_EXT_draw_buffers", None, &[]),
+];
+
+/// An ES 1.00 body as desktop GLSL 1.20 reads it (the precision qualifiers are defined
+/// away by the prelude): `precision` statements become blanks of their length (lines
+/// kept), ES extension directives become the desktop ones (or a comment, where the feature
+/// is built in) and their functions are renamed.
+fn desktop_from_es(body: &str) -> String {
+    let mut out = String::with_capacity(body.len());
+    let mut rest = body;
+    while let Some(i) = find_token(rest, "precision") {
+        let end = rest[i..].find(';').map(|k| i + k + 1).unwrap_or(rest.len());
+        out.push_str(&rest[..i]);
+        out.extend(rest[i..end].chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    let mut lines: Vec<String> = out.lines().map(str::to_owned).collect();
+    for line in &mut lines {
+        let t = line.trim_start();
+        let Some(directive) = t.strip_prefix('#').map(str::trim_start) else { continue };
+        let Some(args) = directive.strip_prefix("extension") else { continue };
+        let name = args.split(':').next().unwrap_or("").trim();
+        if let Some((_, desktop, _)) = ES_EXTENSIONS.iter().find(|(es, ..)| *es == name) {
+            *line = match desktop {
+                Some(d) => format!("#extension {d} : enable"),
+                None => format!("// {} (ES): built into desktop GLSL", name),
+            };
+        }
+    }
+    let mut text = lines.join("\n");
+    for (es, _, renames) in ES_EXTENSIONS {
+        if body.contains(es) {
+            for (from, to) in *renames {
+                text = replace_token(&text, from, to).0;
+            }
+        }
+    }
+    text
 }
 
 /// The fixed-function alpha test as GLSL: `main` renamed and wrapped by one that discards

@@ -142,6 +142,8 @@ struct ReadyPass {
     textures: Vec<(String, u32, Rc<Texture>)>,
     /// The render target it draws into (an index into `Prepared::targets`).
     target: Option<usize>,
+    /// It samples the target it draws into: the target's contents are copied aside first.
+    feedback: bool,
     /// The pass's own model (`Pass::model`), else the scene's.
     mesh: Option<Rc<GpuMesh>>,
     /// The extent of the model it draws (the `Model…` semantics).
@@ -278,12 +280,28 @@ impl Renderer {
         let streams = gpu_mesh.stream_names();
         let mut passes = Vec::new();
         let mut prewarp: Option<PreWarpState> = None;
+        // A target some pass samples while drawing into it keeps a copy of its previous
+        // contents for that pass to read.
+        let samples_itself = |t: &crate::effect::RenderTarget| {
+            effect.passes.iter().any(|p| {
+                p.target.as_deref() == Some(t.name.as_str())
+                    && p.textures
+                        .iter()
+                        .any(|b| matches!(&b.source, TextureSource::Target(n) if *n == t.name))
+            })
+        };
         let targets = effect
             .targets
             .iter()
             .map(|t| {
-                crate::gl::framebuffer::TextureTarget::new(&self.gl, t.width, t.height, t.float)
-                    .map(|f| (f, t.clear_color))
+                crate::gl::framebuffer::TextureTarget::with_history(
+                    &self.gl,
+                    t.width,
+                    t.height,
+                    t.float,
+                    samples_itself(t),
+                )
+                .map(|f| (f, t.clear_color))
             })
             .collect::<Result<Vec<_>, _>>()?;
         let target_index = |name: &str| effect.targets.iter().position(|t| t.name == name);
@@ -352,15 +370,25 @@ impl Renderer {
                         }
                         TextureSource::Target(name) => {
                             let k = target_index(name).expect("the manifest checked the target");
-                            targets[k].0.texture.clone()
+                            match &targets[k].0.previous {
+                                // The pass draws into it: it reads the copy of before.
+                                Some(previous) if pass.target.as_deref() == Some(name.as_str()) => {
+                                    previous.clone()
+                                }
+                                _ => targets[k].0.texture.clone(),
+                            }
                         }
                         source => self.texture(effect, values, material, source, binding.sampler)?,
                     };
                 textures.push((binding.uniform.clone(), binding.unit, texture));
             }
+            let feedback = pass.textures.iter().any(|b| {
+                matches!(&b.source, TextureSource::Target(n) if pass.target.as_deref() == Some(n.as_str()))
+            });
             passes.push(ReadyPass {
                 program,
                 textures,
+                feedback,
                 target: pass.target.as_deref().and_then(target_index),
                 mesh: own_mesh,
                 bounds,
@@ -492,6 +520,9 @@ impl Renderer {
                             target.fit(scaled(width, sx), scaled(height, sy));
                         }
                         let frame = Frame::new(scene, target.width(), target.height());
+                        if ready.feedback {
+                            target.keep_previous();
+                        }
                         use crate::effect::TargetClear;
                         let colour = matches!(pass.target_clear, TargetClear::All | TargetClear::Color);
                         let depth = matches!(pass.target_clear, TargetClear::All | TargetClear::Depth);

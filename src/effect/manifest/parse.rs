@@ -172,7 +172,7 @@ fn streams(map: &IndexMap<String, String>, at: &str) -> Result<Vec<(String, Stri
 }
 
 /// Render targets: sized, named by the passes that draw into them and the textures that
-/// sample them; a pass may not sample the target it draws into.
+/// sample them (a pass that samples the one it draws into reads its previous contents).
 fn targets(file: &Manifest, passes: &[Pass]) -> Result<Vec<RenderTarget>, String> {
     let mut targets = Vec::new();
     for (name, t) in &file.targets {
@@ -210,12 +210,8 @@ fn targets(file: &Manifest, passes: &[Pass]) -> Result<Vec<RenderTarget>, String
                 if !known(t) {
                     return Err(format!("textures.{}: target = \"{t}\": no [targets.{t}]", b.uniform));
                 }
-                if pass.target.as_deref() == Some(t.as_str()) {
-                    return Err(format!(
-                        "textures.{}: a pass cannot sample the target `{t}` it draws into",
-                        b.uniform
-                    ));
-                }
+                // A pass may sample the target it draws into: it reads the target's
+                // contents from before it (feedback; see render::prepare).
             }
         }
     }

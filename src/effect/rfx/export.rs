@@ -9,8 +9,6 @@ use crate::effect::{Effect, Semantic, TextureSource, Value, ValueType, Variable,
 /// Why a technique cannot be written as a workspace.
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
-    #[error("variable `{0}` sets a uniform array, which RenderMonkey has no variable for")]
-    Array(String),
     #[error("{0}: holds `]]>`, which a CDATA section cannot")]
     Cdata(String),
     #[error("sampler `{0}` has no file to write: its texture cannot travel in a workspace")]
@@ -112,7 +110,8 @@ impl Xml {
 /// The files a workspace refers to, written beside it by the caller.
 #[derive(Debug, Clone, Default)]
 pub struct Media {
-    /// Sampler uniform → image file: a PNG for a 2D texture, a DDS for a cube map.
+    /// Texture variable (a [`TextureVariable::name`]) → image file: a PNG for a 2D texture,
+    /// a DDS for a cube map.
     pub textures: Vec<(String, String)>,
     /// Model name (as the manifest gives it) → file, for models that are no built-in.
     pub models: Vec<(String, String)>,
@@ -143,7 +142,8 @@ pub fn export(effect: &Effect, media: &Media, light: [f32; 3]) -> Result<String,
     for v in &effect.variables {
         variable(&mut x, v, light)?;
     }
-    texture_variables(&mut x, effect, media)?;
+    write_texture_variables(&mut x, effect, media)?;
+    let variables = texture_variables(effect);
     for t in &effect.targets {
         let (w, h, format) = (t.width.to_string(), t.height.to_string(), if t.float { "116" } else { "21" });
         let (rw, rh) = (t.viewport_scale[0].to_string(), t.viewport_scale[1].to_string());
@@ -257,7 +257,11 @@ pub fn export(effect: &Effect, media: &Media, light: [f32; 3]) -> Result<String,
         for binding in &pass.textures {
             let reference = match &binding.source {
                 TextureSource::Target(t) => t.clone(),
-                _ => format!("{}_texture", binding.uniform),
+                _ => variables
+                    .iter()
+                    .find(|v| v.uses.contains(&(k, binding.uniform.as_str())))
+                    .map(|v| v.name.clone())
+                    .unwrap_or_default(),
             };
             x.open(
                 "RmTextureObject",
@@ -286,25 +290,53 @@ pub fn export(effect: &Effect, media: &Media, light: [f32; 3]) -> Result<String,
     Ok(x.finish())
 }
 
-/// One texture variable per sampler the passes read from a file (2D or cube, named by
-/// `media`) or from generated 3D noise (a 3D texture without a file, which the import
-/// gives noise again); render targets are renderable textures, written with the targets.
-fn texture_variables(x: &mut Xml, effect: &Effect, media: &Media) -> Result<(), ExportError> {
-    let mut done: Vec<&str> = Vec::new();
-    for binding in effect.passes.iter().flat_map(|p| &p.textures) {
-        if done.contains(&binding.uniform.as_str()) {
-            continue;
+/// One texture variable of the workspace: a texture the passes bind (targets are not:
+/// they are renderable textures, named as the target).
+#[derive(Debug, Clone)]
+pub struct TextureVariable<'a> {
+    /// `<sampler>_texture`, numbered where passes bind one sampler name to different
+    /// textures.
+    pub name: String,
+    pub source: &'a TextureSource,
+    /// The (pass index, sampler) pairs that bind it.
+    pub uses: Vec<(usize, &'a str)>,
+}
+
+/// The texture variables of `effect`: one per distinct texture its passes bind (a texture
+/// two passes bind is one variable, a sampler name two passes bind to different textures
+/// two).
+pub fn texture_variables(effect: &Effect) -> Vec<TextureVariable<'_>> {
+    let mut out: Vec<TextureVariable> = Vec::new();
+    for (k, pass) in effect.passes.iter().enumerate() {
+        for b in &pass.textures {
+            if matches!(b.source, TextureSource::Target(_)) {
+                continue;
+            }
+            if let Some(v) = out.iter_mut().find(|v| *v.source == b.source) {
+                v.uses.push((k, &b.uniform));
+                continue;
+            }
+            let taken: Vec<String> = out.iter().map(|v| v.name.clone()).collect();
+            let name = super::numbered(&format!("{}_texture", b.uniform), &taken);
+            out.push(TextureVariable { name, source: &b.source, uses: vec![(k, &b.uniform)] });
         }
-        done.push(&binding.uniform);
-        let file = media.textures.iter().find(|(u, _)| *u == binding.uniform).map(|(_, f)| f.as_str());
-        let tag = match (&binding.source, file) {
-            (TextureSource::Target(_), _) => continue,
+    }
+    out
+}
+
+/// The texture variables ([`texture_variables`]): from a file (2D or cube, named by
+/// `media`) or generated 3D noise (a 3D texture without a file, which the import gives
+/// noise again).
+fn write_texture_variables(x: &mut Xml, effect: &Effect, media: &Media) -> Result<(), ExportError> {
+    for v in texture_variables(effect) {
+        let file = media.textures.iter().find(|(n, _)| *n == v.name).map(|(_, f)| f.as_str());
+        let tag = match (v.source, file) {
             (TextureSource::Noise3D, _) => "Rm3DTextureVariable",
             (TextureSource::CubeFile(_), Some(_)) => "RmCubemapVariable",
             (_, Some(_)) => "Rm2DTextureVariable",
-            (_, None) => return Err(ExportError::Texture(binding.uniform.clone())),
+            (_, None) => return Err(ExportError::Texture(v.uses[0].1.to_owned())),
         };
-        let name = format!("{}_texture", binding.uniform);
+        let name = v.name.clone();
         let attributes = [
             ("NAME", name.as_str()),
             ("API", ""),
@@ -316,6 +348,39 @@ fn texture_variables(x: &mut Xml, effect: &Effect, media: &Media) -> Result<(), 
         x.empty(tag, &attributes)?;
     }
     Ok(())
+}
+
+/// `values` as an `RmDynamicVariable` of `rows` × `columns` floats.
+fn dynamic_variable(
+    x: &mut Xml,
+    name: &str,
+    rows: usize,
+    columns: usize,
+    values: &[f32],
+) -> Result<(), ExportError> {
+    let (r, c) = (rows.to_string(), columns.to_string());
+    let attributes = [
+        ("NAME", name),
+        ("API", ""),
+        ("ARTIST_EDITABLE", "FALSE"),
+        ("VARIABLE_SEMANTIC", ""),
+        ("VARIABLE_TYPE", "FLOAT"),
+        ("ROWS", &r),
+        ("COLUMNS", &c),
+        ("FIXED_SIZE", "TRUE"),
+    ];
+    x.open("RmDynamicVariable", &attributes)?;
+    x.open("RmDynamicVariableValueContainer", &[])?;
+    for (k, v) in values.iter().enumerate() {
+        let (row, column, value) =
+            ((k / columns.max(1)).to_string(), (k % columns.max(1)).to_string(), v.to_string());
+        x.empty(
+            "RmDynamicVariableValue",
+            &[("ROW_INDEX", &row), ("COLUMN_INDEX", &column), ("VALUE", &value)],
+        )?;
+    }
+    x.close("RmDynamicVariableValueContainer")?;
+    x.close("RmDynamicVariable")
 }
 
 /// A fixed-function light as an `RmLightVariable` ([`super::xml::light`] reads it back):
@@ -373,7 +438,11 @@ fn variable(x: &mut Xml, v: &Variable, light: [f32; 3]) -> Result<(), ExportErro
         // RenderMonkey has no array variables: an array left to its initialiser is left in
         // the workspace too; one the manifest sets cannot travel.
         VariableKind::Array { values: None, .. } => return Ok(()),
-        VariableKind::Array { values: Some(_), .. } => return Err(ExportError::Array(v.name.clone())),
+        // An array the manifest fills: a dynamic variable of its values, one row per
+        // element (what the import fills an array from).
+        VariableKind::Array { ty, count, values: Some(values), .. } => {
+            return dynamic_variable(x, name, *count as usize, ty.width(), values);
+        }
         VariableKind::Editable(e) => {
             let c = e.default.components();
             let four =

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use indexmap::IndexMap;
 
-use super::media::{checker, cube_strip, find_media, model_for, png, with_header};
+use super::media::{checker, cube_strip, es_syntax, find_media, model_for, png, with_header};
 use super::xml::{camera_direction, is_true, stream_for, variables, Var};
 use super::{sanitize, states, Imported, TextureKind};
 use crate::effect::manifest::schema::{
@@ -205,8 +205,11 @@ impl PassReader<'_, '_> {
                 g.uniforms.push(u);
             }
         }
-        g.files.push((format!("{stem}.vert"), with_header(&header("vertex"), &vs).into_bytes()));
-        g.files.push((format!("{stem}.frag"), with_header(&header("fragment"), &fs).into_bytes()));
+        // Every shader of an ES effect is GLSL ES 1.00, and so is a pair of which one
+        // shader uses ES syntax (the two must link: one language for both).
+        let es = self.effect.has_tag_name("RmOpenGLESEffect") || es_syntax(&vs) || es_syntax(&fs);
+        g.files.push((format!("{stem}.vert"), with_header(&header("vertex"), &vs, es).into_bytes()));
+        g.files.push((format!("{stem}.frag"), with_header(&header("fragment"), &fs, es).into_bytes()));
         self.textures(pass, &mut spec, g);
         self.streams(pass, &vs, &mut spec, g);
         self.standins(pass, &vs, &fs, &mut spec, g);
@@ -431,6 +434,14 @@ impl PassReader<'_, '_> {
                     continue;
                 };
                 if !ours(attribute) && !attribute.is_empty() && !attribute.starts_with("gl_") {
+                    let index =
+                        c.attribute("USAGE_INDEX").and_then(|i| i.trim().parse::<u32>().ok()).unwrap_or(0);
+                    if index > 0 && stream == "texcoord0" {
+                        g.warnings.push(format!(
+                            "attribute `{attribute}` reads texture coordinates {index}: relieflab's models have one set, \
+                             so it reads set 0"
+                        ));
+                    }
                     spec.streams.insert(attribute.to_owned(), stream.to_owned());
                 }
             }
@@ -525,13 +536,47 @@ impl PassReader<'_, '_> {
 /// workspace's variable of that name.
 fn variable_spec(u: &Uniform, var: Option<&Var>, warnings: &mut Vec<String>) -> Result<VariableSpec, String> {
     if let Some(count) = u.array {
-        // RenderMonkey has no array variables: the array is what the shader initialises
-        // it to (or 0), here as there.
-        if !matches!(
-            u.ty.as_str(),
-            "float" | "int" | "bool" | "vec2" | "vec3" | "vec4" | "mat2" | "mat3" | "mat4"
-        ) {
-            return Err(format!("uniform `{}` is an array of {}: not supported", u.name, u.ty));
+        // RenderMonkey has no array variables: a variable of the array's name (a dynamic
+        // variable of that many values) fills it, else it is what the shader initialises it
+        // to (or 0), here as there.
+        let width = match u.ty.as_str() {
+            "float" | "int" | "bool" => 1,
+            "vec2" => 2,
+            "vec3" => 3,
+            "vec4" | "mat2" => 4,
+            "mat3" => 9,
+            "mat4" => 16,
+            _ => return Err(format!("uniform `{}` is an array of {}: not supported", u.name, u.ty)),
+        };
+        if let Some(Var::Numbers { values, .. }) = var.filter(|_| u.ty != "bool") {
+            let want = count as usize * width;
+            if values.len() != want {
+                warnings.push(format!(
+                    "uniform `{}[{count}]` takes {want} numbers; the workspace's variable has {}: {}",
+                    u.name,
+                    values.len(),
+                    if values.len() > want { "the first are used" } else { "the rest are 0" }
+                ));
+            }
+            let mut flat: Vec<f32> = values.iter().copied().take(want).collect();
+            flat.resize(want, 0.0);
+            let default = flat
+                .into_iter()
+                .map(|x| {
+                    if u.ty == "int" {
+                        toml::Value::Integer(x.round() as i64)
+                    } else {
+                        toml::Value::Float(x as f64)
+                    }
+                })
+                .collect();
+            return Ok(VariableSpec {
+                ty: Some(u.ty.clone()),
+                count: Some(count),
+                default: Some(toml::Value::Array(default)),
+                doc: Some("an array filled from the workspace's variable of its name".into()),
+                ..Default::default()
+            });
         }
         warnings.push(format!(
             "uniform `{}` is an array of {count}, which no RenderMonkey variable fills: left as the shader initialises it",

@@ -159,15 +159,39 @@ pub(super) fn checker() -> Vec<u8> {
 /// The shader with the import's comment after its `#version` (drivers want `#version` on
 /// the first line; blank lines before it are dropped). A shader without one is given
 /// `#version 120`: RenderMonkey's drivers compiled such code as GLSL 1.20 would (implicit
-/// int-to-float conversions, `5 * PI`), where a strict GLSL 1.10 compiler refuses it.
-pub(super) fn with_header(header: &str, code: &str) -> String {
+/// int-to-float conversions, `5 * PI`), where a strict GLSL 1.10 compiler refuses it. An
+/// `es` shader is GLSL ES 1.00 (`#version 100`) whatever its first line said: the harness
+/// runs it on desktop GL ([`crate::gl::legacy`]).
+pub(super) fn with_header(header: &str, code: &str, es: bool) -> String {
     let trimmed = code.trim_start();
-    if trimmed.starts_with("#version") {
-        let (version, rest) = trimmed.split_once('\n').unwrap_or((trimmed, ""));
-        format!("{}\n{header}{rest}", version.trim_end())
-    } else {
-        format!("#version 120\n{header}// (no #version in the workspace: compiled as GLSL 1.20, as RenderMonkey's drivers did)\n{code}")
+    let declared = trimmed.starts_with("#version");
+    let (version, rest) =
+        if declared { trimmed.split_once('\n').unwrap_or((trimmed, "")) } else { ("", code) };
+    match (es, declared) {
+        (true, _) => format!(
+            "#version 100\n{header}// (an OpenGL ES shader: compiled as GLSL ES 1.00{})\n{rest}",
+            if declared { format!(", not as its `{}` said", version.trim()) } else { String::new() }
+        ),
+        (false, true) => format!("{}\n{header}{rest}", version.trim_end()),
+        (false, false) => format!(
+            "#version 120\n{header}// (no #version in the workspace: compiled as GLSL 1.20, as RenderMonkey's drivers did)\n{code}"
+        ),
     }
+}
+
+/// Whether `code` is written in GLSL ES: it uses precision statements or qualifiers, which
+/// desktop GLSL before 1.30 does not have (from 1.30 on they are legal and mean nothing).
+pub(super) fn es_syntax(code: &str) -> bool {
+    let text = crate::gl::glsl::strip_comments(code);
+    let desktop_130 = text.trim_start().strip_prefix("#version").is_some_and(|v| {
+        let mut words = v.split_whitespace();
+        let number: u32 = words.next().and_then(|n| n.parse().ok()).unwrap_or(0);
+        number >= 130 && words.next() != Some("es")
+    });
+    !desktop_130
+        && ["precision", "lowp", "mediump", "highp"]
+            .iter()
+            .any(|w| crate::gl::glsl::find_token(&text, w).is_some())
 }
 
 /// A stand-in cube map: a 6:1 strip of faces (+X −X +Y −Y +Z −Z), each its own colour
