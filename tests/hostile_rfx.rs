@@ -369,3 +369,30 @@ void main() {{ gl_FragColor = texture2D(Big, gl_TexCoord[0].xy); }}]]></RmShader
     assert!(!ok && text.contains("only the colour output"), "{text}");
     assert!(!dir.join("hit.exr").exists());
 }
+
+#[cfg(unix)]
+#[test]
+fn devices_and_pipes_as_a_model_or_a_shader_end_at_once_with_a_clear_error() {
+    let dir = common::scratch("hostile-devices");
+    let fifo = dir.join("x.obj");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for model in ["/dev/zero", fifo.to_str().unwrap()] {
+        let started = std::time::Instant::now();
+        let (ok, text) = relieflab(&["render", "-t", "bump", "--model", model, "-o", "m.png"], &dir);
+        assert!(!ok && text.contains("not a regular file"), "{model}: {text}");
+        assert!(started.elapsed().as_secs() < 30, "{model}: took {:?}", started.elapsed());
+    }
+    // A technique whose fragment shader is a pipe.
+    let tech = dir.join("tech");
+    std::fs::create_dir_all(&tech).unwrap();
+    std::fs::write(tech.join("t.vert"), "#version 110\nvoid main() { gl_Position = ftransform(); }\n")
+        .unwrap();
+    assert!(std::process::Command::new("mkfifo").arg(tech.join("t.frag")).status().unwrap().success());
+    std::fs::write(
+        tech.join("technique.toml"),
+        "name = \"t\"\nsection = \"x\"\npaper = \"p\"\nsummary = \"s\"\nvertex = \"t.vert\"\nfragment = \"t.frag\"\n",
+    )
+    .unwrap();
+    let (ok, text) = relieflab(&["render", "-t", tech.to_str().unwrap(), "-o", "t.png"], &dir);
+    assert!(!ok && text.contains("t.frag") && text.contains("not a regular file"), "{text}");
+}

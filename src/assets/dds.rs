@@ -164,10 +164,9 @@ const MAX_SIDE: u32 = 16384;
 /// Reads and decodes `path`, or says what it is instead.
 pub fn read(path: &Path) -> Result<DdsImage, AssetError> {
     let fail = |m: String| AssetError::file(path, m);
-    let file = std::fs::File::open(path)
-        .map_err(|e| fail(format!("cannot open: {}", crate::files::describe(&e))))?;
-    let dds = Dds::read(std::io::BufReader::new(file))
-        .map_err(|e| fail(format!("not a readable DDS file: {e}")))?;
+    let bytes =
+        crate::files::read_bounded(path, crate::files::MAX_BINARY_BYTES).map_err(|e| fail(e.to_string()))?;
+    let dds = Dds::read(bytes.as_slice()).map_err(|e| fail(format!("not a readable DDS file: {e}")))?;
     let (width, height, depth) = (dds.get_width(), dds.get_height(), dds.get_depth().max(1));
     if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE || depth > MAX_SIDE {
         return Err(fail(format!(

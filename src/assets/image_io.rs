@@ -5,7 +5,7 @@ use std::path::Path;
 use image::{DynamicImage, ImageBuffer, ImageFormat, Luma, RgbaImage};
 
 use super::{AssetError, HeightMap};
-use crate::files::{self, describe};
+use crate::files;
 
 /// The image formats relieflab reads, recognised by their bytes (a JPEG named `.png`
 /// still loads); TGA, which has no signature, by its extension.
@@ -17,7 +17,8 @@ pub fn open(path: &Path) -> Result<DynamicImage, AssetError> {
     if path.is_dir() {
         return Err(fail("is a folder, not an image".into()));
     }
-    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read image: {}", describe(&e))))?;
+    let bytes = crate::files::read_bounded(path, crate::files::MAX_BINARY_BYTES)
+        .map_err(|e| fail(format!("cannot read image: {e}")))?;
     if bytes.is_empty() {
         return Err(fail("cannot read image: the file is empty".into()));
     }

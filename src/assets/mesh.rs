@@ -39,23 +39,9 @@ impl Mesh {
     /// triangle): what `relieflab export` writes for a model that is no built-in, and what
     /// [`crate::assets::resolve_model`] reads back as the same triangles.
     pub fn to_obj(&self) -> String {
-        use std::fmt::Write;
-        let mut out =
-            format!("# {} ({} triangles), written by relieflab\n", self.name, self.triangle_count());
-        for p in &self.positions {
-            let _ = writeln!(out, "v {} {} {}", p[0], p[1], p[2]);
-        }
-        for t in &self.uvs {
-            let _ = writeln!(out, "vt {} {}", t[0], t[1]);
-        }
-        for n in &self.normals {
-            let _ = writeln!(out, "vn {} {} {}", n[0], n[1], n[2]);
-        }
-        for f in self.indices.chunks_exact(3) {
-            let [a, b, c] = [f[0] + 1, f[1] + 1, f[2] + 1];
-            let _ = writeln!(out, "f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}");
-        }
-        out
+        let triangles: Vec<[u32; 3]> = self.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+        let header = format!("{} ({} triangles), written by relieflab", self.name, self.triangle_count());
+        write_obj(&header, &self.positions, &self.uvs, &self.normals, &triangles)
     }
 
     /// The streams as (name, components, flat data), in [`STREAMS`] order.
@@ -146,8 +132,8 @@ impl Mesh {
         if path.is_dir() {
             return Err(fail("is a folder, not an OBJ file".into()));
         }
-        let bytes = std::fs::read(path)
-            .map_err(|e| fail(format!("cannot read OBJ: {}", crate::files::describe(&e))))?;
+        let bytes = crate::files::read_bounded(path, crate::files::MAX_BINARY_BYTES)
+            .map_err(|e| fail(format!("cannot read OBJ: {e}")))?;
         let text = obj_text(&bytes).map_err(fail)?;
         Mesh::parse_obj(path, text)
     }

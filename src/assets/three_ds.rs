@@ -117,8 +117,8 @@ fn triangle_mesh(bytes: &[u8], from: usize, to: usize) -> Result<Object, String>
 /// Reads `path` as a 3DS file into one mesh, or says what it is instead.
 pub fn load(path: &Path) -> Result<Mesh, AssetError> {
     let fail = |m: String| AssetError::file(path, m);
-    let bytes =
-        std::fs::read(path).map_err(|e| fail(format!("cannot read 3DS: {}", crate::files::describe(&e))))?;
+    let bytes = crate::files::read_bounded(path, crate::files::MAX_BINARY_BYTES)
+        .map_err(|e| fail(format!("cannot read 3DS: {e}")))?;
     let top = chunks(&bytes, 0, bytes.len()).map_err(|e| fail(format!("not a 3DS file: {e}")))?;
     let Some(&(MAIN, main_start, main_end)) = top.first() else {
         return Err(fail("not a 3DS file: it does not start with the main chunk (0x4D4D)".into()));

@@ -8,16 +8,19 @@
 //!   it over the target only when every byte is on disk, so a full disk or a crash leaves
 //!   the previous file as it was (and no half-written file that looks whole).
 //!
-//! It also holds the one rule for what a user's name-or-path argument means
+//! It also holds the one reader of files from outside ([`read_bounded`]: regular files of
+//! bounded size, never a device or a pipe), the one rule for what a user's name-or-path argument means
 //! ([`lookup`]): paths first, names second; the cache folder ([`cache_dir`]); and the
 //! viewer's file watch ([`Watch`]).
 
 use std::path::{Path, PathBuf};
 
+mod input;
 mod lookup;
 mod output;
 mod watch;
 
+pub use input::{read_bounded, read_text, ReadError, MAX_BINARY_BYTES, MAX_TEXT_BYTES};
 pub use lookup::{cache_dir, describe, lookup, Named};
 pub use output::{ensure_dir, png_bytes, write_all, write_bytes, write_png, Existing, Output};
 pub use watch::{Wake, Watch};

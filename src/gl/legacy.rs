@@ -276,9 +276,12 @@ pub fn translate(text: &str, stage: Stage) -> Option<String> {
     Some(out)
 }
 
-/// GLSL ES 1.00 extensions and what desktop GLSL 1.20 has instead: the directive that
-/// replaces the ES one (None: the feature is built in) and the functions renamed.
-const ES_EXTENSIONS: &[(&str, Option<&str>, &[(&str, &str)])] = &[
+/// A GLSL ES 1.00 extension, the desktop directive that replaces it (None: the feature is
+/// built into desktop GLSL) and the functions renamed (ES name, desktop name).
+type EsExtension = (&'static str, Option<&'static str>, &'static [(&'static str, &'static str)]);
+
+/// GLSL ES 1.00 extensions and what desktop GLSL 1.20 has instead.
+const ES_EXTENSIONS: &[EsExtension] = &[
     // dFdx, dFdy, fwidth: built into desktop GLSL from 1.10.
     ("GL_OES_standard_derivatives", None, &[]),
     // sampler3D, texture3D: desktop GLSL 1.10.

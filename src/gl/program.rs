@@ -23,8 +23,9 @@ impl ShaderSource {
         ShaderSource { path: path.into(), text: text.into() }
     }
 
-    pub fn read(path: &Path) -> std::io::Result<Self> {
-        Ok(ShaderSource { path: path.to_owned(), text: std::fs::read_to_string(path)? })
+    /// Reads a shader file ([`crate::files::read_text`]: a regular file of bounded size).
+    pub fn read(path: &Path) -> Result<Self, crate::files::ReadError> {
+        Ok(ShaderSource { path: path.to_owned(), text: crate::files::read_text(path)? })
     }
 }
 

@@ -35,7 +35,7 @@ pub struct LiveEffect {
 }
 
 fn fingerprint(path: &Path) -> Option<blake3::Hash> {
-    std::fs::read(path).ok().map(|bytes| blake3::hash(&bytes))
+    crate::files::read_bounded(path, crate::files::MAX_BINARY_BYTES).ok().map(|bytes| blake3::hash(&bytes))
 }
 
 /// Every watched file with its fingerprint now.

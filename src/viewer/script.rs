@@ -76,8 +76,7 @@ pub struct Step {
 
 /// Reads a script; an unknown command or a bad argument names the file and line.
 pub fn load(path: &Path) -> Result<Vec<Step>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow!("{}: cannot read the script: {}", path.display(), crate::files::describe(&e)))?;
+    let text = crate::files::read_text(path).map_err(|e| anyhow!("{}: the script {e}", path.display()))?;
     parse(&path.display().to_string(), &text)
 }
 

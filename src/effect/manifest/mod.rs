@@ -116,11 +116,10 @@ pub fn load(dir: &Path) -> Result<Effect, EffectError> {
     let path = dir.join(MANIFEST);
     // `.` and `./` have no file name of their own: name the technique after the real folder.
     let id = folder_name(&std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_owned()));
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        let what = match e.kind() {
+    let text = crate::files::read_text(&path).map_err(|e| {
+        let what = match e.kind {
             std::io::ErrorKind::NotFound => format!("missing: the folder has no {MANIFEST}"),
-            std::io::ErrorKind::InvalidData => "is not UTF-8 text".to_owned(),
-            _ => format!("cannot read: {}", crate::files::describe(&e)),
+            _ => e.message,
         };
         EffectError::manifest(&path, what)
     })?;

@@ -74,7 +74,13 @@ enum TextureKind {
 
 /// Reads `path` and converts every OpenGL / OpenGL ES effect.
 pub fn read(path: &Path) -> Result<Workspace, RfxError> {
-    let bytes = read_bounded(path)?;
+    let bytes = crate::files::read_bounded(path, MAX_WORKSPACE_BYTES).map_err(|e| {
+        let message = match e.kind {
+            std::io::ErrorKind::InvalidInput => format!("{}: not a workspace", e.message),
+            _ => e.message,
+        };
+        fail(path, message)
+    })?;
     let text = String::from_utf8_lossy(&bytes);
     guard(&text).map_err(|m| fail(path, m))?;
     let options = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
@@ -136,34 +142,6 @@ pub const MAX_EXPANDED_BYTES: usize = 64 << 20;
 
 /// The deepest element nesting a workspace may have (RenderMonkey's are under 20 deep).
 pub const MAX_DEPTH: usize = 256;
-
-/// The bytes of `path`, which must be a regular file of at most [`MAX_WORKSPACE_BYTES`]: a
-/// device (`/dev/zero`), a FIFO or a folder is refused at once, not read until memory runs
-/// out or forever.
-fn read_bounded(path: &Path) -> Result<Vec<u8>, RfxError> {
-    use std::io::Read;
-    let cannot = |e: std::io::Error| fail(path, format!("cannot read: {}", crate::files::describe(&e)));
-    let meta = std::fs::metadata(path).map_err(cannot)?;
-    if !meta.is_file() {
-        return Err(fail(path, "is not a regular file (a folder, a device or a pipe): not a workspace"));
-    }
-    if meta.len() > MAX_WORKSPACE_BYTES {
-        return Err(fail(
-            path,
-            format!("is {} bytes; a workspace has at most {MAX_WORKSPACE_BYTES}", meta.len()),
-        ));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .map_err(cannot)?
-        .take(MAX_WORKSPACE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(cannot)?;
-    if bytes.len() as u64 > MAX_WORKSPACE_BYTES {
-        return Err(fail(path, format!("grew past {MAX_WORKSPACE_BYTES} bytes while being read")));
-    }
-    Ok(bytes)
-}
 
 /// Refuses, before parsing, XML that would cost more than a workspace can: elements nested
 /// deeper than [`MAX_DEPTH`] (the parser would overflow its stack) and internal entities
@@ -317,7 +295,7 @@ pub fn import_for_use(path: &Path, effect: Option<&str>) -> Result<(PathBuf, Vec
             },
         ));
     };
-    let bytes = std::fs::read(path).unwrap_or_default();
+    let bytes = crate::files::read_bounded(path, MAX_WORKSPACE_BYTES).unwrap_or_default();
     let key = blake3::hash(&bytes).to_hex();
     let base = crate::files::cache_dir().unwrap_or_else(std::env::temp_dir).join("rfx").join(&key[..16]);
     let one = Workspace { path: ws.path.clone(), effects: vec![chosen.clone()], refused: Vec::new() };
