@@ -746,3 +746,14 @@ fn passes_binding_one_sampler_name_to_different_textures_keep_their_own() {
     };
     assert!(blue(0) < 50 && blue(32) > 500, "left {} right {} blue pixels", blue(0), blue(32));
 }
+
+#[test]
+fn integer_and_boolean_vectors_are_fed_from_the_workspace() {
+    let (_context, mut renderer) = common::renderer();
+    let (effect, img) = generality(&mut renderer, "Integer Vectors");
+    let counts = effect.variables.iter().find(|v| v.name == "counts").unwrap();
+    assert!(format!("{counts:?}").contains("IVec3"), "{counts:?}");
+    let p = img.get_pixel(32, 32).0;
+    let want = [64, 128, 191, 255];
+    assert!(p.iter().zip(want).all(|(a, b)| (*a as i32 - b).abs() <= 2), "{p:?}, want {want:?}");
+}

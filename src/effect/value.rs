@@ -17,10 +17,19 @@ pub enum ValueType {
     Mat2,
     Mat3,
     Mat4,
+    /// Integer and boolean vectors (`ivec3`, `bvec2`), given as numbers (0 is false).
+    IVec2,
+    IVec3,
+    IVec4,
+    BVec2,
+    BVec3,
+    BVec4,
 }
 
-pub const TYPE_NAMES: [&str; 10] =
-    ["float", "int", "bool", "vec2", "vec3", "vec4", "color", "mat2", "mat3", "mat4"];
+pub const TYPE_NAMES: [&str; 16] = [
+    "float", "int", "bool", "vec2", "vec3", "vec4", "color", "mat2", "mat3", "mat4", "ivec2", "ivec3",
+    "ivec4", "bvec2", "bvec3", "bvec4",
+];
 
 impl ValueType {
     pub fn parse(name: &str) -> Option<ValueType> {
@@ -35,6 +44,12 @@ impl ValueType {
             "mat2" => ValueType::Mat2,
             "mat3" => ValueType::Mat3,
             "mat4" => ValueType::Mat4,
+            "ivec2" => ValueType::IVec2,
+            "ivec3" => ValueType::IVec3,
+            "ivec4" => ValueType::IVec4,
+            "bvec2" => ValueType::BVec2,
+            "bvec3" => ValueType::BVec3,
+            "bvec4" => ValueType::BVec4,
             _ => return None,
         })
     }
@@ -51,6 +66,12 @@ impl ValueType {
             ValueType::Mat2 => "mat2",
             ValueType::Mat3 => "mat3",
             ValueType::Mat4 => "mat4",
+            ValueType::IVec2 => "ivec2",
+            ValueType::IVec3 => "ivec3",
+            ValueType::IVec4 => "ivec4",
+            ValueType::BVec2 => "bvec2",
+            ValueType::BVec3 => "bvec3",
+            ValueType::BVec4 => "bvec4",
         }
     }
 
@@ -62,9 +83,9 @@ impl ValueType {
     /// Number of float components of a vector type.
     fn components(self) -> Option<usize> {
         match self {
-            ValueType::Vec2 => Some(2),
-            ValueType::Vec3 => Some(3),
-            ValueType::Vec4 | ValueType::Color => Some(4),
+            ValueType::Vec2 | ValueType::IVec2 | ValueType::BVec2 => Some(2),
+            ValueType::Vec3 | ValueType::IVec3 | ValueType::BVec3 => Some(3),
+            ValueType::Vec4 | ValueType::Color | ValueType::IVec4 | ValueType::BVec4 => Some(4),
             ValueType::Mat2 => Some(4),
             ValueType::Mat3 => Some(9),
             ValueType::Mat4 => Some(16),
@@ -85,6 +106,12 @@ impl ValueType {
             ValueType::Mat2 => &[glow::FLOAT_MAT2],
             ValueType::Mat3 => &[glow::FLOAT_MAT3],
             ValueType::Mat4 => &[glow::FLOAT_MAT4],
+            ValueType::IVec2 => &[glow::INT_VEC2],
+            ValueType::IVec3 => &[glow::INT_VEC3],
+            ValueType::IVec4 => &[glow::INT_VEC4],
+            ValueType::BVec2 => &[glow::BOOL_VEC2, glow::INT_VEC2],
+            ValueType::BVec3 => &[glow::BOOL_VEC3, glow::INT_VEC3],
+            ValueType::BVec4 => &[glow::BOOL_VEC4, glow::INT_VEC4],
         }
     }
 

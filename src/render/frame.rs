@@ -276,6 +276,11 @@ impl Frame {
 }
 
 /// Sets a uniform array of GL type `gl_type` from its elements' components, in order.
+/// Float components as GL ints (rounded: 2.9999 is 3).
+fn ints(d: &[f32]) -> Vec<i32> {
+    d.iter().map(|x| x.round() as i32).collect()
+}
+
 pub(super) unsafe fn set_uniform_array(
     gl: &glow::Context,
     loc: &glow::UniformLocation,
@@ -287,10 +292,10 @@ pub(super) unsafe fn set_uniform_array(
         glow::FLOAT_VEC2 => gl.uniform_2_f32_slice(Some(loc), d),
         glow::FLOAT_VEC3 => gl.uniform_3_f32_slice(Some(loc), d),
         glow::FLOAT_VEC4 => gl.uniform_4_f32_slice(Some(loc), d),
-        glow::INT | glow::BOOL => {
-            let ints: Vec<i32> = d.iter().map(|x| *x as i32).collect();
-            gl.uniform_1_i32_slice(Some(loc), &ints)
-        }
+        glow::INT | glow::BOOL => gl.uniform_1_i32_slice(Some(loc), &ints(d)),
+        glow::INT_VEC2 | glow::BOOL_VEC2 => gl.uniform_2_i32_slice(Some(loc), &ints(d)),
+        glow::INT_VEC3 | glow::BOOL_VEC3 => gl.uniform_3_i32_slice(Some(loc), &ints(d)),
+        glow::INT_VEC4 | glow::BOOL_VEC4 => gl.uniform_4_i32_slice(Some(loc), &ints(d)),
         glow::FLOAT_MAT2 => gl.uniform_matrix_2_f32_slice(Some(loc), false, d),
         glow::FLOAT_MAT3 => gl.uniform_matrix_3_f32_slice(Some(loc), false, d),
         glow::FLOAT_MAT4 => gl.uniform_matrix_4_f32_slice(Some(loc), false, d),
@@ -307,6 +312,13 @@ pub(super) unsafe fn set_uniform(gl: &glow::Context, loc: &glow::UniformLocation
         glow::FLOAT_VEC3 => gl.uniform_3_f32(Some(loc), at(0), at(1), at(2)),
         glow::FLOAT_VEC4 => gl.uniform_4_f32(Some(loc), at(0), at(1), at(2), at(3)),
         glow::INT | glow::BOOL => gl.uniform_1_i32(Some(loc), at(0) as i32),
+        glow::INT_VEC2 | glow::BOOL_VEC2 => gl.uniform_2_i32(Some(loc), at(0) as i32, at(1) as i32),
+        glow::INT_VEC3 | glow::BOOL_VEC3 => {
+            gl.uniform_3_i32(Some(loc), at(0) as i32, at(1) as i32, at(2) as i32)
+        }
+        glow::INT_VEC4 | glow::BOOL_VEC4 => {
+            gl.uniform_4_i32(Some(loc), at(0) as i32, at(1) as i32, at(2) as i32, at(3) as i32)
+        }
         glow::FLOAT_MAT4 if d.len() % 16 == 0 && !d.is_empty() => {
             gl.uniform_matrix_4_f32_slice(Some(loc), false, d)
         }

@@ -15,7 +15,7 @@ use crate::effect::manifest::schema::{
 };
 use crate::effect::manifest::STREAM_NAMES;
 use crate::effect::sources::SourceKeys;
-use crate::effect::{FixedLight, FixedMaterial, Semantic, TargetClear};
+use crate::effect::{FixedLight, FixedMaterial, Semantic, TargetClear, ValueType};
 use crate::gl::glsl::{declarations, uniforms, Uniform};
 
 /// What one effect's passes add up to while they are read.
@@ -539,16 +539,11 @@ fn variable_spec(u: &Uniform, var: Option<&Var>, warnings: &mut Vec<String>) -> 
         // RenderMonkey has no array variables: a variable of the array's name (a dynamic
         // variable of that many values) fills it, else it is what the shader initialises it
         // to (or 0), here as there.
-        let width = match u.ty.as_str() {
-            "float" | "int" | "bool" => 1,
-            "vec2" => 2,
-            "vec3" => 3,
-            "vec4" | "mat2" => 4,
-            "mat3" => 9,
-            "mat4" => 16,
-            _ => return Err(format!("uniform `{}` is an array of {}: not supported", u.name, u.ty)),
+        let Some(ty) = ValueType::parse(&u.ty) else {
+            return Err(format!("uniform `{}` is an array of {}: not supported", u.name, u.ty));
         };
-        if let Some(Var::Numbers { values, .. }) = var.filter(|_| u.ty != "bool") {
+        let width = ty.width();
+        if let Some(Var::Numbers { values, .. }) = var.filter(|_| !u.ty.starts_with('b')) {
             let want = count as usize * width;
             if values.len() != want {
                 warnings.push(format!(
@@ -602,14 +597,9 @@ fn variable_spec(u: &Uniform, var: Option<&Var>, warnings: &mut Vec<String>) -> 
             u.name
         ));
     }
-    let components = match u.ty.as_str() {
-        "float" | "int" | "bool" => 1,
-        "vec2" => 2,
-        "vec3" => 3,
-        "vec4" | "mat2" => 4,
-        "mat3" => 9,
-        "mat4" => 16,
-        other => return Err(format!("uniform `{}` is a {other}: not supported yet", u.name)),
+    // A struct uniform has no variable RenderMonkey (or a manifest) could give it.
+    let Some(components) = ValueType::parse(&u.ty).map(ValueType::width) else {
+        return Err(format!("uniform `{}` is a {}: a struct uniform is not supported", u.name, u.ty));
     };
     let colour =
         matches!(var, Some(Var::Numbers { kind: "color", .. })) && matches!(u.ty.as_str(), "vec3" | "vec4");
