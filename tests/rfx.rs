@@ -54,9 +54,11 @@ fn a_workspace_imports_its_opengl_effects_and_refuses_directx() {
     assert!(toml.contains("model = \"teapot\""));
     assert!(two.files.iter().any(|(n, _)| n == "checker.png"));
     assert!(two.warnings.iter().any(|w| w.contains("Missing.tga") && w.contains("stand-in")));
-    // Shaders: one file per shader, the import named, #version kept first.
+    // Shaders: one file per shader, the import named after `#version`; 1.10 is compiled as
+    // 1.20 (what RenderMonkey's drivers accepted), saying so.
     let vert = file(two, "two_passes.background.vert");
-    assert!(vert.starts_with("#version 110\n// Imported by relieflab from features.rfx"), "{vert}");
+    assert!(vert.starts_with("#version 120\n// Imported by relieflab from features.rfx"), "{vert}");
+    assert!(vert.contains("the workspace says `#version 110`"), "{vert}");
     assert!(
         file(two, "two_passes.object.frag").starts_with("#version 120\n"),
         "no #version: compiled as 1.20"
@@ -756,4 +758,15 @@ fn integer_and_boolean_vectors_are_fed_from_the_workspace() {
     let p = img.get_pixel(32, 32).0;
     let want = [64, 128, 191, 255];
     assert!(p.iter().zip(want).all(|(a, b)| (*a as i32 - b).abs() <= 2), "{p:?}, want {want:?}");
+}
+
+#[test]
+fn glsl_1_10_that_rendermonkeys_drivers_took_compiles() {
+    let (_context, mut renderer) = common::renderer();
+    let (effect, img) = generality(&mut renderer, "Lenient 1.10");
+    let frag = &effect.passes[0].fragment.text;
+    assert!(frag.starts_with("#version 120\n#extension GL_ARB_shader_texture_lod : enable\n"), "{frag}");
+    // Half the checker plus (0, 0, 0.5): blue everywhere, the checker's pattern across.
+    let (_, spread) = relieflab::picture::luminance_stats(&img, 0, 64);
+    assert!(img.pixels().all(|p| p[2] >= 120) && spread > 5.0, "spread {spread}");
 }

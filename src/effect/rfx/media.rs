@@ -157,26 +157,50 @@ pub(super) fn checker() -> Vec<u8> {
 }
 
 /// The shader with the import's comment after its `#version` (drivers want `#version` on
-/// the first line; blank lines before it are dropped). A shader without one is given
-/// `#version 120`: RenderMonkey's drivers compiled such code as GLSL 1.20 would (implicit
-/// int-to-float conversions, `5 * PI`), where a strict GLSL 1.10 compiler refuses it. An
-/// `es` shader is GLSL ES 1.00 (`#version 100`) whatever its first line said: the harness
-/// runs it on desktop GL ([`crate::gl::legacy`]).
+/// the first line; blank lines before it are dropped), compiled as leniently as
+/// RenderMonkey's drivers did:
+/// - a shader without `#version`, or with `#version 110`, is GLSL 1.20, which accepts what
+///   those drivers did and a strict 1.10 compiler refuses (implicit int-to-float
+///   conversions, `5 * PI`); 1.20 keeps all of 1.10;
+/// - a shader that calls `texture2DLod` and its kin without enabling
+///   `GL_ARB_shader_texture_lod` has it enabled;
+/// - an `es` shader is GLSL ES 1.00 (`#version 100`) whatever its first line said: the
+///   harness runs it on desktop GL ([`crate::gl::legacy`]).
 pub(super) fn with_header(header: &str, code: &str, es: bool) -> String {
     let trimmed = code.trim_start();
     let declared = trimmed.starts_with("#version");
     let (version, rest) =
         if declared { trimmed.split_once('\n').unwrap_or((trimmed, "")) } else { ("", code) };
+    let version = version.trim();
+    let lod = !es && needs_texture_lod(rest);
+    let lod_line = if lod { "#extension GL_ARB_shader_texture_lod : enable\n" } else { "" };
+    let lod_note =
+        if lod { "// (texture2DLod without its extension: GL_ARB_shader_texture_lod enabled)\n" } else { "" };
     match (es, declared) {
         (true, _) => format!(
             "#version 100\n{header}// (an OpenGL ES shader: compiled as GLSL ES 1.00{})\n{rest}",
-            if declared { format!(", not as its `{}` said", version.trim()) } else { String::new() }
+            if declared { format!(", not as its `{version}` said") } else { String::new() }
         ),
-        (false, true) => format!("{}\n{header}{rest}", version.trim_end()),
+        (false, true) if version.split_whitespace().nth(1) == Some("110") => format!(
+            "#version 120\n{lod_line}{header}// (the workspace says `{version}`: compiled as GLSL 1.20, which keeps \
+             all of 1.10 and accepts what RenderMonkey's drivers did)\n{lod_note}{rest}"
+        ),
+        (false, true) => format!("{version}\n{lod_line}{header}{lod_note}{rest}"),
         (false, false) => format!(
-            "#version 120\n{header}// (no #version in the workspace: compiled as GLSL 1.20, as RenderMonkey's drivers did)\n{code}"
+            "#version 120\n{lod_line}{header}// (no #version in the workspace: compiled as GLSL 1.20, as RenderMonkey's drivers did)\n{lod_note}{code}"
         ),
     }
+}
+
+/// Whether `code` calls an explicit-LOD lookup (`texture2DLod`, `texture2DGradARB`, …)
+/// without enabling `GL_ARB_shader_texture_lod`, which a fragment shader needs for them.
+fn needs_texture_lod(code: &str) -> bool {
+    let text = crate::gl::glsl::strip_comments(code);
+    let calls =
+        ["texture2DLod", "texture2DProjLod", "textureCubeLod", "texture2DGradARB", "textureCubeGradARB"]
+            .iter()
+            .any(|f| crate::gl::glsl::find_token(&text, f).is_some());
+    calls && !text.contains("GL_ARB_shader_texture_lod")
 }
 
 /// Whether `code` is written in GLSL ES: it uses precision statements or qualifiers, which
