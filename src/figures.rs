@@ -145,12 +145,12 @@ fn figure(name: &str) -> Option<Figure> {
             title: "Fig. 52 (Sec. 8.1): relief mapping, too few steps",
             caption: vec![
                 "Left: 6 linear + 2 binary search steps - imprecise hits show as stair steps. Right:".into(),
-                "11 + 5, about what relief mapping needs for good results (Sec. 8.1). Bricks, plane,".into(),
+                "11 + 5, about what relief mapping needs for good results (Sec. 8.1). Bricks, the wall,".into(),
                 "65 degrees, depth_scale 0.06, self-shadowing on.".into(),
             ],
             material: "bricks",
-            model: "plane",
-            camera: |_| Camera { pitch: 65.0, distance: 2.2, ..Camera::default() },
+            model: "wall",
+            camera: |mesh| Camera { pitch: 65.0, ..Camera::default() }.fit(mesh, 1.0),
             panels: vec![
                 panel("6 linear + 2 binary", "relief", &[("linear_steps", "6"), ("binary_steps", "2")]),
                 panel("11 linear + 5 binary", "relief", &[("linear_steps", "11"), ("binary_steps", "5")]),
@@ -162,12 +162,12 @@ fn figure(name: &str) -> Option<Figure> {
                 "a) Relief mapping, 11 linear + 5 binary steps: at a low angle the linear search".into(),
                 "steps over thin features and the hits come out wrong. b) Cone step mapping and".into(),
                 "c) relaxed cone stepping (15 cone + 6 binary steps) step by the precomputed cone map".into(),
-                "(Sec. 6.4.1) and find them. Bricks, plane, 78 degrees from the normal, depth_scale 0.06."
+                "(Sec. 6.4.1) and find them. Bricks, the wall, 78 degrees from the normal, depth_scale 0.06."
                     .into(),
             ],
             material: "bricks",
-            model: "plane",
-            camera: |_| Camera { pitch: 78.0, distance: 1.0, ..Camera::default() },
+            model: "wall",
+            camera: |mesh| Camera { pitch: 78.0, ..Camera::default() }.fit(mesh, 1.0),
             panels: vec![
                 panel("a) relief 11 + 5", "relief", &[("linear_steps", "11"), ("binary_steps", "5")]),
                 panel("b) cone step 15 + 6", "cone_step", &[("cone_steps", "15"), ("binary_steps", "6")]),
@@ -233,7 +233,8 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
         let material = own.as_ref().unwrap_or(&material);
         let picture = match &p.overlay {
             None => {
-                let shot = Shot { effect: &effect, material, model: &model, scene, values, size };
+                let shot =
+                    Shot { effect: &effect, material, model: &model, scene, values, size: (size, size) };
                 offscreen::render(renderer, &shot)?
             }
             Some(o) => {
@@ -273,8 +274,14 @@ fn figure_12(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
     let mut panels = Vec::new();
     for t in [0.0f32, 2.0, 4.0, 6.0] {
         let scene = Scene { camera, time: t, ..Scene::default() };
-        let shot =
-            Shot { effect: &effect, material: &material, model: &plane, scene, values: Values::new(), size };
+        let shot = Shot {
+            effect: &effect,
+            material: &material,
+            model: &plane,
+            scene,
+            values: Values::new(),
+            size: (size, size),
+        };
         panels.push((
             format!("t = {t} s: viewer at x = {:.1}", t * speed),
             offscreen::render(renderer, &shot)?,
@@ -330,7 +337,8 @@ fn figure_37(renderer: &mut Renderer, size: u32) -> Result<RgbaImage> {
             .into_iter()
             .collect();
     let scene = Scene { camera, ..Scene::default() };
-    let shot = Shot { effect: &effect, material: &material, model: &plane, scene, values, size };
+    let shot =
+        Shot { effect: &effect, material: &material, model: &plane, scene, values, size: (size, size) };
     let panels = vec![
         ("a) source texture".to_owned(), on_grey(color)),
         ("b) after the row pass".to_owned(), on_grey(&warped.horizontal)),

@@ -59,6 +59,14 @@ fn rgb(img: &RgbaImage) -> Vec<u8> {
     img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect()
 }
 
+/// The colour of FLIP error `t` in [0, 1] in its magma palette (for a map's scale).
+pub fn magma(t: f32) -> image::Rgba<u8> {
+    static LUT: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    let lut = LUT.get_or_init(|| nv_flip::magma_lut().to_vec());
+    let k = ((t.clamp(0.0, 1.0) * 255.0).round() as usize).min(lut.len() / 3 - 1);
+    image::Rgba([lut[3 * k], lut[3 * k + 1], lut[3 * k + 2], 255])
+}
+
 /// FLIP of `test` against `reference` (same size) and the error map in the magma palette.
 pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (FlipStats, RgbImage) {
     let (w, h) = reference.dimensions();

@@ -19,7 +19,8 @@ pub struct Shot<'a> {
     pub model: &'a assets::Mesh,
     pub scene: Scene,
     pub values: Values,
-    pub size: u32,
+    /// Width and height in pixels.
+    pub size: (u32, u32),
 }
 
 /// Renders one picture. A picture of nothing but the background is an error: a blank
@@ -32,7 +33,7 @@ pub fn render(renderer: &mut Renderer, shot: &Shot) -> Result<RgbaImage> {
         shot.model,
         &shot.scene,
         &shot.values,
-        (shot.size, shot.size),
+        shot.size,
     )?;
     let background = shot.effect.background();
     if picture::only_background(&image, background) {
@@ -57,7 +58,7 @@ pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> R
         shot.model,
         &shot.scene,
         &shot.values,
-        (shot.size, shot.size),
+        shot.size,
         mode,
     )?;
     // Float targets are cleared to NO_HIT, the others to the background colour.
@@ -123,18 +124,23 @@ pub fn main_job(out: &Path, size: u32) -> Result<JobReport> {
                 report.warnings.extend(m.warnings.iter().cloned());
                 materials.insert(effect.material.clone(), m);
             }
-            if !models.contains_key(&effect.model) {
-                let m = assets::resolve_model_in(&effect.model, &dir)
-                    .map_err(|e| default_error(effect, "model", e))?;
-                report.warnings.extend(m.warnings.iter().cloned());
-                models.insert(effect.model.clone(), m);
+            for view in View::ALL {
+                let name = view.model_for(effect, &effect.model).to_owned();
+                if let std::collections::hash_map::Entry::Vacant(slot) = models.entry(name) {
+                    let m = assets::resolve_model_in(slot.key(), &dir)
+                        .map_err(|e| default_error(effect, "model", e))?;
+                    report.warnings.extend(m.warnings.iter().cloned());
+                    slot.insert(m);
+                }
             }
-            let (material, model) = (&materials[&effect.material], &models[&effect.model]);
+            let material = &materials[&effect.material];
             View::ALL
                 .iter()
                 .map(|view| {
+                    let model = &models[view.model_for(effect, &effect.model)];
                     let scene = Scene { camera: view.framing(model), ..Scene::default() };
-                    let shot = Shot { effect, material, model, scene, values: Values::new(), size };
+                    let shot =
+                        Shot { effect, material, model, scene, values: Values::new(), size: (size, size) };
                     render(&mut renderer, &shot)
                 })
                 .collect()

@@ -528,15 +528,14 @@ fn meshes_name_the_file_and_line() {
         .into_iter()
         .map(|(name, model, says)| render_case(&w, name, &["--model", &model], &says))
         .collect();
-    // Far from every view: the picture would be blank, so it is refused with the reason.
+    // Far from the origin: every view frames the model where it is, so it is drawn.
     let far =
         m("far.obj", "v 100 100 100\nv 101 100 100\nv 100 101 100\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
-    all.push(render_case(
-        &w,
-        "the camera sees none of it",
-        &["--model", &far],
-        &["only the background", "sees none of model `far`", "(100, 100, 100)"],
-    ));
+    let mut c = case("a model far from the origin is framed where it is", Exit::Succeeds, &[], &[]);
+    c.args = ["render", "-t", "texture", "--size", "32", "--model", &far, "-o", &w.path("far.png")]
+        .map(String::from)
+        .to_vec();
+    all.push(c);
     // Some degenerate faces among good ones: drawn, with a warning.
     let mixed = m("mixed.obj", &format!("{tri}v 5 0 0\nf 1/1 2/2 3/3\nf 1/1 2/2 4/3\nf 1/1 2/2\n"));
     let mut c =

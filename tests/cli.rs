@@ -34,7 +34,7 @@ fn unknown_names_fail_with_the_valid_ones() {
     let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--model", "donut"]);
     assert!(!ok && err.contains("unknown model `donut`") && err.contains("torus"), "{err}");
     let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--view", "side"]);
-    assert!(!ok && err.contains("front, oblique, grazing"), "{err}");
+    assert!(!ok && err.contains("front, oblique, steep, grazing"), "{err}");
     let (ok, _, err) = relieflab(&["render", "--technique", "bump", "--set", "gloss=2"]);
     assert!(!ok && err.contains("no variable `gloss`") && err.contains("shininess"), "{err}");
 }
@@ -61,6 +61,8 @@ fn render_writes_the_picture_it_was_asked_for() {
         "shininess=48",
         "--size",
         "96",
+        "--aspect",
+        "1",
         "-o",
         out.to_str().unwrap(),
     ]);
@@ -276,10 +278,41 @@ fn compare_writes_a_and_b_and_their_flip_map_and_a_technique_matches_itself() {
     let (ok, stdout, err) =
         relieflab(&["compare", "-t", "bump", "-t", "relief", "--size", "64", "-o", two.to_str().unwrap()]);
     assert!(ok && !stdout.contains("FLIP mean 0.0000"), "{stdout} {err}");
-    // Three techniques, or a variable B lacks, are errors that say so.
-    let (ok, _, err) =
-        relieflab(&["compare", "-t", "bump", "-t", "relief", "-t", "pom", "-o", two.to_str().unwrap()]);
-    assert!(!ok && err.contains("one or two --technique"), "{err}");
+    // Up to four techniques in a row; five, or a variable B lacks, are errors that say so.
+    let four = dir.join("four.png");
+    let (ok, _, err) = relieflab(&[
+        "compare",
+        "-t",
+        "bump",
+        "-t",
+        "relief",
+        "-t",
+        "pom",
+        "-t",
+        "cone_step",
+        "--size",
+        "64",
+        "-o",
+        four.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(image::open(&four).unwrap().width() >= 4 * 64);
+    let (ok, _, err) = relieflab(&[
+        "compare",
+        "-t",
+        "bump",
+        "-t",
+        "relief",
+        "-t",
+        "pom",
+        "-t",
+        "cone_step",
+        "-t",
+        "texture",
+        "-o",
+        two.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("one to four --technique"), "{err}");
     let (ok, _, err) = relieflab(&[
         "compare",
         "-t",
@@ -333,7 +366,8 @@ fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
         let surface = field.sample(glam::DVec2::new(p[0] as f64, p[1] as f64));
         gaps.push((p[2] as f64 - surface).abs());
     }
-    assert!(background > 100 && gaps.len() > 3000, "{background} background, {} hits", gaps.len());
+    // The plane fills the picture at every view: every pixel is a hit.
+    assert!(background == 0 && gaps.len() == 96 * 96, "{background} background, {} hits", gaps.len());
     gaps.sort_by(f64::total_cmp);
     let (median, p90) = (gaps[gaps.len() / 2], gaps[gaps.len() * 9 / 10]);
     eprintln!("|hit depth - height field depth|: median {median:.5}, p90 {p90:.5}");
@@ -344,8 +378,19 @@ fn the_hit_output_is_an_exr_whose_hits_lie_on_the_height_field() {
 fn the_steps_output_is_a_heat_map_with_its_scale() {
     let dir = common::scratch("cli-steps");
     let out = dir.join("steps.png");
-    let (ok, _, err) =
-        relieflab(&["render", "-t", "pom", "--output", "steps", "--size", "96", "-o", out.to_str().unwrap()]);
+    let (ok, _, err) = relieflab(&[
+        "render",
+        "-t",
+        "pom",
+        "--output",
+        "steps",
+        "--size",
+        "96",
+        "--aspect",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert!(ok, "{err}");
     let img = image::open(&out).unwrap().to_rgba8();
     assert!(img.width() == 96 && img.height() > 96, "the scale is drawn under the picture");
@@ -353,8 +398,8 @@ fn the_steps_output_is_a_heat_map_with_its_scale() {
     assert!(spread > 10.0);
     // The scale bar runs from the colour of 0 to the colour of the maximum.
     let bar_y = 96 + 8;
-    assert_eq!(*img.get_pixel(0, bar_y), relieflab::picture::heat(0.0));
-    assert_eq!(*img.get_pixel(95, bar_y), relieflab::picture::heat(1.0));
+    assert_eq!(*img.get_pixel(4, bar_y), relieflab::picture::heat(0.0));
+    assert_eq!(*img.get_pixel(91, bar_y), relieflab::picture::heat(1.0));
 }
 
 #[test]

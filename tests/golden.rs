@@ -49,9 +49,11 @@ fn golden_case(effect: &Effect, model: &str, view: View) -> Result<(), Failed> {
         .into());
     }
     let (_context, mut renderer) = common::renderer();
-    let mesh = relieflab::assets::resolve_model(model).map_err(|e| e.to_string())?;
+    // The technique's steep model (the plane's: the wall) at the steep and grazing views.
+    let drawn = view.model_for(effect, model);
+    let mesh = relieflab::assets::resolve_model(drawn).map_err(|e| e.to_string())?;
     let scene = Scene { camera: view.framing(&mesh), ..Scene::default() };
-    let image = common::render(&mut renderer, id, &effect.material, model, scene, &Values::new(), 256);
+    let image = common::render(&mut renderer, id, &effect.material, drawn, scene, &Values::new(), 256);
     // Not a blank frame: the object covers much of it and has texture.
     let (_, spread) = luminance_stats(&image, 0, 256);
     let min = effect.check.min_spread;

@@ -71,18 +71,19 @@ fn every_technique_has_golden_pictures() {
     let (_context, mut renderer) = common::renderer();
     let material = relieflab::assets::Material::resolve("tiles").unwrap();
     for id in catalog::catalog(&common::root().join("glsl")).unwrap().ids() {
-        for model in ["plane", "sphere"] {
+        let effect = common::technique(&id);
+        assert!(!effect.check.models.is_empty(), "{id}: no model to check");
+        for model in &effect.check.models {
             let mesh = relieflab::assets::resolve_model(model).unwrap();
-            let effect = common::technique(&id);
-            if model == "sphere" {
+            if model != "plane" {
                 if let Err(e) = renderer.prepare(&effect, &material, &mesh, &relieflab::render::Values::new())
                 {
-                    assert!(e.to_string().contains("not one"), "{id} on the sphere: {e}");
+                    assert!(e.to_string().contains("not one"), "{id} on the {model}: {e}");
                     continue;
                 }
             }
-            for view in ["front", "oblique", "grazing"] {
-                let path = golden.join(format!("{id}_{model}_{view}.png"));
+            for view in relieflab::render::View::ALL {
+                let path = golden.join(format!("{id}_{model}_{}.png", view.name()));
                 assert!(path.is_file(), "missing {}", path.display());
             }
         }

@@ -304,3 +304,35 @@ fn uniform_arrays_are_set_from_their_values_or_left_to_the_shader() {
     let e = prepare(&technique("arrays-scalar", &scalar, VERT, frag)).unwrap_err().to_string();
     assert!(e.contains("colours"), "{e}");
 }
+
+#[test]
+fn a_variable_no_shader_declares_is_a_warning_that_names_the_nearest_uniform() {
+    let glsl = common::root().join("glsl");
+    let catalog = relieflab::effect::catalog::catalog(&glsl).unwrap();
+    for e in &catalog.effects {
+        assert!(e.warnings.is_empty(), "{}: {:?}", e.id, e.warnings);
+    }
+    let dir = common::scratch("manifest-unused");
+    let tech = dir.join("bump");
+    std::fs::create_dir_all(&tech).unwrap();
+    for f in ["bump.vert", "bump.frag", "technique.toml"] {
+        std::fs::copy(glsl.join("bump").join(f), tech.join(f)).unwrap();
+    }
+    let toml = std::fs::read_to_string(tech.join("technique.toml")).unwrap();
+    std::fs::write(
+        tech.join("technique.toml"),
+        format!("{toml}\n[variables.shinyness]\ntype = \"float\"\ndefault = 1.0\n"),
+    )
+    .unwrap();
+    let e = relieflab::effect::manifest::load(&tech).unwrap();
+    assert!(
+        e.warnings
+            .iter()
+            .any(|w| w.contains("variables.shinyness") && w.contains("did you mean `shininess`")),
+        "{:?}",
+        e.warnings
+    );
+    // A mistyped technique name suggests the one meant.
+    let err = relieflab::effect::catalog::find(&glsl, "bmup").unwrap_err().to_string();
+    assert!(err.contains("did you mean `bump`"), "{err}");
+}

@@ -33,11 +33,11 @@ fn workspaces() -> Vec<PathBuf> {
 fn picture(renderer: &mut Renderer, effect: &Effect) -> Result<image::RgbaImage, String> {
     let material = Material::resolve(&effect.material).map_err(|e| e.to_string())?;
     let model = assets::resolve_model_in(&effect.model, &effect.dir()).map_err(|e| e.to_string())?;
-    let mut camera = View::Oblique.framing(&model);
+    let mut camera = View::Oblique.camera();
     if let Some([yaw, pitch]) = effect.camera {
         (camera.yaw, camera.pitch) = (yaw, pitch);
     }
-    let scene = Scene { camera, ..Scene::default() };
+    let scene = Scene { camera: camera.fit(&model, 1.0), ..Scene::default() };
     renderer
         .render_image(effect, &material, &model, &scene, &Values::new(), (96, 96))
         .map_err(|e| e.to_string())

@@ -29,7 +29,7 @@ fn show_command(args: &[&str]) -> Option<Command> {
         Some(c)
     } else if Command::new("xvfb-run").arg("--help").output().is_ok() {
         let mut c = Command::new("xvfb-run");
-        c.args(["-a", "-s", "-screen 0 640x480x24", exe]).args(args);
+        c.args(["-a", "-s", "-screen 0 1920x1080x24", exe]).args(args);
         Some(c)
     } else if std::env::var_os("CI").is_some() {
         // .ci/run installs Xvfb: a skip there would hide a broken window path.
@@ -92,12 +92,14 @@ fn offscreen_with(
     let (_context, mut renderer) = common::renderer();
     let effect = common::technique(id);
     let material = relieflab::assets::Material::resolve(material).unwrap();
-    let mesh = relieflab::assets::resolve_model("plane").unwrap();
-    let scene = Scene { camera: view.framing(&mesh), ..Scene::default() };
+    // What the window draws: the technique's model at this view (the plane's steep views
+    // draw the wall), framed for the picture's shape.
+    let height = if mode.is_float() { h - relieflab::picture::LEGEND } else { h };
+    let mesh = relieflab::assets::resolve_model(view.model_for(&effect, "plane")).unwrap();
+    let scene = Scene { camera: view.framing_at(&mesh, w as f32 / height as f32), ..Scene::default() };
     if mode == OutputMode::Color {
         return renderer.render_image(&effect, &material, &mesh, &scene, values, (w, h)).unwrap();
     }
-    let height = if mode.is_float() { h - relieflab::picture::LEGEND } else { h };
     let image = renderer.render_float(&effect, &material, &mesh, &scene, values, (w, height), mode).unwrap();
     relieflab::picture::picture(mode, &image, &format!("{id}: {}", mode.quantity()))
 }
@@ -129,7 +131,9 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     // The screenshot is the 3D view: what the panels leave of the window.
     let window = image::open(&shot).unwrap().to_rgba8();
     let (w, h) = window.dimensions();
-    assert!(w > 100 && w < 720 && h == 720, "{w}x{h}");
+    // The 3D view keeps most of the window: the panels take at most a quarter of the width
+    // and a bar at the top.
+    assert!(w < 720 && h < 720 && w * h >= 720 * 720 * 6 / 10, "{w}x{h}");
 
     let offscreen = offscreen("bump", "tiles", View::Oblique, (w, h));
     let (stats, _) = flip(&offscreen, &window);
@@ -140,16 +144,55 @@ fn a_window_shows_the_same_picture_as_offscreen_rendering() {
     // The whole window holds the workspace panels beside the view, and the view itself.
     let whole = image::open(&whole).unwrap().to_rgba8();
     assert_eq!(whole.dimensions(), (720, 720));
-    let x0 = (0..720 - w)
-        .find(|&x| (0..h).all(|y| whole.get_pixel(x, y) == window.get_pixel(0, y)))
+    // Where the view sits (its edge pixels may carry the panels' border strokes: matched a
+    // few pixels in).
+    let (x0, y0) = (0..=720 - h)
+        .flat_map(|y0| (0..=720 - w).map(move |x| (x, y0)))
+        .find(|&(x, y0)| (4..h - 4).all(|y| whole.get_pixel(x + 4, y0 + y) == window.get_pixel(4, y)))
         .expect("the view is in the window");
     assert!(x0 > 100, "no panel to the left of the view ({x0})");
-    let inside = image::imageops::crop_imm(&whole, x0, 0, w, h).to_image();
+    let inside = image::imageops::crop_imm(&whole, x0 + 4, y0 + 4, w - 8, h - 8).to_image();
+    let window = image::imageops::crop_imm(&window, 4, 4, w - 8, h - 8).to_image();
     assert_eq!(
         relieflab::picture::pixel_difference(&inside, &window).0,
         0,
         "the view in the window is the screenshot"
     );
+}
+
+fn show_without_arguments_opens_at_1280_by_720_with_most_of_it_the_view() {
+    let dir = common::scratch("window-default");
+    let (shot, whole) = (dir.join("view.png"), dir.join("whole.png"));
+    let args = [
+        "show",
+        "--frames",
+        "3",
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--window-screenshot",
+        whole.to_str().unwrap(),
+    ];
+    if show(&args).is_none() {
+        return;
+    }
+    let whole = image::open(&whole).unwrap().to_rgba8();
+    assert_eq!(whole.dimensions(), (1280, 720), "the default window");
+    let (w, h) = image::open(&shot).unwrap().to_rgba8().dimensions();
+    let share = (w * h) as f32 / (1280.0 * 720.0);
+    assert!(share >= 0.6, "the 3D view is {w}x{h}: {:.0} % of the window", share * 100.0);
+    // With the split on, the two views are the same size and the view still most of it.
+    let split = dir.join("split.png");
+    let args = ["show", "--split", "pom", "--frames", "3", "--screenshot", split.to_str().unwrap()];
+    show(&args).unwrap();
+    let (w, h) = image::open(&split).unwrap().to_rgba8().dimensions();
+    let share = (w * h) as f32 / (1280.0 * 720.0);
+    assert!(share >= 0.6, "with the split, the views are {w}x{h}: {:.0} % of the window", share * 100.0);
+    // An empty script closes the window at once.
+    let script = dir.join("empty.txt");
+    std::fs::write(&script, "# nothing to do\n").unwrap();
+    let started = std::time::Instant::now();
+    show(&["show", "--script", script.to_str().unwrap()]).unwrap();
+    assert!(started.elapsed().as_secs() < 60, "an empty script took {:?}", started.elapsed());
 }
 
 fn every_technique_draws_in_the_window() {
@@ -188,7 +231,7 @@ fn the_split_view_shows_two_techniques_with_one_camera() {
         "--split",
         "pom",
         "--view",
-        "grazing",
+        "oblique",
         "--size",
         "900",
         "--frames",
@@ -201,9 +244,9 @@ fn the_split_view_shows_two_techniques_with_one_camera() {
     }
     let view = image::open(&shot).unwrap().to_rgba8();
     let (w, h) = view.dimensions();
-    for (id, x, hw) in [("relief", 0, w / 2), ("pom", w / 2, w - w / 2)] {
+    for (id, x, hw) in [("relief", 0, w / 2), ("pom", w / 2, w / 2)] {
         let half = image::imageops::crop_imm(&view, x, 0, hw, h).to_image();
-        let offscreen = offscreen(id, "bricks", View::Grazing, (hw, h));
+        let offscreen = offscreen(id, "bricks", View::Oblique, (hw, h));
         let (stats, _) = flip(&offscreen, &half);
         assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "{id} half vs offscreen: {stats:?}");
     }
@@ -323,7 +366,11 @@ fn main() {
     if ignored {
         eprintln!("no display and no xvfb-run (apt-get install xvfb): the window tests are ignored");
     }
-    let tests: [(&str, fn()); 5] = [
+    let tests: [(&str, fn()); 6] = [
+        (
+            "show_without_arguments_opens_at_1280_by_720_with_most_of_it_the_view",
+            show_without_arguments_opens_at_1280_by_720_with_most_of_it_the_view,
+        ),
         (
             "a_window_shows_the_same_picture_as_offscreen_rendering",
             a_window_shows_the_same_picture_as_offscreen_rendering,

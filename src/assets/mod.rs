@@ -25,7 +25,11 @@ use crate::files::Named;
 pub enum AssetError {
     #[error("{}: {message}", path.display())]
     File { path: PathBuf, message: String },
-    #[error("unknown {kind} `{name}`: {reason}; built-in {kind}s are: {}", known.join(", "))]
+    #[error(
+        "unknown {kind} `{name}`: {reason}{}; built-in {kind}s are: {}",
+        crate::files::did_you_mean(name, &known.iter().map(String::as_str).collect::<Vec<_>>()),
+        known.join(", ")
+    )]
     Unknown { kind: &'static str, name: String, reason: String, known: Vec<String> },
 }
 

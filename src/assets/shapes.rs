@@ -32,11 +32,12 @@ impl Shape {
 }
 
 /// Names of the built-in models, in the order `relieflab list` shows them.
-pub const BUILTIN: [&str; 5] = ["plane", "cube", "sphere", "torus", "teapot"];
+pub const BUILTIN: [&str; 6] = ["plane", "wall", "cube", "sphere", "torus", "teapot"];
 
 pub fn build(name: &str) -> Option<Shape> {
     Some(match name {
         "plane" => plane(),
+        "wall" => wall(),
         "cube" => cube(),
         "sphere" => sphere(64, 32),
         "torus" => torus(96, 32),
@@ -54,6 +55,23 @@ pub fn plane() -> Shape {
     s.triangles = vec![[0, 1, 2], [0, 2, 3]];
     s
 }
+
+/// The wall: the plane made long, [`WALL_TILES`] texture tiles of the plane's size
+/// (2 × 2) across and four times as many along +Y, facing +Z — a surface that recedes to
+/// the horizon at the steep and grazing views and still fills the picture.
+pub fn wall() -> Shape {
+    let (across, along) = WALL_TILES;
+    let (hx, hy) = (across as f32, along as f32);
+    let mut s = Shape::default();
+    for (x, y) in [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)] {
+        s.push(Vec3::new(x, y, 0.0), Vec2::new((x + hx) / 2.0, (y + hy) / 2.0), Vec3::Z);
+    }
+    s.triangles = vec![[0, 1, 2], [0, 2, 3]];
+    s
+}
+
+/// The wall's size in tiles (across, along).
+pub const WALL_TILES: (u32, u32) = (4, 16);
 
 /// A cube of side 2 centred at the origin, one texture tile per face.
 pub fn cube() -> Shape {

@@ -12,16 +12,25 @@ use super::*;
 
 #[derive(clap::Args)]
 pub(super) struct CompareArgs {
-    /// Technique of picture A; given twice, the second is picture B's (once: B is A again,
-    /// with --set-b).
+    /// The techniques of panels A, B, C, D (one to four); one technique alone is compared
+    /// with itself under --set-b (… --set-d).
     #[arg(short = 't', long = "technique", required = true)]
     pub(super) techniques: Vec<String>,
-    /// Set a variable of A: --set-a name=value (repeatable).
+    /// Set a variable of panel A: --set-a name=value (repeatable).
     #[arg(long = "set-a", value_name = "NAME=VALUE")]
     pub(super) set_a: Vec<String>,
-    /// Set a variable of B: --set-b name=value (repeatable).
+    /// Set a variable of panel B.
     #[arg(long = "set-b", value_name = "NAME=VALUE")]
     pub(super) set_b: Vec<String>,
+    /// Set a variable of panel C.
+    #[arg(long = "set-c", value_name = "NAME=VALUE")]
+    pub(super) set_c: Vec<String>,
+    /// Set a variable of panel D.
+    #[arg(long = "set-d", value_name = "NAME=VALUE")]
+    pub(super) set_d: Vec<String>,
+    /// What every panel shows (an output mode; debug outputs share one colour scale).
+    #[arg(long = "output", value_enum, default_value_t = OutputMode::Color, value_name = "MODE")]
+    pub(super) output: OutputMode,
     /// Material and model default to A's.
     #[command(flatten)]
     pub(super) scene: SceneArgs,
@@ -80,8 +89,9 @@ pub(super) struct SceneArgs {
     /// Built-in model name or an OBJ file [default: the technique's].
     #[arg(long)]
     pub(super) model: Option<String>,
-    /// View preset: front (0°), oblique (45°), grazing (80°) [default: oblique, turned to
-    /// the technique's [camera] direction when it has one].
+    /// View: its angle from the surface's normal, 0, 45, 70 or 80 (or its name: front,
+    /// oblique, steep, grazing) [default: 45, turned to the technique's [camera] direction
+    /// when it has one]. Every view frames the model to fill the picture.
     #[arg(long, value_enum)]
     pub(super) view: Option<View>,
     /// Camera yaw about Y in degrees (overrides the preset's).
@@ -95,7 +105,7 @@ pub(super) struct SceneArgs {
     pub(super) distance: Option<f32>,
     /// The clock (Time0_X) in seconds, for animated techniques (parallax_scroll) [default:
     /// 0; in the window the clock runs unless this is given].
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", value_parser = finite, allow_negative_numbers = true)]
     pub(super) time: Option<f32>,
     /// Light position x,y,z in world space, e.g. --light -3,1,2 (left) or 3,1,2 (right).
     #[arg(long, allow_hyphen_values = true)]
@@ -105,17 +115,48 @@ pub(super) struct SceneArgs {
 /// What to draw, shared by `render` and `show`.
 #[derive(clap::Args)]
 pub(super) struct ShotArgs {
-    /// Technique id (a folder under glsl/).
+    /// Technique id (a folder under glsl/), a technique folder, or `file.rfx[:Effect]`
+    /// [default: the catalog's first, texture mapping].
     #[arg(short, long)]
-    pub(super) technique: String,
+    pub(super) technique: Option<String>,
     #[command(flatten)]
     pub(super) scene: SceneArgs,
     /// Set a variable: --set name=value (repeatable); vectors as 0.1,0.2,0.3.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub(super) set: Vec<String>,
-    /// Picture (window) edge in pixels.
-    #[arg(long, default_value_t = 512)]
-    pub(super) size: u32,
+    /// The picture's longer side in pixels [default: 512]; for `show`, the window's width
+    /// (as a square) [default: 1280×720, or the screen's size when smaller].
+    #[arg(long)]
+    pub(super) size: Option<u32>,
+    /// The picture's width / height: `1`, `16:9`, `1.5`, or `auto` (the shape the model
+    /// fills best from the view: a teapot is wide, a plane square) [default: auto].
+    #[arg(long, default_value = "auto")]
+    pub(super) aspect: String,
+}
+
+/// The picture size of `render`: the longer side `size`, the shape `aspect` (`auto`: the
+/// model's best from the camera's direction).
+pub(super) fn picture_size(
+    size: u32,
+    aspect: &str,
+    camera: &crate::render::Camera,
+    model: &Mesh,
+) -> Result<(u32, u32)> {
+    let a = match aspect.trim() {
+        "auto" => camera.natural_aspect(model),
+        text => {
+            let parsed = match text.split_once(':') {
+                Some((w, h)) => crate::number::parse(w).and_then(|w| crate::number::parse(h).map(|h| w / h)),
+                None => crate::number::parse(text),
+            };
+            match parsed {
+                Ok(a) if a.is_finite() && (0.1..=10.0).contains(&a) => a,
+                _ => bail!("--aspect {text}: a width / height from 0.1 to 10 (`1`, `16:9`, `1.5`) or `auto`"),
+            }
+        }
+    };
+    let (w, h) = if a >= 1.0 { (size as f32, size as f32 / a) } else { (size as f32 * a, size as f32) };
+    Ok(((w.round() as u32).max(16), (h.round() as u32).max(16)))
 }
 
 /// Everything a picture needs, resolved from the arguments.
@@ -125,16 +166,24 @@ pub(super) struct Resolved {
     pub(super) model: Mesh,
     pub(super) scene: Scene,
     pub(super) values: Values,
+    /// The picture's width and height (`render`).
+    pub(super) size: (u32, u32),
 }
 
 pub(super) fn resolve(args: &ShotArgs) -> Result<Resolved> {
-    let effect = catalog::find(&glsl_dir()?, &args.technique)?;
+    let effect = match &args.technique {
+        Some(t) => catalog::find(&glsl_dir()?, t)?,
+        None => catalog::catalog(&glsl_dir()?)?.effects.into_iter().next().ok_or_else(|| {
+            anyhow!("no technique under {} loads", glsl_dir().unwrap_or_default().display())
+        })?,
+    };
     for w in &effect.warnings {
         warn(w);
     }
     let view = args.scene.view.unwrap_or(View::Oblique);
-    if !(16..=8192).contains(&args.size) {
-        bail!("--size must be between 16 and 8192, got {}", args.size);
+    let size = args.size.unwrap_or(512);
+    if !(16..=8192).contains(&size) {
+        bail!("--size must be between 16 and 8192, got {size}");
     }
     let mut values = Values::new();
     for assignment in &args.set {
@@ -151,12 +200,16 @@ pub(super) fn resolve(args: &ShotArgs) -> Result<Resolved> {
         None => Material::resolve_in(&effect.material, &effect.dir())
             .map_err(|e| offscreen::default_error(&effect, "material", e))?,
     };
+    // The technique's default model at the steep and grazing views is its steep model
+    // (the plane's: the wall).
     let model = match &args.scene.model {
         Some(m) => assets::resolve_model(m).map_err(|e| anyhow!("--model: {e}"))?,
-        None => assets::resolve_model_in(&effect.model, &effect.dir())
+        None => assets::resolve_model_in(view.model_for(&effect, &effect.model), &effect.dir())
             .map_err(|e| offscreen::default_error(&effect, "model", e))?,
     };
-    let mut camera = view.framing(&model);
+    // The direction first (the view, the technique's own, the options), then the framing
+    // for it.
+    let mut camera = view.camera();
     if let (None, Some([yaw, pitch])) = (&args.scene.view, effect.camera) {
         camera.yaw = yaw;
         camera.pitch = pitch;
@@ -170,6 +223,8 @@ pub(super) fn resolve(args: &ShotArgs) -> Result<Resolved> {
         }
         camera.pitch = pitch;
     }
+    let picture = picture_size(size, &args.aspect, &camera, &model)?;
+    let mut camera = camera.fit(&model, picture.0 as f32 / picture.1 as f32);
     if let Some(distance) = args.scene.distance {
         if !(distance > 0.0 && distance <= 1000.0) {
             bail!("--distance must be positive (at most 1000), got {distance}");
@@ -184,5 +239,5 @@ pub(super) fn resolve(args: &ShotArgs) -> Result<Resolved> {
         bail!("--time must be a number of seconds (at most 10^6), got {time}");
     }
     let scene = Scene { camera, light, time, ..Scene::default() };
-    Ok(Resolved { effect, material, model, scene, values })
+    Ok(Resolved { effect, material, model, scene, values, size: picture })
 }

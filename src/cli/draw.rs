@@ -20,14 +20,13 @@ pub(super) fn render(args: RenderArgs) -> Result<()> {
     let r = resolve(&args.shot)?;
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
-    let size = args.shot.size;
     let shot = Shot {
         effect: &r.effect,
         material: &r.material,
         model: &r.model,
         scene: r.scene,
         values: r.values,
-        size,
+        size: r.size,
     };
     match (mode, format) {
         (OutputMode::Color, _) => output.write_png(&offscreen::render(&mut renderer, &shot)?)?,
@@ -53,64 +52,106 @@ pub(super) fn render(args: RenderArgs) -> Result<()> {
     Ok(())
 }
 
+/// `relieflab compare`: two to four techniques (or one with several parameter sets) in a
+/// row of labelled panels, one camera and light for all; in a debug output every panel on
+/// one colour scale; two colour panels with their FLIP error map and its scale.
 pub(super) fn compare(args: CompareArgs) -> Result<()> {
-    let (a_id, b_id) = match args.techniques.as_slice() {
-        [a] => (a.clone(), a.clone()),
-        [a, b] => (a.clone(), b.clone()),
-        more => bail!("compare takes one or two --technique, got {}", more.len()),
+    let sets = [&args.set_a, &args.set_b, &args.set_c, &args.set_d];
+    let given = sets.iter().rposition(|s| !s.is_empty()).map_or(0, |k| k + 1);
+    let ids: Vec<String> = match args.techniques.as_slice() {
+        // One technique: a panel per parameter set (A and B at least).
+        [one] => vec![one.clone(); given.max(2)],
+        more if more.len() <= 4 => more.to_vec(),
+        more => bail!("compare takes one to four --technique, got {}", more.len()),
     };
+    if given > ids.len() {
+        bail!("--set-{} is given, but there are only {} panels", (b'a' + given as u8 - 1) as char, ids.len());
+    }
     let output = Output::check(&args.out, &[Format::Png])?;
-    let shot_args =
-        ShotArgs { technique: a_id, scene: args.scene.clone(), set: args.set_a.clone(), size: args.size };
-    let a = resolve(&shot_args)?;
-    // B sees A's scene: the same material, model, camera and light.
-    let b_effect = catalog::find(&glsl_dir()?, &b_id)?;
-    let mut b_values = Values::new();
-    for assignment in &args.set_b {
-        let (name, value) =
-            b_effect.parse_assignment(assignment).map_err(|e| anyhow!("--set-b {assignment}: {e}"))?;
-        b_values.insert(name, value);
+    let size = args.size;
+    if !(16..=2048).contains(&size) {
+        bail!("--size must be between 16 and 2048 for compare (each panel), got {size}");
+    }
+    let shot_args = ShotArgs {
+        technique: Some(ids[0].clone()),
+        scene: args.scene.clone(),
+        set: args.set_a.clone(),
+        size: Some(size),
+        aspect: "1".into(),
+    };
+    let a = resolve(&shot_args).map_err(|e| anyhow!("{}", e.to_string().replace("--set ", "--set-a ")))?;
+    // Every panel sees A's scene: the same material, model, camera and light.
+    let mut panels = vec![(a.effect.clone(), a.values.clone())];
+    for (k, id) in ids.iter().enumerate().skip(1) {
+        let effect = catalog::find(&glsl_dir()?, id)?;
+        let flag = format!("--set-{}", (b'a' + k as u8) as char);
+        let mut values = Values::new();
+        for assignment in sets[k] {
+            let (name, value) =
+                effect.parse_assignment(assignment).map_err(|e| anyhow!("{flag} {assignment}: {e}"))?;
+            values.insert(name, value);
+        }
+        panels.push((effect, values));
     }
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
-    let size = args.size;
     let shot = |effect, values| Shot {
         effect,
         material: &a.material,
         model: &a.model,
         scene: a.scene,
         values,
-        size,
+        size: (size, size),
     };
-    let picture_a = offscreen::render(&mut renderer, &shot(&a.effect, a.values.clone()))?;
-    let picture_b = offscreen::render(&mut renderer, &shot(&b_effect, b_values))?;
-    let (stats, error) = crate::golden::flip(&picture_a, &picture_b);
-    let error = image::DynamicImage::ImageRgb8(error).to_rgba8();
-    let label = |id: &str, set: &[String]| {
+    let label = |k: usize, effect: &crate::effect::Effect| {
+        let set = sets[k];
+        let letter = (b'A' + k as u8) as char;
         if set.is_empty() {
-            id.to_owned()
+            format!("{letter}: {}", effect.id)
         } else {
-            format!("{id} {}", set.join(" "))
+            format!("{letter}: {} {}", effect.id, set.join(" "))
         }
     };
-    let (la, lb) = (
-        format!("A: {}", label(&a.effect.id, &args.set_a)),
-        format!("B: {}", label(&b_effect.id, &args.set_b)),
-    );
-    let flip_line = format!("FLIP mean {:.4}, p99 {:.4} (0 = identical)", stats.mean, stats.p99);
-    let caption = vec![
-        la.clone(),
-        lb.clone(),
-        format!(
-            "{} / {}, {} view, {size}x{size}; {flip_line}",
-            a.material.name,
-            a.model.name,
-            args.scene.view.unwrap_or(crate::render::View::Oblique).name()
-        ),
-    ];
-    let panels = [(la, picture_a), (lb, picture_b), ("FLIP error A vs B".to_owned(), error)];
-    output.write_png(&crate::picture::figure_panel("relieflab compare", &panels, &caption))?;
-    println!("{flip_line}");
+    let mode = args.output;
+    let mut pictures: Vec<(String, image::RgbaImage)> = Vec::new();
+    let mut caption = Vec::new();
+    if mode == OutputMode::Color {
+        for (k, (effect, values)) in panels.iter().enumerate() {
+            pictures
+                .push((label(k, effect), offscreen::render(&mut renderer, &shot(effect, values.clone()))?));
+        }
+        if pictures.len() == 2 {
+            let (stats, error) = crate::golden::flip(&pictures[0].1, &pictures[1].1);
+            let flip_line = format!("FLIP mean {:.4}, p99 {:.4} (0 = identical)", stats.mean, stats.p99);
+            println!("{flip_line}");
+            caption.push(flip_line);
+            pictures.push((
+                "FLIP error A vs B".to_owned(),
+                crate::picture::flip_map(&error, crate::golden::magma),
+            ));
+        }
+    } else {
+        // One colour scale for every panel: the same fetch count is the same colour.
+        let floats = panels
+            .iter()
+            .map(|(effect, values)| {
+                offscreen::render_float(&mut renderer, &shot(effect, values.clone()), mode)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let scale = crate::picture::shared_top(mode, &floats);
+        for (k, ((effect, _), image)) in panels.iter().zip(&floats).enumerate() {
+            let title = format!("{} per pixel", mode.quantity());
+            pictures.push((label(k, effect), crate::picture::picture_on_scale(mode, image, &title, scale)));
+        }
+    }
+    caption.push(format!(
+        "{} / {}, {} view, {size}x{size} each, {} output",
+        a.material.name,
+        a.model.name,
+        args.scene.view.unwrap_or(crate::render::View::Oblique).name(),
+        mode.name()
+    ));
+    output.write_png(&crate::picture::figure_panel("relieflab compare", &pictures, &caption))?;
     println!("wrote {}", output.path().display());
     Ok(())
 }
@@ -149,6 +190,7 @@ pub(super) fn show(args: ShowArgs) -> Result<()> {
         debug,
         script,
         clock: args.shot.scene.time.is_none(),
+        distance_given: args.shot.scene.distance.is_some(),
     })
 }
 

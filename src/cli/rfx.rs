@@ -96,18 +96,18 @@ pub(super) fn import(
                 let effect = crate::effect::manifest::load(dir)?;
                 let material = Material::resolve(&effect.material)?;
                 let model = assets::resolve_model_in(&effect.model, &effect.dir())?;
-                let mut camera = View::Oblique.framing(&model);
+                let mut camera = View::Oblique.camera();
                 if let Some([yaw, pitch]) = effect.camera {
                     (camera.yaw, camera.pitch) = (yaw, pitch);
                 }
-                let scene = Scene { camera, ..Scene::default() };
+                let scene = Scene { camera: camera.fit(&model, 1.0), ..Scene::default() };
                 let shot = Shot {
                     effect: &effect,
                     material: &material,
                     model: &model,
                     scene,
                     values: Values::new(),
-                    size: 256,
+                    size: (256, 256),
                 };
                 let picture = offscreen::render(renderer, &shot)?;
                 let png = folder.join(format!("{}.png", imported.id));
@@ -218,7 +218,7 @@ pub(super) fn export(
     // workspace, from the mesh as loaded.
     let models = std::iter::once(&effect.model).chain(effect.passes.iter().filter_map(|p| p.model.as_ref()));
     for model in models {
-        if crate::assets::shapes::BUILTIN.contains(&model.as_str())
+        if crate::effect::rfx::rendermonkey_model(model).is_some()
             || media.models.iter().any(|(m, _)| m == model)
         {
             continue;

@@ -105,7 +105,12 @@ pub fn find(glsl: &Path, arg: &str) -> Result<Effect, EffectError> {
             if dir.is_dir() {
                 load_folder(&dir)
             } else {
-                Err(unknown("no such folder here, and no built-in technique of that name".into()))
+                let ids = catalog(glsl).map(|c| c.ids()).unwrap_or_default();
+                let ids: Vec<&str> = ids.iter().map(String::as_str).collect();
+                Err(unknown(format!(
+                    "no such folder here, and no built-in technique of that name{}",
+                    crate::files::did_you_mean(name, &ids)
+                )))
             }
         }
     }

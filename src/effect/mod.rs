@@ -42,6 +42,8 @@ pub struct Effect {
     /// Default material and model for the main job and the viewer.
     pub material: String,
     pub model: String,
+    /// The model the steep and grazing views draw (manifest `steep_model`).
+    pub steep_model: String,
     pub variables: Vec<Variable>,
     pub passes: Vec<Pass>,
     /// The technique's row of the thesis's Table 1 (§8), when it has one.

@@ -17,11 +17,13 @@ use std::path::{Path, PathBuf};
 
 mod input;
 mod lookup;
+mod nearest;
 mod output;
 mod watch;
 
 pub use input::{read_bounded, read_text, ReadError, MAX_BINARY_BYTES, MAX_TEXT_BYTES};
 pub use lookup::{cache_dir, describe, lookup, Named};
+pub use nearest::{did_you_mean, nearest};
 pub use output::{ensure_dir, png_bytes, write_all, write_bytes, write_png, Existing, Output};
 pub use watch::{Wake, Watch};
 

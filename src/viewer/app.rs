@@ -32,6 +32,10 @@ pub(super) struct App {
     /// The 3D view's rectangle in window pixels (x, y from the bottom, width, height): what
     /// the panels left free last frame.
     pub(super) view_rect: Option<(u32, u32, u32, u32)>,
+    /// The aspect the camera was last framed for and the camera that gave: while the
+    /// camera is untouched since, a 3D view of another shape (the error pane opened, the
+    /// split turned on, the window resized) is framed again.
+    pub(super) fitted: Option<(f32, crate::render::Camera)>,
     /// What the 3D view shows.
     pub(super) mode: OutputMode,
     /// The debug pictures of this frame (float modes), painted by egui in the view.
@@ -66,13 +70,21 @@ pub(super) struct Timing {
 }
 
 /// The split view's own state.
-#[derive(Default)]
 pub(super) struct Split {
+    /// Whether the workspace panel (left) is open; the split panel (right) shows while
+    /// the split is on.
+    pub(super) panel_open: bool,
     /// B's variables.
     pub(super) other_values: Values,
     /// Show the FLIP difference of A and B, and its last result.
     pub(super) difference: bool,
     pub(super) flip: Option<(crate::golden::FlipStats, egui::TextureHandle)>,
+}
+
+impl Default for Split {
+    fn default() -> Split {
+        Split { panel_open: true, other_values: Values::new(), difference: false, flip: None }
+    }
 }
 
 /// Where the script is.
@@ -92,6 +104,10 @@ pub(super) struct Scripting {
     pub(super) reload_mark: u32,
 }
 
+/// The window's size unless told or the screen is smaller.
+pub(super) const DEFAULT_WIDTH: u32 = 1280;
+pub(super) const DEFAULT_HEIGHT: u32 = 720;
+
 impl App {
     pub(super) fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
         self.error = Some(e);
@@ -99,9 +115,20 @@ impl App {
     }
 
     pub(super) fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let (width, height) = match self.show.size {
+            Some(n) => (n, n),
+            None => {
+                // 1280 × 720, or the screen less room for its bars when that is smaller.
+                let screen = event_loop.primary_monitor().map(|m| m.size());
+                let fit = |want: u32, have: Option<u32>| {
+                    have.map_or(want, |h| want.min(h.saturating_sub(80).max(320)))
+                };
+                (fit(DEFAULT_WIDTH, screen.map(|s| s.width)), fit(DEFAULT_HEIGHT, screen.map(|s| s.height)))
+            }
+        };
         let attributes = Window::default_attributes()
             .with_title(title(&self.show.effect))
-            .with_inner_size(PhysicalSize::new(self.show.size, self.show.size));
+            .with_inner_size(PhysicalSize::new(width, height));
         let windowed = Windowed::open(event_loop, attributes)?;
         let mut renderer = Renderer::new(windowed.gl.clone());
         let s = &self.show;

@@ -123,6 +123,26 @@ impl App {
         let (rx, ry, rw, rh) =
             self.view_rect.filter(|r| r.0 + r.2 <= w && r.1 + r.3 <= h).unwrap_or((0, 0, w, h));
         let s = &mut self.show;
+        // The first frame measured the 3D view: frame the model for its shape (the
+        // direction kept; a given distance kept), and again when the shape changes while
+        // the camera is untouched.
+        if self.view_rect.is_some() {
+            let width = if live.other.is_some() { rw / 2 } else { rw };
+            let aspect = width as f32 / rh.max(1) as f32;
+            let refit = match self.fitted {
+                None => true,
+                Some((a, c)) => c == s.scene.camera && (a - aspect).abs() > 0.005 * aspect,
+            };
+            if refit {
+                let distance = s.scene.camera.distance;
+                let mut fitted = s.scene.camera.fit(&s.mesh, aspect);
+                if s.distance_given {
+                    fitted.distance = distance;
+                }
+                s.scene.camera = fitted;
+                self.fitted = Some((aspect, fitted));
+            }
+        }
         // The cursor from the picture's top-left corner, the buttons held, the smoothed
         // frame time.
         let (cx, cy) = self.pointer.cursor;
@@ -136,7 +156,9 @@ impl App {
         }
         let halves = match live.other {
             None => vec![(rx, rw)],
-            Some(_) => vec![(rx, rw / 2), (rx + rw / 2, rw - rw / 2)],
+            // Two halves of one width (an odd column is left out): one camera frames both
+            // exactly alike.
+            Some(_) => vec![(rx, rw / 2), (rx + rw / 2, rw / 2)],
         };
         Layout { w, h, view: (rx, ry, rw, rh), halves }
     }
@@ -158,6 +180,8 @@ impl App {
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT | glow::STENCIL_BUFFER_BIT);
         }
         let mut debug = Vec::new();
+        // The debug outputs of both halves, drawn first and then pictured on one scale.
+        let mut floats: Vec<(String, crate::render::FloatImage)> = Vec::new();
         for (k, (x, vw)) in layout.halves.iter().enumerate() {
             let (l, values): (&LiveEffect, &Values) = match (k, &live.other) {
                 (1, Some(b)) => (b, &self.split.other_values),
@@ -168,8 +192,8 @@ impl App {
             let drawn = if self.mode.is_float() {
                 let height = rh.saturating_sub(crate::picture::LEGEND).max(1);
                 live.renderer.draw_float(&l.prepared, scene, values, (vw, height)).map(|image| {
-                    let title = format!("{}: {}", l.effect().id, self.mode.quantity());
-                    debug.push(crate::picture::picture(self.mode, &image, &title));
+                    let letter = if layout.halves.len() > 1 { ["A: ", "B: "][k.min(1)] } else { "" };
+                    floats.push((format!("{letter}{}: {}", l.effect().id, self.mode.quantity()), image));
                 })
             } else {
                 // SAFETY: viewport and scissor on the window's framebuffer.
@@ -191,6 +215,11 @@ impl App {
             gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             gl.disable(glow::SCISSOR_TEST);
             gl.viewport(0, 0, w as i32, h as i32);
+        }
+        let images: Vec<crate::render::FloatImage> = floats.iter().map(|(_, i)| i.clone()).collect();
+        let top = crate::picture::shared_top(self.mode, &images);
+        for (title, image) in &floats {
+            debug.push(crate::picture::picture_on_scale(self.mode, image, title, top));
         }
         debug
     }
@@ -305,7 +334,21 @@ impl App {
         let mut central = egui::Rect::NOTHING;
         let mut ppp = 1.0;
         live.egui.run(window, |ui| {
-            panel(ui, menu, effect, s, &mut requests, status, frame_ms, error.as_deref(), (rw, rh), mode);
+            let split_on = other.is_some();
+            let open = (&mut split.panel_open, split_on);
+            panel(
+                ui,
+                menu,
+                effect,
+                s,
+                &mut requests,
+                status,
+                frame_ms,
+                error.as_deref(),
+                (rw, rh),
+                mode,
+                open,
+            );
             let (values, difference) = (&mut split.other_values, &mut split.difference);
             split_panel(ui, menu, effect, other, values, difference, &split.flip, &mut requests);
             central = ui.available_rect_before_wrap();
@@ -316,6 +359,22 @@ impl App {
                 painter.image(texture.id(), *rect, uv, egui::Color32::WHITE);
             }
             light_marker(ui, &s.scene, central);
+            // Each half of a split named in its corner: A is the workspace panel's, B the
+            // split panel's.
+            if let (Some(b), true) = (other, layout.halves.len() > 1) {
+                let (_, vy, _, vh) = layout.view;
+                let top = (layout.h - (vy + vh)) as f32 / ppp;
+                for (k, (x, _)) in layout.halves.iter().enumerate() {
+                    let id = if k == 0 { &effect.id } else { &b.id };
+                    let pos = egui::pos2(*x as f32 / ppp + 8.0, top + 6.0);
+                    let text = format!("{}: {id}", ["A", "B"][k.min(1)]);
+                    let font = egui::FontId::proportional(18.0);
+                    let galley = painter.layout_no_wrap(text, font, egui::Color32::WHITE);
+                    let rect = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
+                    painter.rect_filled(rect, 4.0, egui::Color32::from_black_alpha(160));
+                    painter.galley(pos, galley, egui::Color32::WHITE);
+                }
+            }
         });
         live.egui.paint(window);
         let (w, h) = (layout.w, layout.h);

@@ -56,7 +56,9 @@ pub struct Show {
     pub mesh: Mesh,
     pub scene: Scene,
     pub values: Values,
-    pub size: u32,
+    /// The window's inner size: `--size N` gives N × N; else 1280 × 720, or the screen's
+    /// size when smaller.
+    pub size: Option<u32>,
     /// Close after this many frames (0: run until the window is closed).
     pub frames: u32,
     /// Where the last frame's 3D view goes, checked before the window opens.
@@ -71,6 +73,8 @@ pub struct Show {
     pub script: Option<Vec<Step>>,
     /// Whether the clock (Time0_X) runs: false keeps `scene.time` as given.
     pub clock: bool,
+    /// Whether `--distance` was given (the framing then keeps it).
+    pub distance_given: bool,
 }
 
 struct Live {
@@ -106,10 +110,14 @@ pub fn run(show: Show) -> Result<()> {
         }
     });
     let mut show = show;
+    // A script, even one without a command (empty, comments only), closes the window when
+    // it has run.
+    let scripted = show.script.is_some();
     let script: VecDeque<Step> = show.script.take().map(VecDeque::from).unwrap_or_default();
     let mut app = App {
         mode: show.debug,
-        script: Scripting { scripted: !script.is_empty(), steps: script, ..Scripting::default() },
+        script: Scripting { scripted, steps: script, ..Scripting::default() },
+        fitted: None,
         debug_pictures: Vec::new(),
         wake,
         reloads: 0,
@@ -215,23 +223,16 @@ impl ApplicationHandler for App {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::ModifiersChanged(m) => self.pointer.modifiers = m.state(),
             WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
-                let view = |pitch: f32| pitch;
                 match event.logical_key.as_ref() {
                     Key::Named(NamedKey::Escape) => event_loop.exit(),
                     Key::Named(NamedKey::F12) => self.requests.screenshot = true,
                     Key::Character(c) => {
-                        let pitch = match c {
-                            "1" => Some(view(View::Front.pitch())),
-                            "2" => Some(view(View::Oblique.pitch())),
-                            "3" => Some(70.0),
-                            "4" => Some(view(View::Grazing.pitch())),
-                            _ => None,
-                        };
-                        if let Some(p) = pitch {
-                            let preset =
-                                if p == View::Grazing.pitch() { View::Grazing } else { View::Oblique };
-                            *camera = preset.framing(&self.show.mesh);
-                            camera.pitch = p;
+                        // The four views of `--view` and the script, framed for the 3D
+                        // view's shape.
+                        if let Some(v) = View::of_key(c) {
+                            let aspect =
+                                self.view_rect.map_or(1.0, |(_, _, w, h)| w as f32 / h.max(1) as f32);
+                            *camera = v.framing_at(&self.show.mesh, aspect);
                         }
                     }
                     _ => {}

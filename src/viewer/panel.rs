@@ -21,19 +21,52 @@ pub(super) fn panel(
     error: Option<&str>,
     (w, h): (u32, u32),
     mode: OutputMode,
+    (panel_open, split_on): (&mut bool, bool),
 ) {
-    if let Some(message) = error {
-        egui::Panel::bottom("errors").show(ui, |ui| {
-            ui.colored_label(
-                egui::Color32::from_rgb(255, 110, 110),
-                "Shader or manifest error (the last good program keeps drawing):",
-            );
-            egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
-                ui.monospace(message);
-            });
+    let label_of = |m: OutputMode| m.title();
+    let screen = ui.ctx().content_rect();
+    // The top bar: the panels open and close here, the split turns on and off.
+    egui::Panel::top("bar").show(ui, |ui| {
+        ui.horizontal(|ui| {
+            ui.toggle_value(panel_open, "Workspace");
+            let mut on = split_on;
+            if ui.toggle_value(&mut on, "Split A | B").changed() {
+                requests.split = Some(on.then(|| effect.dir()));
+            }
+            ui.separator();
+            ui.strong(&effect.name);
+            ui.label(format!("— {} on {} / {}", label_of(mode), show.material.name, show.mesh.name));
         });
+    });
+    if let Some(message) = error {
+        // Resizable (drag its top edge), scrolled to the marked line of the excerpt.
+        egui::Panel::bottom("errors")
+            .resizable(true)
+            .default_size((screen.height() * 0.3).clamp(120.0, 320.0))
+            .max_size(screen.height() * 0.6)
+            .show(ui, |ui| {
+                ui.colored_label(
+                    egui::Color32::from_rgb(255, 110, 110),
+                    "Shader or manifest error (the last good program keeps drawing):",
+                );
+                egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+                    for line in message.lines() {
+                        let response = ui.monospace(line);
+                        if line.starts_with('>') {
+                            response.scroll_to_me(Some(egui::Align::Center));
+                        }
+                    }
+                });
+            });
     }
-    egui::Panel::left("workspace").default_size(300.0).show(ui, |ui| {
+    if !*panel_open {
+        return;
+    }
+    // At most a quarter of the window's width, so the 3D view keeps most of it.
+    // A fixed share of the window (it does not grow with its contents, so the 3D view
+    // keeps its size from frame to frame); ☰ closes it.
+    let width = (screen.width() * 0.19).clamp(170.0, 250.0);
+    egui::Panel::left("workspace").resizable(false).exact_size(width).show(ui, |ui| {
         egui::ScrollArea::vertical().show(ui, |ui| {
             ui.heading(&effect.name);
             ui.label(format!("§{} — {}", effect.section, effect.paper));
@@ -142,17 +175,15 @@ pub(super) fn split_panel(
     flip: &Option<(crate::golden::FlipStats, egui::TextureHandle)>,
     requests: &mut Requests,
 ) {
-    egui::Panel::right("split").default_size(260.0).show(ui, |ui| {
+    // Only while the split is on (the top bar turns it on).
+    let Some(b) = b else { return };
+    let _ = a;
+    let screen = ui.ctx().content_rect();
+    let width = (screen.width() * 0.15).clamp(160.0, 200.0);
+    egui::Panel::right("split").resizable(false).exact_size(width).show(ui, |ui| {
         egui::ScrollArea::vertical().show(ui, |ui| {
-            ui.strong("Side by side");
-            let mut on = b.is_some();
-            if ui.checkbox(&mut on, "split view: A | B, one camera and light").changed() {
-                requests.split = Some(on.then(|| a.dir()));
-            }
-            let Some(b) = b else {
-                ui.small("B starts as A's technique with its own variables: two parameter sets, or pick another technique.");
-                return;
-            };
+            ui.strong("Side by side: A | B, one camera and light");
+            ui.small("B starts as A's technique with its own variables: two parameter sets, or pick another technique.");
             egui::ComboBox::from_label("B").selected_text(&b.id).show_ui(ui, |ui| {
                 for (label, dir) in &menu.techniques {
                     if ui.selectable_label(*dir == b.dir(), label).clicked() && *dir != b.dir() {
@@ -192,12 +223,15 @@ pub(super) fn variable(
 ) -> egui::Response {
     let range = |v: &Option<Value>, fallback: f32| v.as_ref().map(|v| v.as_f32()).unwrap_or(fallback);
     match (e.ty, value) {
+        // The name above its slider, so that a narrow panel cuts neither.
         (ValueType::Float, Value::Float(f)) => {
-            ui.add(egui::Slider::new(f, range(&e.min, 0.0)..=range(&e.max, 1.0)).text(name))
+            ui.label(name);
+            ui.add(egui::Slider::new(f, range(&e.min, 0.0)..=range(&e.max, 1.0)))
         }
         (ValueType::Int, Value::Int(i)) => {
             let (lo, hi) = (range(&e.min, 0.0) as i32, range(&e.max, 64.0) as i32);
-            ui.add(egui::Slider::new(i, lo..=hi).text(name))
+            ui.label(name);
+            ui.add(egui::Slider::new(i, lo..=hi))
         }
         (ValueType::Bool, Value::Bool(b)) => ui.checkbox(b, name),
         (ValueType::Color, Value::Vector(v)) if v.len() == 4 => {

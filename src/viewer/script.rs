@@ -218,9 +218,20 @@ impl super::App {
                 Command::Split(t) => {
                     self.requests.split = Some(t.as_deref().map(technique_dir).transpose().map_err(at)?)
                 }
-                Command::Material(m) => self.requests.material = Some(m.clone()),
-                Command::Model(m) => self.requests.model = Some(m.clone()),
-                Command::View(v) => self.show.scene.camera = v.framing(&self.show.mesh),
+                // Checked here, so that a material or model that does not load stops the
+                // script at its line instead of being echoed as done.
+                Command::Material(m) => {
+                    crate::assets::Material::resolve(m).map_err(|e| at(e.to_string()))?;
+                    self.requests.material = Some(m.clone())
+                }
+                Command::Model(m) => {
+                    crate::assets::resolve_model(m).map_err(|e| at(e.to_string()))?;
+                    self.requests.model = Some(m.clone())
+                }
+                Command::View(v) => {
+                    let aspect = self.view_rect.map_or(1.0, |(_, _, w, h)| w as f32 / h.max(1) as f32);
+                    self.show.scene.camera = v.framing_at(&self.show.mesh, aspect)
+                }
                 Command::Debug(m) => self.requests.mode = Some(*m),
                 Command::Difference(on) => self.split.difference = *on,
                 Command::Screenshot(path) | Command::WindowScreenshot(path) => {

@@ -51,6 +51,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
     };
     let check = check(file.check.as_ref()).map_err(|m| err(format!("check: {m}")))?;
     let lights = lights(&file).map_err(err)?;
+    let warnings = unused_variables(path, &variables, &passes, subdivide.as_ref());
     Ok(Effect {
         id: id.to_owned(),
         source: path.to_owned(),
@@ -59,6 +60,12 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         paper: file.paper,
         summary: file.summary,
         material: file.material.unwrap_or_else(|| "bricks".into()),
+        steep_model: file.steep_model.clone().unwrap_or_else(|| {
+            match file.model.as_deref().unwrap_or("plane") {
+                "plane" => "wall".into(),
+                other => other.to_owned(),
+            }
+        }),
         model: file.model.unwrap_or_else(|| "plane".into()),
         variables,
         passes,
@@ -66,7 +73,7 @@ pub fn parse(id: &str, path: &Path, text: &str) -> Result<Effect, EffectError> {
         subdivide,
         targets,
         origin: None,
-        warnings: Vec::new(),
+        warnings,
         check,
         camera,
         lights,
@@ -167,6 +174,57 @@ fn streams(map: &IndexMap<String, String>, at: &str) -> Result<Vec<(String, Stri
                     names.join(", ")
                 )
             })
+        })
+        .collect()
+}
+
+/// A warning for each variable no shader declares a uniform of (a typo, or a slider left
+/// over from an edit: it would change nothing), with the nearest uniform's name. Variables
+/// the harness itself reads (a `subdivide` count, a baker's or pre-warp's parameter) are
+/// used without a uniform.
+fn unused_variables(
+    path: &Path,
+    variables: &[Variable],
+    passes: &[Pass],
+    subdivide: Option<&Param>,
+) -> Vec<String> {
+    let declared: Vec<String> = passes
+        .iter()
+        .flat_map(|p| {
+            crate::gl::glsl::uniforms(&p.vertex.text)
+                .into_iter()
+                .chain(crate::gl::glsl::uniforms(&p.fragment.text))
+        })
+        .map(|u| u.name)
+        .collect();
+    let mut harness: Vec<&str> = Vec::new();
+    if let Some(Param::Variable(v)) = subdivide {
+        harness.push(v);
+    }
+    for b in passes.iter().flat_map(|p| &p.textures) {
+        match &b.source {
+            TextureSource::Baked { params, .. } => {
+                harness.extend(params.iter().filter_map(|(_, p)| match p {
+                    Param::Variable(v) => Some(v.as_str()),
+                    Param::Value(_) => None,
+                }))
+            }
+            TextureSource::PreWarp { depth_scale: Param::Variable(v), .. } => harness.push(v),
+            _ => {}
+        }
+    }
+    let names: Vec<&str> = declared.iter().map(String::as_str).collect();
+    variables
+        .iter()
+        .filter(|v| !declared.contains(&v.name) && !harness.contains(&v.name.as_str()))
+        .map(|v| {
+            format!(
+                "{}: variables.{}: no shader of the technique declares a uniform `{}`, so it changes nothing{}",
+                path.display(),
+                v.name,
+                v.name,
+                crate::files::did_you_mean(&v.name, &names)
+            )
         })
         .collect()
 }

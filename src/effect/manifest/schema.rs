@@ -27,6 +27,11 @@ pub struct Manifest {
     /// The default model (a built-in name or a model file beside the manifest).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
+    /// The model the steep and grazing views (70°, 80°) draw instead of the default one
+    /// [default: `wall` for the plane — a surface that recedes and fills the picture —
+    /// else the default model]; `plane` for techniques made for one texture tile.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steep_model: Option<String>,
     /// The single pass's shaders (default `<id>.vert`, `<id>.frag`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vertex: Option<String>,

@@ -41,16 +41,22 @@ fn comment_text(text: &str) -> String {
     out
 }
 
-/// The RenderMonkey name of one of our built-in models.
+/// The RenderMonkey model of one of our built-in models, where it has one (the wall it has
+/// not: it travels as a file).
+pub fn rendermonkey_model(model: &str) -> Option<&'static str> {
+    Some(match model {
+        "sphere" => "Sphere.3ds",
+        "teapot" => "Teapot.3ds",
+        "torus" => "Torus.3ds",
+        "cube" => "Cube.x",
+        "plane" => "Plane.3ds",
+        _ => return None,
+    })
+}
+
+/// The RenderMonkey name of a model: its own for the built-ins it has, else the path.
 fn model_file(model: &str) -> String {
-    match model {
-        "sphere" => "Sphere.3ds".into(),
-        "teapot" => "Teapot.3ds".into(),
-        "torus" => "Torus.3ds".into(),
-        "cube" => "Cube.x".into(),
-        "plane" => "Plane.3ds".into(),
-        other => other.replace('/', "\\"),
-    }
+    rendermonkey_model(model).map(str::to_owned).unwrap_or_else(|| model.replace('/', "\\"))
 }
 
 /// The XML being written: elements with attributes, indented by one space a level.

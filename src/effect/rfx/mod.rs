@@ -29,7 +29,7 @@ mod media;
 mod states;
 mod xml;
 
-pub use export::{export, texture_variables, ExportError, Media, TextureVariable};
+pub use export::{export, rendermonkey_model, texture_variables, ExportError, Media, TextureVariable};
 
 /// What became of one effect of a workspace.
 #[derive(Debug, Clone)]
