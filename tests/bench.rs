@@ -25,7 +25,7 @@ fn errors(rows: &[Row]) -> Vec<String> {
 #[test]
 fn the_quick_bench_is_repeatable_and_ranks_by_measurement() {
     let out = common::scratch("bench");
-    let options = Options { quick: true, out: out.clone() };
+    let options = Options { quick: true, out: out.clone(), techniques: Vec::new() };
     let (first, table) = bench::run(&options).unwrap();
     let (second, _) = bench::run(&options).unwrap();
     assert_eq!(errors(&first), errors(&second), "error figures differ between two runs");

@@ -462,3 +462,41 @@ fn bake_dual_depth_renders_an_obj_front_and_back_and_a_height_baker_refuses_one(
     let (ok, _, err) = relieflab(&["bake", "cone", obj.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert!(!ok && err.contains("bakes height maps, not models"), "{err}");
 }
+
+#[test]
+fn new_makes_a_technique_that_renders_and_bench_grades_it_alone() {
+    let dir = common::scratch("cli-new");
+    let (ok, stdout, err) =
+        relieflab(&["new", "homework", "--from", "relief", "--dir", dir.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("wrote"), "{stdout}");
+    let folder = dir.join("homework");
+    for f in ["homework.vert", "homework.frag", "technique.toml"] {
+        assert!(folder.join(f).is_file(), "{f} missing");
+    }
+    // Never over a folder that is there.
+    let (ok, _, err) = relieflab(&["new", "homework", "--dir", dir.to_str().unwrap()]);
+    assert!(!ok && err.contains("exists already"), "{err}");
+    let (ok, _, err) = relieflab(&["new", "../up", "--dir", dir.to_str().unwrap()]);
+    assert!(!ok && err.contains("letters, digits"), "{err}");
+    // It renders at once, and bench -t measures it against the ground truth, its row alone.
+    let png = dir.join("homework.png");
+    let (ok, _, err) =
+        relieflab(&["render", "-t", folder.to_str().unwrap(), "--size", "64", "-o", png.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let out = dir.join("bench");
+    let (ok, stdout, err) =
+        relieflab(&["bench", "-t", folder.to_str().unwrap(), "--quick", "--out", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let rows: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| technique") && !l.starts_with("| ---"))
+        .collect();
+    assert_eq!(rows.len(), 1, "one row, the homework's:\n{stdout}");
+    assert!(rows[0].starts_with("| homework"), "{}", rows[0]);
+    // What a subcommand does not use is refused.
+    let (ok, _, err) = relieflab(&["bench", "--material", "nosuch"]);
+    assert!(!ok && err.contains("--material is for `bench bake`"), "{err}");
+    let (ok, _, err) = relieflab(&["bench", "bake", "--out", "x"]);
+    assert!(!ok && err.contains("--out"), "{err}");
+}

@@ -79,6 +79,9 @@ pub struct Options {
     /// Two materials at 128² with few timed frames instead of all at 256².
     pub quick: bool,
     pub out: PathBuf,
+    /// Only these techniques (names or folders: a student's homework), measured with texture
+    /// mapping as the baseline and the table giving their rows alone; empty: the catalog.
+    pub techniques: Vec<String>,
 }
 
 /// Techniques measured again with other settings: (technique, label, assignments).
@@ -136,17 +139,35 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
         .map(|(name, f)| Output::check(&out.join(name), &[f]));
     let [csv, md, chart] = outputs;
     let (csv, md, chart) = (csv?, md?, chart?);
-    let catalog = catalog::catalog(&glsl_dir()?)?;
-    let (effects, left_out) = bench_forms(catalog.effects);
+    let glsl = glsl_dir()?;
+    let catalog = catalog::catalog(&glsl)?;
+    let bump = catalog
+        .effects
+        .iter()
+        .find(|e| e.id == "bump")
+        .cloned()
+        .context("the bench shades its ground truth with `bump`'s vertex shader")?;
+    let bump = &bump;
+    let (effects, left_out) = if options.techniques.is_empty() {
+        bench_forms(catalog.effects)
+    } else {
+        // The baseline, then the techniques asked for.
+        let baseline = catalog.effects.into_iter().filter(|e| e.id == "texture");
+        let asked =
+            options.techniques.iter().map(|t| catalog::find(&glsl, t)).collect::<Result<Vec<_>, _>>()?;
+        let (effects, left_out) = bench_forms(baseline.chain(asked).collect());
+        if effects.len() < 2 {
+            let why: Vec<String> = left_out.iter().map(|(id, why)| format!("{id}: {why}")).collect();
+            anyhow::bail!("none of the techniques asked for can be measured: {}", why.join("; "));
+        }
+        (effects, left_out)
+    };
     let texture = effects
         .iter()
         .position(|e| e.id == "texture")
         .context("the bench needs the `texture` technique as its baseline")?;
-    let bump = effects
-        .iter()
-        .find(|e| e.id == "bump")
-        .context("the bench shades its ground truth with `bump`'s vertex shader")?;
     let entries = entries(&effects)?;
+
     let context = crate::gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
     let (size, frames, material_names): (u32, usize, Vec<&str>) = if options.quick {
@@ -206,7 +227,12 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
 
     csv.write(to_csv(&measured.rows)?.as_bytes())?;
     let device = format!("{}, timed by {}", context.info, clock.describe());
-    let mut table = table1(&entries, &measured.rows, &device, options.quick);
+    // The table's rows: every technique's, or only those of the techniques asked for (the
+    // baseline measured, not shown).
+    let asked = !options.techniques.is_empty();
+    let shown: Vec<Row> =
+        measured.rows.iter().filter(|r| !asked || r.technique != "texture").cloned().collect();
+    let mut table = table1(&entries, &shown, &device, options.quick);
     for (id, why) in &left_out {
         table.push_str(&format!("\n`{id}` is not measured: {why}.\n"));
     }

@@ -59,7 +59,19 @@ enum Command {
     /// Two techniques (or one with two parameter sets) in the same scene, side by side with
     /// their FLIP error map, as one PNG; prints the FLIP mean and 99th percentile.
     Compare(CompareArgs),
-    /// The main job: every technique from the three views into a folder, plus sheet.png.
+    /// Start a technique of your own (homework): a copy of --from (default: bump) as
+    /// DIR/NAME, its shaders renamed NAME.vert and NAME.frag, ready to render and edit.
+    New {
+        /// The new technique's name: its folder and its shaders' stem (letters, digits, _ and -).
+        name: String,
+        /// The technique to start from (a name or a folder).
+        #[arg(long, default_value = "bump")]
+        from: String,
+        /// Where the folder goes.
+        #[arg(long, default_value = ".")]
+        dir: PathBuf,
+    },
+    /// The main job: every technique from the four views into a folder, plus sheet.png.
     Sheet {
         #[arg(short, long, default_value = "out")]
         out: PathBuf,
@@ -104,12 +116,17 @@ enum Command {
         /// A short run: two materials at 128², three timed frames (bake: small sizes).
         #[arg(long)]
         quick: bool,
-        /// The material `bench bake` resamples.
-        #[arg(long, default_value = "emblem")]
-        material: String,
-        /// Folder for table1.md, bench.csv, chart.png and error_<technique>_80.png.
-        #[arg(long, default_value = "out/bench")]
-        out: PathBuf,
+        /// The material `bench bake` resamples [default: emblem] (bake only).
+        #[arg(long)]
+        material: Option<String>,
+        /// Folder for table1.md, bench.csv, chart.png and error_<technique>_80.png
+        /// [default: out/bench] (techniques only).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Measure only this technique (a name or a folder: a student's), repeatable; the
+        /// table gives its row against the ground truth, texture mapping the baseline.
+        #[arg(short = 't', long = "technique", value_name = "TECHNIQUE")]
+        techniques: Vec<String>,
     },
     /// Import RenderMonkey workspaces (.rfx): one technique folder per OpenGL effect, under
     /// --out/<workspace>/<effect>/. With --render, each effect is also rendered (oblique
@@ -161,17 +178,28 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         None => sheet(&PathBuf::from("out"), 256),
         Some(Command::Sheet { out, size }) => sheet(&out, size),
+        Some(Command::New { name, from, dir }) => new_technique(&name, &from, &dir),
         Some(Command::List(args)) => list(&args),
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Compare(args)) => compare(args),
         Some(Command::Media { check, dir }) => media(check, dir),
-        Some(Command::Bench { suite, quick, out, material }) => {
+        Some(Command::Bench { suite, quick, out, material, techniques }) => {
             if suite == Suite::Bake {
-                println!("{}", crate::bench::bake::run(&material, quick)?.1);
+                if out.is_some() || !techniques.is_empty() {
+                    bail!("bench bake prints its table and writes nothing: --out and --technique are for `bench` (the techniques)");
+                }
+                println!("{}", crate::bench::bake::run(material.as_deref().unwrap_or("emblem"), quick)?.1);
                 return Ok(());
             }
-            let (_, table) = crate::bench::run(&crate::bench::Options { quick, out: out.clone() })?;
+            if material.is_some() {
+                bail!(
+                    "--material is for `bench bake`; `bench` measures every technique on its own materials"
+                );
+            }
+            let out = out.unwrap_or_else(|| PathBuf::from("out/bench"));
+            let (_, table) =
+                crate::bench::run(&crate::bench::Options { quick, out: out.clone(), techniques })?;
             println!("{table}");
             println!("wrote {}/table1.md, bench.csv, chart.png and error_<technique>_80.png", out.display());
             Ok(())
@@ -234,4 +262,66 @@ pub fn message(e: &anyhow::Error) -> String {
         text.push_str(&line);
     }
     text
+}
+
+/// `relieflab new`: `from`'s folder copied as `dir/name`, every file whose stem is `from`'s
+/// id renamed to `name` and the manifest's references to them rewritten, its `name` line
+/// the new name; refused where the folder exists (nothing is overwritten). The copy loads
+/// and renders as it is.
+fn new_technique(name: &str, from: &str, dir: &std::path::Path) -> Result<()> {
+    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        bail!("`{name}`: a technique's name is its folder's: letters, digits, _ and - only");
+    }
+    let source = crate::effect::catalog::find(&crate::effect::catalog::glsl_dir()?, from)?;
+    let target = dir.join(name);
+    if target.exists() {
+        bail!("{}: exists already; choose another name or --dir (nothing was written)", target.display());
+    }
+    let old = source.id.clone();
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(source.dir())? {
+        let entry = entry?;
+        let path = entry.path();
+        if !path.is_file() {
+            continue;
+        }
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let renamed = match file.split_once('.') {
+            Some((stem, ext)) if stem == old => format!("{name}.{ext}"),
+            _ => file.clone(),
+        };
+        let mut bytes = crate::files::read_bounded(&path, crate::files::MAX_BINARY_BYTES)
+            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        if file == "technique.toml" {
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let mut out = String::with_capacity(text.len());
+            let mut named = false;
+            for line in text.lines() {
+                let line = line.replace(&format!("\"{old}."), &format!("\"{name}."));
+                if !named && line.trim_start().starts_with("name ") && line.contains('=') {
+                    out.push_str(&format!("name = \"{name} (from {})\"", source.name.replace('"', "'")));
+                    named = true;
+                } else {
+                    out.push_str(&line);
+                }
+                out.push('\n');
+            }
+            bytes = out.into_bytes();
+        }
+        files.push((target.join(renamed), bytes));
+    }
+    crate::files::write_all(&files, crate::files::Existing::Keep)?;
+    // It must load as it is.
+    let made = crate::effect::manifest::load(&target)?;
+    println!(
+        "wrote {} ({} files, from {}): render it with `relieflab render -t {}`",
+        target.display(),
+        files.len(),
+        old,
+        target.display()
+    );
+    for w in &made.warnings {
+        warn(w);
+    }
+    Ok(())
 }
