@@ -500,3 +500,25 @@ fn new_makes_a_technique_that_renders_and_bench_grades_it_alone() {
     let (ok, _, err) = relieflab(&["bench", "bake", "--out", "x"]);
     assert!(!ok && err.contains("--out"), "{err}");
 }
+
+#[test]
+fn orbit_and_sweep_write_animated_gifs_of_the_frames_asked_for() {
+    use image::AnimationDecoder;
+    let dir = common::scratch("cli-gif");
+    for (args, frames) in [(vec!["--orbit", "4"], 4usize), (vec!["--sweep", "depth_scale=0..0.1:3"], 3)] {
+        let out = dir.join("a.gif");
+        let mut all = vec!["render", "-t", "relief", "--size", "64", "-o", out.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let (ok, _, err) = relieflab(&all);
+        assert!(ok, "{args:?}: {err}");
+        let file = std::io::BufReader::new(std::fs::File::open(&out).unwrap());
+        let decoded =
+            image::codecs::gif::GifDecoder::new(file).unwrap().into_frames().collect_frames().unwrap();
+        assert_eq!(decoded.len(), frames, "{args:?}");
+        // The frames differ: the animation moves.
+        let (a, b) = (decoded[0].buffer(), decoded[frames - 1].buffer());
+        assert!(relieflab::picture::pixel_difference(a, b).1 > 100, "{args:?}: the frames are alike");
+    }
+    let (ok, _, err) = relieflab(&["render", "-t", "relief", "--sweep", "depth_scale=0..1", "-o", "x.gif"]);
+    assert!(!ok && err.contains("VAR=A..B:N"), "{err}");
+}

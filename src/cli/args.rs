@@ -49,6 +49,14 @@ pub(super) struct RenderArgs {
     /// What to write (`relieflab list` shows the output modes).
     #[arg(long = "output", value_enum, default_value_t = OutputMode::Color, value_name = "MODE")]
     pub(super) mode: OutputMode,
+    /// An animated GIF of N frames once around the model (yaw 0–360°), for a slide that
+    /// moves: -o orbit.gif.
+    #[arg(long, value_name = "N")]
+    pub(super) orbit: Option<u32>,
+    /// An animated GIF of N frames with a variable swept from A to B: --sweep
+    /// depth_scale=0..0.1:12 -o sweep.gif.
+    #[arg(long, value_name = "VAR=A..B:N")]
+    pub(super) sweep: Option<String>,
     /// The file to write [default: out.png, or out.exr for --output hit].
     #[arg(short = 'o', long = "out")]
     pub(super) out: Option<PathBuf>,

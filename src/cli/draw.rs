@@ -13,6 +13,9 @@ use std::path::PathBuf;
 use super::*;
 
 pub(super) fn render(args: RenderArgs) -> Result<()> {
+    if args.orbit.is_some() || args.sweep.is_some() {
+        return animation(args);
+    }
     let mode = args.mode;
     let format = mode.file_format();
     let default = PathBuf::from(format!("out.{}", format.extension()));
@@ -55,6 +58,91 @@ pub(super) fn render(args: RenderArgs) -> Result<()> {
 /// `relieflab compare`: two to four techniques (or one with several parameter sets) in a
 /// row of labelled panels, one camera and light for all; in a debug output every panel on
 /// one colour scale; two colour panels with their FLIP error map and its scale.
+/// `render --orbit N` or `--sweep VAR=A..B:N`: the frames as an animated GIF.
+fn animation(args: RenderArgs) -> Result<()> {
+    if args.orbit.is_some() && args.sweep.is_some() {
+        bail!("--orbit and --sweep each make an animation: give one");
+    }
+    if args.mode != OutputMode::Color {
+        bail!("--orbit and --sweep animate the picture (--output color)");
+    }
+    let output =
+        Output::check(args.out.as_deref().unwrap_or(std::path::Path::new("out.gif")), &[Format::Gif])?;
+    let r = resolve(&args.shot)?;
+    if (r.size.0 as u64) * (r.size.1 as u64) > 1024 * 1024 {
+        bail!(
+            "an animation is at most 1024×1024 (--size): {}×{} would be a GIF of many megabytes",
+            r.size.0,
+            r.size.1
+        );
+    }
+    let context = gl::headless()?;
+    let mut renderer = Renderer::new(context.gl.clone());
+    let (count, what): (u32, String) = match (&args.orbit, &args.sweep) {
+        (Some(n), _) => (*n, "orbit".into()),
+        (_, Some(s)) => {
+            let bad = || anyhow!("--sweep {s}: give VAR=A..B:N, e.g. depth_scale=0..0.1:12");
+            let (var, range) = s.split_once('=').ok_or_else(bad)?;
+            let (range, n) = range.rsplit_once(':').ok_or_else(bad)?;
+            let (a, b) = range.split_once("..").ok_or_else(bad)?;
+            let (a, b) =
+                (crate::number::parse(a).map_err(|_| bad())?, crate::number::parse(b).map_err(|_| bad())?);
+            let n: u32 = n.trim().parse().map_err(|_| bad())?;
+            (n, format!("{var}={a}..{b}"))
+        }
+        _ => unreachable!("one of them is given"),
+    };
+    if !(2..=240).contains(&count) {
+        bail!("an animation has 2 to 240 frames, got {count}");
+    }
+    let mut frames = Vec::new();
+    for k in 0..count {
+        let t = k as f32 / count as f32;
+        let mut scene = r.scene;
+        let mut values = r.values.clone();
+        if args.orbit.is_some() {
+            // The model turns once about its up axis (a flat model's: its normal), and each
+            // frame is framed again for the turned model.
+            let (lo, hi) = r.model.bounds();
+            let e = hi - lo;
+            let flat = e.min_element() < 0.01 * e.max_element();
+            let axis = if flat {
+                let k = (0..3).min_by(|a, b| e[*a].total_cmp(&e[*b])).unwrap_or(2);
+                glam::Vec3::AXES[k]
+            } else {
+                glam::Vec3::Y
+            };
+            let turn = glam::Mat4::from_axis_angle(axis, std::f32::consts::TAU * t);
+            let mut turned = r.model.clone();
+            for p in &mut turned.positions {
+                *p = turn.transform_point3(glam::Vec3::from(*p)).into();
+            }
+            scene.world = turn * scene.world;
+            scene.camera = scene.camera.fit(&turned, r.size.0 as f32 / r.size.1 as f32);
+        } else if let Some((var, range)) = what.split_once('=') {
+            let (a, b) = range.split_once("..").expect("parsed above");
+            let (a, b) = (a.parse::<f32>()?, b.parse::<f32>()?);
+            let u = k as f32 / (count - 1).max(1) as f32;
+            let assignment = format!("{var}={}", a + (b - a) * u);
+            let (name, value) =
+                r.effect.parse_assignment(&assignment).map_err(|e| anyhow!("--sweep {assignment}: {e}"))?;
+            values.insert(name, value);
+        }
+        let shot =
+            Shot { effect: &r.effect, material: &r.material, model: &r.model, scene, values, size: r.size };
+        frames.push(offscreen::render(&mut renderer, &shot)?);
+    }
+    output.write_gif(&frames, 80)?;
+    println!(
+        "wrote {} ({count} frames, {what}, {} on {} / {})",
+        output.path().display(),
+        r.effect.id,
+        r.material.name,
+        r.model.name
+    );
+    Ok(())
+}
+
 pub(super) fn compare(args: CompareArgs) -> Result<()> {
     let sets = [&args.set_a, &args.set_b, &args.set_c, &args.set_d];
     let given = sets.iter().rposition(|s| !s.is_empty()).map_or(0, |k| k + 1);

@@ -38,6 +38,8 @@ pub enum Format {
     Csv,
     /// Markdown text (the bench's Table 1).
     Md,
+    /// An animated GIF (`render --orbit`, `--sweep`: a slide that moves).
+    Gif,
 }
 
 impl Format {
@@ -48,12 +50,13 @@ impl Format {
             Format::Obj => "obj",
             Format::Csv => "csv",
             Format::Md => "md",
+            Format::Gif => "gif",
         }
     }
 
     pub(crate) fn of(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        [Format::Png, Format::Exr, Format::Obj, Format::Csv, Format::Md]
+        [Format::Png, Format::Exr, Format::Obj, Format::Csv, Format::Md, Format::Gif]
             .into_iter()
             .find(|f| f.extension() == ext)
     }

@@ -76,6 +76,23 @@ impl Output {
     }
 
     /// Encodes `image` as PNG and writes it.
+    /// Writes `frames` as an animated GIF that loops, each shown `delay_ms`.
+    pub fn write_gif(&self, frames: &[image::RgbaImage], delay_ms: u32) -> Result<(), OutputError> {
+        let mut bytes = Vec::new();
+        {
+            let mut encoder = image::codecs::gif::GifEncoder::new_with_speed(&mut bytes, 10);
+            encoder
+                .set_repeat(image::codecs::gif::Repeat::Infinite)
+                .map_err(|e| error(&self.path, format!("cannot encode GIF: {e}")))?;
+            let delay = image::Delay::from_numer_denom_ms(delay_ms, 1);
+            let frames = frames.iter().map(|f| image::Frame::from_parts(f.clone(), 0, 0, delay));
+            encoder
+                .encode_frames(frames)
+                .map_err(|e| error(&self.path, format!("cannot encode GIF: {e}")))?;
+        }
+        self.write(&bytes)
+    }
+
     pub fn write_png(&self, image: &image::RgbaImage) -> Result<(), OutputError> {
         self.write(&png_bytes(
             image.as_raw(),
