@@ -151,8 +151,28 @@ pub(super) fn chart_image(rows: &[Row]) -> Result<RgbaImage> {
     use plotters::prelude::*;
     // No system fonts: the chart's text uses a font compiled into the program.
     let _ =
-        plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
-    let (w, h) = (900u32, 560u32);
+        plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::HACK_REGULAR);
+    // Wide enough for the legend beside the data, never over it.
+    let (w, h) = (1100u32, 600u32);
+    // Distinct, saturated colours (no pale ones on the white ground), a marker shape per
+    // group of them so that neighbours differ twice.
+    const COLOURS: [(u8, u8, u8); 15] = [
+        (0, 0, 128),
+        (128, 0, 0),
+        (0, 100, 0),
+        (0, 128, 128),
+        (128, 128, 0),
+        (31, 119, 180),
+        (214, 39, 40),
+        (44, 160, 44),
+        (148, 103, 189),
+        (255, 127, 14),
+        (23, 190, 207),
+        (140, 86, 75),
+        (227, 119, 194),
+        (80, 80, 80),
+        (188, 189, 34),
+    ];
     let mut buffer = vec![0u8; (w * h * 3) as usize];
     let mut points: Vec<(String, f32, f64, f64)> = Vec::new();
     let mut techniques: Vec<String> = Vec::new();
@@ -180,22 +200,29 @@ pub(super) fn chart_image(rows: &[Row]) -> Result<RgbaImage> {
         root.fill(&WHITE).map_err(|e| fail(&e))?;
         let x_max = points.iter().map(|p| p.2).fold(2.0, f64::max) * 1.3;
         let y_max = points.iter().map(|p| p.3).fold(1.0, f64::max) * 2.0;
-        let mut chart = ChartBuilder::on(&root)
+        let (plot, legend) = root.split_horizontally(w - 230);
+        let mut chart = ChartBuilder::on(&plot)
             .caption("Hit error against cost (one point per technique and view)", ("sans-serif", 22))
             .margin(12)
-            .x_label_area_size(44)
-            .y_label_area_size(64)
+            .x_label_area_size(48)
+            .y_label_area_size(72)
             .build_cartesian_2d((0.5f64..x_max).log_scale(), (1e-3f64..y_max).log_scale())
             .map_err(|e| fail(&e))?;
         chart
             .configure_mesh()
             .x_desc("frame time / texture mapping's")
             .y_desc("mean hit error (texels)")
-            .label_style(("sans-serif", 14))
+            .x_labels(8)
+            .y_labels(8)
+            .x_label_formatter(&|v| if *v >= 10.0 { format!("{v:.0}") } else { format!("{v:.1}") })
+            .y_label_formatter(&|v| format!("{v}"))
+            .light_line_style(RGBColor(235, 235, 235))
+            .label_style(("sans-serif", 15))
             .draw()
             .map_err(|e| fail(&e))?;
         for (k, t) in techniques.iter().enumerate() {
-            let color = Palette99::pick(k).to_rgba();
+            let (r, g, b) = COLOURS[k % COLOURS.len()];
+            let color = RGBColor(r, g, b).to_rgba();
             let mine: Vec<(f64, f64, f32)> =
                 points.iter().filter(|p| &p.0 == t).map(|p| (p.2, p.3, p.1)).collect();
             if mine.is_empty() {
@@ -203,9 +230,7 @@ pub(super) fn chart_image(rows: &[Row]) -> Result<RgbaImage> {
             }
             chart
                 .draw_series(LineSeries::new(mine.iter().map(|p| (p.0, p.1)), color.stroke_width(1)))
-                .map_err(|e| fail(&e))?
-                .label(t.as_str())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+                .map_err(|e| fail(&e))?;
             chart
                 .draw_series(mine.iter().map(|p| {
                     EmptyElement::at((p.0, p.1))
@@ -214,14 +239,21 @@ pub(super) fn chart_image(rows: &[Row]) -> Result<RgbaImage> {
                 }))
                 .map_err(|e| fail(&e))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(|e| fail(&e))?;
+        // The legend in the margin to the right of the plot, never over a point; only the
+        // techniques that have points (texture and bump mapping find no hit).
+        let mut line = 0;
+        for (k, t) in techniques.iter().enumerate() {
+            if !points.iter().any(|p| &p.0 == t) {
+                continue;
+            }
+            line += 1;
+            let (r, g, b) = COLOURS[k % COLOURS.len()];
+            let y = 44 + 26 * line;
+            legend.draw(&Circle::new((14, y), 6, RGBColor(r, g, b).filled())).map_err(|e| fail(&e))?;
+            legend
+                .draw(&Text::new(t.clone(), (28, y - 9), ("sans-serif", 15).into_font().color(&BLACK)))
+                .map_err(|e| fail(&e))?;
+        }
         root.present().map_err(|e| fail(&e))?;
     }
     let rgb = image::RgbImage::from_raw(w, h, buffer).context("chart buffer")?;
