@@ -37,7 +37,9 @@ pub fn render(renderer: &mut Renderer, shot: &Shot) -> Result<RgbaImage> {
     )?;
     let background = shot.effect.background();
     if picture::only_background(&image, background) {
-        let why = if shot.scene.sees(shot.model, 1.0) {
+        let why = if let Some(why) = edge_on_or_behind(shot) {
+            why
+        } else if shot.scene.sees(shot.model, 1.0) {
             "the model is in view, so the technique's shaders drew nothing (or only the background colour), \
              or the camera is nearer to it than the near plane (0.05)"
                 .to_owned()
@@ -72,6 +74,39 @@ pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> R
         bail!("nothing was drawn: no pixel of the {} output holds a value", mode.name());
     }
     Ok(image)
+}
+
+/// For a flat model: that the camera looks along its surface (edge-on: it covers no pixel)
+/// or at its back while the technique culls back faces; None otherwise.
+fn edge_on_or_behind(shot: &Shot) -> Option<String> {
+    let (lo, hi) = shot.model.bounds();
+    let e = hi - lo;
+    if !(e.min_element() < 0.01 * e.max_element()) {
+        return None;
+    }
+    let k = (0..3).min_by(|a, b| e[*a].total_cmp(&e[*b]))?;
+    let n = shot.model.normals.first().map(|n| glam::Vec3::from(*n)).unwrap_or(glam::Vec3::AXES[k]);
+    let world_n = shot.scene.world.transform_vector3(n).normalize_or_zero();
+    let centre = shot.scene.world.transform_point3((lo + hi) * 0.5);
+    let to_eye = (shot.scene.camera.eye() - centre).normalize_or_zero();
+    let cos = to_eye.dot(world_n);
+    let culls_back = shot.effect.passes.iter().all(|p| p.states.cull == crate::effect::Cull::Back);
+    if cos.abs() < 0.02 {
+        Some(format!(
+            "the camera looks along the flat model `{}` edge-on ({:.1}° from its surface), so it covers no pixel: \
+             give a --pitch below 89 or another --view",
+            shot.model.name,
+            cos.abs().asin().to_degrees()
+        ))
+    } else if cos < 0.0 && culls_back {
+        Some(format!(
+            "the camera is behind the flat model `{}` (it faces away), and the technique draws front faces only: \
+             turn the camera (--yaw, --pitch) to its front",
+            shot.model.name
+        ))
+    } else {
+        None
+    }
 }
 
 /// Says that the camera sees none of `model`, and where the model is.

@@ -522,3 +522,25 @@ fn orbit_and_sweep_write_animated_gifs_of_the_frames_asked_for() {
     let (ok, _, err) = relieflab(&["render", "-t", "relief", "--sweep", "depth_scale=0..1", "-o", "x.gif"]);
     assert!(!ok && err.contains("VAR=A..B:N"), "{err}");
 }
+
+#[test]
+fn a_blank_picture_says_its_real_cause() {
+    let dir = common::scratch("cli-causes");
+    let out = dir.join("x.png");
+    let o = out.to_str().unwrap();
+    let (ok, _, err) = relieflab(&["render", "-t", "relief", "--pitch", "90", "--size", "32", "-o", o]);
+    assert!(!ok && err.contains("edge-on"), "{err}");
+    let (ok, _, err) =
+        relieflab(&["render", "-t", "bump", "--yaw", "180", "--pitch", "0", "--size", "32", "-o", o]);
+    assert!(!ok && err.contains("behind the flat model"), "{err}");
+    // Relief texture mapping on a material of 2×2 texels.
+    let m = dir.join("tiny");
+    std::fs::create_dir_all(&m).unwrap();
+    for f in ["color.png", "height.png"] {
+        image::RgbaImage::from_pixel(2, 2, image::Rgba([120, 90, 60, 255])).save(m.join(f)).unwrap();
+    }
+    let (ok, _, err) =
+        relieflab(&["render", "-t", "relief_texture", "--material", m.to_str().unwrap(), "-o", o]);
+    assert!(!ok && err.contains("2×2, too few texels"), "{err}");
+    assert!(!out.exists());
+}

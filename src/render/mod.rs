@@ -133,6 +133,9 @@ impl FloatImage {
     }
 }
 
+/// The smallest colour texture relief texture mapping pre-warps.
+pub const MIN_PREWARP_SIDE: u32 = 8;
+
 /// Overrides of artist-editable variables, by name.
 pub type Values = HashMap<String, Value>;
 
@@ -325,61 +328,78 @@ impl Renderer {
             )?;
             let mut textures = Vec::new();
             for (t, binding) in pass.textures.iter().enumerate() {
-                let texture =
-                    match &binding.source {
-                        TextureSource::PreWarp { layer, depth_scale } => {
-                            let state = match &mut prewarp {
-                                Some(state) => state,
-                                None => prewarp.insert(self.prewarp_state(
-                                    effect,
-                                    material,
-                                    mesh,
-                                    values,
-                                    depth_scale,
-                                )?),
-                            };
-                            state.slots.push((p, t, *layer));
-                            let (w, h) = (state.relief.width, state.relief.height);
-                            // Filled by the first draw; until then the unwarped texels.
-                            let texture = match layer {
-                                WarpLayer::Color => Texture::new(
-                                    &self.gl,
-                                    w,
-                                    h,
-                                    TexelData::Rgba8(state.relief.color.as_raw()),
-                                    binding.sampler,
-                                ),
-                                WarpLayer::Normal => Texture::new(
-                                    &self.gl,
-                                    w,
-                                    h,
-                                    TexelData::Rgba8(state.normal.as_raw()),
-                                    binding.sampler,
-                                ),
-                                WarpLayer::Source => Texture::new(
-                                    &self.gl,
-                                    w,
-                                    h,
-                                    TexelData::Rgba32F(&vec![-1.0; (w * h * 4) as usize]),
-                                    binding.sampler,
-                                ),
-                            };
-                            Rc::new(texture.map_err(|e| {
+                let texture = match &binding.source {
+                    TextureSource::PreWarp { layer, depth_scale } => {
+                        // The pre-warp moves texels one by one: a texture of a few
+                        // texels leaves only holes, which the shader discards.
+                        let (cw, ch) = material.color.dimensions();
+                        if cw.min(ch) < MIN_PREWARP_SIDE {
+                            return Err(EffectError::manifest(
+                                    &effect.source,
+                                    format!(
+                                        "relief texture mapping pre-warps the colour texture texel by texel; \
+                                         material `{}` is {cw}×{ch}, too few texels for a pre-warped map \
+                                         (at least {MIN_PREWARP_SIDE}×{MIN_PREWARP_SIDE}) — the polygon would \
+                                         show only holes",
+                                        material.name
+                                    ),
+                                )
+                                .into());
+                        }
+                        let state = match &mut prewarp {
+                            Some(state) => state,
+                            None => prewarp.insert(self.prewarp_state(
+                                effect,
+                                material,
+                                mesh,
+                                values,
+                                depth_scale,
+                            )?),
+                        };
+                        state.slots.push((p, t, *layer));
+                        let (w, h) = (state.relief.width, state.relief.height);
+                        // Filled by the first draw; until then the unwarped texels.
+                        let texture = match layer {
+                            WarpLayer::Color => Texture::new(
+                                &self.gl,
+                                w,
+                                h,
+                                TexelData::Rgba8(state.relief.color.as_raw()),
+                                binding.sampler,
+                            ),
+                            WarpLayer::Normal => Texture::new(
+                                &self.gl,
+                                w,
+                                h,
+                                TexelData::Rgba8(state.normal.as_raw()),
+                                binding.sampler,
+                            ),
+                            WarpLayer::Source => Texture::new(
+                                &self.gl,
+                                w,
+                                h,
+                                TexelData::Rgba32F(&vec![-1.0; (w * h * 4) as usize]),
+                                binding.sampler,
+                            ),
+                        };
+                        Rc::new(
+                            texture.map_err(|e| {
                                 AssetError::file(&material.dir.join("height.png"), e.to_string())
-                            })?)
-                        }
-                        TextureSource::Target(name) => {
-                            let k = target_index(name).expect("the manifest checked the target");
-                            match &targets[k].0.previous {
-                                // The pass draws into it: it reads the copy of before.
-                                Some(previous) if pass.target.as_deref() == Some(name.as_str()) => {
-                                    previous.clone()
-                                }
-                                _ => targets[k].0.texture.clone(),
+                            })?,
+                        )
+                    }
+                    TextureSource::Target(name) => {
+                        let k = target_index(name).expect("the manifest checked the target");
+                        match &targets[k].0.previous {
+                            // The pass draws into it: it reads the copy of before.
+                            Some(previous) if pass.target.as_deref() == Some(name.as_str()) => {
+                                previous.clone()
                             }
+                            _ => targets[k].0.texture.clone(),
                         }
-                        source => self.texture(effect, values, material, source, binding.sampler)?,
-                    };
+                    }
+                    source => self.texture(effect, values, material, source, binding.sampler)?,
+                };
                 textures.push((binding.uniform.clone(), binding.unit, texture));
             }
             let feedback = pass.textures.iter().any(|b| {
