@@ -25,7 +25,10 @@ pub fn open(path: &Path) -> Result<DynamicImage, AssetError> {
     let named = ImageFormat::from_path(path).ok();
     // Only TGA has no signature to know it by; any other name is just a name.
     let format = image::guess_format(&bytes).ok().or(named.filter(|f| *f == ImageFormat::Tga));
-    let Some(format) = format.filter(|f| f.reading_enabled()) else {
+    // The formats a material may be in (the GIF decoder is built for nothing but the
+    // animations relieflab writes).
+    let textures = [ImageFormat::Png, ImageFormat::Jpeg, ImageFormat::Bmp, ImageFormat::Tga];
+    let Some(format) = format.filter(|f| f.reading_enabled() && textures.contains(f)) else {
         let what = match format {
             Some(f) => format!("a {f:?} image"),
             None => match named {
