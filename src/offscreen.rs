@@ -81,7 +81,7 @@ pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> R
 fn edge_on_or_behind(shot: &Shot) -> Option<String> {
     let (lo, hi) = shot.model.bounds();
     let e = hi - lo;
-    if !(e.min_element() < 0.01 * e.max_element()) {
+    if e.min_element() >= 0.01 * e.max_element() || !e.is_finite() {
         return None;
     }
     let k = (0..3).min_by(|a, b| e[*a].total_cmp(&e[*b]))?;
