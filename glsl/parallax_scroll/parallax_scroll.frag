@@ -61,7 +61,10 @@ void main()
     // Back to front: sky, mountains, hills, trees. `layer_z` ends as the front layer's.
     vec3 colour = mix(vec3(0.95, 0.78, 0.55), vec3(0.35, 0.55, 0.85), uv.y);  // sky
     float layer_z = 1e4;
-    float sun = length(vec2(fract(uv.x - x) - 0.7, uv.y - 0.78));             // the sun: infinitely far
+    // The sun, infinitely far, moves with the whole motion; its layer repeats every two
+    // picture widths, so it wraps where it cannot be seen (a period of one would make it
+    // jump from the right edge to the left).
+    float sun = length(vec2(mod(uv.x - x - 0.3 + 1.0, 2.0) - 1.0, uv.y - 0.78));
     colour = mix(colour, vec3(1.0, 0.95, 0.8), 1.0 - smoothstep(0.05, 0.06, sun));
 
     float u1 = uv.x - shift(x, mountains_depth);
