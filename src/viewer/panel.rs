@@ -59,6 +59,18 @@ pub(super) fn panel(
                 });
             });
     }
+    if error.is_none() && !effect.warnings.is_empty() {
+        // The student's mistakes that do not stop the program (a variable no shader
+        // declares), shown after every reload until they are fixed.
+        egui::Panel::bottom("warnings").resizable(true).show(ui, |ui| {
+            ui.colored_label(egui::Color32::from_rgb(255, 200, 90), "Warnings:");
+            egui::ScrollArea::vertical().max_height(screen.height() * 0.25).show(ui, |ui| {
+                for w in &effect.warnings {
+                    ui.monospace(w);
+                }
+            });
+        });
+    }
     if !*panel_open {
         return;
     }
