@@ -543,4 +543,18 @@ fn a_blank_picture_says_its_real_cause() {
         relieflab(&["render", "-t", "relief_texture", "--material", m.to_str().unwrap(), "-o", o]);
     assert!(!ok && err.contains("2×2, too few texels"), "{err}");
     assert!(!out.exists());
+    // A picture too large for memory is refused before anything is drawn, saying its cost.
+    let exr = dir.join("h.exr");
+    let (ok, _, err) = relieflab(&[
+        "render",
+        "-t",
+        "relief",
+        "--output",
+        "hit",
+        "--size",
+        "8192",
+        "-o",
+        exr.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("2048 MiB"), "{err}");
 }

@@ -21,6 +21,28 @@ pub(super) fn render(args: RenderArgs) -> Result<()> {
     let default = PathBuf::from(format!("out.{}", format.extension()));
     let output = Output::check(args.out.as_ref().unwrap_or(&default), &[format])?;
     let r = resolve(&args.shot)?;
+    // What the picture costs before it is drawn: the target and its copy read back (16
+    // bytes a pixel for the float outputs, 4 for the others).
+    let per_pixel: u64 = if mode.is_float() { 16 } else { 4 };
+    let bytes = r.size.0 as u64 * r.size.1 as u64 * per_pixel * 2;
+    if bytes > MAX_PICTURE_BYTES {
+        bail!(
+            "a {}×{} {} picture would take {} MiB (at most {} MiB): give a smaller --size",
+            r.size.0,
+            r.size.1,
+            mode.name(),
+            bytes >> 20,
+            MAX_PICTURE_BYTES >> 20
+        );
+    }
+    if bytes > 256 << 20 {
+        warn(&format!(
+            "a {}×{} picture takes about {} MiB and a while to draw",
+            r.size.0,
+            r.size.1,
+            bytes >> 20
+        ));
+    }
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
     let shot = Shot {
@@ -58,6 +80,9 @@ pub(super) fn render(args: RenderArgs) -> Result<()> {
 /// `relieflab compare`: two to four techniques (or one with several parameter sets) in a
 /// row of labelled panels, one camera and light for all; in a debug output every panel on
 /// one colour scale; two colour panels with their FLIP error map and its scale.
+/// The most memory one `render` picture may take (its target and the copy read back).
+const MAX_PICTURE_BYTES: u64 = 1 << 30;
+
 /// `render --orbit N` or `--sweep VAR=A..B:N`: the frames as an animated GIF.
 fn animation(args: RenderArgs) -> Result<()> {
     if args.orbit.is_some() && args.sweep.is_some() {
