@@ -79,12 +79,8 @@ pub fn render_float(renderer: &mut Renderer, shot: &Shot, mode: OutputMode) -> R
 /// For a flat model: that the camera looks along its surface (edge-on: it covers no pixel)
 /// or at its back while the technique culls back faces; None otherwise.
 fn edge_on_or_behind(shot: &Shot) -> Option<String> {
+    let k = shot.model.flat_axis()?;
     let (lo, hi) = shot.model.bounds();
-    let e = hi - lo;
-    if e.min_element() >= 0.01 * e.max_element() || !e.is_finite() {
-        return None;
-    }
-    let k = (0..3).min_by(|a, b| e[*a].total_cmp(&e[*b]))?;
     let n = shot.model.normals.first().map(|n| glam::Vec3::from(*n)).unwrap_or(glam::Vec3::AXES[k]);
     let world_n = shot.scene.world.transform_vector3(n).normalize_or_zero();
     let centre = shot.scene.world.transform_point3((lo + hi) * 0.5);

@@ -37,12 +37,12 @@ pub fn picture_on_scale(mode: OutputMode, image: &FloatImage, title: &str, top: 
 
 /// The one heat-map top for `images` of `mode` shown side by side: the output's own when it
 /// has one, else the largest value in any of them.
-pub fn shared_top(mode: OutputMode, images: &[FloatImage]) -> Option<f32> {
+pub fn shared_top<'a>(mode: OutputMode, images: impl IntoIterator<Item = &'a FloatImage>) -> Option<f32> {
     match mode.picture() {
         Picture::Heat { top: Some(t), .. } => Some(t),
         Picture::Heat { channel, top: None, .. } => Some(
             images
-                .iter()
+                .into_iter()
                 .flat_map(|i| i.pixels().filter(|p| p[0] != NO_HIT).map(move |p| p[channel]))
                 .fold(1.0f32, f32::max),
         ),

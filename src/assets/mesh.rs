@@ -292,6 +292,18 @@ impl Mesh {
             (lo.min(Vec3::from(*p)), hi.max(Vec3::from(*p)))
         })
     }
+
+    /// For a flat model (a plane, a wall: one extent of its bounds under 1 % of the
+    /// largest), the axis (0, 1, 2) it is thin along — its normal's; None for a solid one
+    /// or bounds that are not finite.
+    pub fn flat_axis(&self) -> Option<usize> {
+        let (lo, hi) = self.bounds();
+        let e = hi - lo;
+        if !e.is_finite() || e.min_element() >= 0.01 * e.max_element() {
+            return None;
+        }
+        (0..3).min_by(|a, b| e[*a].total_cmp(&e[*b]))
+    }
 }
 
 /// The largest coordinate an OBJ may hold: beyond it, squares of lengths (normals,

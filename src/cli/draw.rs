@@ -103,8 +103,9 @@ fn animation(args: RenderArgs) -> Result<()> {
     }
     let context = gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
-    let (count, what): (u32, String) = match (&args.orbit, &args.sweep) {
-        (Some(n), _) => (*n, "orbit".into()),
+    // The frame count, and for a sweep the variable and its ends (None: an orbit).
+    let (count, sweep): (u32, Option<(&str, f32, f32)>) = match (&args.orbit, &args.sweep) {
+        (Some(n), _) => (*n, None),
         (_, Some(s)) => {
             let bad = || anyhow!("--sweep {s}: give VAR=A..B:N, e.g. depth_scale=0..0.1:12");
             let (var, range) = s.split_once('=').ok_or_else(bad)?;
@@ -113,7 +114,7 @@ fn animation(args: RenderArgs) -> Result<()> {
             let (a, b) =
                 (crate::number::parse(a).map_err(|_| bad())?, crate::number::parse(b).map_err(|_| bad())?);
             let n: u32 = n.trim().parse().map_err(|_| bad())?;
-            (n, format!("{var}={a}..{b}"))
+            (n, Some((var, a, b)))
         }
         _ => unreachable!("one of them is given"),
     };
@@ -125,18 +126,16 @@ fn animation(args: RenderArgs) -> Result<()> {
         let t = k as f32 / count as f32;
         let mut scene = r.scene;
         let mut values = r.values.clone();
-        if args.orbit.is_some() {
+        if let Some((var, a, b)) = sweep {
+            let u = k as f32 / (count - 1).max(1) as f32;
+            let assignment = format!("{var}={}", a + (b - a) * u);
+            let (name, value) =
+                r.effect.parse_assignment(&assignment).map_err(|e| anyhow!("--sweep {assignment}: {e}"))?;
+            values.insert(name, value);
+        } else {
             // The model turns once about its up axis (a flat model's: its normal), and each
             // frame is framed again for the turned model.
-            let (lo, hi) = r.model.bounds();
-            let e = hi - lo;
-            let flat = e.min_element() < 0.01 * e.max_element();
-            let axis = if flat {
-                let k = (0..3).min_by(|a, b| e[*a].total_cmp(&e[*b])).unwrap_or(2);
-                glam::Vec3::AXES[k]
-            } else {
-                glam::Vec3::Y
-            };
+            let axis = r.model.flat_axis().map_or(glam::Vec3::Y, |k| glam::Vec3::AXES[k]);
             let turn = glam::Mat4::from_axis_angle(axis, std::f32::consts::TAU * t);
             let mut turned = r.model.clone();
             for p in &mut turned.positions {
@@ -144,20 +143,13 @@ fn animation(args: RenderArgs) -> Result<()> {
             }
             scene.world = turn * scene.world;
             scene.camera = scene.camera.fit(&turned, r.size.0 as f32 / r.size.1 as f32);
-        } else if let Some((var, range)) = what.split_once('=') {
-            let (a, b) = range.split_once("..").expect("parsed above");
-            let (a, b) = (a.parse::<f32>()?, b.parse::<f32>()?);
-            let u = k as f32 / (count - 1).max(1) as f32;
-            let assignment = format!("{var}={}", a + (b - a) * u);
-            let (name, value) =
-                r.effect.parse_assignment(&assignment).map_err(|e| anyhow!("--sweep {assignment}: {e}"))?;
-            values.insert(name, value);
         }
         let shot =
             Shot { effect: &r.effect, material: &r.material, model: &r.model, scene, values, size: r.size };
         frames.push(offscreen::render(&mut renderer, &shot)?);
     }
     output.write_gif(&frames, 80)?;
+    let what = sweep.map_or_else(|| "orbit".to_owned(), |(var, a, b)| format!("{var}={a}..{b}"));
     println!(
         "wrote {} ({count} frames, {what}, {} on {} / {})",
         output.path().display(),

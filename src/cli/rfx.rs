@@ -56,15 +56,12 @@ pub(super) fn import(
         let name = rfx::numbered(&rfx::sanitize_name(&stem), &folders);
         folders.push(name.clone());
         let folder = out.join(name);
-        let existed = folder.exists();
         let dirs = match rfx::write(&ws, &folder) {
             Ok(dirs) => dirs,
             Err(e) => {
                 // One workspace that cannot be written (a full disk, a name the file system
-                // refuses) is a failure of its own: what it left is removed, the batch goes on.
-                if !existed {
-                    let _ = std::fs::remove_dir_all(&folder);
-                }
+                // refuses) is a failure of its own — `rfx::write` is one batch, so it left
+                // nothing — and the batch goes on.
                 eprintln!("failed   {}: cannot write its effects: {e}", path.display());
                 rows.push(format!("| `{}` | — | failed: cannot write: {e} |", file_name(path)));
                 failed += 1;

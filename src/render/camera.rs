@@ -121,6 +121,12 @@ fn fills_its_bounds(mesh: &Mesh) -> bool {
     rectangle > 0.0 && area >= 0.95 * rectangle
 }
 
+/// At most about 20 000 of `mesh`'s vertices, evenly strided: what the framing projects.
+fn sample_points(mesh: &Mesh) -> Vec<Vec3> {
+    let stride = (mesh.positions.len() / 20_000).max(1);
+    mesh.positions.iter().step_by(stride).map(|p| Vec3::from(*p)).collect()
+}
+
 /// The bounds (NDC x0, x1, y0, y1; [`TRIM`] of the points left out on each side) of
 /// `points` seen from `eye` with the camera's `axes` (right, up, back) and half-angle
 /// tangents; None when a point is behind the eye.
@@ -194,9 +200,8 @@ impl Camera {
         if !(lo.is_finite() && hi.is_finite()) {
             return self;
         }
-        let extent = hi - lo;
-        if extent.min_element() < 0.01 * extent.max_element() && fills_its_bounds(mesh) {
-            if let Some(c) = self.cover_flat(lo, hi, aspect) {
+        if let Some(k) = mesh.flat_axis().filter(|_| fills_its_bounds(mesh)) {
+            if let Some(c) = self.cover_flat(lo, hi, k, aspect) {
                 return c;
             }
         }
@@ -208,14 +213,12 @@ impl Camera {
     /// 1/2 … 2.
     pub fn natural_aspect(&self, mesh: &Mesh) -> f32 {
         let (lo, hi) = mesh.bounds();
-        let extent = hi - lo;
-        if !(lo.is_finite() && hi.is_finite()) || extent.min_element() < 0.01 * extent.max_element() {
+        if !(lo.is_finite() && hi.is_finite()) || mesh.flat_axis().is_some() {
             return 1.0;
         }
         let c = self.contain(mesh, 1.0);
         let (right, up, back) = c.axes();
-        let stride = (mesh.positions.len() / 20_000).max(1);
-        let points: Vec<Vec3> = mesh.positions.iter().step_by(stride).map(|p| Vec3::from(*p)).collect();
+        let points = sample_points(mesh);
         let Some((x0, x1, y0, y1)) =
             projected(&points, c.target + back * c.distance, (right, up, back), (1.0, 1.0))
         else {
@@ -241,13 +244,11 @@ impl Camera {
         (v * aspect, v)
     }
 
-    /// [`Camera::fit`] for a flat model spanning `lo`..`hi`; None when the camera looks
-    /// along the surface (no corner of the picture would meet it).
-    fn cover_flat(mut self, lo: Vec3, hi: Vec3, aspect: f32) -> Option<Camera> {
+    /// [`Camera::fit`] for a flat model spanning `lo`..`hi`, thin along axis `k`; None when
+    /// the camera looks along the surface (no corner of the picture would meet it).
+    fn cover_flat(mut self, lo: Vec3, hi: Vec3, k: usize, aspect: f32) -> Option<Camera> {
         let extent = hi - lo;
-        let k = (0..3).min_by(|a, b| extent[*a].total_cmp(&extent[*b])).unwrap_or(2);
-        let mut n = Vec3::ZERO;
-        n[k] = 1.0;
+        let n = Vec3::AXES[k];
         let centre = (lo + hi) * 0.5;
         let (_, _, back) = self.axes();
         // The side of the surface the camera is on.
@@ -260,8 +261,7 @@ impl Camera {
             [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
                 .map(|(sx, sy)| (-back + right * (sx * th) + up * (sy * tv)).normalize())
         };
-        let fov_max = self.fov_y;
-        let mut fov = fov_max;
+        let mut fov = self.fov_y;
         while fov > 1.0 && corners(&Camera { fov_y: fov, ..self }).iter().any(|d| -d.dot(side) < cos_limit) {
             fov -= 0.5;
         }
@@ -307,8 +307,7 @@ impl Camera {
         self.target = (lo + hi) * 0.5;
         let (right, up, back) = self.axes();
         let (th, tv) = self.half_tangents(aspect);
-        let stride = (mesh.positions.len() / 20_000).max(1);
-        let points: Vec<Vec3> = mesh.positions.iter().step_by(stride).map(|p| Vec3::from(*p)).collect();
+        let points = sample_points(mesh);
         let limit = 1.0 - MARGIN;
         // The projected bounds (NDC) of the points for a camera at `d` from `target`.
         let bounds =
@@ -336,8 +335,7 @@ impl Camera {
             // Centre: shift the target by the offset of the projected bounds' centre.
             let Some((x0, x1, y0, y1)) = bounds(self.target, far) else { break };
             let (cx, cy) = ((x0 + x1) * 0.5, (y0 + y1) * 0.5);
-            let depth = far;
-            self.target += right * (cx * depth * th) + up * (cy * depth * tv);
+            self.target += right * (cx * far * th) + up * (cy * far * tv);
         }
         self
     }

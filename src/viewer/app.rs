@@ -108,7 +108,20 @@ pub(super) struct Scripting {
 pub(super) const DEFAULT_WIDTH: u32 = 1280;
 pub(super) const DEFAULT_HEIGHT: u32 = 720;
 
+/// The shape (width / height) of one picture in a 3D view `w` × `h`: the whole view, or
+/// one half of it while split (both halves have the same width).
+pub(super) fn picture_aspect((w, h): (u32, u32), split: bool) -> f32 {
+    let w = if split { w / 2 } else { w };
+    w as f32 / h.max(1) as f32
+}
+
 impl App {
+    /// [`picture_aspect`] of the 3D view as the last frame measured it (1 before that).
+    pub(super) fn view_aspect(&self) -> f32 {
+        let split = self.live.as_ref().is_some_and(|l| l.other.is_some());
+        self.view_rect.map_or(1.0, |(_, _, w, h)| picture_aspect((w, h), split))
+    }
+
     pub(super) fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
         self.error = Some(e);
         event_loop.exit();

@@ -127,8 +127,7 @@ impl App {
         // direction kept; a given distance kept), and again when the shape changes while
         // the camera is untouched.
         if self.view_rect.is_some() {
-            let width = if live.other.is_some() { rw / 2 } else { rw };
-            let aspect = width as f32 / rh.max(1) as f32;
+            let aspect = super::app::picture_aspect((rw, rh), live.other.is_some());
             let refit = match self.fitted {
                 None => true,
                 Some((a, c)) => c == s.scene.camera && (a - aspect).abs() > 0.005 * aspect,
@@ -216,8 +215,7 @@ impl App {
             gl.disable(glow::SCISSOR_TEST);
             gl.viewport(0, 0, w as i32, h as i32);
         }
-        let images: Vec<crate::render::FloatImage> = floats.iter().map(|(_, i)| i.clone()).collect();
-        let top = crate::picture::shared_top(self.mode, &images);
+        let top = crate::picture::shared_top(self.mode, floats.iter().map(|(_, i)| i));
         for (title, image) in &floats {
             debug.push(crate::picture::picture_on_scale(self.mode, image, title, top));
         }

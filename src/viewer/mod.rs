@@ -230,9 +230,8 @@ impl ApplicationHandler for App {
                         // The four views of `--view` and the script, framed for the 3D
                         // view's shape.
                         if let Some(v) = View::of_key(c) {
-                            let aspect =
-                                self.view_rect.map_or(1.0, |(_, _, w, h)| w as f32 / h.max(1) as f32);
-                            *camera = v.framing_at(&self.show.mesh, aspect);
+                            let aspect = self.view_aspect();
+                            self.show.scene.camera = v.framing_at(&self.show.mesh, aspect);
                         }
                     }
                     _ => {}

@@ -229,7 +229,7 @@ impl super::App {
                     self.requests.model = Some(m.clone())
                 }
                 Command::View(v) => {
-                    let aspect = self.view_rect.map_or(1.0, |(_, _, w, h)| w as f32 / h.max(1) as f32);
+                    let aspect = self.view_aspect();
                     self.show.scene.camera = v.framing_at(&self.show.mesh, aspect)
                 }
                 Command::Debug(m) => self.requests.mode = Some(*m),

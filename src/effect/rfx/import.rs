@@ -42,17 +42,19 @@ impl Gathered {
     /// already has a file of that name (samplers `Tex` and `tex` both want `tex.png`);
     /// returns the name given.
     fn add(&mut self, name: String, bytes: Vec<u8>) -> String {
-        let taken: Vec<String> = self.files.iter().map(|(n, _)| n.clone()).collect();
         let (stem, ext) = match name.split_once('.') {
             Some((stem, ext)) => (stem.to_owned(), format!(".{ext}")),
             None => (name.clone(), String::new()),
         };
-        let mut out = name;
-        let mut k = 2;
-        while taken.contains(&out) || out == "technique.toml" {
-            out = format!("{stem}_{k}{ext}");
-            k += 1;
-        }
+        // The stems already given out with this extension (the manifest's among them).
+        let taken: Vec<String> = self
+            .files
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .chain(std::iter::once("technique.toml"))
+            .filter_map(|n| n.strip_suffix(ext.as_str()).map(str::to_owned))
+            .collect();
+        let out = format!("{}{ext}", super::numbered(&stem, &taken));
         self.files.push((out.clone(), bytes));
         out
     }
