@@ -252,6 +252,73 @@ fn the_split_view_shows_two_techniques_with_one_camera() {
     }
 }
 
+fn the_grid_shows_four_techniques_with_one_camera_and_one_scale() {
+    // A with three more panels: a 2 × 2 grid, each panel the offscreen picture of its
+    // technique at the panel's size; in the steps view all four on one colour scale.
+    let dir = common::scratch("window-grid");
+    let (color, steps) = (dir.join("color.png"), dir.join("steps.png"));
+    let script = dir.join("grid.txt");
+    let text = format!(
+        "split pom relaxed_cone parallax\nframes 4\nscreenshot {}\ndebug steps\nframes 3\nscreenshot {}\n",
+        color.display(),
+        steps.display()
+    );
+    std::fs::write(&script, text).unwrap();
+    let args =
+        ["show", "-t", "relief", "--view", "oblique", "--size", "900", "--script", script.to_str().unwrap()];
+    if show(&args).is_none() {
+        return;
+    }
+    let ids = ["relief", "pom", "relaxed_cone", "parallax"];
+    let view = image::open(&color).unwrap().to_rgba8();
+    // Panels of even sizes from the top-left corner (what is left over is background).
+    let (cw, ch) = ((view.width() / 2) & !1, (view.height() / 2) & !1);
+    let cell = |img: &image::RgbaImage, k: u32| {
+        image::imageops::crop_imm(img, (k % 2) * cw, (k / 2) * ch, cw, ch).to_image()
+    };
+    for (k, id) in ids.iter().enumerate() {
+        let expected = offscreen(id, "bricks", View::Oblique, (cw, ch));
+        let got = cell(&view, k as u32);
+        let (stats, _) = flip(&expected, &got);
+        if stats.mean > 0.01 || stats.p99 > 0.1 {
+            expected.save(dir.join(format!("{id}-expected.png"))).unwrap();
+            got.save(dir.join(format!("{id}-window.png"))).unwrap();
+        }
+        assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "{id}'s panel vs offscreen: {stats:?} (in {})", dir.display());
+    }
+    // The steps view: the offscreen fetch counts of all four pictured on their one scale.
+    let view = image::open(&steps).unwrap().to_rgba8();
+    let mode = OutputMode::Steps;
+    let height = ch - relieflab::picture::LEGEND;
+    let (_context, mut renderer) = common::renderer();
+    let material = relieflab::assets::Material::resolve("bricks").unwrap();
+    let floats: Vec<_> = ids
+        .iter()
+        .map(|id| {
+            let effect = common::technique(id);
+            let mesh = relieflab::assets::resolve_model(View::Oblique.model_for(&effect, "plane")).unwrap();
+            let scene =
+                Scene { camera: View::Oblique.framing_at(&mesh, cw as f32 / ch as f32), ..Scene::default() };
+            renderer
+                .render_float(&effect, &material, &mesh, &scene, &Values::new(), (cw, height), mode)
+                .unwrap()
+        })
+        .collect();
+    let top = relieflab::picture::shared_top(mode, &floats);
+    let own = relieflab::picture::shared_top(mode, &floats[3..]);
+    assert_ne!(top, own, "parallax alone would have another scale: the test would not see a shared one");
+    for (k, (id, image)) in ids.iter().zip(&floats).enumerate() {
+        let title = format!("{}: {id}: {}", ["A", "B", "C", "D"][k], mode.quantity());
+        let expected = relieflab::picture::picture_on_scale(mode, image, &title, top);
+        let got = cell(&view, k as u32);
+        let (stats, _) = flip(&expected, &got);
+        assert!(
+            stats.mean <= 0.01 && stats.p99 <= 0.1,
+            "{id}'s steps panel vs offscreen on one scale: {stats:?}"
+        );
+    }
+}
+
 fn hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values() {
     // A copy of `bump`, driven by a script: a slider moved, then the fragment shader broken
     // on disk (the error is reported with its line, the last good program keeps drawing),
@@ -366,7 +433,7 @@ fn main() {
     if ignored {
         eprintln!("no display and no xvfb-run (apt-get install xvfb): the window tests are ignored");
     }
-    let tests: [(&str, fn()); 6] = [
+    let tests: [(&str, fn()); 7] = [
         (
             "show_without_arguments_opens_at_1280_by_720_with_most_of_it_the_view",
             show_without_arguments_opens_at_1280_by_720_with_most_of_it_the_view,
@@ -379,6 +446,10 @@ fn main() {
         (
             "the_split_view_shows_two_techniques_with_one_camera",
             the_split_view_shows_two_techniques_with_one_camera,
+        ),
+        (
+            "the_grid_shows_four_techniques_with_one_camera_and_one_scale",
+            the_grid_shows_four_techniques_with_one_camera_and_one_scale,
         ),
         (
             "hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values",

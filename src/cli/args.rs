@@ -76,9 +76,10 @@ pub(super) struct ShowArgs {
     /// Save the last frame's whole window, panel included, as a PNG (with --frames).
     #[arg(long)]
     pub(super) window_screenshot: Option<PathBuf>,
-    /// Open in split view with this technique as B (the same as A for two parameter sets).
+    /// Open side by side with this technique as B (the same as A for two parameter sets);
+    /// given again, C and D in a 2 × 2 grid (at most three times).
     #[arg(long, value_name = "TECHNIQUE")]
-    pub(super) split: Option<String>,
+    pub(super) split: Vec<String>,
     /// What the 3D view shows (an output mode: `relieflab list` shows them).
     #[arg(long, value_enum, default_value_t = OutputMode::Color, value_name = "MODE")]
     pub(super) debug: OutputMode,

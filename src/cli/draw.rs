@@ -277,10 +277,18 @@ pub(super) fn show(args: ShowArgs) -> Result<()> {
     if !r.scene.sees(&r.model, 1.0) {
         warn(&offscreen::unseen(&r.model));
     }
-    let split = match args.split.as_deref() {
-        Some(t) => Some(catalog::find(&glsl_dir()?, t).map_err(|e| anyhow!("--split: {e}"))?.dir()),
-        None => None,
-    };
+    if args.split.len() > viewer::MAX_PANELS - 1 {
+        bail!(
+            "--split is given {} times: the window shows at most {} panels (A and three more)",
+            args.split.len(),
+            viewer::MAX_PANELS
+        );
+    }
+    let split = args
+        .split
+        .iter()
+        .map(|t| Ok(catalog::find(&glsl_dir()?, t).map_err(|e| anyhow!("--split {t}: {e}"))?.dir()))
+        .collect::<Result<Vec<_>>>()?;
     viewer::run(viewer::Show {
         effect: r.effect,
         material: r.material,

@@ -69,13 +69,13 @@ pub(super) struct Timing {
     pub(super) started: Instant,
 }
 
-/// The split view's own state.
+/// The side-by-side view's own state.
 pub(super) struct Split {
-    /// Whether the workspace panel (left) is open; the split panel (right) shows while
-    /// the split is on.
+    /// Whether the workspace panel (left) is open; the side-by-side panel (right) shows
+    /// while more than one picture is.
     pub(super) panel_open: bool,
-    /// B's variables.
-    pub(super) other_values: Values,
+    /// The variables of B, C and D (always three, whether shown or not).
+    pub(super) values: Vec<Values>,
     /// Show the FLIP difference of A and B, and its last result.
     pub(super) difference: bool,
     pub(super) flip: Option<(crate::golden::FlipStats, egui::TextureHandle)>,
@@ -83,7 +83,7 @@ pub(super) struct Split {
 
 impl Default for Split {
     fn default() -> Split {
-        Split { panel_open: true, other_values: Values::new(), difference: false, flip: None }
+        Split { panel_open: true, values: vec![Values::new(); MAX_PANELS - 1], difference: false, flip: None }
     }
 }
 
@@ -108,18 +108,48 @@ pub(super) struct Scripting {
 pub(super) const DEFAULT_WIDTH: u32 = 1280;
 pub(super) const DEFAULT_HEIGHT: u32 = 720;
 
-/// The shape (width / height) of one picture in a 3D view `w` × `h`: the whole view, or
-/// one half of it while split (both halves have the same width).
-pub(super) fn picture_aspect((w, h): (u32, u32), split: bool) -> f32 {
-    let w = if split { w / 2 } else { w };
-    w as f32 / h.max(1) as f32
+/// Where each of `panels` pictures goes in a 3D view at `x`, `y` (from the bottom), `w` ×
+/// `h`, as (x, y from the bottom, width, height): the whole view for one, two halves side
+/// by side for two, a 2 × 2 grid (A B over C D) for three or four. All have one size (an
+/// odd row or column is left out), so one camera frames them all alike.
+pub(super) fn cells((x, y, w, h): (u32, u32, u32, u32), panels: usize) -> Vec<(u32, u32, u32, u32)> {
+    match panels {
+        0 | 1 => vec![(x, y, w, h)],
+        // Even widths and heights, so that every panel starts on an even pixel as the
+        // view does (see the view's rectangle in `draw`).
+        2 => {
+            let cw = (w / 2) & !1;
+            vec![(x, y, cw, h), (x + cw, y, cw, h)]
+        }
+        n => {
+            // Rows from the top edge: an odd row left out is the bottom one.
+            let (cw, ch) = ((w / 2) & !1, (h / 2) & !1);
+            let (top, bottom) = (y + h - ch, y + h - 2 * ch);
+            [(x, top), (x + cw, top), (x, bottom), (x + cw, bottom)]
+                .into_iter()
+                .take(n.min(MAX_PANELS))
+                .map(|(cx, cy)| (cx, cy, cw, ch))
+                .collect()
+        }
+    }
+}
+
+/// The shape (width / height) of one picture in a 3D view `w` × `h` showing `panels`.
+pub(super) fn picture_aspect((w, h): (u32, u32), panels: usize) -> f32 {
+    let (_, _, cw, ch) = cells((0, 0, w, h), panels)[0];
+    cw as f32 / ch.max(1) as f32
+}
+
+/// A panel's letter: A for the workspace panel's technique, then B, C, D.
+pub(super) fn panel_letter(k: usize) -> char {
+    (b'A' + k.min(MAX_PANELS - 1) as u8) as char
 }
 
 impl App {
     /// [`picture_aspect`] of the 3D view as the last frame measured it (1 before that).
     pub(super) fn view_aspect(&self) -> f32 {
-        let split = self.live.as_ref().is_some_and(|l| l.other.is_some());
-        self.view_rect.map_or(1.0, |(_, _, w, h)| picture_aspect((w, h), split))
+        let panels = self.live.as_ref().map_or(1, |l| 1 + l.others.len());
+        self.view_rect.map_or(1.0, |(_, _, w, h)| picture_aspect((w, h), panels))
     }
 
     pub(super) fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
@@ -154,12 +184,14 @@ impl App {
         }
         let egui = egui_glow::EguiGlow::new(event_loop, windowed.gl.glow(), None, None, true);
         windowed.window().request_redraw();
-        let other = match &s.split {
-            Some(dir) => Some(self.open(&mut renderer, dir, &Values::new())?),
-            None => None,
-        };
+        let others = s
+            .split
+            .iter()
+            .take(MAX_PANELS - 1)
+            .map(|dir| self.open(&mut renderer, dir, &Values::new()))
+            .collect::<Result<Vec<_>>>()?;
         let material_watch = Watch::new(&s.material.files(), Some(self.wake.clone()));
-        self.live = Some(Live { effect, other, material_watch, egui, renderer, windowed });
+        self.live = Some(Live { effect, others, material_watch, egui, renderer, windowed });
         Ok(())
     }
 
@@ -236,37 +268,46 @@ impl App {
                 self.status = e.to_string();
             }
         }
-        // The split view's B: opened on request, and again when the scene's material, model
-        // or output mode changed; its values refreshed like A's.
-        let b_dir = match r.split {
-            Some(Some(dir)) => Some(dir),
-            Some(None) => {
-                live.other = None;
-                None
-            }
-            None => live.other.as_ref().filter(|_| scene_changed).map(|o| o.dir().to_owned()),
-        };
-        if let Some(dir) = b_dir {
-            match self.open(&mut live.renderer, &dir, &self.split.other_values) {
-                Ok(b) => {
-                    self.split.other_values = LiveEffect::keep_values(b.effect(), &self.split.other_values);
-                    live.other = Some(b);
+        // The other panels (B, C, D): opened on request, and again when the scene's
+        // material, model or output mode changed; their values refreshed like A's.
+        let current: Vec<PathBuf> = live.others.iter().map(|o| o.dir().to_owned()).collect();
+        let listed = r.panels.is_some();
+        let wanted = r.panels.unwrap_or_else(|| current.clone());
+        let mut old: Vec<Option<LiveEffect>> =
+            std::mem::take(&mut live.others).into_iter().map(Some).collect();
+        for (k, dir) in wanted.into_iter().take(MAX_PANELS - 1).enumerate() {
+            let values = &self.split.values[k];
+            let kept =
+                old.get_mut(k).filter(|o| o.as_ref().is_some_and(|o| o.dir() == dir) && !scene_changed);
+            let panel = match kept.and_then(Option::take) {
+                Some(mut o) => {
+                    if r.panel_values[k] || listed {
+                        if let Err(e) = live.renderer.refresh(&mut o.prepared, &self.show.material, values) {
+                            self.status = e.to_string();
+                        }
+                    }
+                    Ok(o)
                 }
-                Err(e) => self.status = e.to_string(),
-            }
-        } else if r.other_values {
-            if let Some(b) = &mut live.other {
-                if let Err(e) =
-                    live.renderer.refresh(&mut b.prepared, &self.show.material, &self.split.other_values)
-                {
+                None => self.open(&mut live.renderer, &dir, values),
+            };
+            match panel {
+                Ok(o) => {
+                    self.split.values[k] = LiveEffect::keep_values(o.effect(), values);
+                    live.others.push(o);
+                }
+                // What did not open keeps its old picture where it had one.
+                Err(e) => {
                     self.status = e.to_string();
+                    if let Some(o) = old.get_mut(k).and_then(Option::take) {
+                        live.others.push(o);
+                    }
                 }
             }
         }
-        if let Some(b) = &mut live.other {
+        for (k, o) in live.others.iter_mut().enumerate() {
             let s = &self.show;
-            if let Some(Err(m)) = b.poll(&mut live.renderer, &s.material, &s.mesh, &self.split.other_values) {
-                eprintln!("relieflab show (B): {m}");
+            if let Some(Err(m)) = o.poll(&mut live.renderer, &s.material, &s.mesh, &self.split.values[k]) {
+                eprintln!("relieflab show ({}): {m}", panel_letter(k + 1));
             }
         }
         self.live = Some(live);

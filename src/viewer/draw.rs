@@ -25,8 +25,8 @@ struct Layout {
     h: u32,
     /// The 3D view: x, y from the bottom, width, height.
     view: (u32, u32, u32, u32),
-    /// Each half's x and width (one half without the split view).
-    halves: Vec<(u32, u32)>,
+    /// Each panel's place (x, y from the bottom, width, height): A, then B, C, D.
+    cells: Vec<(u32, u32, u32, u32)>,
 }
 
 impl App {
@@ -48,7 +48,7 @@ impl App {
         let shot = (last && s.screenshot.is_some()) || wanted || script_view;
         // What each half shows, as images: for the difference map and the screenshots
         // (the 3D view alone: read before the panel is painted).
-        let pictures = if (self.split.difference && layout.halves.len() == 2) || shot {
+        let pictures = if (self.split.difference && layout.cells.len() >= 2) || shot {
             self.pictures(&layout, &debug)
         } else {
             Vec::new()
@@ -82,8 +82,8 @@ impl App {
         let animated = |e: &Effect| {
             e.variables.iter().any(|v| matches!(v.kind, VariableKind::Predefined(s) if s.follows_clock()))
         };
-        let animating = s.clock
-            && (animated(live.effect.effect()) || live.other.as_ref().is_some_and(|o| animated(o.effect())));
+        let animating =
+            s.clock && (animated(live.effect.effect()) || live.others.iter().any(|o| animated(o.effect())));
         if s.clock {
             s.scene.time = self.timing.started.elapsed().as_secs_f32();
         }
@@ -127,10 +127,10 @@ impl App {
         // direction kept; a given distance kept), and again when the shape changes while
         // the camera is untouched.
         if self.view_rect.is_some() {
-            let aspect = super::app::picture_aspect((rw, rh), live.other.is_some());
+            let aspect = super::app::picture_aspect((rw, rh), 1 + live.others.len());
             let refit = match self.fitted {
                 None => true,
-                Some((a, c)) => c == s.scene.camera && (a - aspect).abs() > 0.005 * aspect,
+                Some((a, c)) => c == s.scene.camera && (a - aspect).abs() > 1e-4 * aspect,
             };
             if refit {
                 let distance = s.scene.camera.distance;
@@ -153,13 +153,8 @@ impl App {
         if self.timing.frame_ms > 0.0 {
             s.scene.frame_time = self.timing.frame_ms / 1000.0;
         }
-        let halves = match live.other {
-            None => vec![(rx, rw)],
-            // Two halves of one width (an odd column is left out): one camera frames both
-            // exactly alike.
-            Some(_) => vec![(rx, rw / 2), (rx + rw / 2, rw / 2)],
-        };
-        Layout { w, h, view: (rx, ry, rw, rh), halves }
+        let cells = super::app::cells((rx, ry, rw, rh), 1 + live.others.len());
+        Layout { w, h, view: (rx, ry, rw, rh), cells }
     }
 
     /// Draws each half. Float debug views (steps, hit depth) are drawn offscreen and come
@@ -167,7 +162,6 @@ impl App {
     fn draw_view(&mut self, layout: &Layout) -> Vec<RgbaImage> {
         let live = self.live.as_mut().expect("open");
         let (w, h) = (layout.w, layout.h);
-        let (_, ry, _, rh) = layout.view;
         let gl = live.windowed.gl.clone();
         // SAFETY: drawing into the window's own framebuffer.
         unsafe {
@@ -179,30 +173,34 @@ impl App {
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT | glow::STENCIL_BUFFER_BIT);
         }
         let mut debug = Vec::new();
-        // The debug outputs of both halves, drawn first and then pictured on one scale.
+        // The debug outputs of every panel, drawn first and then pictured on one scale.
         let mut floats: Vec<(String, crate::render::FloatImage)> = Vec::new();
-        for (k, (x, vw)) in layout.halves.iter().enumerate() {
-            let (l, values): (&LiveEffect, &Values) = match (k, &live.other) {
-                (1, Some(b)) => (b, &self.split.other_values),
-                _ => (&live.effect, &self.show.values),
+        for (k, &(x, y, cw, ch)) in layout.cells.iter().enumerate() {
+            let (l, values): (&LiveEffect, &Values) = match k {
+                0 => (&live.effect, &self.show.values),
+                k => (&live.others[k - 1], &self.split.values[k - 1]),
             };
-            let vw = (*vw).max(1);
+            let cw = cw.max(1);
             let scene = &self.show.scene;
             let drawn = if self.mode.is_float() {
-                let height = rh.saturating_sub(crate::picture::LEGEND).max(1);
-                live.renderer.draw_float(&l.prepared, scene, values, (vw, height)).map(|image| {
-                    let letter = if layout.halves.len() > 1 { ["A: ", "B: "][k.min(1)] } else { "" };
+                let height = ch.saturating_sub(crate::picture::LEGEND).max(1);
+                live.renderer.draw_float(&l.prepared, scene, values, (cw, height)).map(|image| {
+                    let letter = if layout.cells.len() > 1 {
+                        format!("{}: ", super::app::panel_letter(k))
+                    } else {
+                        String::new()
+                    };
                     floats.push((format!("{letter}{}: {}", l.effect().id, self.mode.quantity()), image));
                 })
             } else {
                 // SAFETY: viewport and scissor on the window's framebuffer.
                 unsafe {
                     use glow::HasContext;
-                    gl.viewport(*x as i32, ry as i32, vw as i32, rh as i32);
-                    gl.scissor(*x as i32, ry as i32, vw as i32, rh as i32);
+                    gl.viewport(x as i32, y as i32, cw as i32, ch as i32);
+                    gl.scissor(x as i32, y as i32, cw as i32, ch as i32);
                     gl.enable(glow::SCISSOR_TEST);
                 }
-                live.renderer.draw(&l.prepared, scene, values, vw, rh)
+                live.renderer.draw(&l.prepared, scene, values, cw, ch)
             };
             if let Err(e) = drawn {
                 self.status = format!("drawing failed: {e}");
@@ -222,28 +220,26 @@ impl App {
         debug
     }
 
-    /// What each half shows as an image: the debug pictures, or the window's pixels.
+    /// What each panel shows as an image: the debug pictures, or the window's pixels.
     fn pictures(&self, layout: &Layout, debug: &[RgbaImage]) -> Vec<RgbaImage> {
-        if debug.len() == layout.halves.len() {
+        if debug.len() == layout.cells.len() {
             return debug.to_vec();
         }
         let live = self.live.as_ref().expect("open");
         let (w, h) = (layout.w, layout.h);
-        let (_, ry, _, rh) = layout.view;
         let pixels = read_default_rgba8(&live.windowed.gl, w, h);
         let full = RgbaImage::from_raw(w, h, pixels).expect("size matches");
-        let top = h - (ry + rh);
         layout
-            .halves
+            .cells
             .iter()
-            .map(|(x, vw)| image::imageops::crop_imm(&full, *x, top, *vw, rh).to_image())
+            .map(|&(x, y, cw, ch)| image::imageops::crop_imm(&full, x, h - (y + ch), cw, ch).to_image())
             .collect()
     }
 
     /// The FLIP difference of A and B, when asked for, as a texture for the panel.
     fn difference(&mut self, pictures: &[RgbaImage]) {
         let live = self.live.as_ref().expect("open");
-        if let ([a, b], true) = (pictures, self.split.difference) {
+        if let ([a, b, ..], true) = (pictures, self.split.difference) {
             let b = if b.dimensions() == a.dimensions() {
                 b.clone()
             } else {
@@ -254,12 +250,12 @@ impl App {
             let image = egui::ColorImage::from_rgb(size, map.as_raw());
             let texture = live.egui.egui_ctx.load_texture("flip", image, egui::TextureOptions::LINEAR);
             self.split.flip = Some((stats, texture));
-        } else if !self.split.difference || live.other.is_none() {
+        } else if !self.split.difference || live.others.is_empty() {
             self.split.flip = None;
         }
     }
 
-    /// Writes the 3D view (both halves) where the command line, the script or the panel
+    /// Writes the 3D view (every panel) where the command line, the script or the panel
     /// asked. A failed write ends the run when it was the last frame's or the script's.
     fn screenshot(
         &mut self,
@@ -268,10 +264,10 @@ impl App {
         last: bool,
         script_view: bool,
     ) -> Result<()> {
-        let (rx, _, rw, rh) = layout.view;
+        let (rx, ry, rw, rh) = layout.view;
         let mut view = RgbaImage::new(rw, rh);
-        for (picture, (x, _)) in pictures.iter().zip(&layout.halves) {
-            image::imageops::replace(&mut view, picture, (*x - rx) as i64, 0);
+        for (picture, &(x, y, _, ch)) in pictures.iter().zip(&layout.cells) {
+            image::imageops::replace(&mut view, picture, (x - rx) as i64, ((ry + rh) - (y + ch)) as i64);
         }
         let output = match (&self.show.screenshot, last, &self.script.shot) {
             (_, _, Some((o, false))) => Ok(o.clone()),
@@ -292,16 +288,15 @@ impl App {
         Ok(())
     }
 
-    /// The debug pictures as egui textures, each in its half's place.
+    /// The debug pictures as egui textures, each in its panel's place.
     fn debug_pictures(&mut self, layout: &Layout, debug: &[RgbaImage]) {
         let live = self.live.as_ref().expect("open");
-        let (_, ry, _, rh) = layout.view;
         let ppp = live.egui.egui_ctx.pixels_per_point();
         self.debug_pictures = debug
             .iter()
-            .zip(&layout.halves)
+            .zip(&layout.cells)
             .enumerate()
-            .map(|(k, (picture, (x, vw)))| {
+            .map(|(k, (picture, &(x, y, cw, ch)))| {
                 let size = [picture.width() as usize, picture.height() as usize];
                 let image = egui::ColorImage::from_rgba_unmultiplied(size, picture.as_raw());
                 let texture = live.egui.egui_ctx.load_texture(
@@ -309,8 +304,8 @@ impl App {
                     image,
                     egui::TextureOptions::NEAREST,
                 );
-                let min = egui::pos2(*x as f32 / ppp, (layout.h - (ry + rh)) as f32 / ppp);
-                (egui::Rect::from_min_size(min, egui::vec2(*vw as f32 / ppp, rh as f32 / ppp)), texture)
+                let min = egui::pos2(x as f32 / ppp, (layout.h - (y + ch)) as f32 / ppp);
+                (egui::Rect::from_min_size(min, egui::vec2(cw as f32 / ppp, ch as f32 / ppp)), texture)
             })
             .collect();
     }
@@ -323,17 +318,16 @@ impl App {
         let mut requests = Requests::default();
         let (menu, status, frame_ms, mode) = (&self.menu, &self.status, self.timing.frame_ms, self.mode);
         let window = live.windowed.window();
-        let error = live.effect.error.clone().or_else(|| live.other.as_ref().and_then(|o| o.error.clone()));
+        let error = live.effect.error.clone().or_else(|| live.others.iter().find_map(|o| o.error.clone()));
         let effect = live.effect.effect();
-        let other = live.other.as_ref().map(|o| o.effect());
+        let others: Vec<&Effect> = live.others.iter().map(|o| o.effect()).collect();
         let split = &mut self.split;
         let debug_pictures = &self.debug_pictures;
         let s = &mut self.show;
         let mut central = egui::Rect::NOTHING;
         let mut ppp = 1.0;
         live.egui.run(window, |ui| {
-            let split_on = other.is_some();
-            let open = (&mut split.panel_open, split_on);
+            let open = (&mut split.panel_open, 1 + others.len());
             panel(
                 ui,
                 menu,
@@ -347,8 +341,7 @@ impl App {
                 mode,
                 open,
             );
-            let (values, difference) = (&mut split.other_values, &mut split.difference);
-            split_panel(ui, menu, effect, other, values, difference, &split.flip, &mut requests);
+            split_panel(ui, menu, &others, split, &mut requests);
             central = ui.available_rect_before_wrap();
             ppp = ui.ctx().pixels_per_point();
             let painter = ui.ctx().layer_painter(egui::LayerId::background());
@@ -357,15 +350,14 @@ impl App {
                 painter.image(texture.id(), *rect, uv, egui::Color32::WHITE);
             }
             light_marker(ui, &s.scene, central);
-            // Each half of a split named in its corner: A is the workspace panel's, B the
-            // split panel's.
-            if let (Some(b), true) = (other, layout.halves.len() > 1) {
-                let (_, vy, _, vh) = layout.view;
-                let top = (layout.h - (vy + vh)) as f32 / ppp;
-                for (k, (x, _)) in layout.halves.iter().enumerate() {
-                    let id = if k == 0 { &effect.id } else { &b.id };
-                    let pos = egui::pos2(*x as f32 / ppp + 8.0, top + 6.0);
-                    let text = format!("{}: {id}", ["A", "B"][k.min(1)]);
+            // Each panel named in its corner: A is the workspace panel's, B, C, D the side
+            // panel's.
+            if layout.cells.len() > 1 {
+                for (k, &(x, y, _, ch)) in layout.cells.iter().enumerate() {
+                    let id = if k == 0 { &effect.id } else { &others[k - 1].id };
+                    let top = (layout.h - (y + ch)) as f32 / ppp;
+                    let pos = egui::pos2(x as f32 / ppp + 8.0, top + 6.0);
+                    let text = format!("{}: {id}", super::app::panel_letter(k));
                     let font = egui::FontId::proportional(18.0);
                     let galley = painter.layout_no_wrap(text, font, egui::Color32::WHITE);
                     let rect = egui::Rect::from_min_size(pos, galley.size()).expand(4.0);
@@ -381,8 +373,17 @@ impl App {
             let x1 = ((central.max.x * ppp).round() as u32).min(w);
             let y0 = (central.min.y * ppp).round().max(0.0) as u32;
             let y1 = ((central.max.y * ppp).round() as u32).min(h);
-            if x1 > x0 + 16 && y1 > y0 + 16 {
-                self.view_rect = Some((x0, h - y1, x1 - x0, y1 - y0));
+            // The left and bottom edges on even pixels: llvmpipe shades in 2 × 2 quads
+            // aligned to the window, so a picture that starts on an odd pixel takes its
+            // derivatives (the texture's level of detail) from other pixel pairs than the
+            // same picture offscreen.
+            let x0 = (x0 + 1) & !1;
+            let bottom = (h.saturating_sub(y1) + 1) & !1;
+            if x1 > x0 + 16 && h.saturating_sub(bottom) > y0 + 16 {
+                // Even sizes too, so that every panel of a split or grid starts on an
+                // even pixel (an odd row or column at the top or right stays background).
+                let (vw, vh) = ((x1 - x0) & !1, (h - bottom - y0) & !1);
+                self.view_rect = Some((x0, bottom, vw, vh));
             }
         }
         requests

@@ -50,6 +50,9 @@ use crate::render::{OutputMode, Renderer, Scene, Values, View};
 use script::Step;
 
 /// What to show.
+/// The most pictures the window shows side by side (A, B, C, D).
+pub const MAX_PANELS: usize = 4;
+
 pub struct Show {
     pub effect: Effect,
     pub material: Material,
@@ -65,8 +68,9 @@ pub struct Show {
     pub screenshot: Option<Output>,
     /// Where the last frame's whole window (panel included) goes.
     pub window_screenshot: Option<Output>,
-    /// Start in split view with this technique folder as B.
-    pub split: Option<PathBuf>,
+    /// Start side by side with these technique folders as B, C and D (at most three:
+    /// two panels share the view's width, three or four a 2 × 2 grid).
+    pub split: Vec<PathBuf>,
     /// What the 3D view shows: the picture or a debug view.
     pub debug: OutputMode,
     /// Commands to run, one per frame at most; the window closes after the last.
@@ -80,8 +84,8 @@ pub struct Show {
 struct Live {
     // Field order is drop order: GL objects before the context that owns them.
     effect: LiveEffect,
-    /// The split view's second picture (same camera and light).
-    other: Option<LiveEffect>,
+    /// The side-by-side view's other pictures, B, C and D (same camera and light).
+    others: Vec<LiveEffect>,
     /// notify's watch on the material's color.png and height.png.
     material_watch: Watch,
     egui: egui_glow::EguiGlow,
@@ -191,7 +195,7 @@ impl ApplicationHandler for App {
     /// loop wakes every [`POLL`] to read the files.
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         let Some(live) = &self.live else { return };
-        if live.effect.changed() || live.material_watch.dirty() {
+        if live.effect.changed() || live.others.iter().any(|o| o.changed()) || live.material_watch.dirty() {
             live.windowed.window().request_redraw();
         }
         let polling = live.effect.watch_error().is_some() || !live.material_watch.is_watching();

@@ -21,7 +21,7 @@ pub(super) fn panel(
     error: Option<&str>,
     (w, h): (u32, u32),
     mode: OutputMode,
-    (panel_open, split_on): (&mut bool, bool),
+    (panel_open, panels): (&mut bool, usize),
 ) {
     let label_of = |m: OutputMode| m.title();
     let screen = ui.ctx().content_rect();
@@ -29,9 +29,13 @@ pub(super) fn panel(
     egui::Panel::top("bar").show(ui, |ui| {
         ui.horizontal(|ui| {
             ui.toggle_value(panel_open, "Workspace");
-            let mut on = split_on;
-            if ui.toggle_value(&mut on, "Split A | B").changed() {
-                requests.split = Some(on.then(|| effect.dir()));
+            let mut on = panels > 1;
+            if ui
+                .toggle_value(&mut on, "Side by side")
+                .on_hover_text("A | B; add C and D in the side panel")
+                .changed()
+            {
+                requests.panels = Some(if on { vec![effect.dir()] } else { Vec::new() });
             }
             ui.separator();
             ui.strong(&effect.name);
@@ -106,7 +110,8 @@ pub(super) fn panel(
                 }
             });
             let label = |m: OutputMode| m.title();
-            egui::ComboBox::from_label("view").selected_text(label(mode)).show_ui(ui, |ui| {
+            // The short name when closed (the panel is narrow), the titles in the list.
+            egui::ComboBox::from_label("view").selected_text(mode.name()).show_ui(ui, |ui| {
                 for m in OutputMode::ALL {
                     if ui.selectable_label(m == mode, label(m)).clicked() && m != mode {
                         requests.mode = Some(m);
@@ -174,55 +179,102 @@ pub(super) fn light_marker(ui: &egui::Ui, scene: &Scene, view: egui::Rect) {
     }
 }
 
-/// The split view: B's technique (or A's again) with its own variables, and the FLIP
-/// difference of the two halves.
-#[allow(clippy::too_many_arguments)]
+/// The side-by-side view: B's, C's and D's techniques (or A's again) each with its own
+/// variables, a panel added or removed, and the FLIP difference of A and B.
 pub(super) fn split_panel(
     ui: &mut egui::Ui,
     menu: &Menu,
-    a: &Effect,
-    b: Option<&Effect>,
-    values: &mut Values,
-    difference: &mut bool,
-    flip: &Option<(crate::golden::FlipStats, egui::TextureHandle)>,
+    others: &[&Effect],
+    split: &mut Split,
     requests: &mut Requests,
 ) {
-    // Only while the split is on (the top bar turns it on).
-    let Some(b) = b else { return };
-    let _ = a;
+    // Only while there is more than A (the top bar turns it on).
+    if others.is_empty() {
+        return;
+    }
+    let dirs: Vec<PathBuf> = others.iter().map(|e| e.dir()).collect();
     let screen = ui.ctx().content_rect();
     let width = (screen.width() * 0.15).clamp(160.0, 200.0);
     egui::Panel::right("split").resizable(false).exact_size(width).show(ui, |ui| {
         egui::ScrollArea::vertical().show(ui, |ui| {
-            ui.strong("Side by side: A | B, one camera and light");
-            ui.small("B starts as A's technique with its own variables: two parameter sets, or pick another technique.");
-            egui::ComboBox::from_label("B").selected_text(&b.id).show_ui(ui, |ui| {
-                for (label, dir) in &menu.techniques {
-                    if ui.selectable_label(*dir == b.dir(), label).clicked() && *dir != b.dir() {
-                        requests.split = Some(Some(dir.clone()));
+            ui.strong("Side by side: one camera and light");
+            ui.small("Each panel starts as A's technique with its own variables: parameter sets, or pick another technique.");
+            for (k, b) in others.iter().enumerate() {
+                let letter = panel_letter(k + 1);
+                ui.separator();
+                // The picker as wide as the panel, the remove button on its own line.
+                let picker = egui::ComboBox::from_id_salt(("panel", k))
+                    .width(ui.available_width() - 8.0)
+                    .selected_text(format!("{letter}: {}", b.id));
+                picker.show_ui(ui, |ui| {
+                    for (label, dir) in &menu.techniques {
+                        if ui.selectable_label(*dir == dirs[k], label).clicked() && *dir != dirs[k] {
+                            let mut wanted = dirs.clone();
+                            wanted[k] = dir.clone();
+                            requests.panels = Some(wanted);
+                        }
                     }
-                }
-            });
-            for (name, editable) in b.editable() {
-                let mut value = values.get(name).cloned().unwrap_or_else(|| editable.default.clone());
-                if variable(ui, name, editable, &mut value).on_hover_text(&editable.doc).changed() {
-                    values.insert(name.to_owned(), value);
-                    requests.other_values = true;
+                });
+                let values = &mut split.values[k];
+                egui::CollapsingHeader::new(format!("{letter}'s variables")).id_salt(("vars", k)).default_open(others.len() == 1).show(ui, |ui| {
+                    for (name, editable) in b.editable() {
+                        let mut value = values.get(name).cloned().unwrap_or_else(|| editable.default.clone());
+                        if variable(ui, name, editable, &mut value).on_hover_text(&editable.doc).changed() {
+                            values.insert(name.to_owned(), value);
+                            requests.panel_values[k] = true;
+                        }
+                    }
+                    if ui.button(format!("Reset {letter} to defaults")).clicked() {
+                        values.clear();
+                        requests.panel_values[k] = true;
+                    }
+                });
+                if ui.small_button(format!("Remove {letter}")).clicked() {
+                    let mut wanted = dirs.clone();
+                    wanted.remove(k);
+                    // The panels after it move up with their variables.
+                    split.values.remove(k);
+                    split.values.push(Values::new());
+                    requests.panels = Some(wanted);
                 }
             }
-            if ui.button("Reset B to defaults").clicked() {
-                values.clear();
-                requests.other_values = true;
+            if others.len() < MAX_PANELS - 1 {
+                ui.separator();
+                if ui.button(format!("Add panel {}", panel_letter(others.len() + 1))).clicked() {
+                    let mut wanted = dirs.clone();
+                    wanted.push(dirs[dirs.len() - 1].clone());
+                    requests.panels = Some(wanted);
+                }
             }
             ui.separator();
-            ui.checkbox(difference, "difference (FLIP, A vs B)");
-            if let (true, Some((stats, texture))) = (*difference, flip) {
+            ui.checkbox(&mut split.difference, "difference (FLIP, A vs B)");
+            if let (true, Some((stats, texture))) = (split.difference, &split.flip) {
                 ui.label(format!("FLIP mean {:.4}, p99 {:.4}", stats.mean, stats.p99));
                 let width = ui.available_width();
                 let size = texture.size_vec2();
                 ui.image((texture.id(), egui::vec2(width, width * size.y / size.x.max(1.0))));
+                flip_scale(ui, width);
             }
         });
+    });
+}
+
+/// The FLIP map's colour scale under it: magma from 0 (same) to 1 (most different).
+fn flip_scale(ui: &mut egui::Ui, width: f32) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 12.0), egui::Sense::hover());
+    let painter = ui.painter();
+    let steps = 64;
+    for i in 0..steps {
+        let t = (i as f32 + 0.5) / steps as f32;
+        let c = crate::golden::magma(t);
+        let x0 = rect.left() + rect.width() * i as f32 / steps as f32;
+        let x1 = rect.left() + rect.width() * (i + 1) as f32 / steps as f32;
+        let r = egui::Rect::from_min_max(egui::pos2(x0, rect.top()), egui::pos2(x1 + 0.5, rect.bottom()));
+        painter.rect_filled(r, 0.0, egui::Color32::from_rgb(c[0], c[1], c[2]));
+    }
+    ui.horizontal(|ui| {
+        ui.small("0 same");
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| ui.small("1 different"));
     });
 }
 
@@ -282,9 +334,11 @@ pub(super) struct Menu {
 #[derive(Default)]
 pub(super) struct Requests {
     pub(super) technique: Option<PathBuf>,
-    /// Split view: turn on (with B's technique) or off.
-    pub(super) split: Option<Option<PathBuf>>,
-    pub(super) other_values: bool,
+    /// The other panels' techniques (B, C, D) as they should now be: empty turns the
+    /// side-by-side view off.
+    pub(super) panels: Option<Vec<PathBuf>>,
+    /// Which of B, C, D had a variable changed.
+    pub(super) panel_values: [bool; MAX_PANELS - 1],
     pub(super) material: Option<String>,
     pub(super) model: Option<String>,
     pub(super) values: bool,

@@ -7,9 +7,10 @@
 //! ```text
 //! # comments and blank lines are skipped
 //! frames 3                  # draw three frames
-//! set depth_scale=0.1       # as if the slider moved (A); set-b for B in the split view
+//! set depth_scale=0.1       # as if the slider moved (A); set-b, set-c, set-d for the others
 //! debug steps               # color, hit, steps, normal, shadow
-//! split relief              # B = relief; `split off` closes it; `difference on|off`
+//! split relief              # B = relief; `split off` closes it; `difference on|off` (A vs B)
+//! split relief pom cone     # B, C, D: four panels in a 2 × 2 grid
 //! technique pom | material bricks | model sphere | view grazing
 //! screenshot out/a.png      # the 3D view after the next frame; window-screenshot: all
 //! wait error 30             # until the error pane shows an error (at most 30 s)
@@ -41,13 +42,15 @@ pub enum WaitFor {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
     Frames(u32),
-    /// `name=value` for A (false) or B (true), checked against the effect when it runs.
+    /// `name=value` for panel 0 (A), 1 (B), 2 (C) or 3 (D), checked against the effect
+    /// when it runs.
     Set {
-        b: bool,
+        panel: usize,
         assignment: String,
     },
     Technique(String),
-    Split(Option<String>),
+    /// The other panels' techniques, B first (none: the side-by-side view off).
+    Split(Vec<String>),
     Material(String),
     Model(String),
     View(View),
@@ -112,17 +115,24 @@ fn command(line: &str) -> Result<Command> {
         "frames" => Command::Frames(
             need("a count")?.parse().map_err(|_| anyhow!("`frames` takes a whole number, not `{rest}`"))?,
         ),
-        "set" | "set-b" => {
+        "set" | "set-b" | "set-c" | "set-d" => {
             let assignment = need("name=value")?;
             if !assignment.contains('=') {
                 bail!("`{word} {assignment}`: not name=value");
             }
-            Command::Set { b: word == "set-b", assignment }
+            let panel = ["set", "set-b", "set-c", "set-d"].iter().position(|w| *w == word).unwrap_or(0);
+            Command::Set { panel, assignment }
         }
         "technique" => Command::Technique(need("a technique")?),
-        "split" => match need("a technique or off")?.as_str() {
-            "off" => Command::Split(None),
-            t => Command::Split(Some(t.to_owned())),
+        "split" => match need("a technique (up to three) or off")?.as_str() {
+            "off" => Command::Split(Vec::new()),
+            t => {
+                let names: Vec<String> = t.split_whitespace().map(str::to_owned).collect();
+                if names.len() > super::MAX_PANELS - 1 {
+                    bail!("`split` takes at most {} techniques (B, C, D), not {}", super::MAX_PANELS - 1, names.len());
+                }
+                Command::Split(names)
+            }
         },
         "material" => Command::Material(need("a material")?),
         "model" => Command::Model(need("a model")?),
@@ -175,7 +185,7 @@ fn command(line: &str) -> Result<Command> {
             _ => bail!("`print` prints values, not `{rest}`"),
         },
         _ => bail!(
-            "unknown command `{word}`; commands are: frames, set, set-b, technique, split, material, model, \
+            "unknown command `{word}`; commands are: frames, set, set-b, set-c, set-d, technique, split, material, model, \
              view, debug, difference, screenshot, window-screenshot, wait, time, print"
         ),
     })
@@ -194,29 +204,38 @@ impl super::App {
                     }
                     self.script.frames = 0;
                 }
-                Command::Set { b, assignment } => {
+                Command::Set { panel, assignment } => {
                     // A technique or split asked for by an earlier line comes first.
                     self.apply()?;
                     let Some(live) = &self.live else { return Ok(()) };
-                    let effect = match (b, &live.other) {
-                        (false, _) => live.effect.effect(),
-                        (true, Some(o)) => o.effect(),
-                        (true, None) => {
-                            return Err(at("set-b needs the split view (split TECHNIQUE first)".into()))
-                        }
+                    let effect = match panel {
+                        0 => live.effect.effect(),
+                        k => match live.others.get(k - 1) {
+                            Some(o) => o.effect(),
+                            None => {
+                                let letter = super::app::panel_letter(*k);
+                                return Err(at(format!(
+                                    "set-{} needs panel {letter} (split with {k} technique{} first)",
+                                    letter.to_ascii_lowercase(),
+                                    if *k > 1 { "s" } else { "" }
+                                )));
+                            }
+                        },
                     };
                     let (name, value) = effect.parse_assignment(assignment).map_err(|e| at(e.to_string()))?;
-                    if *b {
-                        self.split.other_values.insert(name, value);
-                        self.requests.other_values = true;
+                    if *panel > 0 {
+                        self.split.values[panel - 1].insert(name, value);
+                        self.requests.panel_values[panel - 1] = true;
                     } else {
                         self.show.values.insert(name, value);
                         self.requests.values = true;
                     }
                 }
                 Command::Technique(t) => self.requests.technique = Some(technique_dir(t).map_err(at)?),
-                Command::Split(t) => {
-                    self.requests.split = Some(t.as_deref().map(technique_dir).transpose().map_err(at)?)
+                Command::Split(names) => {
+                    let dirs =
+                        names.iter().map(|t| technique_dir(t)).collect::<Result<Vec<_>, _>>().map_err(at)?;
+                    self.requests.panels = Some(dirs)
                 }
                 // Checked here, so that a material or model that does not load stops the
                 // script at its line instead of being echoed as done.
@@ -246,8 +265,7 @@ impl super::App {
                     let Some(live) = &self.live else { return Ok(()) };
                     let done = match until {
                         WaitFor::Error => {
-                            live.effect.error.is_some()
-                                || live.other.as_ref().is_some_and(|o| o.error.is_some())
+                            live.effect.error.is_some() || live.others.iter().any(|o| o.error.is_some())
                         }
                         WaitFor::Reload => self.reloads > self.script.reload_mark,
                     };
@@ -296,19 +314,21 @@ mod tests {
     fn a_script_parses_and_a_bad_line_is_named() {
         let steps = parse(
             "s.txt",
-            "# a session\nframes 3\nset depth_scale=0.1 # deeper\n\nwait reload 5\ndebug steps\nsplit off\n",
+            "# a session\nframes 3\nset depth_scale=0.1 # deeper\n\nwait reload 5\ndebug steps\nsplit off\nsplit relief pom cone\nset-d depth_scale=0.2\n",
         )
         .unwrap();
-        assert_eq!(steps.len(), 5);
+        assert_eq!(steps.len(), 7);
         assert_eq!(steps[0].command, Command::Frames(3));
-        assert_eq!(steps[1].command, Command::Set { b: false, assignment: "depth_scale=0.1".into() });
+        assert_eq!(steps[1].command, Command::Set { panel: 0, assignment: "depth_scale=0.1".into() });
         assert_eq!(steps[1].at, "s.txt:3");
         assert_eq!(
             steps[2].command,
             Command::Wait { until: WaitFor::Reload, timeout: Duration::from_secs(5) }
         );
         assert_eq!(steps[3].command, Command::Debug(OutputMode::Steps));
-        assert_eq!(steps[4].command, Command::Split(None));
+        assert_eq!(steps[4].command, Command::Split(Vec::new()));
+        assert_eq!(steps[5].command, Command::Split(vec!["relief".into(), "pom".into(), "cone".into()]));
+        assert_eq!(steps[6].command, Command::Set { panel: 3, assignment: "depth_scale=0.2".into() });
         for (bad, says) in [
             ("frames x", "whole number"),
             ("debug heat", "modes are: color, hit, steps, normal, shadow"),
@@ -317,6 +337,7 @@ mod tests {
             ("jump", "unknown command `jump`"),
             ("set depth", "name=value"),
             ("view top", "views are"),
+            ("split a b c d", "at most 3 techniques"),
         ] {
             let e = parse("s.txt", &format!("frames 1\n{bad}")).unwrap_err().to_string();
             assert!(e.starts_with("s.txt:2: ") && e.contains(says), "{bad}: {e}");
