@@ -60,7 +60,8 @@ struct Figure {
     caption: Vec<String>,
     material: &'static str,
     model: &'static str,
-    camera: fn(&assets::Mesh) -> Camera,
+    /// The camera for the figure's model and the panels' aspect (width / height).
+    camera: fn(&assets::Mesh) -> (Camera, f32),
     panels: Vec<Panel>,
 }
 
@@ -82,7 +83,8 @@ fn figure(name: &str) -> Option<Figure> {
             ],
             material: "bricks",
             model: "plane",
-            camera: |_| Camera { pitch: 60.0, distance: 3.0, ..Camera::default() },
+            // The polygon whole (its outline is the point of c), filling its panel.
+            camera: |mesh| Camera { pitch: 60.0, ..Camera::default() }.whole(mesh),
             panels: vec![
                 panel("a) bump mapping", "bump", &[]),
                 panel("b) parallax mapping", "parallax", &[]),
@@ -102,7 +104,7 @@ fn figure(name: &str) -> Option<Figure> {
             ],
             material: "bricks",
             model: "sphere",
-            camera: |mesh| View::Oblique.framing(mesh),
+            camera: |mesh| (View::Oblique.framing(mesh), 1.0),
             panels: vec![
                 panel("s = 0.06, b = -0.02", "parallax", &[("scale", "0.06"), ("bias", "-0.02")]),
                 panel("s = 0.116, b = 0", "parallax", &[("scale", "0.116"), ("bias", "0")]),
@@ -120,7 +122,7 @@ fn figure(name: &str) -> Option<Figure> {
             ],
             material: "bricks",
             model: "plane",
-            camera: |_| Camera { pitch: 35.0, distance: 2.6, ..Camera::default() },
+            camera: |mesh| Camera { pitch: 35.0, ..Camera::default() }.whole(mesh),
             panels: vec![
                 Panel {
                     material: Some(|| {
@@ -150,7 +152,7 @@ fn figure(name: &str) -> Option<Figure> {
             ],
             material: "bricks",
             model: "wall",
-            camera: |mesh| Camera { pitch: 65.0, ..Camera::default() }.fit(mesh, 1.0),
+            camera: |mesh| (Camera { pitch: 65.0, ..Camera::default() }.fit(mesh, 1.0), 1.0),
             panels: vec![
                 panel("6 linear + 2 binary", "relief", &[("linear_steps", "6"), ("binary_steps", "2")]),
                 panel("11 linear + 5 binary", "relief", &[("linear_steps", "11"), ("binary_steps", "5")]),
@@ -167,7 +169,7 @@ fn figure(name: &str) -> Option<Figure> {
             ],
             material: "bricks",
             model: "wall",
-            camera: |mesh| Camera { pitch: 78.0, ..Camera::default() }.fit(mesh, 1.0),
+            camera: |mesh| (Camera { pitch: 78.0, ..Camera::default() }.fit(mesh, 1.0), 1.0),
             panels: vec![
                 panel("a) relief 11 + 5", "relief", &[("linear_steps", "11"), ("binary_steps", "5")]),
                 panel("b) cone step 15 + 6", "cone_step", &[("cone_steps", "15"), ("binary_steps", "6")]),
@@ -194,7 +196,7 @@ fn figure(name: &str) -> Option<Figure> {
                 ],
                 material: "bricks",
                 model: "plane",
-                camera: |_| Camera { pitch: 35.0, yaw: 25.0, distance: 3.0, ..Camera::default() },
+                camera: |_| (Camera { pitch: 35.0, yaw: 25.0, distance: 3.0, ..Camera::default() }, 1.0),
                 panels: vec![
                     crossing("depth_correction = false", "false"),
                     crossing("depth_correction = true", "true"),
@@ -219,7 +221,14 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
     let glsl = glsl_dir()?;
     let material = Material::resolve(fig.material)?;
     let model = assets::resolve_model(fig.model)?;
-    let scene = Scene { camera: (fig.camera)(&model), ..Scene::default() };
+    let (camera, aspect) = (fig.camera)(&model);
+    let scene = Scene { camera, ..Scene::default() };
+    // `size` the longer side of each panel.
+    let dims = if aspect >= 1.0 {
+        (size, ((size as f32 / aspect).round() as u32).max(1))
+    } else {
+        (((size as f32 * aspect).round() as u32).max(1), size)
+    };
     let mut panels = Vec::new();
     for p in &fig.panels {
         let effect: Effect = catalog::find(&glsl, p.technique)?;
@@ -233,8 +242,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
         let material = own.as_ref().unwrap_or(&material);
         let picture = match &p.overlay {
             None => {
-                let shot =
-                    Shot { effect: &effect, material, model: &model, scene, values, size: (size, size) };
+                let shot = Shot { effect: &effect, material, model: &model, scene, values, size: dims };
                 offscreen::render(renderer, &shot)?
             }
             Some(o) => {
@@ -251,7 +259,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
                         world: Mat4::from_rotation_x(o.tilt.to_radians()),
                     },
                 ];
-                renderer.render_layers(&layers, &scene, (size, size))?
+                renderer.render_layers(&layers, &scene, dims)?
             }
         };
         panels.push((p.label.clone(), picture));

@@ -284,7 +284,11 @@ fn the_grid_shows_four_techniques_with_one_camera_and_one_scale() {
             expected.save(dir.join(format!("{id}-expected.png"))).unwrap();
             got.save(dir.join(format!("{id}-window.png"))).unwrap();
         }
-        assert!(stats.mean <= 0.01 && stats.p99 <= 0.1, "{id}'s panel vs offscreen: {stats:?} (in {})", dir.display());
+        assert!(
+            stats.mean <= 0.01 && stats.p99 <= 0.1,
+            "{id}'s panel vs offscreen: {stats:?} (in {})",
+            dir.display()
+        );
     }
     // The steps view: the offscreen fetch counts of all four pictured on their one scale.
     let view = image::open(&steps).unwrap().to_rgba8();

@@ -216,6 +216,21 @@ impl Camera {
         if !(lo.is_finite() && hi.is_finite()) || mesh.flat_axis().is_some() {
             return 1.0;
         }
+        self.projected_aspect(mesh)
+    }
+
+    /// The camera that sees all of `mesh` from this direction, flat or not (a polygon's
+    /// outline whole, for a figure about its silhouette), and the aspect of the picture it
+    /// fills: its projected bounds', within 1/2 … 2.
+    pub fn whole(self, mesh: &Mesh) -> (Camera, f32) {
+        let aspect = self.projected_aspect(mesh);
+        let mut c = self;
+        c.fov_y = Camera::default().fov_y;
+        (c.contain(mesh, aspect), aspect)
+    }
+
+    /// The aspect of `mesh`'s projected bounds from this direction, within 1/2 … 2.
+    fn projected_aspect(&self, mesh: &Mesh) -> f32 {
         let c = self.contain(mesh, 1.0);
         let (right, up, back) = c.axes();
         let points = sample_points(mesh);
