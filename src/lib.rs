@@ -37,6 +37,8 @@ pub mod figures;
 #[cfg(feature = "native")]
 pub mod golden;
 #[cfg(feature = "native")]
+pub mod inspect;
+#[cfg(feature = "native")]
 pub mod offscreen;
 #[cfg(feature = "native")]
 pub mod viewer;

@@ -254,6 +254,25 @@ fn font() -> &'static ab_glyph::FontRef<'static> {
     })
 }
 
+/// The letter of panel `k` (0 → A): compare's panels, the window's, a plot's techniques.
+pub fn letter(k: usize) -> char {
+    (b'A' + k.min(25) as u8) as char
+}
+
+/// Makes plotters set "sans-serif" in the same face (there are no system fonts): once per
+/// process, before a chart draws text.
+#[cfg(feature = "native")]
+pub fn register_plot_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            plotters::style::FontStyle::Normal,
+            epaint_default_fonts::HACK_REGULAR,
+        );
+    });
+}
+
 /// Text sizes (pixel height of a line) that read on a projector at a picture's own size.
 pub const TEXT: f32 = 18.0;
 pub const TITLE: f32 = 28.0;

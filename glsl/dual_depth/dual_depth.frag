@@ -35,6 +35,13 @@
 // The dual_depth baker's texels: R, G = front depth, B, A = back depth, each split into a
 // high and a low byte for 16 bits (8 would quantise the depth into visible terraces). The
 // decoding is linear in the texels, so bilinear filtering filters the 16-bit depth.
+// ---- The probe (relieflab inspect; src/render/output.rs, "The probe") ---------------------
+// RELIEFLAB_PROBE(kind, uv, ray depth, depth read) reports each height-map fetch in the
+// harness's probe mode; everywhere else it is empty and its arguments vanish.
+#ifndef RELIEFLAB_PROBE
+#define RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth)
+#endif
+
 uniform sampler2D layers;
 
 uniform vec4 albedo;      // the object's colour (k_a and k_d)
@@ -79,10 +86,9 @@ vec2 layers_at(vec2 uv)
     return decode(texture2D(layers, uv));
 }
 
-// Whether depth d at uv is inside the object.
-bool inside(vec2 uv, float d)
+// Whether depth d is inside the object where the layers are fb = (front, back).
+bool within(vec2 fb, float d)
 {
-    vec2 fb = layers_at(uv);
     return fb.x <= d && d <= fb.y;
 }
 
@@ -136,7 +142,10 @@ void main()
     for (int i = 1; i <= MAX_LINEAR; i++) {
         if (i > linear_steps) break;
         float d = float(i) / n;
-        if (inside(tex_coord + a_to_b * d, d)) {
+        vec2 p = tex_coord + a_to_b * d;
+        vec2 fb = layers_at(p);
+        RELIEFLAB_PROBE(RELIEFLAB_LINEAR, p, d, fb.x);  // the front layer's depth
+        if (within(fb, d)) {
             depth = d;
             break;
         }
@@ -152,7 +161,10 @@ void main()
     for (int i = 0; i < MAX_BINARY; i++) {
         if (i >= binary_steps) break;
         float middle = 0.5 * (outside_d + inside_d);
-        if (inside(tex_coord + a_to_b * middle, middle)) {
+        vec2 p = tex_coord + a_to_b * middle;
+        vec2 fb = layers_at(p);
+        RELIEFLAB_PROBE(RELIEFLAB_BINARY, p, middle, fb.x);
+        if (within(fb, middle)) {
             inside_d = middle;
         } else {
             outside_d = middle;

@@ -25,6 +25,13 @@
 // the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator,
 // other hosts) no mode is defined and the file compiles as colour.
 
+// ---- The probe (relieflab inspect; src/render/output.rs, "The probe") ---------------------
+// RELIEFLAB_PROBE(kind, uv, ray depth, depth read) reports each height-map fetch in the
+// harness's probe mode; everywhere else it is empty and its arguments vanish.
+#ifndef RELIEFLAB_PROBE
+#define RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth)
+#endif
+
 uniform sampler2D color_map;   // material colour
 uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
 
@@ -70,6 +77,7 @@ void main()
     // ---- Eq. 5.2.2: the scaled height at T ----------------------------------------------
     // The map stores depth (Sec. 5.1, 0 = top); parallax wants height, h = 1 - depth.
     float depth = texture2D(normal_map, tex_coord).a;
+    RELIEFLAB_PROBE(RELIEFLAB_LINEAR, tex_coord, 0.0, depth);  // its one read, at the polygon
     float h = (1.0 - depth) * scale + bias;
 
     // ---- Eq. 5.2.1: shift T along the line of sight -------------------------------------

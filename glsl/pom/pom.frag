@@ -25,6 +25,13 @@
 // the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator,
 // other hosts) no mode is defined and the file compiles as colour.
 
+// ---- The probe (relieflab inspect; src/render/output.rs, "The probe") ---------------------
+// RELIEFLAB_PROBE(kind, uv, ray depth, depth read) reports each height-map fetch in the
+// harness's probe mode; everywhere else it is empty and its arguments vanish.
+#ifndef RELIEFLAB_PROBE
+#define RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth)
+#endif
+
 uniform sampler2D color_map;   // material colour
 uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
 
@@ -96,6 +103,7 @@ void main()
     // ---- Linear search: the first step whose ray point is below the profile -----------
     float ray_before = 0.0;                        // previous ray depth ...
     float surface_before = depth_at(tex_coord);    // ... and the profile's depth there
+    RELIEFLAB_PROBE(RELIEFLAB_LINEAR, tex_coord, 0.0, surface_before);
     float ray_now = 0.0;
     float surface_now = surface_before;
     for (int i = 1; i <= MAX_LINEAR; i++) {
@@ -103,7 +111,9 @@ void main()
         ray_before = ray_now;
         surface_before = surface_now;
         ray_now = float(i) * step_size;
-        surface_now = depth_at(tex_coord + a_to_b * ray_now);
+        vec2 p = tex_coord + a_to_b * ray_now;
+        surface_now = depth_at(p);
+        RELIEFLAB_PROBE(RELIEFLAB_LINEAR, p, ray_now, surface_now);
     }
 
     // ---- The hit: the ray crosses the segment between the two profile samples ------------
@@ -127,7 +137,10 @@ void main()
         for (int k = 1; k <= SHADOW_SAMPLES; k++) {
             float rise = hit * float(k) / float(SHADOW_SAMPLES);
             float light_ray = hit - rise;  // the light ray's depth here
-            float above = light_ray - depth_at(uv + up_light * rise);
+            vec2 p = uv + up_light * rise;
+            float surface = depth_at(p);
+            RELIEFLAB_PROBE(RELIEFLAB_SHADOW, p, light_ray, surface);
+            float above = light_ray - surface;
             occlusion = max(occlusion, above * (1.0 - float(k) / float(SHADOW_SAMPLES + 1)));
         }
         lit = 1.0 - clamp(occlusion * shadow_softening, 0.0, 1.0);

@@ -29,6 +29,13 @@
 // the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator,
 // other hosts) no mode is defined and the file compiles as colour.
 
+// ---- The probe (relieflab inspect; src/render/output.rs, "The probe") ---------------------
+// RELIEFLAB_PROBE(kind, uv, ray depth, depth read) reports each height-map fetch in the
+// harness's probe mode; everywhere else it is empty and its arguments vanish.
+#ifndef RELIEFLAB_PROBE
+#define RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth)
+#endif
+
 uniform sampler2D color_map;   // material colour
 uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
 uniform sampler2D cone_map;    // R = depth (as normal_map's A), G = sqrt(cone ratio)
@@ -90,7 +97,9 @@ vec2 cone_march(vec2 start, vec2 dir, float stop, bool floor)
         if (d >= stop) {
             return vec2(above, floor ? stop : -1.0);
         }
-        vec2 cone = cone_at(start + dir * d);
+        vec2 p = start + dir * d;
+        vec2 cone = cone_at(p);
+        RELIEFLAB_PROBE(floor ? RELIEFLAB_CONE : RELIEFLAB_SHADOW, p, d, cone.x);
         if (d >= cone.x) {
             return vec2(above, d);
         }
@@ -109,7 +118,10 @@ float refine(vec2 start, vec2 dir, float above, float below)
     for (int i = 0; i < MAX_BINARY; i++) {
         if (i >= binary_steps) break;
         float middle = 0.5 * (above + below);
-        if (middle >= cone_at(start + dir * middle).x) {
+        vec2 p = start + dir * middle;
+        float surface = cone_at(p).x;
+        RELIEFLAB_PROBE(RELIEFLAB_BINARY, p, middle, surface);
+        if (middle >= surface) {
             below = middle;
         } else {
             above = middle;

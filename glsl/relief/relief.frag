@@ -28,6 +28,13 @@
 // the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator,
 // other hosts) no mode is defined and the file compiles as colour.
 
+// ---- The probe (relieflab inspect; src/render/output.rs, "The probe") ---------------------
+// RELIEFLAB_PROBE(kind, uv, ray depth, depth read) reports each height-map fetch in the
+// harness's probe mode; everywhere else it is empty and its arguments vanish.
+#ifndef RELIEFLAB_PROBE
+#define RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth)
+#endif
+
 uniform sampler2D color_map;   // material colour
 uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
 
@@ -124,7 +131,10 @@ void main()
     for (int i = 1; i <= MAX_LINEAR; i++) {
         if (i > linear_steps) break;
         float d = float(i) / n;
-        if (d >= depth_at(tex_coord + a_to_b * d)) {
+        vec2 p = tex_coord + a_to_b * d;
+        float h = depth_at(p);
+        RELIEFLAB_PROBE(RELIEFLAB_LINEAR, p, d, h);
+        if (d >= h) {
             depth = d;
             break;
         }
@@ -139,7 +149,10 @@ void main()
     for (int i = 0; i < MAX_BINARY; i++) {
         if (i >= binary_steps) break;
         float middle = 0.5 * (outside + inside);
-        if (middle >= depth_at(tex_coord + a_to_b * middle)) {
+        vec2 p = tex_coord + a_to_b * middle;
+        float h = depth_at(p);
+        RELIEFLAB_PROBE(RELIEFLAB_BINARY, p, middle, h);
+        if (middle >= h) {
             inside = middle;
         } else {
             outside = middle;
@@ -164,9 +177,12 @@ void main()
         for (int i = 1; i < MAX_LINEAR; i++) {
             if (i >= linear_steps) break;
             float d = hit * float(i) / n;  // the light ray's depth at this sample
+            vec2 p = entry + down_light * d;
+            float h = depth_at(p);
+            RELIEFLAB_PROBE(RELIEFLAB_SHADOW, p, d, h);
             // The surface is above the light ray here: blocked. (Addition: a margin of half
             // a linear step keeps a point from shadowing itself.)
-            if (d > depth_at(entry + down_light * d) + 0.5 / n) {
+            if (d > h + 0.5 / n) {
                 lit = 0.0;
                 break;
             }

@@ -29,6 +29,13 @@
 // the light reaching the hit (1 lit, 0 shadowed). Standalone (glslangValidator,
 // other hosts) no mode is defined and the file compiles as colour.
 
+// ---- The probe (relieflab inspect; src/render/output.rs, "The probe") ---------------------
+// RELIEFLAB_PROBE(kind, uv, ray depth, depth read) reports each height-map fetch in the
+// harness's probe mode; everywhere else it is empty and its arguments vanish.
+#ifndef RELIEFLAB_PROBE
+#define RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth)
+#endif
+
 uniform sampler2D color_map;   // material colour
 uniform sampler2D normal_map;  // RGB = packed tangent-space normal, A = depth (Sec. 5.1)
 
@@ -86,12 +93,14 @@ void main()
     float height = 1.0;                               // the ray's height, 1 = the polygon
     vec2 t = tex_coord;
     vec4 nb = texture2DLod(normal_map, t, lod);       // RGB normal, A depth
+    RELIEFLAB_PROBE(RELIEFLAB_LINEAR, t, 0.0, nb.a);
     float fetches = 1.0;
     for (int i = 0; i < MAX_LINEAR; i++) {
         if (i >= linear_steps || 1.0 - nb.a >= height) break;  // surface height >= ray height
         height -= step_size;
         t += dt;
         nb = texture2DLod(normal_map, t, lod);
+        RELIEFLAB_PROBE(RELIEFLAB_LINEAR, t, 1.0 - height, nb.a);
         fetches += 1.0;
     }
 

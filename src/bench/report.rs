@@ -150,8 +150,7 @@ pub fn compare(rows: &[Row], fast: &str, reference: &str, view: f32) -> Option<S
 pub(super) fn chart_image(rows: &[Row]) -> Result<RgbaImage> {
     use plotters::prelude::*;
     // No system fonts: the chart's text uses a font compiled into the program.
-    let _ =
-        plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::HACK_REGULAR);
+    crate::picture::register_plot_font();
     // Wide enough for the legend beside the data, never over it.
     let (w, h) = (1100u32, 600u32);
     // Distinct, saturated colours (no pale ones on the white ground), a marker shape per

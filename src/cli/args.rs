@@ -63,6 +63,25 @@ pub(super) struct RenderArgs {
 }
 
 #[derive(clap::Args)]
+pub(super) struct InspectArgs {
+    #[command(flatten)]
+    pub(super) shot: ShotArgs,
+    /// The pixel, x from the left and y from the top of the picture (its size --size).
+    #[arg(long, value_name = "X,Y")]
+    pub(super) pixel: String,
+    /// Another technique whose fetches go on the same plot (same scene and pixel),
+    /// repeatable (up to three).
+    #[arg(long = "with", value_name = "TECHNIQUE")]
+    pub(super) with: Vec<String>,
+    /// The plot to write.
+    #[arg(short = 'o', long = "out", default_value = "ray.png")]
+    pub(super) out: PathBuf,
+    /// Also write the fetches as CSV: index,kind,u,v,ray_depth,map_depth.
+    #[arg(long, value_name = "FILE")]
+    pub(super) csv: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
 pub(super) struct ShowArgs {
     #[command(flatten)]
     pub(super) shot: ShotArgs,

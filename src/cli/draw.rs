@@ -210,7 +210,7 @@ pub(super) fn compare(args: CompareArgs) -> Result<()> {
     };
     let label = |k: usize, effect: &crate::effect::Effect| {
         let set = sets[k];
-        let letter = (b'A' + k as u8) as char;
+        let letter = crate::picture::letter(k);
         if set.is_empty() {
             format!("{letter}: {}", effect.id)
         } else {
@@ -336,4 +336,74 @@ pub(super) fn sheet(out: &std::path::Path, size: u32) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// `relieflab inspect`: the pixel's fetches from the shader, plotted against the truth.
+pub(super) fn inspect(args: InspectArgs) -> Result<()> {
+    let output = Output::check(&args.out, &[Format::Png])?;
+    let csv = args.csv.as_deref().map(|p| Output::check(p, &[Format::Csv])).transpose()?;
+    let pixel = parse_pixel(&args.pixel)?;
+    if args.with.len() > 3 {
+        bail!("--with is given {} times: one plot holds at most four techniques", args.with.len());
+    }
+    let r = resolve(&args.shot)?;
+    if pixel.0 >= r.size.0 || pixel.1 >= r.size.1 {
+        bail!(
+            "--pixel {},{} is outside the {}×{} picture (x from 0 to {}, y from 0 to {})",
+            pixel.0,
+            pixel.1,
+            r.size.0,
+            r.size.1,
+            r.size.0 - 1,
+            r.size.1 - 1
+        );
+    }
+    let context = gl::headless()?;
+    let mut renderer = Renderer::new(context.gl.clone());
+    let mut effects = vec![(r.effect.clone(), r.values.clone())];
+    for t in &args.with {
+        let e = catalog::find(&glsl_dir()?, t).map_err(|e| anyhow!("--with {t}: {e}"))?;
+        effects.push((e, Values::new()));
+    }
+    let mut inspections = Vec::new();
+    for (effect, values) in &effects {
+        let i = crate::inspect::inspect(
+            &mut renderer,
+            effect,
+            &r.material,
+            &r.model,
+            &r.scene,
+            values,
+            r.size,
+            pixel,
+        )?;
+        println!("{}", i.summary());
+        inspections.push(i);
+    }
+    let first = &inspections[0];
+    if first.probed.ray.is_none() {
+        bail!(
+            "nothing is drawn at pixel {},{} (the model does not cover it): pick a pixel on the surface",
+            pixel.0,
+            pixel.1
+        );
+    }
+    let names: Vec<&str> = inspections.iter().map(|i| i.technique.as_str()).collect();
+    let title = format!("{} at pixel {},{} ({})", names.join(" and "), pixel.0, pixel.1, first.counts_text());
+    let picture = crate::inspect::plot(&inspections, &title, (1100, 560))?;
+    output.write_png(&picture)?;
+    println!("wrote {}", output.path().display());
+    if let Some(csv) = csv {
+        csv.write(first.csv().as_bytes())?;
+        println!("wrote {}", csv.path().display());
+    }
+    Ok(())
+}
+
+/// `X,Y`: two whole numbers.
+fn parse_pixel(text: &str) -> Result<(u32, u32)> {
+    let bad =
+        || anyhow!("--pixel takes X,Y (whole numbers from the picture's top-left corner), not `{text}`");
+    let (x, y) = text.split_once(',').ok_or_else(bad)?;
+    Ok((x.trim().parse().map_err(|_| bad())?, y.trim().parse().map_err(|_| bad())?))
 }

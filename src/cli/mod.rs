@@ -9,7 +9,7 @@ mod rfx;
 
 use args::*;
 use bake::{bake, media};
-use draw::{compare, render, sheet, show};
+use draw::{compare, inspect, render, sheet, show};
 use list::{list, ListArgs};
 pub use progress::install_progress_bars;
 use rfx::{export, import};
@@ -59,6 +59,9 @@ enum Command {
     /// Two techniques (or one with two parameter sets) in the same scene, side by side with
     /// their FLIP error map, as one PNG; prints the FLIP mean and 99th percentile.
     Compare(CompareArgs),
+    /// One pixel's ray as the shader traced it: every height-map fetch (numbered, by kind)
+    /// on a cross-section of the relief along the ray, the technique's hit and the exact one.
+    Inspect(InspectArgs),
     /// Start a technique of your own (homework): a copy of --from (default: bump) as
     /// DIR/NAME, its shaders renamed NAME.vert and NAME.frag, ready to render and edit.
     New {
@@ -183,6 +186,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Compare(args)) => compare(args),
+        Some(Command::Inspect(args)) => inspect(args),
         Some(Command::Media { check, dir }) => media(check, dir),
         Some(Command::Bench { suite, quick, out, material, techniques }) => {
             if suite == Suite::Bake {

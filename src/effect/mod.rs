@@ -335,10 +335,13 @@ impl Effect {
         streams: &[&str],
     ) -> Result<(), EffectError> {
         let shaders = format!("{} / {}", file_name(&pass.vertex.path), file_name(&pass.fragment.path));
-        // gl_ and (rewritten legacy) rl_ state is the harness's to feed.
-        for u in
-            uniforms.iter().filter(|u| !u.name.starts_with("gl_") && !crate::gl::legacy::is_legacy(&u.name))
-        {
+        // gl_, (rewritten legacy) rl_ state and the harness's own relieflab_ uniforms (the
+        // probe's index) are the harness's to feed.
+        for u in uniforms.iter().filter(|u| {
+            !u.name.starts_with("gl_")
+                && !u.name.starts_with(crate::gl::HARNESS_PREFIX)
+                && !crate::gl::legacy::is_legacy(&u.name)
+        }) {
             if is_sampler(u.gl_type) {
                 if !pass.textures.iter().any(|t| t.uniform == u.name) {
                     return Err(EffectError::manifest(

@@ -55,6 +55,28 @@ impl Framebuffer {
         read_rgba8(&self.gl, Some(self.raw), self.width, self.height)
     }
 
+    /// The RGBA32F value of one pixel, `x` from the left and `y` from the bottom.
+    pub fn read_pixel_rgba32f(&self, x: u32, y: u32) -> [f32; 4] {
+        let mut bytes = [0u8; 16];
+        // SAFETY: a buffer of one RGBA32F pixel.
+        unsafe {
+            self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.raw));
+            self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);
+            self.gl.read_pixels(
+                x as i32,
+                y as i32,
+                1,
+                1,
+                glow::RGBA,
+                glow::FLOAT,
+                glow::PixelPackData::Slice(Some(&mut bytes)),
+            );
+        }
+        std::array::from_fn(|k| {
+            f32::from_ne_bytes([bytes[4 * k], bytes[4 * k + 1], bytes[4 * k + 2], bytes[4 * k + 3]])
+        })
+    }
+
     /// RGBA32F values, top row first.
     pub fn read_rgba32f(&self) -> Vec<f32> {
         let n = self.width as usize * self.height as usize * 4;

@@ -347,33 +347,40 @@ fn desktop_from_es(body: &str) -> String {
 /// `always`). The wrapper is appended, so the file's line numbers stay; a shader writing
 /// `gl_FragData[0]` is tested on that.
 pub fn alpha_test(text: &str, op: &str, reference: f32) -> String {
-    let mut out = String::with_capacity(text.len() + 160);
-    let mut rest = text;
-    let mut renamed = false;
-    // `void main (` as a declaration: the token `main` after `void`, followed by `(`.
-    while let Some(i) = find_token(rest, "main") {
-        let before = rest[..i].trim_end();
-        let after = rest[i + 4..].trim_start();
-        if !renamed && before.ends_with("void") && after.starts_with('(') {
-            out.push_str(&rest[..i]);
-            out.push_str("rl_alpha_tested_main");
-            renamed = true;
-        } else {
-            out.push_str(&rest[..i + 4]);
-        }
-        rest = &rest[i + 4..];
-    }
-    out.push_str(rest);
-    if !renamed {
-        return text.to_owned();
-    }
     let output = if text.contains("gl_FragData") { "gl_FragData[0]" } else { "gl_FragColor" };
     let fails = match op {
         "never" => "true".to_owned(),
         "always" => "false".to_owned(),
         op => format!("!({output}.a {op} {reference:?})"),
     };
-    out.push_str(&format!("\nvoid main()\n{{\n    rl_alpha_tested_main();\n    if ({fails}) discard;\n}}\n"));
+    wrap_main(text, "rl_alpha_tested_main", &format!("if ({fails}) discard;"))
+}
+
+/// Renames the shader's `main` to `renamed` and appends a `main` that calls it and then
+/// runs `after` (one statement or more). Appended, so the file's line numbers stay; the
+/// text unchanged when it declares no `main`.
+pub fn wrap_main(text: &str, renamed: &str, after: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 160);
+    let mut rest = text;
+    let mut found = false;
+    // `void main (` as a declaration: the token `main` after `void`, followed by `(`.
+    while let Some(i) = find_token(rest, "main") {
+        let before = rest[..i].trim_end();
+        let after_token = rest[i + 4..].trim_start();
+        if !found && before.ends_with("void") && after_token.starts_with('(') {
+            out.push_str(&rest[..i]);
+            out.push_str(renamed);
+            found = true;
+        } else {
+            out.push_str(&rest[..i + 4]);
+        }
+        rest = &rest[i + 4..];
+    }
+    out.push_str(rest);
+    if !found {
+        return text.to_owned();
+    }
+    out.push_str(&format!("\nvoid main()\n{{\n    {renamed}();\n    {after}\n}}\n"));
     out
 }
 

@@ -15,6 +15,10 @@ pub mod stage;
 pub mod texture;
 
 pub use buffer::GpuMesh;
+
+/// The names the harness declares in shaders for itself (the probe's index and sample):
+/// no manifest feeds them.
+pub const HARNESS_PREFIX: &str = "relieflab_";
 #[cfg(feature = "native")]
 pub use context::{headless, headless_on_device, Device, Headless, Windowed};
 pub use current::{GlInfo, Owner};

@@ -131,6 +131,49 @@ pub fn with_defines(text: &str, defines: &[(String, String)]) -> String {
     out
 }
 
+/// Inserts `prelude` (whole lines of code) after the `#version` line and any `#extension`
+/// directives (which must come before code), or at the top, and a `#line` directive after
+/// it so that the file's own lines keep their numbers. Defines added later by
+/// [`with_defines`] come before it.
+pub fn with_prelude(text: &str, prelude: &str) -> String {
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    let directive_at = |k: usize, word: &str| lines.get(k).is_some_and(|l| l.trim_start().starts_with(word));
+    let version: u32 = if directive_at(0, "#version") {
+        lines[0]
+            .trim_start()
+            .strip_prefix("#version")
+            .and_then(|v| v.split_whitespace().next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(110)
+    } else {
+        110
+    };
+    // The lines kept before the prelude: the version line, then up to the last #extension.
+    let head = match (0..lines.len()).rev().find(|&k| directive_at(k, "#extension")) {
+        Some(k) => k + 1,
+        None => usize::from(directive_at(0, "#version")),
+    };
+    // GLSL up to 1.50 numbers the line after `#line N` as N + 1; 3.30 and later as N.
+    let next_line = head + 1;
+    let directive = if version >= 330 { next_line } else { next_line - 1 };
+    let mut out = String::with_capacity(text.len() + prelude.len() + 16);
+    for line in &lines[..head] {
+        out.push_str(line);
+    }
+    if head > 0 && !out.ends_with('\n') {
+        out.push('\n');
+    }
+    out.push_str(prelude);
+    if !prelude.ends_with('\n') {
+        out.push('\n');
+    }
+    out.push_str(&format!("#line {directive}\n"));
+    for line in &lines[head..] {
+        out.push_str(line);
+    }
+    out
+}
+
 /// Finds the line number in one info-log line: Mesa `0:12(5):`, NVIDIA `0(12) :`,
 /// AMD/glslang `ERROR: 0:12:`.
 pub fn parse_log_line(log_line: &str) -> Option<u32> {
@@ -326,6 +369,18 @@ mod tests {
         assert_eq!(parse_log_line("0(7) : error C0000: syntax error"), Some(7));
         assert_eq!(parse_log_line("ERROR: 0:31: 'foo' : undeclared identifier"), Some(31));
         assert_eq!(parse_log_line("error: no line here"), None);
+    }
+
+    #[test]
+    fn a_prelude_goes_after_version_and_extensions_and_the_lines_keep_their_numbers() {
+        let src = "#version 110\n#extension GL_ARB_shader_texture_lod : require\nvoid main(){}\n";
+        let out = with_prelude(src, "float p;\n");
+        assert_eq!(
+            out,
+            "#version 110\n#extension GL_ARB_shader_texture_lod : require\nfloat p;\n#line 2\nvoid main(){}\n"
+        );
+        assert_eq!(with_prelude("void main(){}\n", "float p;"), "float p;\n#line 0\nvoid main(){}\n");
+        assert_eq!(with_prelude("#version 330\nx\n", "p\n"), "#version 330\np\n#line 2\nx\n");
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod live;
 pub mod output;
 pub mod prewarp;
 mod prewarped;
+pub mod probe;
 mod states;
 mod textures;
 
@@ -27,7 +28,7 @@ use glow::HasContext;
 use image::RgbaImage;
 
 pub use camera::{Camera, View, DEFAULT_LIGHT};
-pub use output::{OutputMode, NO_HIT};
+pub use output::{FetchKind, OutputMode, NO_HIT};
 
 use crate::assets::{bakers, AssetError, Material, Mesh};
 use crate::effect::{Effect, EffectError, Param, TextureSource, Value, VariableKind, WarpLayer};
@@ -59,6 +60,9 @@ pub struct Scene {
     /// The mouse over the picture (the `Mouse…` semantics); nothing pressed, at the
     /// origin, offscreen.
     pub mouse: Mouse,
+    /// The fetch the `probe` output mode reports (the harness's uniform
+    /// `relieflab_probe_index`).
+    pub probe: u32,
 }
 
 /// The mouse as RenderMonkey's predefined variables see it: pixels from the picture's
@@ -79,6 +83,7 @@ impl Default for Scene {
             world: Mat4::IDENTITY,
             frame_time: 1.0 / 60.0,
             mouse: Mouse::default(),
+            probe: 0,
         }
     }
 }
@@ -494,6 +499,12 @@ impl Renderer {
                         }
                     }
                     for u in &ready.program.uniforms {
+                        if u.name == output::PROBE_INDEX {
+                            if let Some(loc) = ready.program.uniform_location(&u.name) {
+                                gl.uniform_1_f32(Some(&loc), scene.probe as f32);
+                            }
+                            continue;
+                        }
                         let Some(var) = effect.variable(&u.name) else {
                             // Legacy state (ftransform, gl_ModelViewMatrix, gl_LightSource[0], ...
                             // rewritten as rl_ uniforms by gl::legacy): from the scene.
@@ -663,6 +674,14 @@ fn build(gl: &Gl, pass: &crate::effect::Pass, mode: OutputMode) -> Result<Progra
         (Some(func), OutputMode::Color) => {
             let mut f = pass.fragment.clone();
             f.text = crate::gl::legacy::alpha_test(&f.text, func.glsl(), pass.states.alpha_ref);
+            f
+        }
+        // The probe: RELIEFLAB_PROBE defined before the shader's code, the kept fetch
+        // written after its main (output.rs, "The probe").
+        (_, OutputMode::Probe) => {
+            let mut f = pass.fragment.clone();
+            let text = crate::gl::program::with_prelude(&f.text, output::PROBE_PRELUDE);
+            f.text = crate::gl::legacy::wrap_main(&text, "relieflab_probed_main", output::PROBE_OUTPUT);
             f
         }
         _ => pass.fragment.clone(),

@@ -15,6 +15,17 @@
 //! | `steps` | `RELIEFLAB_OUTPUT_STEPS` | RGBA32F | (height-map fetches, 0, 0, 1) |
 //! | `normal` | `RELIEFLAB_OUTPUT_NORMAL` | RGBA8 | the shading normal N' at the hit, tangent space, packed as N'·½ + ½ |
 //! | `shadow` | `RELIEFLAB_OUTPUT_SHADOW` | RGBA8 | the light that reaches the hit: 1 lit, 0 in shadow |
+//! | `probe` | `RELIEFLAB_OUTPUT_PROBE` | RGBA32F | the fetch numbered `relieflab_probe_index`: (u, v, ray depth, 2·kind + depth read) |
+//!
+//! **The probe.** A technique reports every height-map fetch it makes through one macro,
+//! `RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth)`, with kind one of `RELIEFLAB_LINEAR`,
+//! `RELIEFLAB_BINARY`, `RELIEFLAB_SECANT`, `RELIEFLAB_CONE`, `RELIEFLAB_SHADOW`. Each
+//! shader defines it empty when it is not defined already (so its arguments vanish and the
+//! file compiles on its own, and every other mode is unchanged); in `probe` mode the
+//! harness defines it first ([`PROBE_PRELUDE`]) to keep the fetch whose number is the
+//! uniform `relieflab_probe_index`, and writes it as the fragment's colour after `main`.
+//! [`Renderer::probe`](super::Renderer::probe) draws one pixel once per index: the
+//! sequence of fetches the real shader made there.
 //!
 //! Float targets are cleared to [`NO_HIT`], which no hit can produce (depth is in [0, 1]
 //! and fetches are never negative).
@@ -34,7 +45,76 @@ pub enum OutputMode {
     Normal = 3,
     /// The light reaching the hit: white lit, black in shadow.
     Shadow = 4,
+    /// One fetch of one pixel, for `relieflab inspect` (not a picture: not in
+    /// [`OutputMode::ALL`], the menus or `--output`).
+    #[cfg_attr(feature = "native", value(skip))]
+    Probe = 5,
 }
+
+/// What a probed fetch was for (the `kind` of `RELIEFLAB_PROBE`), in the order of their
+/// values in the shaders.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FetchKind {
+    /// A step of a linear search (relief, POM, steep parallax; parallax's one read).
+    Linear = 0,
+    /// A halving of a binary search.
+    Binary = 1,
+    /// A secant (POM's segment) or other refinement by interpolation.
+    Secant = 2,
+    /// A cone step (cone step mapping, relaxed cones).
+    Cone = 3,
+    /// A sample of the shadow ray toward the light.
+    Shadow = 4,
+}
+
+impl FetchKind {
+    pub const ALL: [FetchKind; 5] =
+        [FetchKind::Linear, FetchKind::Binary, FetchKind::Secant, FetchKind::Cone, FetchKind::Shadow];
+
+    /// The kind's value in `RELIEFLAB_PROBE`'s encoding.
+    pub fn of_value(value: u32) -> Option<FetchKind> {
+        FetchKind::ALL.get(value as usize).copied()
+    }
+
+    /// Its name in the CSV and on plots.
+    pub fn name(self) -> &'static str {
+        match self {
+            FetchKind::Linear => "linear",
+            FetchKind::Binary => "binary",
+            FetchKind::Secant => "secant",
+            FetchKind::Cone => "cone",
+            FetchKind::Shadow => "shadow",
+        }
+    }
+}
+
+/// The uniform that says which fetch the probe keeps.
+pub const PROBE_INDEX: &str = "relieflab_probe_index";
+
+/// What the harness puts before a fragment shader's code in `probe` mode (after its
+/// `#version` and the mode's defines): the kinds, the kept sample, `RELIEFLAB_PROBE`.
+/// The sample's fourth component is `2·kind + map_depth` (the depth read clamped to
+/// [0, 1]); −1 when the pixel made fewer fetches than the index.
+pub const PROBE_PRELUDE: &str = "\
+const float RELIEFLAB_LINEAR = 0.0;
+const float RELIEFLAB_BINARY = 1.0;
+const float RELIEFLAB_SECANT = 2.0;
+const float RELIEFLAB_CONE = 3.0;
+const float RELIEFLAB_SHADOW = 4.0;
+uniform float relieflab_probe_index;
+float relieflab_probe_count = 0.0;
+vec4 relieflab_probe_sample = vec4(0.0, 0.0, 0.0, -1.0);
+void relieflab_probe(float kind, vec2 uv, float ray_depth, float map_depth)
+{
+    if (relieflab_probe_count == relieflab_probe_index)
+        relieflab_probe_sample = vec4(uv, ray_depth, 2.0 * kind + clamp(map_depth, 0.0, 1.0));
+    relieflab_probe_count += 1.0;
+}
+#define RELIEFLAB_PROBE(kind, uv, ray_depth, map_depth) relieflab_probe(kind, uv, ray_depth, map_depth)
+";
+
+/// What `main` is followed by in `probe` mode: the kept sample is the fragment's colour.
+pub const PROBE_OUTPUT: &str = "gl_FragColor = relieflab_probe_sample;";
 
 /// How a mode's pixels become a picture a person looks at.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,6 +145,7 @@ impl OutputMode {
             OutputMode::Steps => "steps",
             OutputMode::Normal => "normal",
             OutputMode::Shadow => "shadow",
+            OutputMode::Probe => "probe",
         }
     }
 
@@ -76,6 +157,7 @@ impl OutputMode {
             OutputMode::Steps => "steps: heat map of height-map fetches",
             OutputMode::Normal => "normals at the hit",
             OutputMode::Shadow => "shadow mask",
+            OutputMode::Probe => "probe: one pixel's fetches",
         }
     }
 
@@ -89,6 +171,7 @@ impl OutputMode {
             OutputMode::Steps => "height-map fetches per pixel (a heat-map PNG with its scale)",
             OutputMode::Normal => "the shading normal at the hit, tangent space, packed as a normal map",
             OutputMode::Shadow => "the light reaching the hit: white lit, black in shadow",
+            OutputMode::Probe => "one height-map fetch: (u, v, ray depth, 2 kind + depth read), for inspect",
         }
     }
 
@@ -122,7 +205,7 @@ impl OutputMode {
 
     /// Whether the mode's pixels are floats beyond [0, 1] (an RGBA32F target).
     pub fn is_float(self) -> bool {
-        matches!(self, OutputMode::Hit | OutputMode::Steps)
+        matches!(self, OutputMode::Hit | OutputMode::Steps | OutputMode::Probe)
     }
 
     /// The file `relieflab render --output` writes: OpenEXR for the raw hits, PNG else.
@@ -139,7 +222,7 @@ impl OutputMode {
             OutputMode::Steps => Picture::Heat { channel: 0, top: None, unit: "fetches" },
             // Channel 2 is the depth: 0 at the polygon, 1 at the deepest.
             OutputMode::Hit => Picture::Heat { channel: 2, top: Some(1.0), unit: "depth" },
-            OutputMode::Color | OutputMode::Normal | OutputMode::Shadow => Picture::AsIs,
+            OutputMode::Color | OutputMode::Normal | OutputMode::Shadow | OutputMode::Probe => Picture::AsIs,
         }
     }
 
@@ -151,6 +234,7 @@ impl OutputMode {
             OutputMode::Color => "colour",
             OutputMode::Normal => "normals at the hit",
             OutputMode::Shadow => "shadow mask",
+            OutputMode::Probe => "fetches",
         }
     }
 

@@ -142,7 +142,7 @@ pub(super) fn picture_aspect((w, h): (u32, u32), panels: usize) -> f32 {
 
 /// A panel's letter: A for the workspace panel's technique, then B, C, D.
 pub(super) fn panel_letter(k: usize) -> char {
-    (b'A' + k.min(MAX_PANELS - 1) as u8) as char
+    crate::picture::letter(k.min(MAX_PANELS - 1))
 }
 
 impl App {

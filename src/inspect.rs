@@ -1,0 +1,347 @@
+//! `relieflab inspect`: one pixel's ray as a cross-section, from the shader itself.
+//!
+//! The probe ([`crate::render::probe`]) gives every height-map fetch the technique made at
+//! the pixel, its hit and the pixel's view ray; here they are set against the exact
+//! ground truth ([`crate::truth`]): the bilinear depth profile along the ray's footprint
+//! and the true first intersection. The plot is the thesis's cross-section (Figs. 22–23,
+//! 38–41, 46, 48): x the distance along the footprint in texels, y the depth (the polygon
+//! at the top, depth 1 at the bottom), the view ray from the polygon to depth 1, each
+//! fetch a numbered marker coloured by its kind, the technique's hit and the exact one.
+
+use anyhow::{Context, Result};
+use glam::{DVec2, Vec2};
+use image::RgbaImage;
+
+use crate::assets::{Material, Mesh};
+use crate::effect::Effect;
+use crate::render::probe::{Fetch, Probed};
+use crate::render::{FetchKind, Renderer, Scene, Values};
+use crate::truth::{DepthField, Hit};
+
+/// One technique's ray at one pixel, with its ground truth.
+#[derive(Debug, Clone)]
+pub struct Inspection {
+    /// The technique's id (a label).
+    pub technique: String,
+    pub pixel: (u32, u32),
+    pub probed: Probed,
+    /// The exact first intersection along the pixel's ray (None where nothing was drawn).
+    pub truth: Option<Hit>,
+    /// The field the truth and the profile are computed on (the material's height map).
+    pub field: DepthField,
+    /// Whether the technique traces that field (dual-depth relief traces a model's layers
+    /// instead: no truth, no profile).
+    pub traces_material: bool,
+    /// The technique's `depth_scale` (its ray's slope), for the light ray.
+    pub depth_scale: f32,
+}
+
+/// Probes `effect` at `pixel` (from the top-left) of a picture `size` of `scene`.
+#[allow(clippy::too_many_arguments)]
+pub fn inspect(
+    renderer: &mut Renderer,
+    effect: &Effect,
+    material: &Material,
+    mesh: &Mesh,
+    scene: &Scene,
+    values: &Values,
+    size: (u32, u32),
+    pixel: (u32, u32),
+) -> Result<Inspection> {
+    let probed = renderer.probe(effect, material, mesh, scene, values, size, pixel)?;
+    let field = DepthField::from_height(&material.height);
+    let traces_material = !effect
+        .passes
+        .iter()
+        .flat_map(|p| &p.textures)
+        .any(|t| matches!(t.source, crate::effect::TextureSource::Baked { model: Some(_), .. }));
+    let truth = probed
+        .ray
+        .filter(|_| traces_material)
+        .map(|r| field.first_hit(r.entry.as_dvec2(), r.step.as_dvec2()));
+    let depth_scale = values
+        .get("depth_scale")
+        .map(|v| v.as_f32())
+        .or_else(|| effect.editable().find(|(n, _)| *n == "depth_scale").map(|(_, e)| e.default.as_f32()))
+        .unwrap_or(0.0);
+    Ok(Inspection { technique: effect.id.clone(), pixel, probed, truth, field, traces_material, depth_scale })
+}
+
+impl Inspection {
+    /// The texture's size in texels (u, v).
+    fn texels(&self) -> DVec2 {
+        DVec2::new(self.field.width as f64, self.field.height as f64)
+    }
+
+    /// The technique's hit: (u, v) and depth, as the `hit` output gives them.
+    pub fn hit(&self) -> Option<(Vec2, f32)> {
+        self.probed.hit.map(|h| (Vec2::new(h[0], h[1]), h[2]))
+    }
+
+    /// How far the technique's hit is from the exact one, in texels.
+    pub fn hit_error(&self) -> Option<f64> {
+        let ((uv, _), truth) = (self.hit()?, self.truth?);
+        Some(((uv.as_dvec2() - truth.uv) * self.texels()).length())
+    }
+
+    /// How many fetches of each kind, in the order of [`FetchKind::ALL`] (kinds made only).
+    pub fn counts(&self) -> Vec<(FetchKind, usize)> {
+        FetchKind::ALL
+            .iter()
+            .map(|&k| (k, self.probed.fetches.iter().filter(|f| f.kind == k).count()))
+            .filter(|(_, n)| *n > 0)
+            .collect()
+    }
+
+    /// The counts in words: "16 fetches: 11 linear, 5 binary".
+    pub fn counts_text(&self) -> String {
+        let kinds: Vec<String> = self.counts().iter().map(|(k, c)| format!("{c} {}", k.name())).collect();
+        format!("{} fetches: {}", self.probed.fetches.len(), kinds.join(", "))
+    }
+
+    /// One line: the counts and the hit error.
+    pub fn summary(&self) -> String {
+        let n = self.probed.fetches.len();
+        let kinds: Vec<String> = self.counts().iter().map(|(k, c)| format!("{c} {}", k.name())).collect();
+        let error = match (self.hit_error(), self.traces_material) {
+            (Some(e), _) => format!("hit {e:.2} texels from the exact one"),
+            (None, false) => "it traces a model's layers, not the material: no exact hit to meet".into(),
+            (None, true) => "no hit (nothing drawn there)".into(),
+        };
+        format!(
+            "{} at pixel {},{}: {n} fetches{}; {error}",
+            self.technique,
+            self.pixel.0,
+            self.pixel.1,
+            if kinds.is_empty() { String::new() } else { format!(" ({})", kinds.join(", ")) }
+        )
+    }
+
+    /// The CSV: `index,kind,u,v,ray_depth,map_depth`, one row per fetch in the order made,
+    /// then the technique's hit and the exact one (their map depth read from the field).
+    pub fn csv(&self) -> String {
+        let mut out = String::from("index,kind,u,v,ray_depth,map_depth\n");
+        for (k, f) in self.probed.fetches.iter().enumerate() {
+            out += &format!("{k},{},{},{},{},{}\n", f.kind.name(), f.uv.x, f.uv.y, f.ray_depth, f.map_depth);
+        }
+        let n = self.probed.fetches.len();
+        if let Some((uv, depth)) = self.hit() {
+            let map = self.field.sample(uv.as_dvec2());
+            out += &format!("{n},hit,{},{},{depth},{map}\n", uv.x, uv.y);
+        }
+        if let Some(t) = self.truth {
+            let map = self.field.sample(t.uv);
+            out += &format!("{},truth,{},{},{},{map}\n", n + 1, t.uv.x, t.uv.y, t.depth);
+        }
+        out
+    }
+}
+
+/// The colour of a fetch kind on the plot (and in the figures).
+pub fn kind_colour(kind: FetchKind) -> (u8, u8, u8) {
+    match kind {
+        FetchKind::Linear => (31, 119, 180),
+        FetchKind::Binary => (214, 39, 40),
+        FetchKind::Secant => (148, 103, 189),
+        FetchKind::Cone => (44, 160, 44),
+        FetchKind::Shadow => (230, 145, 0),
+    }
+}
+
+/// The cross-section of one or more techniques' rays at one pixel (the first one's ray and
+/// profile; the others' fetches beside its own, another marker each), `size` pixels.
+pub fn plot(inspections: &[Inspection], title: &str, (w, h): (u32, u32)) -> Result<RgbaImage> {
+    use plotters::prelude::*;
+    let first = inspections.first().context("nothing to plot")?;
+    let ray = first.probed.ray.context("nothing was drawn at that pixel: no ray to plot")?;
+    crate::picture::register_plot_font();
+    let texels = first.texels();
+    let entry = ray.entry.as_dvec2();
+    let step = ray.step.as_dvec2();
+    // Along the footprint, in texels: the projection of (uv − A) on the ray's direction.
+    let foot = step * texels;
+    let length = foot.length();
+    let along_dir = if length > 1e-12 { foot / length } else { DVec2::X };
+    let along = |uv: DVec2| ((uv - entry) * texels).dot(along_dir);
+    let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot draw the plot: {e}");
+    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(&e))?;
+        let xs = inspections.iter().flat_map(|i| {
+            i.probed.fetches.iter().map(|f| along(f.uv.as_dvec2())).chain(i.truth.map(|t| along(t.uv)))
+        });
+        let (x_lo, x_hi) = xs.fold((0.0f64, length.max(1.0)), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        let pad = (x_hi - x_lo) * 0.04 + 0.5;
+        let (x0, x1) = (x_lo - pad, x_hi + pad);
+        let (plot, legend) = root.split_horizontally(w.saturating_sub(190));
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(title, ("sans-serif", 22))
+            .margin(14)
+            .x_label_area_size(50)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, -1.08f64..0.04)
+            .map_err(|e| fail(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("along the ray's footprint (texels)")
+            .y_desc("depth (0 = the polygon)")
+            .y_label_formatter(&|v| format!("{:.1}", -v + 0.0))
+            .light_line_style(RGBColor(238, 238, 238))
+            .label_style(("sans-serif", 16))
+            .draw()
+            .map_err(|e| fail(&e))?;
+        // The relief: the exact bilinear depth along the footprint, solid below.
+        let samples = 600;
+        let profile: Vec<(f64, f64)> = (0..=samples)
+            .map(|k| {
+                let x = x0 + (x1 - x0) * k as f64 / samples as f64;
+                let uv = entry + along_dir * x / texels;
+                (x, -first.field.sample(uv))
+            })
+            .collect();
+        let ground = RGBColor(196, 170, 128);
+        if first.traces_material {
+            chart
+                .draw_series(
+                    AreaSeries::new(profile.iter().copied(), -1.08, ground.mix(0.45)).border_style(ground),
+                )
+                .map_err(|e| fail(&e))?;
+        }
+        // The view ray, from the polygon (depth 0) to depth 1.
+        let view = RGBColor(40, 40, 40);
+        chart
+            .draw_series(LineSeries::new([(0.0, 0.0), (length, -1.0)], view.stroke_width(2)))
+            .map_err(|e| fail(&e))?;
+        // The light's ray, down to the hit, when the technique traced one.
+        if let (Some((hit_uv, hit_depth)), true) =
+            (first.hit(), first.probed.fetches.iter().any(|f| f.kind == FetchKind::Shadow))
+        {
+            let l = ray.light.as_dvec3();
+            let down = -DVec2::new(l.x, l.y) / l.z.max(0.05) * first.depth_scale as f64;
+            let hit_uv = hit_uv.as_dvec2();
+            let start = hit_uv - down * hit_depth as f64;
+            let (r, g, b) = kind_colour(FetchKind::Shadow);
+            chart
+                .draw_series(LineSeries::new(
+                    [(along(start), 0.0), (along(hit_uv), -(hit_depth as f64))],
+                    RGBColor(r, g, b).stroke_width(2),
+                ))
+                .map_err(|e| fail(&e))?;
+        }
+        let many = inspections.len() > 1;
+        for (k, inspection) in inspections.iter().enumerate() {
+            let fetches: &[Fetch] = &inspection.probed.fetches;
+            // Numbers on the first 40 (a long search would be unreadable): every fetch keeps
+            // its marker.
+            let label_every = (fetches.len() / 40).max(1);
+            for (n, f) in fetches.iter().enumerate() {
+                let (r, g, b) = kind_colour(f.kind);
+                let colour = RGBColor(r, g, b);
+                let p = (along(f.uv.as_dvec2()), -(f.ray_depth as f64));
+                let read = (p.0, -(f.map_depth as f64));
+                chart
+                    .draw_series(LineSeries::new([p, read], colour.mix(0.35).stroke_width(1)))
+                    .map_err(|e| fail(&e))?;
+                let label = if n % label_every == 0 {
+                    if many {
+                        format!("{}{}", crate::picture::letter(k), n + 1)
+                    } else {
+                        format!("{}", n + 1)
+                    }
+                } else {
+                    String::new()
+                };
+                if k == 0 {
+                    chart.draw_series(std::iter::once(Circle::new(p, 5, colour.filled())))
+                } else {
+                    chart.draw_series(std::iter::once(TriangleMarker::new(p, 6, colour.filled())))
+                }
+                .map_err(|e| fail(&e))?;
+                if !label.is_empty() {
+                    chart
+                        .draw_series(std::iter::once(
+                            EmptyElement::at(p)
+                                + Text::new(label, (6, -18), ("sans-serif", 14).into_font().color(&colour)),
+                        ))
+                        .map_err(|e| fail(&e))?;
+                }
+            }
+            // The technique's hit: a black diamond (a square turned).
+            if let Some((uv, depth)) = inspection.hit() {
+                let p = (along(uv.as_dvec2()), -(depth as f64));
+                chart
+                    .draw_series(std::iter::once(
+                        EmptyElement::at(p)
+                            + Polygon::new(vec![(0, -8), (8, 0), (0, 8), (-8, 0)], BLACK.filled()),
+                    ))
+                    .map_err(|e| fail(&e))?;
+            }
+        }
+        // The exact hit: a green cross.
+        if let Some(t) = first.truth {
+            let p = (along(t.uv), -t.depth);
+            let green = RGBColor(0, 140, 60);
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at(p)
+                        + PathElement::new(vec![(-9, -9), (9, 9)], green.stroke_width(3))
+                        + PathElement::new(vec![(-9, 9), (9, -9)], green.stroke_width(3)),
+                ))
+                .map_err(|e| fail(&e))?;
+        }
+        // The legend beside the plot, never over it.
+        let mut y = 70;
+        let mut entry_line = |text: &str, draw: &dyn Fn(i32) -> Result<()>| -> Result<()> {
+            draw(y)?;
+            legend
+                .draw(&Text::new(text.to_owned(), (34, y - 9), ("sans-serif", 16).into_font().color(&BLACK)))
+                .map_err(|e| fail(&e))?;
+            y += 28;
+            Ok(())
+        };
+        let kinds: Vec<FetchKind> = FetchKind::ALL
+            .into_iter()
+            .filter(|k| inspections.iter().any(|i| i.probed.fetches.iter().any(|f| f.kind == *k)))
+            .collect();
+        for kind in kinds {
+            let (r, g, b) = kind_colour(kind);
+            entry_line(&format!("{} fetch", kind.name()), &|y| {
+                legend.draw(&Circle::new((16, y), 6, RGBColor(r, g, b).filled())).map_err(|e| fail(&e))
+            })?;
+        }
+        entry_line("its hit", &|y| {
+            legend
+                .draw(&Polygon::new(vec![(16, y - 8), (24, y), (16, y + 8), (8, y)], BLACK.filled()))
+                .map_err(|e| fail(&e))
+        })?;
+        entry_line("exact hit", &|y| {
+            let green = RGBColor(0, 140, 60);
+            legend
+                .draw(&PathElement::new(vec![(8, y - 8), (24, y + 8)], green.stroke_width(3)))
+                .map_err(|e| fail(&e))?;
+            legend
+                .draw(&PathElement::new(vec![(8, y + 8), (24, y - 8)], green.stroke_width(3)))
+                .map_err(|e| fail(&e))
+        })?;
+        entry_line("view ray", &|y| {
+            legend.draw(&PathElement::new(vec![(4, y), (28, y)], view.stroke_width(2))).map_err(|e| fail(&e))
+        })?;
+        entry_line("relief (exact)", &|y| {
+            legend
+                .draw(&Rectangle::new([(6, y - 7), (26, y + 7)], ground.mix(0.6).filled()))
+                .map_err(|e| fail(&e))
+        })?;
+        if many {
+            for (k, i) in inspections.iter().enumerate() {
+                let marker = if k == 0 { "dots" } else { "triangles" };
+                entry_line(&format!("{}: {} ({marker})", crate::picture::letter(k), i.technique), &|_| {
+                    Ok(())
+                })?;
+            }
+        }
+        root.present().map_err(|e| fail(&e))?;
+    }
+    let rgb = image::RgbImage::from_raw(w, h, buffer).context("plot buffer")?;
+    Ok(image::DynamicImage::ImageRgb8(rgb).to_rgba8())
+}
