@@ -148,9 +148,29 @@ pub fn kind_colour(kind: FetchKind) -> (u8, u8, u8) {
     }
 }
 
+/// What a plot may draw besides the fetches (the thesis's figures use them).
+#[derive(Default)]
+pub struct Extras<'a> {
+    /// The segment of the profile between the last two view-ray fetches, as POM's secant
+    /// sees it (Fig. 46).
+    pub secant: bool,
+    /// The cone ratio at a texture coordinate: each cone fetch's cone drawn (Fig. 48).
+    pub cone_ratio: Option<&'a dyn Fn(DVec2) -> f64>,
+}
+
 /// The cross-section of one or more techniques' rays at one pixel (the first one's ray and
 /// profile; the others' fetches beside its own, another marker each), `size` pixels.
-pub fn plot(inspections: &[Inspection], title: &str, (w, h): (u32, u32)) -> Result<RgbaImage> {
+pub fn plot(inspections: &[Inspection], title: &str, size: (u32, u32)) -> Result<RgbaImage> {
+    plot_with(inspections, title, size, &Extras::default())
+}
+
+/// [`plot`] with [`Extras`].
+pub fn plot_with(
+    inspections: &[Inspection],
+    title: &str,
+    (w, h): (u32, u32),
+    extras: &Extras,
+) -> Result<RgbaImage> {
     use plotters::prelude::*;
     let first = inspections.first().context("nothing to plot")?;
     let ray = first.probed.ray.context("nothing was drawn at that pixel: no ray to plot")?;
@@ -169,18 +189,38 @@ pub fn plot(inspections: &[Inspection], title: &str, (w, h): (u32, u32)) -> Resu
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(&e))?;
         let xs = inspections.iter().flat_map(|i| {
-            i.probed.fetches.iter().map(|f| along(f.uv.as_dvec2())).chain(i.truth.map(|t| along(t.uv)))
+            i.probed
+                .fetches
+                .iter()
+                .map(|f| along(f.uv.as_dvec2()))
+                .chain(i.truth.map(|t| along(t.uv)))
+                .chain(i.hit().map(|(uv, _)| along(uv.as_dvec2())))
         });
-        let (x_lo, x_hi) = xs.fold((0.0f64, length.max(1.0)), |(lo, hi), x| (lo.min(x), hi.max(x)));
-        let pad = (x_hi - x_lo) * 0.04 + 0.5;
+        // What happened, not the whole footprint: from the polygon to past the last sample
+        // and both hits (a grazing ray runs far beyond where the search stopped), and down
+        // to a little below the deepest of them.
+        let (x_lo, x_hi) = xs.fold((0.0f64, 1.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        let pad = (x_hi - x_lo) * 0.12 + 0.5;
         let (x0, x1) = (x_lo - pad, x_hi + pad);
+        let deepest = inspections
+            .iter()
+            .flat_map(|i| {
+                i.probed
+                    .fetches
+                    .iter()
+                    .flat_map(|f| [f.ray_depth as f64, f.map_depth as f64])
+                    .chain(i.truth.map(|t| t.depth))
+                    .chain(i.hit().map(|(_, d)| d as f64))
+            })
+            .fold(0.0f64, f64::max);
+        let y_bottom = -(deepest + 0.15).min(1.0) - 0.08;
         let (plot, legend) = root.split_horizontally(w.saturating_sub(190));
         let mut chart = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 22))
             .margin(14)
             .x_label_area_size(50)
             .y_label_area_size(64)
-            .build_cartesian_2d(x0..x1, -1.08f64..0.04)
+            .build_cartesian_2d(x0..x1, y_bottom..0.04)
             .map_err(|e| fail(&e))?;
         chart
             .configure_mesh()
@@ -210,8 +250,10 @@ pub fn plot(inspections: &[Inspection], title: &str, (w, h): (u32, u32)) -> Resu
         }
         // The view ray, from the polygon (depth 0) to depth 1.
         let view = RGBColor(40, 40, 40);
+        // As far as the plot goes: the depth where the ray leaves it on the right or bottom.
+        let end = (x1 / length.max(1e-9)).min(-y_bottom).min(1.0);
         chart
-            .draw_series(LineSeries::new([(0.0, 0.0), (length, -1.0)], view.stroke_width(2)))
+            .draw_series(LineSeries::new([(0.0, 0.0), (length * end, -end)], view.stroke_width(2)))
             .map_err(|e| fail(&e))?;
         // The light's ray, down to the hit, when the technique traced one.
         if let (Some((hit_uv, hit_depth)), true) =
@@ -228,6 +270,39 @@ pub fn plot(inspections: &[Inspection], title: &str, (w, h): (u32, u32)) -> Resu
                     RGBColor(r, g, b).stroke_width(2),
                 ))
                 .map_err(|e| fail(&e))?;
+        }
+        // The first technique's cones, each from its apex on the surface up to the polygon.
+        if let Some(ratio) = extras.cone_ratio {
+            let (r, g, b) = kind_colour(FetchKind::Cone);
+            for f in first.probed.fetches.iter().filter(|f| f.kind == FetchKind::Cone) {
+                let apex = (along(f.uv.as_dvec2()), -(f.map_depth as f64));
+                let half = ratio(f.uv.as_dvec2()) * texels.x * f.map_depth as f64;
+                for side in [-1.0, 1.0] {
+                    chart
+                        .draw_series(LineSeries::new(
+                            [apex, (apex.0 + side * half, 0.0)],
+                            RGBColor(r, g, b).mix(0.55).stroke_width(1),
+                        ))
+                        .map_err(|e| fail(&e))?;
+                }
+            }
+        }
+        // POM's secant: the profile as the last two samples see it, a straight segment.
+        if extras.secant {
+            let view: Vec<&Fetch> =
+                first.probed.fetches.iter().filter(|f| f.kind != FetchKind::Shadow).collect();
+            if let [.., a, b] = view[..] {
+                let (r, g, bl) = kind_colour(FetchKind::Secant);
+                chart
+                    .draw_series(LineSeries::new(
+                        [
+                            (along(a.uv.as_dvec2()), -(a.map_depth as f64)),
+                            (along(b.uv.as_dvec2()), -(b.map_depth as f64)),
+                        ],
+                        RGBColor(r, g, bl).stroke_width(3),
+                    ))
+                    .map_err(|e| fail(&e))?;
+            }
         }
         let many = inspections.len() > 1;
         for (k, inspection) in inspections.iter().enumerate() {
@@ -324,6 +399,25 @@ pub fn plot(inspections: &[Inspection], title: &str, (w, h): (u32, u32)) -> Resu
                 .draw(&PathElement::new(vec![(8, y + 8), (24, y - 8)], green.stroke_width(3)))
                 .map_err(|e| fail(&e))
         })?;
+        if extras.secant {
+            let (r, g, b) = kind_colour(FetchKind::Secant);
+            entry_line("secant", &|y| {
+                legend
+                    .draw(&PathElement::new(vec![(4, y), (28, y)], RGBColor(r, g, b).stroke_width(3)))
+                    .map_err(|e| fail(&e))
+            })?;
+        }
+        if extras.cone_ratio.is_some() {
+            let (r, g, b) = kind_colour(FetchKind::Cone);
+            entry_line("its cone", &|y| {
+                legend
+                    .draw(&PathElement::new(
+                        vec![(6, y + 8), (16, y - 8), (26, y + 8)],
+                        RGBColor(r, g, b).stroke_width(1),
+                    ))
+                    .map_err(|e| fail(&e))
+            })?;
+        }
         entry_line("view ray", &|y| {
             legend.draw(&PathElement::new(vec![(4, y), (28, y)], view.stroke_width(2))).map_err(|e| fail(&e))
         })?;
@@ -332,12 +426,11 @@ pub fn plot(inspections: &[Inspection], title: &str, (w, h): (u32, u32)) -> Resu
                 .draw(&Rectangle::new([(6, y - 7), (26, y + 7)], ground.mix(0.6).filled()))
                 .map_err(|e| fail(&e))
         })?;
+        // Which marker is whose: the names are in the title.
         if many {
-            for (k, i) in inspections.iter().enumerate() {
+            for k in 0..inspections.len() {
                 let marker = if k == 0 { "dots" } else { "triangles" };
-                entry_line(&format!("{}: {} ({marker})", crate::picture::letter(k), i.technique), &|_| {
-                    Ok(())
-                })?;
+                entry_line(&format!("{}: {marker}", crate::picture::letter(k)), &|_| Ok(()))?;
             }
         }
         root.present().map_err(|e| fail(&e))?;

@@ -150,7 +150,7 @@ impl Renderer {
         Ok(value)
     }
 
-    /// The view ray at a pixel: the technique's vertex shader with `ray.frag`.
+    /// The view ray at a pixel (x, y from the bottom).
     #[allow(clippy::too_many_arguments)]
     fn pixel_ray(
         &mut self,
@@ -164,41 +164,94 @@ impl Renderer {
     ) -> Result<Option<PixelRay>, RenderError> {
         let mut parts = [[0.0f32; 4]; 2];
         for (k, light) in [false, true].into_iter().enumerate() {
-            let mut ray = effect.clone();
-            // The pass that draws the frame (the catalog's tracers have one pass).
-            let Some(pass) = ray.passes.iter_mut().rev().find(|p| p.target.is_none()) else {
-                return Ok(None);
-            };
-            pass.fragment = ShaderSource::new(
-                Path::new(env!("CARGO_MANIFEST_DIR")).join("src/render/ray.frag"),
-                include_str!("ray.frag"),
-            );
-            if light {
-                pass.defines.push(("RELIEFLAB_RAY_LIGHT".into(), "1".into()));
-            }
-            ray.passes.retain(|p| p.target.is_none());
-            ray.passes.truncate(1);
-            let prepared =
-                self.prepare_mode(&ray, material, mesh, values, OutputMode::Color).map_err(|e| {
-                    EffectError::manifest(
-                        &effect.source,
-                        format!(
-                            "the view ray of `{}` cannot be read: its vertex shader must write tex_coord, \
-                         view_ts and light_ts, as the catalog's tracers do ({e})",
-                            effect.id
-                        ),
-                    )
-                })?;
+            let prepared = self.prepare_ray(effect, material, mesh, values, light)?;
             parts[k] = self.draw_pixel(&prepared, scene, values, size, pixel)?;
         }
-        let [a, b] = parts;
-        // The clear colour stays where nothing was drawn: a light vector is a unit vector.
-        let drawn = (Vec3::new(b[0], b[1], b[2]).length() - 1.0).abs() < 1e-3;
-        Ok(drawn.then(|| PixelRay {
-            entry: Vec2::new(a[0], a[1]),
-            step: Vec2::new(a[2], a[3]),
-            light: Vec3::new(b[0], b[1], b[2]),
-            cos_view: b[3],
-        }))
+        Ok(decode_ray(parts[0], parts[1]))
     }
+
+    /// The view ray of every pixel of a picture `size` (top row first), as
+    /// [`Renderer::probe`] gives it for one.
+    #[allow(clippy::too_many_arguments)]
+    pub fn rays(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        mesh: &Mesh,
+        scene: &Scene,
+        values: &Values,
+        (width, height): (u32, u32),
+    ) -> Result<Vec<Option<PixelRay>>, RenderError> {
+        let mut images = Vec::new();
+        for light in [false, true] {
+            let prepared = self.prepare_ray(effect, material, mesh, values, light)?;
+            let target = Framebuffer::new(&self.gl, width, height, ColorFormat::Rgba32F)?;
+            target.bind();
+            let drawn = self.draw(&prepared, scene, values, width, height);
+            let data = target.read_rgba32f();
+            // SAFETY: unbinding.
+            unsafe {
+                use glow::HasContext;
+                self.gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            }
+            drawn?;
+            images.push(data);
+        }
+        Ok(images[0]
+            .chunks_exact(4)
+            .zip(images[1].chunks_exact(4))
+            .map(|(a, b)| decode_ray([a[0], a[1], a[2], a[3]], [b[0], b[1], b[2], b[3]]))
+            .collect())
+    }
+
+    /// The technique's vertex shader with `ray.frag` (its view part, or with `light` its
+    /// light part), prepared.
+    fn prepare_ray(
+        &mut self,
+        effect: &Effect,
+        material: &Material,
+        mesh: &Mesh,
+        values: &Values,
+        light: bool,
+    ) -> Result<Prepared, RenderError> {
+        let mut ray = effect.clone();
+        // The pass that draws the frame (the catalog's tracers have one pass).
+        ray.passes.retain(|p| p.target.is_none());
+        ray.passes.truncate(1);
+        let Some(pass) = ray.passes.first_mut() else {
+            return Err(
+                EffectError::manifest(&effect.source, "no pass draws the frame: no ray to read").into()
+            );
+        };
+        pass.fragment = ShaderSource::new(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("src/render/ray.frag"),
+            include_str!("ray.frag"),
+        );
+        if light {
+            pass.defines.push(("RELIEFLAB_RAY_LIGHT".into(), "1".into()));
+        }
+        self.prepare_mode(&ray, material, mesh, values, OutputMode::Color).map_err(|e| {
+            EffectError::manifest(
+                &effect.source,
+                format!(
+                    "the view ray of `{}` cannot be read: its vertex shader must write tex_coord, \
+                     view_ts and light_ts, as the catalog's tracers do ({e})",
+                    effect.id
+                ),
+            )
+            .into()
+        })
+    }
+}
+
+/// A pixel's ray from `ray.frag`'s two parts; None where nothing was drawn (the clear colour
+/// stays there, and a light vector is a unit vector).
+fn decode_ray(a: [f32; 4], b: [f32; 4]) -> Option<PixelRay> {
+    let drawn = (Vec3::new(b[0], b[1], b[2]).length() - 1.0).abs() < 1e-3;
+    drawn.then(|| PixelRay {
+        entry: Vec2::new(a[0], a[1]),
+        step: Vec2::new(a[2], a[3]),
+        light: Vec3::new(b[0], b[1], b[2]),
+        cos_view: b[3],
+    })
 }

@@ -3,10 +3,14 @@
 //!
 //! | figure | thesis | what it shows |
 //! | --- | --- | --- |
+//! | 8 | §2.1–2.3, Figs. 8–10 | one polygon on fieldstone: texture mapping, bump mapping, parallax mapping |
 //! | 11 | §2.4 | one polygon from one viewpoint: a) bump mapping, b) parallax mapping, c) relief mapping with self-shadowing |
+//! | 16 | §4.1, Figs. 16, 21 | the relief texture's channels: the colour, the normal map (RGB), the depth (alpha) |
 //! | 24 | §5.2 | parallax mapping with s = 0.06, b = −0.02 beside s = 0.116, b = 0: texture swimming |
+//! | 43 | §6.1.4.1, Fig. 43 | dual-depth relief's two layers of the teapot: front and back depth |
 //! | 52 | §8.1 | relief mapping with 6 linear + 2 binary steps (stair steps) beside 11 + 5 |
 //! | 53 | §8.1 | relief mapping with 11 + 5 steps at a grazing angle beside cone step mapping and relaxed cone stepping |
+//! | 22, 38–41, 46, 48 | §5.2, §6.1.2–6.1.3, §6.2.1, §6.4.1 | cross-sections of one pixel's ray from the probe ([`rays`]) |
 //! | depth | §6.1.2 | a real polygon crossing a relief plane, relief depth correction off and on (not a thesis figure) |
 
 use std::path::{Path, PathBuf};
@@ -23,14 +27,26 @@ use crate::offscreen::{self, Shot};
 use crate::picture::figure_panel;
 use crate::render::{Camera, Layer, Renderer, Scene, Values, View};
 
+mod rays;
+
 /// The figures relieflab can draw, the thesis's by number and relieflab's own by name, with
 /// what each shows.
-pub const FIGURES: [(&str, &str); 8] = [
+pub const FIGURES: [(&str, &str); 18] = [
+    ("8", "Sec. 2.1-2.3: one polygon on fieldstone: texture, bump and parallax mapping"),
     ("11", "Sec. 2.4: one polygon, one viewpoint: bump, parallax, relief with self-shadowing"),
     ("12", "Sec. 3.1: parallax scrolling, four frames 2 s apart"),
+    ("16", "Sec. 4.1: the relief texture's channels: colour, normal map (RGB), depth (alpha)"),
+    rays::RAY_FIGURES[0],
     ("24", "Sec. 5.2: parallax mapping, s = 0.06, b = -0.02 beside s = 0.116, b = 0"),
     ("37", "Sec. 6.1.1.5: relief texture mapping's pre-warp, stage by stage"),
+    rays::RAY_FIGURES[1],
+    rays::RAY_FIGURES[2],
+    rays::RAY_FIGURES[3],
+    rays::RAY_FIGURES[4],
+    ("43", "Sec. 6.1.4.1: dual-depth relief's two layers of the teapot, front and back"),
     ("44", "Sec. 6.1.4.1: the teapot as single-layer and dual-depth relief"),
+    rays::RAY_FIGURES[5],
+    rays::RAY_FIGURES[6],
     ("52", "Sec. 8.1: relief mapping with 6 + 2 steps beside 11 + 5"),
     ("53", "Sec. 8.1: a grazing view: relief 11 + 5 beside cone and relaxed cone stepping"),
     ("depth", "Sec. 6.1.2: depth correction, without and with"),
@@ -71,6 +87,27 @@ fn panel(label: &str, technique: &'static str, set: &[(&'static str, &'static st
 
 fn figure(name: &str) -> Option<Figure> {
     Some(match name {
+        "8" => Figure {
+            title: "Fig. 8-10 (Sec. 2.1-2.3): texture, bump and parallax mapping on one polygon",
+            caption: vec![
+                "One polygon, one view, fieldstone. a) Texture mapping (Sec. 2.1): the colour alone, flat and".into(),
+                "unlit. b) Bump mapping (Sec. 2.2, 4.2-4.3): the normal map lights every texel as if the surface"
+                    .into(),
+                "were tilted there - relief in the shading, none in the outline or the texture's position.".into(),
+                "c) Parallax mapping (Sec. 2.3, 5.2): the texture coordinate shifts along the line of sight by the"
+                    .into(),
+                "height, so raised stones move against the view. 60 degrees; depth_scale and s = 0.06, b = -0.02."
+                    .into(),
+            ],
+            material: "fieldstone",
+            model: "plane",
+            camera: |mesh| Camera { pitch: 60.0, ..Camera::default() }.whole(mesh),
+            panels: vec![
+                panel("a) texture mapping", "texture", &[]),
+                panel("b) bump mapping", "bump", &[]),
+                panel("c) parallax mapping", "parallax", &[]),
+            ],
+        },
         "11" => Figure {
             title: "Fig. 11 (Sec. 2.4): one polygon, one viewpoint, three techniques",
             caption: vec![
@@ -215,6 +252,15 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
     if name == "12" {
         return figure_12(renderer, size);
     }
+    if name == "16" {
+        return figure_16(size);
+    }
+    if name == "43" {
+        return figure_43(size);
+    }
+    if let Some(figure) = rays::draw(renderer, name, size)? {
+        return Ok(figure);
+    }
     let Some(fig) = figure(name) else {
         bail!("there is no figure `{name}`; figures are: {}", list());
     };
@@ -265,6 +311,85 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
         panels.push((p.label.clone(), picture));
     }
     Ok(figure_panel(fig.title, &panels, &fig.caption))
+}
+
+/// Fig. 16 and 21 (§4.1): the relief texture — what the tracers sample — channel by
+/// channel: the colour, the normal map of eq. 4.1.1 packed by eq. 4.1.2 (RGB), and the
+/// depth 1 − h (alpha), on bricks at the catalog's depth.
+fn figure_16(size: u32) -> Result<RgbaImage> {
+    let material = Material::resolve("bricks")?;
+    let depth_scale = 0.06;
+    let map = assets::bakers::normal::normal_depth_map(&material.height, depth_scale);
+    let fit =
+        |img: &RgbaImage| image::imageops::resize(img, size, size, image::imageops::FilterType::Triangle);
+    let rgb = RgbaImage::from_fn(map.width(), map.height(), |x, y| {
+        let p = map.get_pixel(x, y);
+        image::Rgba([p[0], p[1], p[2], 255])
+    });
+    let alpha = RgbaImage::from_fn(map.width(), map.height(), |x, y| {
+        let a = map.get_pixel(x, y)[3];
+        image::Rgba([a, a, a, 255])
+    });
+    let panels = vec![
+        ("a) colour".to_owned(), fit(&material.color)),
+        ("b) normal map, RGB".to_owned(), fit(&rgb)),
+        ("c) depth, alpha".to_owned(), fit(&alpha)),
+    ];
+    let caption = vec![
+        "The relief texture (Sec. 4.1, 5.1) that every tracer samples, on bricks. a) The colour. b) The normal".into(),
+        "of eq. 4.1.1 (the cross product of the height field's two tangents) packed into RGB by eq. 4.1.2,".into(),
+        "(n + 1) / 2: flat texels are (0.5, 0.5, 1), lavender blue; slopes facing +u are red, +v green.".into(),
+        format!("c) The depth 1 - h in alpha: black on top of the bricks, white in the mortar. depth_scale {depth_scale}."),
+    ];
+    Ok(figure_panel("Fig. 16, 21 (Sec. 4.1): the relief texture, channel by channel", &panels, &caption))
+}
+
+/// Fig. 43 (§6.1.4.1): dual-depth relief's two layers, baked from the teapot: the depth of
+/// its front surface and of its back surface as seen from above the polygon.
+fn figure_43(size: u32) -> Result<RgbaImage> {
+    let teapot = assets::resolve_model("teapot")?;
+    let n = 256;
+    let layers = assets::bakers::dual_depth::layers(&teapot, n, 0.05);
+    // The rows and columns the teapot covers, with a margin: the panels show it, not the
+    // empty tile around it.
+    let covered = |x: u32, y: u32| layers[(y * n + x) as usize].is_some();
+    let rows: Vec<u32> = (0..n).filter(|&y| (0..n).any(|x| covered(x, y))).collect();
+    let cols: Vec<u32> = (0..n).filter(|&x| (0..n).any(|y| covered(x, y))).collect();
+    let margin = n / 40;
+    let (y0, y1) = (
+        rows.first().copied().unwrap_or(0).saturating_sub(margin),
+        (rows.last().copied().unwrap_or(n - 1) + margin).min(n - 1),
+    );
+    let (x0, x1) = (
+        cols.first().copied().unwrap_or(0).saturating_sub(margin),
+        (cols.last().copied().unwrap_or(n - 1) + margin).min(n - 1),
+    );
+    let (w, h) = (x1 - x0 + 1, y1 - y0 + 1);
+    let layer = |back: bool| {
+        let img = RgbaImage::from_fn(w, h, |x, y| match layers[((y + y0) * n + x + x0) as usize] {
+            Some((front, rear)) => {
+                let d = if back { rear } else { front };
+                let v = (d * 255.0).round() as u8;
+                image::Rgba([v, v, v, 255])
+            }
+            None => image::Rgba([70, 20, 20, 255]),
+        });
+        let height = (size as f32 * h as f32 / w as f32).round().max(1.0) as u32;
+        image::imageops::resize(&img, size, height, image::imageops::FilterType::Triangle)
+    };
+    let panels = vec![("a) front layer".to_owned(), layer(false)), ("b) back layer".to_owned(), layer(true))];
+    let caption = vec![
+        "Dual-depth relief (Policarpo & Oliveira 2006, Sec. 6.1.4.1) stores two depths per texel: where a ray".into(),
+        "straight into the polygon enters the object (a, front) and where it leaves it (b, back), from 0 black".into(),
+        "(nearest the polygon) to 1 white (deepest); dark red where it misses the teapot. A point is inside iff front <= depth"
+            .into(),
+        "<= back, so rays pass through the handle's hole and behind the outline (Fig. 44).".into(),
+    ];
+    Ok(figure_panel(
+        "Fig. 43 (Sec. 6.1.4.1): the two depth layers of a non-height-field object",
+        &panels,
+        &caption,
+    ))
 }
 
 /// Fig. 12–13 (§3.1): parallax scrolling, a strip of frames of `parallax_scroll` as the
