@@ -247,7 +247,7 @@ pub(super) fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<Opt
             };
             (
                 vec![s],
-                "the deepest hit on the centre row that relief 11 + 5 gets right (within 1.5 texels)",
+                "the deepest hit on the centre row that this search gets right (within 1.5 texels)",
                 x,
                 title,
                 caption,
