@@ -552,3 +552,107 @@ fn parallax_scrolling_moves_each_layer_by_its_depth_and_holds_the_pivot_still() 
     let moved = f0.pixels().zip(ft.pixels()).filter(|(a, b)| a[2] != b[2]).count();
     assert!(moved > n * n / 20, "the layers moved: {moved} pixels changed layer");
 }
+
+#[test]
+fn steep_parallax_reads_the_level_of_detail_it_is_given() {
+    // §6.3: every fetch of the search at the level `lod`. Level 0 is the full-resolution
+    // field; level 4 averages 16 × 16 texels: the picture changes, and the probe's reads
+    // follow the level-4 field, not the full one.
+    let (_context, mut renderer) = common::renderer();
+    let material = Material::resolve("bricks").unwrap();
+    let scene = oblique();
+    let picture = |renderer: &mut Renderer, lod: &str| {
+        common::render(
+            renderer,
+            "steep_parallax",
+            "bricks",
+            "plane",
+            scene,
+            &values(&common::technique("steep_parallax"), &[("lod", lod)]),
+            SIZE,
+        )
+    };
+    let (sharp, blurred) = (picture(&mut renderer, "0"), picture(&mut renderer, "4"));
+    let (stats, _) = golden::flip(&sharp, &blurred);
+    assert!(stats.mean > 0.01, "lod 4 looks like lod 0: {stats:?}");
+    let field = relieflab::truth::DepthField::from_height(&material.height);
+    // The level-4 field as glGenerateMipmap makes it: 16 × 16 blocks averaged.
+    let k = 16;
+    let (w, h) = (field.width / k, field.height / k);
+    let mut level4 = relieflab::truth::DepthField { width: w, height: h, data: vec![0.0; w * h] };
+    for j in 0..h {
+        for i in 0..w {
+            let mut sum = 0.0;
+            for y in 0..k {
+                for x in 0..k {
+                    sum += field.data[(j * k + y) * field.width + i * k + x];
+                }
+            }
+            level4.data[j * w + i] = sum / (k * k) as f64;
+        }
+    }
+    let effect = common::technique("steep_parallax");
+    let plane = assets::resolve_model("plane").unwrap();
+    for (lod, own, other) in [("0", &field, &level4), ("4", &level4, &field)] {
+        let values = values(&effect, &[("lod", lod)]);
+        let mut near = Vec::new();
+        let mut far = Vec::new();
+        for pixel in [(40, 60), (64, 64), (90, 80), (30, 100)] {
+            let i = relieflab::inspect::inspect(
+                &mut renderer,
+                &effect,
+                &material,
+                &plane,
+                &scene,
+                &values,
+                (SIZE, SIZE),
+                pixel,
+            )
+            .unwrap();
+            for f in &i.probed.fetches {
+                let uv = f.uv.as_dvec2();
+                near.push((f.map_depth as f64 - own.sample(uv)).abs());
+                far.push((f.map_depth as f64 - other.sample(uv)).abs());
+            }
+        }
+        let (near, far) =
+            (near.iter().sum::<f64>() / near.len() as f64, far.iter().sum::<f64>() / far.len() as f64);
+        assert!(near < 3.0 / 255.0, "lod {lod}: the reads are {near:.4} from their own level's field");
+        assert!(far > 3.0 * near, "lod {lod}: the reads are as near the other level ({far:.4} vs {near:.4})");
+    }
+}
+
+#[test]
+fn cone_step_refined_after_its_steps_run_out_is_at_least_as_accurate() {
+    // §6.4.1: when the cone steps run out before a crossing, a binary search to depth 1.
+    // At 80° with fewer steps than the default many rays run out; refined, they end nearer
+    // relief 64 + 8; at the default (32) none runs out and the two are the same. (With very
+    // few steps, 6, the bracket from the last point above to depth 1 holds several
+    // crossings and the search can land on a later one, Fig. 39's failure: the README says
+    // so, and this test does not hide it behind a chosen count.)
+    let (_context, mut renderer) = common::renderer();
+    let material = Material::resolve("bricks").unwrap();
+    let scene =
+        Scene { camera: View::Grazing.framing(&assets::resolve_model("plane").unwrap()), ..Scene::default() };
+    let reference = hit(&mut renderer, "relief", &material, "plane", &scene, &RELIEF_64_8, OutputMode::Hit);
+    let texels = material.height.width as f32;
+    let error = |renderer: &mut Renderer, steps: &str, refine: &str| {
+        let set = [("cone_steps", steps), ("refine_exhausted", refine)];
+        mean(&uv_errors(
+            &hit(renderer, "cone_step", &material, "plane", &scene, &set, OutputMode::Hit),
+            &reference,
+            texels,
+        ))
+    };
+    for steps in ["12", "20", "32"] {
+        let (refined, unrefined) =
+            (error(&mut renderer, steps, "true"), error(&mut renderer, steps, "false"));
+        assert!(refined <= unrefined, "{steps} steps: refined {refined:.3} texels, unrefined {unrefined:.3}");
+        if steps == "12" {
+            assert!(
+                refined < 0.9 * unrefined,
+                "12 steps: refined {refined:.3} is not better than {unrefined:.3}"
+            );
+        }
+    }
+}

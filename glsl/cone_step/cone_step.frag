@@ -19,7 +19,9 @@
 //      the ray (|r| texture units per unit depth) meets the cone's side - but at least
 //      min_step, so that the search, which only ever approaches the surface, crosses it
 //      in finitely many steps;
-//   3. a binary search between the last point above the surface and the first below;
+//   3. a binary search between the last point above the surface and the first below
+//      (when the steps run out first, between the last point above and depth 1, as the
+//      thesis says: `refine_exhausted`, on by default);
 //   4. shading, self-shadowing (the light's ray is cone-stepped too), depth correction and
 //      the output modes as in relief mapping.
 // =====================================================================================
@@ -52,7 +54,8 @@ uniform float shininess;  // alpha: Phong exponent; larger = smaller, sharper hi
 uniform float depth_scale;
 uniform int cone_steps;        // cone steps before the binary search (GPU Gems 3: 15)
 uniform int binary_steps;      // halvings of the binary search after them (GPU Gems 3: 6)
-uniform float min_step;      // least depth a cone step advances (Ban et al. 2024)
+uniform float min_step;        // addition: least depth a cone step advances (Ban et al. 2024; not in the thesis)
+uniform bool refine_exhausted; // a binary search to depth 1 when the steps run out (Sec. 6.4.1)
 uniform bool self_shadow;      // cone-step from the light to the hit (Sec. 6.1.3)
 uniform bool depth_correction; // write the hit's depth to gl_FragDepth
 uniform bool clip_tile;        // discard rays whose hit leaves the [0,1]^2 tile
@@ -152,6 +155,8 @@ vec3 shade(vec2 uv, float lit)
     // real surface (l.z < 0); fade the direct light out as the light sets below the
     // geometric horizon.
     float horizon = clamp(4.0 * l.z, 0.0, 1.0) * lit;
+    // Addition, not in the thesis: the specular gate step(0, N'.L) - no highlight where the
+    // light is behind the perturbed surface (eq. 4.2.1.5 would add one from R.V alone).
     return ambient.rgb * albedo
          + horizon * diffuse.rgb * albedo * n_dot_l
          + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);
@@ -179,10 +184,20 @@ void main()
     // ---- Step 2-3: cone steps, then the binary search ------------------------------------
     // Depth 1 is below every surface, so a search that reaches it has crossed.
     vec2 bracket = cone_march(tex_coord, a_to_b, 1.0, true);
-    float hit = bracket.y < 0.0 ? bracket.x : refine(tex_coord, a_to_b, bracket.x, bracket.y);
+    float hit = bracket.x;
+    if (bracket.y >= 0.0) {
+        hit = refine(tex_coord, a_to_b, bracket.x, bracket.y);
+    } else if (refine_exhausted) {
+        // The steps ran out before the ray crossed the surface. Sec. 6.4.1's remedy: a
+        // binary search between the last point known above and depth 1, which is below
+        // every surface. (Without it the ray stops above the surface, where it was.)
+        hit = refine(tex_coord, a_to_b, bracket.x, 1.0);
+    }
     vec2 uv = tex_coord + a_to_b * hit;
 
     // Rays that leave the tile show the background: the relief has edges (silhouettes).
+    // (An addition, `clip_tile`: the silhouettes of Oliveira & Policarpo, "An Efficient
+    // Representation for Surface Details", 2005; the thesis shows them in Fig. 11 c.)
     if (clip_tile && (uv.x < 0.0 || uv.x > 1.0 || uv.y < 0.0 || uv.y > 1.0)) {
         discard;
     }
@@ -201,7 +216,8 @@ void main()
         }
     }
 
-    // ---- Depth correction ------------------------------------------------------------------
+    // ---- Depth correction (an addition: Policarpo, Oliveira, Comba, I3D 2005, Sec. 4; not in
+    // the thesis's text of Sec. 6.1.2) ---------------------------------------------------------
     // The hit lies hit * depth_scale texture units below the polygon, that is
     // hit * depth_scale * object_per_texture / cos(view) object units along the ray behind
     // it. Project that point and write its depth instead of the polygon's.

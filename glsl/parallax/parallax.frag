@@ -65,6 +65,8 @@ vec3 shade(vec2 uv, float lit)
     // real surface (l.z < 0); fade the direct light out as the light sets below the
     // geometric horizon.
     float horizon = clamp(4.0 * l.z, 0.0, 1.0) * lit;
+    // Addition, not in the thesis: the specular gate step(0, N'.L) - no highlight where the
+    // light is behind the perturbed surface (eq. 4.2.1.5 would add one from R.V alone).
     return ambient.rgb * albedo
          + horizon * diffuse.rgb * albedo * n_dot_l
          + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);

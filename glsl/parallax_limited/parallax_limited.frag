@@ -13,6 +13,12 @@
 //
 // With V normalised, |V.xy| <= 1, so the offset never exceeds h' in either texture
 // direction: less depth at grazing angles, but no swimming.
+//
+// Sign convention: V points from the surface toward the eye (tangent space, z out of the
+// surface), as in Welsh's paper and the thesis's eq. 5.2.1 ("in the direction of the view
+// vector"): a raised texel (h' > 0) takes its colour from nearer the eye. The tracers of
+// chapter 6 write the same ray as going *down*, -V.xy / V.z per unit of depth: the
+// opposite sign of the same vector, because they move into the relief instead of out.
 // =====================================================================================
 
 // ---- Output mode (the harness defines one; ARCHITECTURE.md, "Output modes") -------------
@@ -62,6 +68,8 @@ vec3 shade(vec2 uv, float lit)
     // real surface (l.z < 0); fade the direct light out as the light sets below the
     // geometric horizon.
     float horizon = clamp(4.0 * l.z, 0.0, 1.0) * lit;
+    // Addition, not in the thesis: the specular gate step(0, N'.L) - no highlight where the
+    // light is behind the perturbed surface (eq. 4.2.1.5 would add one from R.V alone).
     return ambient.rgb * albedo
          + horizon * diffuse.rgb * albedo * n_dot_l
          + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);

@@ -84,6 +84,8 @@ vec3 shade(vec2 uv, float lit)
     // real surface (l.z < 0); fade the direct light out as the light sets below the
     // geometric horizon.
     float horizon = clamp(4.0 * l.z, 0.0, 1.0) * lit;
+    // Addition, not in the thesis: the specular gate step(0, N'.L) - no highlight where the
+    // light is behind the perturbed surface (eq. 4.2.1.5 would add one from R.V alone).
     return ambient.rgb * albedo
          + horizon * diffuse.rgb * albedo * n_dot_l
          + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);
@@ -95,7 +97,8 @@ void main()
     float cos_view = max(v.z, MIN_COS);
     vec2 a_to_b = -v.xy / cos_view * depth_scale;  // texture offset from depth 0 to depth 1
 
-    // ---- The step count from the view angle -----------------------------------------------
+    // ---- The step count from the view angle (an addition: Tatarchuk 2006; Sec. 6.2.1 takes
+    // a fixed count) ----------------------------------------------------------------------
     float n = floor(mix(float(max_linear_steps), float(min_linear_steps), v.z) + 0.5);
     n = max(n, 1.0);
     float step_size = 1.0 / n;

@@ -149,6 +149,8 @@ vec3 shade(vec2 uv, float lit)
     // real surface (l.z < 0); fade the direct light out as the light sets below the
     // geometric horizon.
     float horizon = clamp(4.0 * l.z, 0.0, 1.0) * lit;
+    // Addition, not in the thesis: the specular gate step(0, N'.L) - no highlight where the
+    // light is behind the perturbed surface (eq. 4.2.1.5 would add one from R.V alone).
     return ambient.rgb * albedo
          + horizon * diffuse.rgb * albedo * n_dot_l
          + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);
@@ -180,6 +182,8 @@ void main()
     vec2 uv = tex_coord + a_to_b * hit;
 
     // Rays that leave the tile show the background: the relief has edges (silhouettes).
+    // (An addition, `clip_tile`: the silhouettes of Oliveira & Policarpo, "An Efficient
+    // Representation for Surface Details", 2005; the thesis shows them in Fig. 11 c.)
     if (clip_tile && (uv.x < 0.0 || uv.x > 1.0 || uv.y < 0.0 || uv.y > 1.0)) {
         discard;
     }
@@ -198,7 +202,8 @@ void main()
         }
     }
 
-    // ---- Depth correction ------------------------------------------------------------------
+    // ---- Depth correction (an addition: Policarpo, Oliveira, Comba, I3D 2005, Sec. 4; not in
+    // the thesis's text of Sec. 6.1.2) ---------------------------------------------------------
     // The hit lies hit * depth_scale texture units below the polygon, that is
     // hit * depth_scale * object_per_texture / cos(view) object units along the ray behind
     // it. Project that point and write its depth instead of the polygon's.

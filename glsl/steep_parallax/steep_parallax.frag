@@ -14,7 +14,16 @@
 //     // shade using N = nb.rgb
 //
 // (Here n = linear_steps, bumpScale = depth_scale, and nb.a is height, 1 - the stored
-// depth.) The explicit LOD is the point: inside a loop whose trip count differs between
+// depth.) Sign convention: the pseudocode's E is the direction of the line of sight from
+// the eye into the surface, in a tangent frame whose z also grows into the surface (the
+// poster's), so E.xy / E.z is the texture offset per unit of depth going down. Here V
+// points from the surface to the eye with z out of the surface, as in every other shader
+// of the catalog; the same offset is then -V.xy / V.z (dt below). Both move t away from
+// the eye as the ray descends, so the search is the same.
+//
+// The normal map is mipmapped (technique.toml) and `lod` picks the level: 0 is the full
+// height field, each level up averages 2 x 2 texels of the one below, so the search meets
+// a smoother relief and its fetches cover 2^lod texels. The explicit LOD is the point: inside a loop whose trip count differs between
 // neighbouring pixels, the screen-space derivatives texture2D needs are undefined.
 // texture2DLod in a fragment shader needs GL_ARB_shader_texture_lod (GLSL 1.10/1.20 have
 // it only in vertex shaders); the harness says plainly when a driver lacks it.
@@ -63,10 +72,12 @@ const float MIN_COS = 0.05;       // addition: a floor on V.z keeps the ray fini
 // the texture coordinate the technique found, so pictures differ only in *where* they
 // shade. `lit` scales the direct light: 1 in the open, 0 in a hard shadow (Sec. 6.1.3),
 // in between for a soft one.
-vec3 shade(vec2 uv, float lit)
+// Here N' is the pseudocode's nb.rgb ("Shade using N = nb.rgb", Sec. 6.3): the search's
+// last read, at the level of detail `lod`, not a fresh read at the screen's own level.
+vec3 shade(vec2 uv, vec4 nb, float lit)
 {
     // The perturbed normal N': unpack eq. 4.1.2 (x = 2R - 1, ...) and renormalise.
-    vec3 n = normalize(texture2D(normal_map, uv).rgb * 2.0 - 1.0);
+    vec3 n = normalize(nb.rgb * 2.0 - 1.0);
     vec3 l = normalize(light_ts);  // L: toward the light
     vec3 v = normalize(view_ts);   // V: toward the eye
     vec3 r = reflect(-l, n);       // R: L mirrored about N'
@@ -77,6 +88,8 @@ vec3 shade(vec2 uv, float lit)
     // real surface (l.z < 0); fade the direct light out as the light sets below the
     // geometric horizon.
     float horizon = clamp(4.0 * l.z, 0.0, 1.0) * lit;
+    // Addition, not in the thesis: the specular gate step(0, N'.L) - no highlight where the
+    // light is behind the perturbed surface (eq. 4.2.1.5 would add one from R.V alone).
     return ambient.rgb * albedo
          + horizon * diffuse.rgb * albedo * n_dot_l
          + horizon * specular.rgb * pow(r_dot_v, shininess) * step(0.0, n_dot_l - 1e-4);
@@ -109,10 +122,10 @@ void main()
 #elif defined(RELIEFLAB_OUTPUT_STEPS)
     gl_FragColor = vec4(fetches, 0.0, 0.0, 1.0);
 #elif defined(RELIEFLAB_OUTPUT_NORMAL)
-    gl_FragColor = vec4(normalize(texture2D(normal_map, t).rgb * 2.0 - 1.0) * 0.5 + 0.5, 1.0);
+    gl_FragColor = vec4(normalize(nb.rgb * 2.0 - 1.0) * 0.5 + 0.5, 1.0);
 #elif defined(RELIEFLAB_OUTPUT_SHADOW)
     gl_FragColor = vec4(vec3(1.0), 1.0);
 #else
-    gl_FragColor = vec4(shade(t, 1.0), 1.0);
+    gl_FragColor = vec4(shade(t, nb, 1.0), 1.0);
 #endif
 }

@@ -86,15 +86,21 @@ pub struct Options {
 
 /// Techniques measured again with other settings: (technique, label, assignments).
 /// `relief 64+8` is the accuracy `relaxed_cone` is held to (nearly converged relief); `relaxed_cone 60+8`
-/// is relaxed cone stepping given the steps to reach it.
+/// is relaxed cone stepping given the steps to reach it; `cone_step unrefined` is cone step
+/// mapping without the binary search §6.4.1 prescribes when the steps run out.
 pub const VARIANTS: &[(&str, &str, &[&str])] = &[
     ("relief", "relief 64+8", &["linear_steps=64", "binary_steps=8"]),
     ("relaxed_cone", "relaxed_cone 60+8", &["cone_steps=60", "binary_steps=8"]),
+    ("cone_step", "cone_step unrefined", &["refine_exhausted=false"]),
 ];
 
 /// Pairs (fast, reference) whose hit error and fetches the table compares at 80°.
-pub const COMPARISONS: &[(&str, &str)] =
-    &[("relaxed_cone", "relief 64+8"), ("relaxed_cone 60+8", "relief 64+8"), ("cone_step", "relief 64+8")];
+pub const COMPARISONS: &[(&str, &str)] = &[
+    ("relaxed_cone", "relief 64+8"),
+    ("relaxed_cone 60+8", "relief 64+8"),
+    ("cone_step", "relief 64+8"),
+    ("cone_step", "cone_step unrefined"),
+];
 
 /// What the bench runs: a technique with settings, under a label.
 struct Entry<'a> {

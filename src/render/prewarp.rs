@@ -146,6 +146,25 @@ pub struct Constants {
 impl Constants {
     /// For the polygon `quad`, a displacement of 1 moving a point by `f`, and the eye at
     /// `eye` (object space).
+    ///
+    /// **From the thesis's coefficients (§6.1.1.4).** Its projection of a source texel into
+    /// the target camera is u_t = (A·u_s + B·v_s + D + C'·displ) / (I·u_s + J·v_s + L +
+    /// K'·displ) (and v_t with E, F, G', H), with A = a_s·(b_t × c_t), C' = f_s·(b_t × c_t),
+    /// F = b_s·(c_t × a_t), G' = f_s·(c_t × a_t), K' = f_s·(a_t × b_t), L = (Ċ_s − Ċ_t)·(a_t
+    /// × b_t), … The pre-warp only needs the camera's centre, so take the target's image
+    /// plane to be the polygon itself: a_t = a, b_t = b, c_t = c = Ċ_s − Ċ_t. Then every
+    /// coefficient with a repeated vector vanishes (B = D = E = H = I = J = 0: a triple product
+    /// with two equal factors), and u_t = (A·u_s + C'·displ) / (L + K'·displ). Texture mapping
+    /// is the same with displ = 0: A·u_i / L. Equating the two (the thesis's next step),
+    ///
+    /// ```text
+    ///     u_i = (u_s + (C'/A)·displ) / (1 + (K'/L)·displ),   v_i = (v_s + (G'/F)·displ) / (1 + (K'/L)·displ)
+    /// ```
+    ///
+    /// so k1 = C'/A = f·(b × c) / a·(b × c), k2 = G'/F = f·(c × a) / b·(c × a), k3 = K'/L =
+    /// f·n / c·n with n = a × b. Below, the same k3, and (k1, k2) as the coordinates of
+    /// g = f − k3·c along a and b: g·(b × c) = f·(b × c) because c·(b × c) = 0, so it is the
+    /// same number (the test `the_constants_are_the_thesis_ratios` checks it).
     pub fn new(quad: &Quad, f: Vec3, eye: Vec3) -> Constants {
         let n = quad.a.cross(quad.b);
         let c = quad.origin - eye;
@@ -335,6 +354,27 @@ fn pixel<const N: usize>(t: &Option<Texel<N>>) -> image::Rgba<u8> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_constants_are_the_thesis_ratios() {
+        use super::*;
+        // A tilted, sheared polygon and an eye off to one side.
+        let quad = Quad {
+            origin: Vec3::new(-1.0, -0.5, 0.2),
+            a: Vec3::new(2.0, 0.1, 0.0),
+            b: Vec3::new(0.3, 1.8, 0.4),
+        };
+        let f = -quad.a.cross(quad.b).normalize() * 0.15;
+        let eye = Vec3::new(0.7, -2.0, 3.0);
+        let k = Constants::new(&quad, f, eye);
+        let (a, b, c) = (quad.a, quad.b, quad.origin - eye);
+        let k1 = f.dot(b.cross(c)) / a.dot(b.cross(c));
+        let k2 = f.dot(c.cross(a)) / b.dot(c.cross(a));
+        let k3 = f.dot(a.cross(b)) / c.dot(a.cross(b));
+        for (mine, thesis) in [(k.k1, k1), (k.k2, k2), (k.k3, k3)] {
+            assert!((mine - thesis).abs() < 1e-5 * thesis.abs().max(1.0), "{k:?} vs ({k1}, {k2}, {k3})");
+        }
+    }
+
     use super::*;
 
     fn plane() -> Mesh {
