@@ -199,8 +199,8 @@ fn figure(name: &str) -> Option<Figure> {
             title: "Fig. 53 (Sec. 8.1): a grazing view, relief mapping and the cone map",
             caption: vec![
                 "a) Relief mapping, 11 linear + 5 binary steps: at a low angle the linear search".into(),
-                "steps over thin features and the hits come out wrong. b) Cone step mapping and".into(),
-                "c) relaxed cone stepping (15 cone + 6 binary steps) step by the precomputed cone map".into(),
+                "steps over thin features and the hits come out wrong. b) Cone step mapping".into(),
+                "and c) relaxed cone stepping (15 cone + 6 binary steps) step by the precomputed cone map".into(),
                 "(Sec. 6.4.1) and find them. Bricks, the wall, 78 degrees from the normal, depth_scale 0.06."
                     .into(),
             ],
