@@ -98,12 +98,14 @@ impl Renderer {
         }
         let pixel = (x, height - 1 - y);
         let hit_mode = self.prepare_mode(effect, material, mesh, values, OutputMode::Hit)?;
-        let hit = self.draw_pixel(&hit_mode, scene, values, (width, height), pixel)?;
+        let target = self.pixel_target((width, height))?;
+        let hit = self.draw_pixel(&target, &hit_mode, scene, values, (width, height), pixel)?;
         let probe = self.prepare_mode(effect, material, mesh, values, OutputMode::Probe)?;
         let mut fetches = Vec::new();
         for k in 0..MAX_FETCHES {
             let scene = Scene { probe: k, ..*scene };
-            let [u, v, ray_depth, code] = self.draw_pixel(&probe, &scene, values, (width, height), pixel)?;
+            let [u, v, ray_depth, code] =
+                self.draw_pixel(&target, &probe, &scene, values, (width, height), pixel)?;
             if code < 0.0 {
                 break;
             }
@@ -117,16 +119,19 @@ impl Renderer {
         Ok(Probed { fetches, hit, ray })
     }
 
-    /// Draws `prepared` at one pixel (x, y from the bottom) of a float target and reads it.
+    /// Draws `prepared` at one pixel (x, y from the bottom) of `target` (the picture's size)
+    /// with the scissor on that pixel, and reads it. (A smaller target with the viewport
+    /// shifted onto it would round the pixel's position differently: the last bits of a
+    /// hit would differ from the `hit` output's.)
     fn draw_pixel(
         &self,
+        target: &Framebuffer,
         prepared: &Prepared,
         scene: &Scene,
         values: &Values,
         (width, height): (u32, u32),
         (x, y): (u32, u32),
     ) -> Result<[f32; 4], RenderError> {
-        let target = Framebuffer::new(&self.gl, width, height, ColorFormat::Rgba32F)?;
         target.bind();
         // SAFETY: the scissor on the bound target; turned off again below.
         unsafe {
@@ -140,14 +145,19 @@ impl Renderer {
             use glow::HasContext;
             self.gl.disable(glow::SCISSOR_TEST);
         }
-        drawn?;
         let value = target.read_pixel_rgba32f(x, y);
         // SAFETY: unbinding.
         unsafe {
             use glow::HasContext;
             self.gl.bind_framebuffer(glow::FRAMEBUFFER, None);
         }
+        drawn?;
         Ok(value)
+    }
+
+    /// The float target [`Renderer::draw_pixel`] draws into, made once per probe.
+    fn pixel_target(&self, (width, height): (u32, u32)) -> Result<Framebuffer, RenderError> {
+        Ok(Framebuffer::new(&self.gl, width, height, ColorFormat::Rgba32F)?)
     }
 
     /// The view ray at a pixel (x, y from the bottom).
@@ -163,9 +173,10 @@ impl Renderer {
         pixel: (u32, u32),
     ) -> Result<Option<PixelRay>, RenderError> {
         let mut parts = [[0.0f32; 4]; 2];
+        let target = self.pixel_target(size)?;
         for (k, light) in [false, true].into_iter().enumerate() {
             let prepared = self.prepare_ray(effect, material, mesh, values, light)?;
-            parts[k] = self.draw_pixel(&prepared, scene, values, size, pixel)?;
+            parts[k] = self.draw_pixel(&target, &prepared, scene, values, size, pixel)?;
         }
         Ok(decode_ray(parts[0], parts[1]))
     }
