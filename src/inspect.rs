@@ -327,10 +327,14 @@ pub fn plot_with(
                 } else {
                     String::new()
                 };
-                if k == 0 {
-                    chart.draw_series(std::iter::once(Circle::new(p, 5, colour.filled())))
-                } else {
-                    chart.draw_series(std::iter::once(TriangleMarker::new(p, 6, colour.filled())))
+                // One marker shape per technique: dots, triangles, squares, crosses.
+                match k {
+                    0 => chart.draw_series(std::iter::once(Circle::new(p, 5, colour.filled()))),
+                    1 => chart.draw_series(std::iter::once(TriangleMarker::new(p, 6, colour.filled()))),
+                    2 => chart.draw_series(std::iter::once(
+                        EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], colour.filled()),
+                    )),
+                    _ => chart.draw_series(std::iter::once(Cross::new(p, 5, colour.stroke_width(2)))),
                 }
                 .map_err(|e| fail(&e))?;
                 if !label.is_empty() {
@@ -429,7 +433,7 @@ pub fn plot_with(
         // Which marker is whose: the names are in the title.
         if many {
             for k in 0..inspections.len() {
-                let marker = if k == 0 { "dots" } else { "triangles" };
+                let marker = ["dots", "triangles", "squares", "crosses"][k.min(3)];
                 entry_line(&format!("{}: {marker}", crate::picture::letter(k)), &|_| Ok(()))?;
             }
         }

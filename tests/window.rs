@@ -323,6 +323,54 @@ fn the_grid_shows_four_techniques_with_one_camera_and_one_scale() {
     }
 }
 
+fn the_inspector_in_the_window_reports_what_the_probe_reports_offscreen() {
+    // A click's pixel (the script's `inspect`): the window's summary for A and B is the
+    // offscreen probe's at the same pixel of a picture the panel's size; a slider moved
+    // draws it again. (Some frames first: the inspector's panel opening reshapes the view.)
+    let dir = common::scratch("window-inspect");
+    let shot = dir.join("view.png");
+    let script = dir.join("inspect.txt");
+    let text = format!(
+        "split pom\nframes 2\ninspect 90,120\nframes 6\nprint inspection\nscreenshot {}\nset-b depth_scale=0.12\nframes 2\nprint inspection\n",
+        shot.display()
+    );
+    std::fs::write(&script, text).unwrap();
+    let args =
+        ["show", "-t", "relief", "--view", "oblique", "--size", "900", "--script", script.to_str().unwrap()];
+    let Some(output) = show(&args) else { return };
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let lines: Vec<&str> = stdout.lines().filter_map(|l| l.strip_prefix("inspection: ")).collect();
+    assert_eq!(lines.len(), 4, "two panels, twice: {stdout}");
+    let view = image::open(&shot).unwrap().to_rgba8();
+    let (w, h) = ((view.width() / 2) & !1, view.height());
+    let (_context, mut renderer) = common::renderer();
+    let material = relieflab::assets::Material::resolve("bricks").unwrap();
+    let mut expected = |id: &str, values: &Values| {
+        let effect = common::technique(id);
+        let mesh = relieflab::assets::resolve_model(View::Oblique.model_for(&effect, "plane")).unwrap();
+        let scene =
+            Scene { camera: View::Oblique.framing_at(&mesh, w as f32 / h as f32), ..Scene::default() };
+        relieflab::inspect::inspect(
+            &mut renderer,
+            &effect,
+            &material,
+            &mesh,
+            &scene,
+            values,
+            (w, h),
+            (90, 120),
+        )
+        .unwrap()
+        .summary()
+    };
+    assert_eq!(lines[0], expected("relief", &Values::new()), "A");
+    assert_eq!(lines[1], expected("pom", &Values::new()), "B");
+    let pom = common::technique("pom");
+    let deeper: Values = [pom.parse_assignment("depth_scale=0.12").unwrap()].into_iter().collect();
+    assert_eq!(lines[3], expected("pom", &deeper), "B after its slider moved");
+    assert_ne!(lines[1], lines[3], "moving B's slider did not change its ray");
+}
+
 fn hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values() {
     // A copy of `bump`, driven by a script: a slider moved, then the fragment shader broken
     // on disk (the error is reported with its line, the last good program keeps drawing),
@@ -437,7 +485,7 @@ fn main() {
     if ignored {
         eprintln!("no display and no xvfb-run (apt-get install xvfb): the window tests are ignored");
     }
-    let tests: [(&str, fn()); 7] = [
+    let tests: [(&str, fn()); 8] = [
         (
             "show_without_arguments_opens_at_1280_by_720_with_most_of_it_the_view",
             show_without_arguments_opens_at_1280_by_720_with_most_of_it_the_view,
@@ -454,6 +502,10 @@ fn main() {
         (
             "the_grid_shows_four_techniques_with_one_camera_and_one_scale",
             the_grid_shows_four_techniques_with_one_camera_and_one_scale,
+        ),
+        (
+            "the_inspector_in_the_window_reports_what_the_probe_reports_offscreen",
+            the_inspector_in_the_window_reports_what_the_probe_reports_offscreen,
         ),
         (
             "hot_reload_in_the_window_keeps_the_last_good_program_and_the_panel_values",

@@ -48,10 +48,15 @@ pub(super) struct App {
     pub(super) timing: Timing,
     pub(super) split: Split,
     pub(super) script: Scripting,
+    pub(super) inspecting: Inspecting,
+    /// Last frame's panels (x, y from the bottom, width, height), for a click's pixel.
+    pub(super) cells: Vec<(u32, u32, u32, u32)>,
 }
 
 /// The mouse and keyboard as the last events left them.
 pub(super) struct Pointer {
+    /// Where the left button went down (a click if it comes up there).
+    pub(super) pressed_at: Option<(f64, f64)>,
     pub(super) dragging: Option<(f64, f64)>,
     pub(super) cursor: (f64, f64),
     pub(super) modifiers: ModifiersState,

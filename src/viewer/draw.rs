@@ -39,6 +39,8 @@ impl App {
         };
         let layout = self.layout();
         let debug = self.draw_view(&layout);
+        self.cells = layout.cells.clone();
+        self.update_inspection();
         self.timing.tick();
         let s = &self.show;
         let last = (s.frames > 0 && self.timing.frames >= s.frames)
@@ -323,11 +325,13 @@ impl App {
         let others: Vec<&Effect> = live.others.iter().map(|o| o.effect()).collect();
         let split = &mut self.split;
         let debug_pictures = &self.debug_pictures;
+        let inspecting = &self.inspecting;
+        let mut inspect_on = inspecting.on;
         let s = &mut self.show;
         let mut central = egui::Rect::NOTHING;
         let mut ppp = 1.0;
         live.egui.run(window, |ui| {
-            let open = (&mut split.panel_open, 1 + others.len());
+            let open = (&mut split.panel_open, 1 + others.len(), &mut inspect_on);
             panel(
                 ui,
                 menu,
@@ -342,6 +346,7 @@ impl App {
                 open,
             );
             split_panel(ui, menu, &others, split, &mut requests);
+            inspect_panel(ui, inspecting);
             central = ui.available_rect_before_wrap();
             ppp = ui.ctx().pixels_per_point();
             let painter = ui.ctx().layer_painter(egui::LayerId::background());
@@ -350,6 +355,19 @@ impl App {
                 painter.image(texture.id(), *rect, uv, egui::Color32::WHITE);
             }
             light_marker(ui, &s.scene, central);
+            // The inspector's pixel, marked in every panel.
+            if let (true, Some((px, py))) = (inspecting.on, inspecting.pixel) {
+                for &(x, y, _, ch) in &layout.cells {
+                    let top = layout.h.saturating_sub(y + ch);
+                    let centre = egui::pos2((x + px) as f32 / ppp + 0.5, (top + py) as f32 / ppp + 0.5);
+                    let stroke = egui::Stroke::new(2.0, egui::Color32::from_rgb(255, 230, 60));
+                    for (dx, dy) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
+                        let from = centre + egui::vec2(dx * 5.0, dy * 5.0);
+                        let to = centre + egui::vec2(dx * 14.0, dy * 14.0);
+                        painter.line_segment([from, to], stroke);
+                    }
+                }
+            }
             // Each panel named in its corner: A is the workspace panel's, B, C, D the side
             // panel's.
             if layout.cells.len() > 1 {
@@ -367,6 +385,10 @@ impl App {
             }
         });
         live.egui.paint(window);
+        if inspect_on != self.inspecting.on {
+            self.inspecting.on = inspect_on;
+            self.status = if inspect_on { "inspect: click a pixel".into() } else { String::new() };
+        }
         let (w, h) = (layout.w, layout.h);
         if central.is_positive() {
             let x0 = (central.min.x * ppp).round().max(0.0) as u32;

@@ -22,10 +22,12 @@
 
 mod app;
 mod draw;
+mod inspect;
 mod panel;
 pub mod script;
 
 use app::*;
+use inspect::*;
 use panel::*;
 
 use std::collections::VecDeque;
@@ -133,7 +135,10 @@ pub fn run(show: Show) -> Result<()> {
         screenshots: 0,
         requests: Requests::default(),
         view_rect: None,
+        inspecting: Inspecting::default(),
+        cells: Vec::new(),
         pointer: Pointer {
+            pressed_at: None,
             dragging: None,
             cursor: (0.0, 0.0),
             modifiers: ModifiersState::empty(),
@@ -254,6 +259,16 @@ impl ApplicationHandler for App {
                     MouseButton::Left => {
                         self.pointer.buttons[0] = pressed;
                         self.pointer.dragging = pressed.then_some(self.pointer.cursor);
+                        // A click (press and release in one place) picks the inspector's
+                        // pixel; a drag orbits.
+                        if pressed {
+                            self.pointer.pressed_at = Some(self.pointer.cursor);
+                        } else if let Some((x0, y0)) = self.pointer.pressed_at.take() {
+                            let (x, y) = self.pointer.cursor;
+                            if (x - x0).abs() < 4.0 && (y - y0).abs() < 4.0 {
+                                self.pick((x, y));
+                            }
+                        }
                     }
                     MouseButton::Middle => self.pointer.buttons[1] = pressed,
                     MouseButton::Right => self.pointer.buttons[2] = pressed,

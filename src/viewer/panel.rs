@@ -21,7 +21,7 @@ pub(super) fn panel(
     error: Option<&str>,
     (w, h): (u32, u32),
     mode: OutputMode,
-    (panel_open, panels): (&mut bool, usize),
+    (panel_open, panels, inspect_on): (&mut bool, usize, &mut bool),
 ) {
     let label_of = |m: OutputMode| m.title();
     let screen = ui.ctx().content_rect();
@@ -37,6 +37,8 @@ pub(super) fn panel(
             {
                 requests.panels = Some(if on { vec![effect.dir()] } else { Vec::new() });
             }
+            ui.toggle_value(inspect_on, "Inspect")
+                .on_hover_text("click a pixel: its ray as the shader traced it, every panel's on one plot");
             ui.separator();
             ui.strong(&effect.name);
             ui.label(format!("— {} on {} / {}", label_of(mode), show.material.name, show.mesh.name));

@@ -17,6 +17,8 @@
 //! wait reload 30            # until a reload succeeds after the previous command finished
 //! time 2.5                  # stop the clock at 2.5 s (animated techniques)
 //! print values              # "values: name=value ..." of A
+//! inspect 120,80            # the ray inspector on, at that pixel of each panel; `inspect off`
+//! print inspection          # "inspection: <technique> at pixel ...: N fetches ..." per panel
 //! ```
 //! The window closes after the last command.
 
@@ -65,6 +67,9 @@ pub enum Command {
     /// Stop the clock at this many seconds (animated techniques, deterministic pictures).
     Time(f32),
     PrintValues,
+    /// The inspector on at a pixel of the panels, or off.
+    Inspect(Option<(u32, u32)>),
+    PrintInspection,
 }
 
 /// One line of a script.
@@ -171,6 +176,14 @@ fn command(line: &str) -> Result<Command> {
             };
             Command::Wait { until, timeout: Duration::from_secs_f64(seconds) }
         }
+        "inspect" => match need("X,Y or off")?.as_str() {
+            "off" => Command::Inspect(None),
+            xy => {
+                let bad = || anyhow!("`inspect` takes X,Y (whole numbers from a panel's top-left corner) or off, not `{xy}`");
+                let (x, y) = xy.split_once(',').ok_or_else(bad)?;
+                Command::Inspect(Some((x.trim().parse().map_err(|_| bad())?, y.trim().parse().map_err(|_| bad())?)))
+            }
+        },
         "time" => {
             let t = need("seconds")?;
             Command::Time(
@@ -182,11 +195,12 @@ fn command(line: &str) -> Result<Command> {
         }
         "print" => match rest {
             "values" => Command::PrintValues,
-            _ => bail!("`print` prints values, not `{rest}`"),
+            "inspection" => Command::PrintInspection,
+            _ => bail!("`print` prints values or inspection, not `{rest}`"),
         },
         _ => bail!(
             "unknown command `{word}`; commands are: frames, set, set-b, set-c, set-d, technique, split, material, model, \
-             view, debug, difference, screenshot, window-screenshot, wait, time, print"
+             view, debug, difference, screenshot, window-screenshot, wait, time, inspect, print"
         ),
     })
 }
@@ -284,6 +298,19 @@ impl super::App {
                     self.show.clock = false;
                     self.show.scene.time = *t;
                 }
+                Command::Inspect(pixel) => {
+                    self.inspecting.on = pixel.is_some();
+                    self.inspecting.pixel = *pixel;
+                }
+                Command::PrintInspection => match (&self.inspecting.plot, &self.inspecting.message) {
+                    (Some((_, lines)), _) => {
+                        for line in lines {
+                            println!("inspection: {line}");
+                        }
+                    }
+                    (None, Some(m)) => println!("inspection: {m}"),
+                    (None, None) => println!("inspection: none (inspect X,Y first, then draw a frame)"),
+                },
                 Command::PrintValues => {
                     let mut values: Vec<String> =
                         self.show.values.iter().map(|(k, v)| format!("{k}={}", v)).collect();
@@ -314,10 +341,10 @@ mod tests {
     fn a_script_parses_and_a_bad_line_is_named() {
         let steps = parse(
             "s.txt",
-            "# a session\nframes 3\nset depth_scale=0.1 # deeper\n\nwait reload 5\ndebug steps\nsplit off\nsplit relief pom cone\nset-d depth_scale=0.2\n",
+            "# a session\nframes 3\nset depth_scale=0.1 # deeper\n\nwait reload 5\ndebug steps\nsplit off\nsplit relief pom cone\nset-d depth_scale=0.2\ninspect 12,34\nprint inspection\n",
         )
         .unwrap();
-        assert_eq!(steps.len(), 7);
+        assert_eq!(steps.len(), 9);
         assert_eq!(steps[0].command, Command::Frames(3));
         assert_eq!(steps[1].command, Command::Set { panel: 0, assignment: "depth_scale=0.1".into() });
         assert_eq!(steps[1].at, "s.txt:3");
@@ -329,6 +356,8 @@ mod tests {
         assert_eq!(steps[4].command, Command::Split(Vec::new()));
         assert_eq!(steps[5].command, Command::Split(vec!["relief".into(), "pom".into(), "cone".into()]));
         assert_eq!(steps[6].command, Command::Set { panel: 3, assignment: "depth_scale=0.2".into() });
+        assert_eq!(steps[7].command, Command::Inspect(Some((12, 34))));
+        assert_eq!(steps[8].command, Command::PrintInspection);
         for (bad, says) in [
             ("frames x", "whole number"),
             ("debug heat", "modes are: color, hit, steps, normal, shadow"),
@@ -338,6 +367,7 @@ mod tests {
             ("set depth", "name=value"),
             ("view top", "views are"),
             ("split a b c d", "at most 3 techniques"),
+            ("inspect 3", "takes X,Y"),
         ] {
             let e = parse("s.txt", &format!("frames 1\n{bad}")).unwrap_err().to_string();
             assert!(e.starts_with("s.txt:2: ") && e.contains(says), "{bad}: {e}");
