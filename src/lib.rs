@@ -41,4 +41,6 @@ pub mod inspect;
 #[cfg(feature = "native")]
 pub mod offscreen;
 #[cfg(feature = "native")]
+pub mod report;
+#[cfg(feature = "native")]
 pub mod viewer;

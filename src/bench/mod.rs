@@ -145,6 +145,34 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
         .map(|(name, f)| Output::check(&out.join(name), &[f]));
     let [csv, md, chart] = outputs;
     let (csv, md, chart) = (csv?, md?, chart?);
+    let m = measure_all(options)?;
+    csv.write(to_csv(&m.rows)?.as_bytes())?;
+    md.write(m.table.as_bytes())?;
+    chart.write_png(&m.chart)?;
+    for (view, picture) in &m.truths {
+        Output::check(&out.join(format!("truth_{view}.png")), &[Format::Png])?.write_png(picture)?;
+    }
+    for (id, picture) in &m.heat_maps {
+        Output::check(&out.join(format!("error_{id}_80.png")), &[Format::Png])?.write_png(picture)?;
+    }
+    Ok((m.rows, m.table))
+}
+
+/// What a bench run measured, written nowhere: the rows, Table 1 as Markdown, the chart,
+/// relief's ground-truth pictures per view and each tracer's hit-error map at 80° (on one
+/// scale, 0 to 8 texels), by technique id.
+pub struct Results {
+    pub rows: Vec<Row>,
+    pub table: String,
+    pub chart: RgbaImage,
+    pub truths: Vec<(f32, RgbaImage)>,
+    pub heat_maps: Vec<(String, RgbaImage)>,
+    /// The renderer and clock it measured with, in words.
+    pub device: String,
+}
+
+/// Runs the bench and returns what it measured ([`run`] writes it).
+pub fn measure_all(options: &Options) -> Result<Results> {
     let glsl = glsl_dir()?;
     let catalog = catalog::catalog(&glsl)?;
     let bump = catalog
@@ -231,7 +259,6 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
     }
     progress.finish_and_clear();
 
-    csv.write(to_csv(&measured.rows)?.as_bytes())?;
     let device = format!("{}, timed by {}", context.info, clock.describe());
     // The table's rows: every technique's, or only those of the techniques asked for (the
     // baseline measured, not shown).
@@ -245,18 +272,23 @@ pub fn run(options: &Options) -> Result<(Vec<Row>, String)> {
     if let Some(line) = prewarp_cost(&effects, &material_names, frames)? {
         table.push_str(&format!("\n{line}\n"));
     }
-    md.write(table.as_bytes())?;
-    chart.write_png(&chart_image(&measured.rows)?)?;
-    for (view, picture) in measured.truths {
-        Output::check(&out.join(format!("truth_{view}.png")), &[Format::Png])?.write_png(&picture)?;
-    }
-    for (id, errors) in measured.heat_maps {
-        let path = out.join(format!("error_{id}_80.png"));
-        // One scale for every technique, so the maps compare: 0 to 8 texels.
-        let title = format!("{id}, 80 deg, {}", material_names[0]);
-        Output::check(&path, &[Format::Png])?.write_png(&heat_map(&errors, Some(8.0), "texels", &title))?;
-    }
-    Ok((measured.rows, table))
+    let heat_maps = measured
+        .heat_maps
+        .iter()
+        .map(|(id, errors)| {
+            // One scale for every technique, so the maps compare: 0 to 8 texels.
+            let title = format!("{id}, 80 deg, {}", material_names[0]);
+            (id.clone(), heat_map(errors, Some(8.0), "texels", &title))
+        })
+        .collect();
+    Ok(Results {
+        chart: chart_image(&measured.rows)?,
+        rows: measured.rows,
+        table,
+        truths: measured.truths,
+        heat_maps,
+        device,
+    })
 }
 
 /// Every technique at its defaults, then the variants.

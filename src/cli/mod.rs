@@ -62,6 +62,16 @@ enum Command {
     /// One pixel's ray as the shader traced it: every height-map fetch (numbered, by kind)
     /// on a cross-section of the relief along the ray, the technique's hit and the exact one.
     Inspect(InspectArgs),
+    /// The lesson: the whole thesis as one self-contained HTML page, generated from the
+    /// shaders (equations as MathML, pictures, rays, Table 1 measured, a glossary).
+    Report {
+        /// Smaller pictures and the bench's short run.
+        #[arg(long)]
+        quick: bool,
+        /// The page to write.
+        #[arg(short = 'o', long = "out", default_value = "out/report.html")]
+        out: PathBuf,
+    },
     /// Start a technique of your own (homework): a copy of --from (default: bump) as
     /// DIR/NAME, its shaders renamed NAME.vert and NAME.frag, ready to render and edit.
     New {
@@ -187,6 +197,12 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Show(args)) => show(args),
         Some(Command::Compare(args)) => compare(args),
         Some(Command::Inspect(args)) => inspect(args),
+        Some(Command::Report { quick, out }) => {
+            let path = crate::report::write(&crate::report::Options { quick, out })?;
+            let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+            println!("wrote {} ({:.1} MB)", path.display(), size as f64 / 1e6);
+            Ok(())
+        }
         Some(Command::Media { check, dir }) => media(check, dir),
         Some(Command::Bench { suite, quick, out, material, techniques }) => {
             if suite == Suite::Bake {

@@ -40,6 +40,8 @@ pub enum Format {
     Md,
     /// An animated GIF (`render --orbit`, `--sweep`: a slide that moves).
     Gif,
+    /// A self-contained HTML page (`relieflab report`).
+    Html,
 }
 
 impl Format {
@@ -51,12 +53,13 @@ impl Format {
             Format::Csv => "csv",
             Format::Md => "md",
             Format::Gif => "gif",
+            Format::Html => "html",
         }
     }
 
     pub(crate) fn of(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        [Format::Png, Format::Exr, Format::Obj, Format::Csv, Format::Md, Format::Gif]
+        [Format::Png, Format::Exr, Format::Obj, Format::Csv, Format::Md, Format::Gif, Format::Html]
             .into_iter()
             .find(|f| f.extension() == ext)
     }
