@@ -75,7 +75,8 @@ pub(crate) fn highlight(text: &str, prefix: &str, anchors: &HashMap<String, Stri
             ) {
                 Ok((html, delta)) => {
                     let close = "</span>".repeat((before + delta).max(0) as usize);
-                    format!("{open}{}{close}", html.trim_end_matches('\n'))
+                    // The line's own newline (inside a comment's span, maybe): lines are blocks.
+                    format!("{open}{}{close}", html.replace('\n', ""))
                 }
                 Err(_) => escape(line.trim_end()),
             },
@@ -248,8 +249,14 @@ mod tests {
             [("5.2.1".to_owned(), "eq-5-2-1".to_owned())].into_iter().collect();
         let text = "/* a comment\n   over lines */\nuniform float s; // eq. 5.2.1\n";
         let html = highlight(text, "p", &anchors);
-        for line in html.lines().filter(|l| l.contains("class=\"ln\"")) {
-            assert_eq!(line.matches("<span").count(), line.matches("</span>").count(), "{line}");
+        let inner = html.trim_start_matches("<pre class=\"code\">").trim_end_matches("</pre>");
+        let lines: Vec<&str> = inner.split("<span class=\"ln\"").skip(1).collect();
+        assert_eq!(lines.len(), 3, "{html}");
+        for line in lines {
+            // Each line's own spans open and close within it (the "ln" span's opening tag
+            // was the split).
+            assert_eq!(line.matches("<span").count() + 1, line.matches("</span>").count(), "{line}");
+            assert!(!line.contains('\n'), "{line}");
         }
         assert!(html.contains("href=\"#eq-5-2-1\""));
         assert!(html.contains("hl-comment"));
