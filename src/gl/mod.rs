@@ -7,6 +7,7 @@ pub mod buffer;
 #[cfg(feature = "native")]
 pub mod context;
 pub mod current;
+pub mod es3;
 pub mod framebuffer;
 pub mod glsl;
 pub mod legacy;
