@@ -81,8 +81,120 @@ pub fn run(material: &str, quick: bool) -> Result<(Vec<BakeRow>, String)> {
     if rows.iter().any(|r| r.same == Some(false)) {
         bail!("the fast and brute-force bakers disagree:\n{}", table(&material.name, &rows));
     }
-    let text = table(&material.name, &rows);
+    let mut text = table(&material.name, &rows);
+    text.push('\n');
+    text.push_str(&shapes(quick)?);
     Ok((rows, text))
+}
+
+/// Height fields of every shape a student may bring, generated at `n`²: the built-in
+/// materials, a hemisphere, low waves, white noise, a single spike, a constant, a ramp,
+/// terraces. A baker's time should depend on the size, not the shape: the worst of these
+/// is what the table shows.
+pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
+    let field = |f: &dyn Fn(f32, f32) -> f32| HeightMap {
+        width: n,
+        height: n,
+        data: (0..n * n)
+            .map(|k| {
+                let (x, y) = ((k % n) as f32 + 0.5, (k / n) as f32 + 0.5);
+                f(x / n as f32, y / n as f32).clamp(0.0, 1.0)
+            })
+            .collect(),
+    };
+    // A fixed generator, so that the noise is the same in every run.
+    let noise = |u: f32, v: f32| {
+        let (i, j) = ((u * n as f32) as u32, (v * n as f32) as u32);
+        let mut h = i.wrapping_mul(0x9E37_79B1) ^ j.wrapping_mul(0x85EB_CA77);
+        h ^= h >> 15;
+        h = h.wrapping_mul(0x2C1B_3C6D);
+        h ^= h >> 12;
+        (h & 0xFFFF) as f32 / 65535.0
+    };
+    Ok(vec![
+        ("emblem", resized(&Material::resolve("emblem")?.height, n)),
+        ("bricks", resized(&Material::resolve("bricks")?.height, n)),
+        ("hemisphere", field(&|u, v| (0.16 - (u - 0.5).powi(2) - (v - 0.5).powi(2)).max(0.0).sqrt() / 0.4)),
+        (
+            "waves",
+            field(&|u, v| {
+                0.5 + 0.25 * (u * std::f32::consts::TAU * 3.0).sin() * (v * std::f32::consts::TAU * 2.0).cos()
+            }),
+        ),
+        ("white noise", field(&noise)),
+        (
+            "spike",
+            field(&|u, v| {
+                if (u - 0.5).abs() < 0.5 / n as f32 && (v - 0.5).abs() < 0.5 / n as f32 {
+                    1.0
+                } else {
+                    0.0
+                }
+            }),
+        ),
+        ("constant", field(&|_, _| 0.5)),
+        ("ramp", field(&|u, _| u)),
+        ("terraces", field(&|u, v| ((u + v) * 4.0).floor() / 8.0)),
+    ])
+}
+
+/// The fast bakers on every shape of [`shaped_fields`] (1024², or 128² quick), with the
+/// median and the worst beside the targets; first checked against the brute force on the
+/// same shapes at a size it can run (128², or 32² quick).
+fn shapes(quick: bool) -> Result<String> {
+    let bakers: [(&'static str, Ratios, Ratios, f64); 2] = [
+        ("cone", |h, _| cone_map_brute_force(h), cone_ratios, 1.0),
+        ("relaxed_cone", |h, _| relaxed_cone_brute_force(h), relaxed_cone_ratios, 3.0),
+    ];
+    let (small, n) = if quick { (32, 128) } else { (128, 1024) };
+    for (name, field) in shaped_fields(small)? {
+        for (baker, brute, fast, _) in bakers {
+            let (a, b) = (brute(&field, &Progress::quiet()), fast(&field, &Progress::quiet()));
+            if !a.iter().zip(&b).all(|(r, f)| stored(*r) == stored(*f)) {
+                bail!("the fast and brute-force {baker} bakers disagree on `{name}` at {small}²");
+            }
+        }
+    }
+    let fields = shaped_fields(n)?;
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); bakers.len()];
+    let mut s = format!(
+        "The fast bakers on fields of every shape at {n}² (seconds, wall clock; the same maps as the \
+         brute force on each shape at {small}²):\n\n| field |"
+    );
+    for (baker, ..) in &bakers {
+        s += &format!(" {baker} |");
+    }
+    s += "\n|---|";
+    s += &"---:|".repeat(bakers.len());
+    s += "\n";
+    for (name, field) in &fields {
+        s += &format!("| {name} |");
+        for (k, (_, _, fast, _)) in bakers.iter().enumerate() {
+            let (_, t) = time(|| fast(field, &Progress::quiet()));
+            times[k].push(t);
+            s += &format!(" {t:.3} |");
+        }
+        s += "\n";
+    }
+    for (label, pick) in [("median", 0usize), ("worst", 1)] {
+        s += &format!("| **{label}** |");
+        for t in &times {
+            let mut sorted = t.clone();
+            sorted.sort_by(f64::total_cmp);
+            let v = if pick == 0 { sorted[sorted.len() / 2] } else { sorted[sorted.len() - 1] };
+            s += &format!(" **{v:.3}** |");
+        }
+        s += "\n";
+    }
+    if !quick {
+        s += "| target (worst) |";
+        for (k, (_, _, _, target)) in bakers.iter().enumerate() {
+            let worst = times[k].iter().copied().fold(0.0, f64::max);
+            s += &format!(" ≤ {target:.0} s: {} |", if worst <= *target { "met" } else { "missed" });
+        }
+        s += "\n";
+    }
+    Ok(s)
 }
 
 /// The rows as a Markdown table.
