@@ -93,16 +93,20 @@ impl Inspection {
             .collect()
     }
 
+    /// The counts by kind in words: "11 linear, 5 binary".
+    fn kinds_text(&self) -> String {
+        self.counts().iter().map(|(k, c)| format!("{c} {}", k.name())).collect::<Vec<_>>().join(", ")
+    }
+
     /// The counts in words: "16 fetches: 11 linear, 5 binary".
     pub fn counts_text(&self) -> String {
-        let kinds: Vec<String> = self.counts().iter().map(|(k, c)| format!("{c} {}", k.name())).collect();
-        format!("{} fetches: {}", self.probed.fetches.len(), kinds.join(", "))
+        format!("{} fetches: {}", self.probed.fetches.len(), self.kinds_text())
     }
 
     /// One line: the counts and the hit error.
     pub fn summary(&self) -> String {
         let n = self.probed.fetches.len();
-        let kinds: Vec<String> = self.counts().iter().map(|(k, c)| format!("{c} {}", k.name())).collect();
+        let kinds = self.kinds_text();
         let error = match (self.hit_error(), self.traces_material) {
             (Some(e), _) => format!("hit {e:.2} texels from the exact one"),
             (None, false) => "it traces a model's layers, not the material: no exact hit to meet".into(),
@@ -113,7 +117,7 @@ impl Inspection {
             self.technique,
             self.pixel.0,
             self.pixel.1,
-            if kinds.is_empty() { String::new() } else { format!(" ({})", kinds.join(", ")) }
+            if kinds.is_empty() { String::new() } else { format!(" ({kinds})") }
         )
     }
 
@@ -134,6 +138,23 @@ impl Inspection {
             out += &format!("{},truth,{},{},{},{map}\n", n + 1, t.uv.x, t.uv.y, t.depth);
         }
         out
+    }
+}
+
+/// A plot's title: one technique's name and counts, or the techniques by letter ("A: relief
+/// vs B: pom"); at `pixel` when given.
+pub fn title(inspections: &[Inspection], pixel: Option<(u32, u32)>) -> String {
+    let at = pixel.map_or(String::new(), |(x, y)| format!(" at pixel {x},{y}"));
+    match inspections {
+        [one] => format!("{}{at}: {}", one.technique, one.counts_text()),
+        many => {
+            let names: Vec<String> = many
+                .iter()
+                .enumerate()
+                .map(|(k, i)| format!("{}: {}", crate::picture::letter(k), i.technique))
+                .collect();
+            format!("{}{at}", names.join(" vs "))
+        }
     }
 }
 

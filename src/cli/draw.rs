@@ -388,17 +388,7 @@ pub(super) fn inspect(args: InspectArgs) -> Result<()> {
             pixel.1
         );
     }
-    let title = match &inspections[..] {
-        [one] => format!("{} at pixel {},{}: {}", one.technique, pixel.0, pixel.1, one.counts_text()),
-        many => {
-            let names: Vec<String> = many
-                .iter()
-                .enumerate()
-                .map(|(k, i)| format!("{}: {}", crate::picture::letter(k), i.technique))
-                .collect();
-            format!("{} at pixel {},{}", names.join(" vs "), pixel.0, pixel.1)
-        }
-    };
+    let title = crate::inspect::title(&inspections, Some(pixel));
     let picture = crate::inspect::plot(&inspections, &title, (1100, 560))?;
     output.write_png(&picture)?;
     println!("wrote {}", output.path().display());

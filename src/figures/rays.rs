@@ -402,15 +402,7 @@ pub(super) fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<Opt
     let extras =
         Extras { secant: name == "46", cone_ratio: if name == "48" { Some(&cone_ratio) } else { None } };
     let plot_size = (size * 27 / 10, size * 7 / 5);
-    let plot_title = match &inspections[..] {
-        [one] => format!("{}: {}", one.technique, one.counts_text()),
-        many => many
-            .iter()
-            .enumerate()
-            .map(|(k, i)| format!("{}: {}", crate::picture::letter(k), i.technique))
-            .collect::<Vec<_>>()
-            .join(" vs "),
-    };
+    let plot_title = inspect::title(&inspections, None);
     let plot = inspect::plot_with(&inspections, &plot_title, plot_size, &extras)?;
     let picture = marked(renderer, &setups[0], &material, &plane, &scene, x, plot_size.1)?;
     caption.push(format!(

@@ -75,8 +75,7 @@ pub fn to_es300(text: &str, stage: Stage) -> String {
         out.push_str(line);
         out.push('\n');
     }
-    // ES 3.00 numbers the line after `#line N` as N.
-    out.push_str(&format!("#line {}\n", first_code + 1));
+    out.push_str(&super::program::line_directive("#version 300 es", first_code + 1));
     for line in rest {
         out.push_str(line);
         out.push('\n');

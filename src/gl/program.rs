@@ -117,18 +117,21 @@ pub fn with_defines(text: &str, defines: &[(String, String)]) -> String {
     for (name, value) in defines {
         out.push_str(&format!("#define {name} {value}\n"));
     }
-    // GLSL up to 1.50 (and ES 1.00) number the line *after* `#line N` as N + 1; GLSL 3.30
-    // and later as N. Mesa follows each version's rule.
-    let version: u32 = head
-        .trim_start()
-        .strip_prefix("#version")
-        .and_then(|v| v.split_whitespace().next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(110);
-    let directive = if version >= 330 { next_line } else { next_line - 1 };
-    out.push_str(&format!("#line {directive}\n"));
+    out.push_str(&line_directive(head, next_line));
     out.push_str(rest);
     out
+}
+
+/// The `#line` directive, with its newline, after which the next line is numbered
+/// `next_line`, in the language `version_line` (a `#version` line, or none) names: GLSL up
+/// to 1.50 and ES 1.00 number the line *after* `#line N` as N + 1; GLSL 3.30 and later and
+/// ES 3.00 and later as N. Mesa follows each version's rule.
+pub fn line_directive(version_line: &str, next_line: usize) -> String {
+    let mut words = version_line.trim_start().strip_prefix("#version").unwrap_or("").split_whitespace();
+    let version: u32 = words.next().and_then(|v| v.parse().ok()).unwrap_or(110);
+    let es = words.next() == Some("es");
+    let as_n = version >= 330 || (es && version >= 300);
+    format!("#line {}\n", if as_n { next_line } else { next_line - 1 })
 }
 
 /// Inserts `prelude` (whole lines of code) after the `#version` line and any `#extension`
@@ -138,24 +141,12 @@ pub fn with_defines(text: &str, defines: &[(String, String)]) -> String {
 pub fn with_prelude(text: &str, prelude: &str) -> String {
     let lines: Vec<&str> = text.split_inclusive('\n').collect();
     let directive_at = |k: usize, word: &str| lines.get(k).is_some_and(|l| l.trim_start().starts_with(word));
-    let version: u32 = if directive_at(0, "#version") {
-        lines[0]
-            .trim_start()
-            .strip_prefix("#version")
-            .and_then(|v| v.split_whitespace().next())
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(110)
-    } else {
-        110
-    };
+    let version_line = if directive_at(0, "#version") { lines[0] } else { "" };
     // The lines kept before the prelude: the version line, then up to the last #extension.
     let head = match (0..lines.len()).rev().find(|&k| directive_at(k, "#extension")) {
         Some(k) => k + 1,
         None => usize::from(directive_at(0, "#version")),
     };
-    // GLSL up to 1.50 numbers the line after `#line N` as N + 1; 3.30 and later as N.
-    let next_line = head + 1;
-    let directive = if version >= 330 { next_line } else { next_line - 1 };
     let mut out = String::with_capacity(text.len() + prelude.len() + 16);
     for line in &lines[..head] {
         out.push_str(line);
@@ -167,7 +158,7 @@ pub fn with_prelude(text: &str, prelude: &str) -> String {
     if !prelude.ends_with('\n') {
         out.push('\n');
     }
-    out.push_str(&format!("#line {directive}\n"));
+    out.push_str(&line_directive(version_line, head + 1));
     for line in &lines[head..] {
         out.push_str(line);
     }
@@ -390,6 +381,11 @@ mod tests {
         assert_eq!(out, "#version 120\n#define MODE 2\n#line 1\nvoid main(){}\n");
         let modern = with_defines("#version 330\nvoid main(){}\n", &[("A".into(), "1".into())]);
         assert_eq!(modern, "#version 330\n#define A 1\n#line 2\nvoid main(){}\n");
+        // ES 3.00 counts as GLSL 3.30 does; ES 1.00 as 1.x.
+        let es3 = with_defines("#version 300 es\nvoid main(){}\n", &[("A".into(), "1".into())]);
+        assert_eq!(es3, "#version 300 es\n#define A 1\n#line 2\nvoid main(){}\n");
+        let es1 = with_defines("#version 100\nvoid main(){}\n", &[("A".into(), "1".into())]);
+        assert_eq!(es1, "#version 100\n#define A 1\n#line 1\nvoid main(){}\n");
         assert_eq!(with_defines(src, &[]), src);
     }
 

@@ -124,15 +124,7 @@ impl App {
         if inspections[0].probed.ray.is_none() {
             anyhow::bail!("nothing is drawn at pixel {},{}: click on the surface", pixel.0, pixel.1);
         }
-        let title = match &inspections[..] {
-            [one] => format!("{} at pixel {},{}: {}", one.technique, pixel.0, pixel.1, one.counts_text()),
-            many => many
-                .iter()
-                .enumerate()
-                .map(|(k, i)| format!("{}: {}", crate::picture::letter(k), i.technique))
-                .collect::<Vec<_>>()
-                .join(" vs "),
-        };
+        let title = crate::inspect::title(&inspections, Some(pixel));
         let image = crate::inspect::plot(&inspections, &title, (900, 420))?;
         let lines = inspections.iter().map(|i| i.summary()).collect();
         Ok((image, lines))
