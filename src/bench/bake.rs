@@ -44,6 +44,11 @@ fn time<T>(f: impl FnOnce() -> T) -> (T, f64) {
 
 type Ratios = fn(&HeightMap, &Progress) -> Vec<f64>;
 
+/// Whether two bakes of cone ratios store the same map (byte for byte once encoded).
+fn same_maps(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(r, f)| stored(*r) == stored(*f))
+}
+
 /// Runs the measurements on `material` (`quick`: smaller sizes, for tests).
 pub fn run(material: &str, quick: bool) -> Result<(Vec<BakeRow>, String)> {
     let material = Material::resolve(material)?;
@@ -63,7 +68,7 @@ pub fn run(material: &str, quick: bool) -> Result<(Vec<BakeRow>, String)> {
                 size,
                 brute_force: Some(brute_s),
                 fast: fast_s,
-                same: Some(reference.iter().zip(&found).all(|(r, f)| stored(*r) == stored(*f))),
+                same: Some(same_maps(&reference, &found)),
                 target: None,
             });
         }
@@ -150,7 +155,7 @@ fn shapes(quick: bool) -> Result<String> {
     for (name, field) in shaped_fields(small)? {
         for (baker, brute, fast, _) in bakers {
             let (a, b) = (brute(&field, &Progress::quiet()), fast(&field, &Progress::quiet()));
-            if !a.iter().zip(&b).all(|(r, f)| stored(*r) == stored(*f)) {
+            if !same_maps(&a, &b) {
                 bail!("the fast and brute-force {baker} bakers disagree on `{name}` at {small}²");
             }
         }

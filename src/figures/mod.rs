@@ -244,6 +244,13 @@ fn figure(name: &str) -> Option<Figure> {
     })
 }
 
+/// A figure's settings of `effect`'s variables (name, value as written) as values.
+fn values_of(effect: &Effect, set: &[(&str, &str)]) -> Result<Values> {
+    set.iter()
+        .map(|(name, value)| effect.parse_assignment(&format!("{name}={value}")).map_err(anyhow::Error::msg))
+        .collect()
+}
+
 /// Draws figure `name` with panels of `size`² pixels.
 pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage> {
     if name == "37" {
@@ -278,12 +285,7 @@ pub fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<RgbaImage>
     let mut panels = Vec::new();
     for p in &fig.panels {
         let effect: Effect = catalog::find(&glsl, p.technique)?;
-        let mut values = Values::new();
-        for (name, value) in &p.set {
-            let (name, value) =
-                effect.parse_assignment(&format!("{name}={value}")).map_err(anyhow::Error::msg)?;
-            values.insert(name, value);
-        }
+        let values = values_of(&effect, &p.set)?;
         let own = p.material.map(|make| make()).transpose()?;
         let material = own.as_ref().unwrap_or(&material);
         let picture = match &p.overlay {

@@ -61,12 +61,7 @@ struct Setup {
 
 fn setup(technique: &str, set: &[(&str, &str)], label: &str) -> Result<Setup> {
     let effect = catalog::find(&glsl_dir()?, technique)?;
-    let mut values = Values::new();
-    for (name, value) in set {
-        let (name, value) =
-            effect.parse_assignment(&format!("{name}={value}")).map_err(anyhow::Error::msg)?;
-        values.insert(name, value);
-    }
+    let values = super::values_of(&effect, set)?;
     Ok(Setup { effect, values, label: label.to_owned() })
 }
 

@@ -145,6 +145,17 @@ pub(super) fn picture_aspect((w, h): (u32, u32), panels: usize) -> f32 {
     cw as f32 / ch.max(1) as f32
 }
 
+/// The panels' techniques with their variables, A first: A's are the workspace panel's,
+/// the others' the side panel's.
+pub(super) fn panels<'a>(
+    a: &'a LiveEffect,
+    others: &'a [LiveEffect],
+    values: &'a Values,
+    split: &'a Split,
+) -> impl Iterator<Item = (&'a LiveEffect, &'a Values)> {
+    std::iter::once((a, values)).chain(others.iter().zip(&split.values))
+}
+
 /// A panel's letter: A for the workspace panel's technique, then B, C, D.
 pub(super) fn panel_letter(k: usize) -> char {
     crate::picture::letter(k.min(MAX_PANELS - 1))

@@ -15,8 +15,6 @@ use crate::assets::Material;
 use crate::effect::{Effect, VariableKind};
 use crate::files::{Format, Output};
 use crate::gl::framebuffer::read_default_rgba8;
-use crate::render::live::LiveEffect;
-use crate::render::Values;
 
 /// The window and the 3D view's place in it this frame.
 struct Layout {
@@ -177,11 +175,8 @@ impl App {
         let mut debug = Vec::new();
         // The debug outputs of every panel, drawn first and then pictured on one scale.
         let mut floats: Vec<(String, crate::render::FloatImage)> = Vec::new();
-        for (k, &(x, y, cw, ch)) in layout.cells.iter().enumerate() {
-            let (l, values): (&LiveEffect, &Values) = match k {
-                0 => (&live.effect, &self.show.values),
-                k => (&live.others[k - 1], &self.split.values[k - 1]),
-            };
+        let shown = super::app::panels(&live.effect, &live.others, &self.show.values, &self.split);
+        for (k, (&(x, y, cw, ch), (l, values))) in layout.cells.iter().zip(shown).enumerate() {
             let cw = cw.max(1);
             let scene = &self.show.scene;
             let drawn = if self.mode.is_float() {

@@ -99,9 +99,8 @@ impl App {
         let live = self.live.as_mut().expect("open");
         let s = &self.show;
         let mut inspections: Vec<Inspection> = Vec::new();
-        let panels = std::iter::once((live.effect.effect(), &s.values))
-            .chain(live.others.iter().zip(&self.split.values).map(|(o, v)| (o.effect(), v)));
-        for (effect, values) in panels {
+        for (panel, values) in super::app::panels(&live.effect, &live.others, &s.values, &self.split) {
+            let effect = panel.effect();
             // Only the techniques that report their fetches (bump mapping has none).
             if !crate::render::probe::probed_by(effect) {
                 continue;
