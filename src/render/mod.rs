@@ -622,6 +622,18 @@ impl Renderer {
         (width, height): (u32, u32),
     ) -> Result<FloatImage, RenderError> {
         let format = if prepared.mode.is_float() { ColorFormat::Rgba32F } else { ColorFormat::Rgba8 };
+        self.draw_read(prepared, scene, values, (width, height), format)
+    }
+
+    /// [`Renderer::draw_float`] into a target of `format` (RGBA8 read back scaled to [0, 1]).
+    pub(crate) fn draw_read(
+        &self,
+        prepared: &Prepared,
+        scene: &Scene,
+        values: &Values,
+        (width, height): (u32, u32),
+        format: ColorFormat,
+    ) -> Result<FloatImage, RenderError> {
         let target = Framebuffer::new(&self.gl, width, height, format)?;
         target.bind();
         let drawn = self.draw(prepared, scene, values, width, height);

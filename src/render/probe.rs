@@ -196,17 +196,9 @@ impl Renderer {
         let mut images = Vec::new();
         for light in [false, true] {
             let prepared = self.prepare_ray(effect, material, mesh, values, light)?;
-            let target = Framebuffer::new(&self.gl, width, height, ColorFormat::Rgba32F)?;
-            target.bind();
-            let drawn = self.draw(&prepared, scene, values, width, height);
-            let data = target.read_rgba32f();
-            // SAFETY: unbinding.
-            unsafe {
-                use glow::HasContext;
-                self.gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-            }
-            drawn?;
-            images.push(data);
+            // Colour-mode programs, float values: a float target.
+            images
+                .push(self.draw_read(&prepared, scene, values, (width, height), ColorFormat::Rgba32F)?.data);
         }
         Ok(images[0]
             .chunks_exact(4)
