@@ -44,3 +44,5 @@ pub mod offscreen;
 pub mod report;
 #[cfg(feature = "native")]
 pub mod viewer;
+#[cfg(feature = "ui")]
+pub mod workspace;

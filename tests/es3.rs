@@ -67,3 +67,55 @@ fn every_technique_compiles_and_links_as_glsl_es_3() {
         failures.join("\n")
     );
 }
+
+/// The browser build's path without a browser: every golden case drawn on an OpenGL ES 3.0
+/// context (Mesa's llvmpipe, the rasteriser of the golden images) — the shaders translated
+/// to GLSL ES 3.00 as they compile, the ES branches of the state code taken — matches the
+/// native golden image. The one-fetch techniques come out within their own `[check]`
+/// bounds; the tracers' loops differ in the last bits (measured on Mesa 22.3: FLIP mean at
+/// most 0.0149, relaxed cone on the plane at 80°), so every case is held to FLIP mean 0.02
+/// and p99 0.2 — a technique of another family is at 0.28 or more. What differs in the
+/// browser (`relieflab goldens`, within `web_flip`) is then the rasteriser, not the path.
+/// How close the ES path on llvmpipe comes to the golden images (see below).
+const ES_PATH: [f32; 2] = [0.02, 0.2];
+
+#[test]
+fn every_golden_case_draws_on_opengl_es_3_as_natively() {
+    let context =
+        relieflab::gl::headless_es(relieflab::gl::Device::Software).unwrap_or_else(|e| panic!("{e}"));
+    assert!(context.info.version.contains("OpenGL ES 3"), "asked for OpenGL ES 3, got {}", context.info);
+    let mut renderer = relieflab::render::Renderer::new(context.gl.clone());
+    let catalog = relieflab::effect::catalog::catalog(&common::root().join("glsl")).unwrap();
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for effect in &catalog.effects {
+        for case in relieflab::render::Case::of(effect, &relieflab::render::case::BROWSER_VIEWS) {
+            let golden = common::root().join("tests/golden").join(format!("{}.png", case.name()));
+            // Compared here, not through golden::check: UPDATE_GOLDEN=1 must never write
+            // golden images from this path.
+            let result = case.render(&mut renderer, effect).map_err(|e| e.to_string()).and_then(|image| {
+                let reference =
+                    image::open(&golden).map_err(|e| format!("{}: {e}", golden.display()))?.to_rgba8();
+                let (stats, _) = relieflab::golden::flip(&reference, &image);
+                match stats.mean <= ES_PATH[0] && stats.p99 <= ES_PATH[1] {
+                    true => Ok(()),
+                    false => Err(format!(
+                        "FLIP mean {:.4}, p99 {:.4} (allowed {ES_PATH:?})",
+                        stats.mean, stats.p99
+                    )),
+                }
+            });
+            checked += 1;
+            if let Err(e) = result {
+                failures.push(format!("{}: {e}", case.name()));
+            }
+        }
+    }
+    assert!(checked >= 60, "only {checked} cases");
+    assert!(
+        failures.is_empty(),
+        "{} of {checked} cases differ on OpenGL ES 3:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}

@@ -27,17 +27,17 @@ use libtest_mimic::{Arguments, Failed, Trial};
 use relieflab::effect::{catalog, Effect};
 use relieflab::golden::{self, Tolerance};
 use relieflab::picture::luminance_stats;
-use relieflab::render::{Scene, Values, View};
+use relieflab::render::{Case, View};
 
 /// The command that makes (or remakes) a technique's golden images.
 fn make_command(id: &str) -> String {
     format!("UPDATE_GOLDEN=1 cargo test --test golden -- {id}::")
 }
 
-/// Renders `effect` on `model` from `view` and compares it with its golden image.
-fn golden_case(effect: &Effect, model: &str, view: View) -> Result<(), Failed> {
+/// Renders a golden case and compares it with its golden image.
+fn golden_case(effect: &Effect, case: &Case) -> Result<(), Failed> {
     let id = &effect.id;
-    let path = common::root().join("tests/golden").join(format!("{id}_{model}_{}.png", view.name()));
+    let path = common::root().join("tests/golden").join(format!("{}.png", case.name()));
     let updating = std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v == "1");
     if !path.is_file() && !updating {
         return Err(format!(
@@ -49,13 +49,10 @@ fn golden_case(effect: &Effect, model: &str, view: View) -> Result<(), Failed> {
         .into());
     }
     let (_context, mut renderer) = common::renderer();
-    // The technique's steep model (the plane's: the wall) at the steep and grazing views.
-    let drawn = view.model_for(effect, model);
-    let mesh = relieflab::assets::resolve_model(drawn).map_err(|e| e.to_string())?;
-    let scene = Scene { camera: view.framing(&mesh), ..Scene::default() };
-    let image = common::render(&mut renderer, id, &effect.material, drawn, scene, &Values::new(), 256);
+    let image = case.render(&mut renderer, effect).map_err(|e| e.to_string())?;
+    let (model, view) = (&case.model, case.view);
     // Not a blank frame: the object covers much of it and has texture.
-    let (_, spread) = luminance_stats(&image, 0, 256);
+    let (_, spread) = luminance_stats(&image, 0, relieflab::render::case::SIZE);
     let min = effect.check.min_spread;
     if spread <= min {
         return Err(format!(
@@ -79,12 +76,10 @@ fn main() {
         trials.push(Trial::test(format!("{}::loads", broken.id), move || Err(message.into())));
     }
     for effect in catalog.effects {
-        for model in effect.check.models.clone() {
-            for view in View::ALL {
-                let (effect, model) = (effect.clone(), model.clone());
-                let name = format!("{}::{model}_{}", effect.id, view.name());
-                trials.push(Trial::test(name, move || golden_case(&effect, &model, view)));
-            }
+        for case in Case::of(&effect, &View::ALL) {
+            let effect = effect.clone();
+            let name = format!("{}::{}_{}", effect.id, case.model, case.view.name());
+            trials.push(Trial::test(name, move || golden_case(&effect, &case)));
         }
     }
     libtest_mimic::run(&args, trials).exit();

@@ -14,17 +14,24 @@ pub const READABLE: &str = "PNG, JPEG, BMP, TGA";
 /// Opens an image, with an error that names the file and says what it is.
 pub fn open(path: &Path) -> Result<DynamicImage, AssetError> {
     let fail = |m: String| AssetError::file(path, m);
-    if path.is_dir() {
+    if files::is_dir(path) {
         return Err(fail("is a folder, not an image".into()));
     }
     let bytes = crate::files::read_bounded(path, crate::files::MAX_BINARY_BYTES)
         .map_err(|e| fail(format!("cannot read image: {e}")))?;
+    decode(path, &bytes)
+}
+
+/// Decodes the bytes of an image that `path` names (a file read, a file dropped on the
+/// browser's page), with an error that names it and says what it is.
+pub fn decode(path: &Path, bytes: &[u8]) -> Result<DynamicImage, AssetError> {
+    let fail = |m: String| AssetError::file(path, m);
     if bytes.is_empty() {
         return Err(fail("cannot read image: the file is empty".into()));
     }
     let named = ImageFormat::from_path(path).ok();
     // Only TGA has no signature to know it by; any other name is just a name.
-    let format = image::guess_format(&bytes).ok().or(named.filter(|f| *f == ImageFormat::Tga));
+    let format = image::guess_format(bytes).ok().or(named.filter(|f| *f == ImageFormat::Tga));
     // The formats a material may be in (the GIF decoder is built for nothing but the
     // animations relieflab writes).
     let textures = [ImageFormat::Png, ImageFormat::Jpeg, ImageFormat::Bmp, ImageFormat::Tga];
@@ -40,7 +47,7 @@ pub fn open(path: &Path) -> Result<DynamicImage, AssetError> {
         };
         return Err(fail(format!("cannot read image: it is {what}; relieflab reads {READABLE}")));
     };
-    image::load_from_memory_with_format(&bytes, format).map_err(|e| match e {
+    image::load_from_memory_with_format(bytes, format).map_err(|e| match e {
         image::ImageError::Limits(l) => {
             fail(format!("cannot read image: {format:?} too large to load ({l})"))
         }
@@ -67,8 +74,13 @@ pub fn cube_faces(path: &Path) -> Result<Vec<RgbaImage>, AssetError> {
 
 /// Loads a height map from any greyscale or colour image (luminance), 0 = lowest.
 pub fn load_height(path: &Path) -> Result<HeightMap, AssetError> {
-    let luma = open(path)?.to_luma32f();
-    Ok(HeightMap { width: luma.width(), height: luma.height(), data: luma.into_raw() })
+    Ok(height_of(&open(path)?))
+}
+
+/// An image's luminance as a height map, 0 = lowest.
+pub fn height_of(image: &DynamicImage) -> HeightMap {
+    let luma = image.to_luma32f();
+    HeightMap { width: luma.width(), height: luma.height(), data: luma.into_raw() }
 }
 
 pub fn save_rgba(path: &Path, img: &RgbaImage) -> Result<(), AssetError> {

@@ -68,7 +68,7 @@ impl Material {
 
     /// Loads `dir/color.png` and `dir/height.png`.
     pub fn load(dir: &Path) -> Result<Material, AssetError> {
-        if !dir.is_dir() {
+        if !crate::files::is_dir(dir) {
             return Err(AssetError::file(
                 dir,
                 "is a file, not a material folder (a folder holding color.png and height.png)",
@@ -114,7 +114,7 @@ impl Material {
             Named::Path(path) => Material::load(&path),
             Named::Name(name) => {
                 let builtin = root_dir("media")?.join("materials").join(name);
-                if builtin.is_dir() {
+                if crate::files::is_dir(&builtin) {
                     return Material::load(&builtin);
                 }
                 Err(unknown("no such folder, and no built-in material of that name".into()))
@@ -124,12 +124,11 @@ impl Material {
 }
 /// The folders under `media/materials/`, sorted.
 pub fn builtin_names() -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(media_dir().join("materials"))
+    let mut names: Vec<String> = crate::files::list_dir(&media_dir().join("materials"))
         .into_iter()
         .flatten()
-        .flatten()
-        .filter(|e| e.path().is_dir())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|p| crate::files::is_dir(p))
+        .filter_map(|p| Some(p.file_name()?.to_string_lossy().into_owned()))
         .collect();
     names.sort();
     names

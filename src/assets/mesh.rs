@@ -129,7 +129,7 @@ impl Mesh {
     /// a file without texture coordinates is an error, as every technique needs them.
     pub fn load_obj(path: &Path) -> Result<Mesh, AssetError> {
         let fail = |m: String| AssetError::file(path, m);
-        if path.is_dir() {
+        if crate::files::is_dir(path) {
             return Err(fail("is a folder, not an OBJ file".into()));
         }
         let bytes = crate::files::read_bounded(path, crate::files::MAX_BINARY_BYTES)

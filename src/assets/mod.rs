@@ -46,8 +46,13 @@ impl AssetError {
 }
 
 /// The project's root: where `glsl/` and `media/` live. `RELIEFLAB_ROOT` overrides the
-/// checkout this binary was built from.
+/// checkout this binary was built from. In the browser (wasm32) it is the empty path: the
+/// built-in tree ([`crate::files::embedded`]) lies there, and messages name
+/// `glsl/relief/relief.frag`, not the folder the page was built in.
 pub fn root() -> PathBuf {
+    if cfg!(target_arch = "wasm32") {
+        return PathBuf::new();
+    }
     std::env::var_os("RELIEFLAB_ROOT")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")))
@@ -58,7 +63,7 @@ pub fn root() -> PathBuf {
 pub fn root_dir(sub: &str) -> Result<PathBuf, AssetError> {
     let root = root();
     let dir = root.join(sub);
-    if dir.is_dir() {
+    if crate::files::is_dir(&dir) {
         return Ok(dir);
     }
     let origin = match std::env::var_os("RELIEFLAB_ROOT") {

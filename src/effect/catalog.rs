@@ -55,16 +55,17 @@ impl Catalog {
 /// Loads every folder under `glsl` (hidden ones excepted). Fails only when `glsl` itself
 /// cannot be listed.
 pub fn catalog(glsl: &Path) -> Result<Catalog, EffectError> {
-    let entries = std::fs::read_dir(glsl).map_err(|e| {
+    let entries = crate::files::list_dir(glsl).map_err(|e| {
         EffectError::manifest(
             glsl,
             format!("cannot list the techniques folder: {}", crate::files::describe(&e)),
         )
     })?;
     let mut dirs: Vec<PathBuf> = entries
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.is_dir() && !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
+        .into_iter()
+        .filter(|p| {
+            crate::files::is_dir(p) && !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.'))
+        })
         .collect();
     dirs.sort();
     let mut catalog = Catalog::default();
@@ -102,7 +103,7 @@ pub fn find(glsl: &Path, arg: &str) -> Result<Effect, EffectError> {
         Ok(crate::files::Named::Path(path)) => load_folder(&path),
         Ok(crate::files::Named::Name(name)) => {
             let dir = glsl.join(name);
-            if dir.is_dir() {
+            if crate::files::is_dir(&dir) {
                 load_folder(&dir)
             } else {
                 let ids = catalog(glsl).map(|c| c.ids()).unwrap_or_default();
@@ -118,13 +119,13 @@ pub fn find(glsl: &Path, arg: &str) -> Result<Effect, EffectError> {
 
 /// Loads a technique folder, saying what is wrong with a path that is not one.
 fn load_folder(path: &Path) -> Result<Effect, EffectError> {
-    if !path.is_dir() {
+    if !crate::files::is_dir(path) {
         return Err(EffectError::manifest(
             path,
             "is a file, not a technique folder (one holding technique.toml)",
         ));
     }
-    if !path.join(MANIFEST).is_file() {
+    if !crate::files::is_file(&path.join(MANIFEST)) {
         return Err(EffectError::manifest(
             path,
             format!("is not a technique folder: it has no {MANIFEST} (next to <id>.vert and <id>.frag)"),

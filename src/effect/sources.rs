@@ -186,7 +186,7 @@ impl TextureSource {
                 // A model baker's model: a built-in name, or an OBJ beside the manifest.
                 let model = keys.model.as_ref().map(|m| {
                     let beside = dir.join(m);
-                    if beside.is_file() {
+                    if crate::files::is_file(&beside) {
                         beside.to_string_lossy().into_owned()
                     } else {
                         m.clone()

@@ -27,6 +27,12 @@ pub fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
         message: format!("cannot read: {}", super::describe(&e)),
     };
     let refuse = |message: String| ReadError { kind: std::io::ErrorKind::InvalidInput, message };
+    if let Some(bytes) = super::embedded::file(path) {
+        if bytes.len() as u64 > limit {
+            return Err(refuse(format!("is {} bytes; at most {limit} are read", bytes.len())));
+        }
+        return Ok(bytes.to_vec());
+    }
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.is_dir() {
         return Err(refuse("is a folder, not a file".into()));

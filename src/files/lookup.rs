@@ -32,7 +32,7 @@ pub fn lookup<'a>(arg: &'a str, base: &Path) -> Result<Named<'a>, String> {
         return Err("the name is empty".into());
     }
     let path = base.join(arg);
-    if std::fs::symlink_metadata(&path).is_ok() {
+    if super::embedded::exists(&path) {
         return Ok(Named::Path(path));
     }
     if arg.contains(['/', '\\']) || arg == "." || arg == ".." {

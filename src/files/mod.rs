@@ -11,16 +11,20 @@
 //! It also holds the one reader of files from outside ([`read_bounded`]: regular files of
 //! bounded size, never a device or a pipe), the one rule for what a user's name-or-path argument means
 //! ([`lookup`]): paths first, names second; the cache folder ([`cache_dir`]); and the
-//! viewer's file watch ([`Watch`]).
+//! viewer's file watch ([`Watch`]). A host without a disk installs its files as a built-in
+//! tree ([`embedded`]), which the readers and [`is_dir`], [`is_file`], [`list_dir`] consult
+//! first.
 
 use std::path::{Path, PathBuf};
 
+pub mod embedded;
 mod input;
 mod lookup;
 mod nearest;
 mod output;
 mod watch;
 
+pub use embedded::{is_dir, is_file, list_dir};
 pub use input::{read_bounded, read_text, ReadError, MAX_BINARY_BYTES, MAX_TEXT_BYTES};
 pub use lookup::{cache_dir, describe, lookup, Named};
 pub use nearest::{did_you_mean, nearest};

@@ -103,6 +103,17 @@ pub fn headless() -> Result<Headless, GlError> {
 /// Creates a headless context on the first EGL device of the kind asked for that works
 /// (auto: hardware devices first).
 pub fn headless_on_device(kind: Device) -> Result<Headless, GlError> {
+    headless_with(kind, false)
+}
+
+/// A headless OpenGL ES 3.0 context: the browser build's API (WebGL2 is ES 3.0), so that
+/// the harness's ES path — shaders translated to GLSL ES 3.00, no polygon mode — runs in
+/// `cargo test` on the same rasteriser as the golden images.
+pub fn headless_es(kind: Device) -> Result<Headless, GlError> {
+    headless_with(kind, true)
+}
+
+fn headless_with(kind: Device, es: bool) -> Result<Headless, GlError> {
     let devices: Vec<egl::device::Device> = egl::device::Device::query_devices()
         .map_err(|e| GlError::Context(format!("no EGL devices ({e}); is Mesa's libegl installed?")))?
         .collect();
@@ -126,7 +137,7 @@ pub fn headless_on_device(kind: Device) -> Result<Headless, GlError> {
     ordered.sort_by_key(|d| software(d));
     let mut failures = Vec::new();
     for device in ordered {
-        match headless_on(device) {
+        match headless_on(device, es) {
             Ok(h) => return Ok(h),
             Err(e) => failures.push(format!("{}: {e}", device.name().unwrap_or("EGL device"))),
         }
@@ -137,17 +148,24 @@ pub fn headless_on_device(kind: Device) -> Result<Headless, GlError> {
     Err(GlError::Context(failures.join("; ")))
 }
 
-fn headless_on(device: &egl::device::Device) -> Result<Headless, String> {
+fn headless_on(device: &egl::device::Device, es: bool) -> Result<Headless, String> {
     // SAFETY: the device comes from query_devices and outlives this call.
     let display = unsafe { egl::display::Display::with_device(device, None) }.map_err(|e| e.to_string())?;
-    let template = ConfigTemplateBuilder::new().with_surface_type(ConfigSurfaceTypes::empty()).build();
+    let template = ConfigTemplateBuilder::new().with_surface_type(ConfigSurfaceTypes::empty());
+    let template = if es { template.with_api(glutin::config::Api::GLES3) } else { template }.build();
     // SAFETY: the template is valid; configs are plain values.
     let config = unsafe { display.find_configs(template) }
         .map_err(|e| e.to_string())?
         .next()
         .ok_or("no surfaceless EGL config")?;
     // SAFETY: config belongs to display.
-    let context = unsafe { display.create_context(&config, &context_attributes(None)) }
+    let attributes = match es {
+        true => ContextAttributesBuilder::new()
+            .with_context_api(ContextApi::Gles(Some(Version::new(3, 0))))
+            .build(None),
+        false => context_attributes(None),
+    };
+    let context = unsafe { display.create_context(&config, &attributes) }
         .map_err(|e| e.to_string())?
         .make_current_surfaceless()
         .map_err(|e| e.to_string())?;

@@ -18,6 +18,9 @@
 use super::glsl::{find_token, replace_token};
 use super::stage::Stage;
 
+/// The extension GLSL 1.x shaders require that ES 3.00 has in core.
+pub const IN_CORE: &str = "GL_ARB_shader_texture_lod";
+
 /// Identifiers GLSL 1.x allows that ES 3.00 reserves or defines.
 const RESERVED: [&str; 6] = ["texture", "flat", "smooth", "layout", "centroid", "sample"];
 
@@ -56,7 +59,7 @@ pub fn to_es300(text: &str, stage: Stage) -> String {
     for (k, line) in lines.iter_mut().enumerate() {
         let t = line.trim_start();
         let (version, extension) = (t.starts_with("#version"), t.starts_with("#extension"));
-        let lod = extension && t.contains("GL_ARB_shader_texture_lod");
+        let lod = extension && t.contains(IN_CORE);
         if version || extension {
             first_code = k + 1;
         }
@@ -65,6 +68,10 @@ pub fn to_es300(text: &str, stage: Stage) -> String {
         }
     }
     let mut header = String::from("#version 300 es\nprecision highp float;\nprecision highp int;\n");
+    // ES 3.00 gives 2D and cube samplers a default precision, 3D ones none.
+    if find_token(&s, "sampler3D").is_some() {
+        header.push_str("precision highp sampler3D;\n");
+    }
     if stage == Stage::Fragment && find_token(&s, "rl_FragColor").is_some() {
         header.push_str("out vec4 rl_FragColor;\n");
     }

@@ -21,7 +21,7 @@ pub use buffer::GpuMesh;
 /// no manifest feeds them.
 pub const HARNESS_PREFIX: &str = "relieflab_";
 #[cfg(feature = "native")]
-pub use context::{headless, headless_on_device, Device, Headless, Windowed};
+pub use context::{headless, headless_es, headless_on_device, Device, Headless, Windowed};
 pub use current::{GlInfo, Owner};
 pub use framebuffer::{ColorFormat, Framebuffer};
 pub use program::{Program, ShaderError, ShaderSource};

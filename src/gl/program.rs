@@ -313,8 +313,14 @@ unsafe fn compile(
     source: &ShaderSource,
     defines: &[(String, String)],
 ) -> Result<glow::Shader, ShaderError> {
+    // OpenGL ES 3.00 (WebGL2) has GLSL 1.x's texture-LOD extension in core, and compiles
+    // the ES 3.00 form of the shader (`es3`).
+    let es = gl.version().is_embedded;
     // Say plainly when the driver lacks a required extension, rather than relay its log.
     for (line, extension) in required_extensions(&source.text) {
+        if es && extension == super::es3::IN_CORE {
+            continue;
+        }
         if !gl.supported_extensions().contains(&extension) {
             return Err(ShaderError::Extension {
                 file: source.path.clone(),
@@ -339,7 +345,9 @@ unsafe fn compile(
     // Legacy built-ins (ftransform, gl_ModelViewMatrix, gl_Vertex, ...) and GLSL ES 1.00
     // become what this context can compile; the line numbers stay the file's.
     let text = super::legacy::translate(&source.text, stage);
-    gl.shader_source(shader, &with_defines(text.as_deref().unwrap_or(&source.text), defines));
+    let text = text.as_deref().unwrap_or(&source.text);
+    let text = if es { std::borrow::Cow::Owned(super::es3::to_es300(text, stage)) } else { text.into() };
+    gl.shader_source(shader, &with_defines(&text, defines));
     gl.compile_shader(shader);
     if gl.get_shader_compile_status(shader) {
         Ok(shader)

@@ -5,6 +5,7 @@
 //! caller's overrides, binds uniforms by exact name and attributes by stream name.
 
 pub mod camera;
+pub mod case;
 mod frame;
 pub mod live;
 pub mod output;
@@ -28,6 +29,7 @@ use glow::HasContext;
 use image::RgbaImage;
 
 pub use camera::{Camera, View, DEFAULT_LIGHT};
+pub use case::Case;
 pub use output::{FetchKind, OutputMode, NO_HIT};
 
 use crate::assets::{bakers, AssetError, Material, Mesh};

@@ -43,14 +43,19 @@ pub(super) unsafe fn apply_states(gl: &glow::Context, st: &crate::effect::Render
         crate::effect::FrontFace::Ccw => glow::CCW,
         crate::effect::FrontFace::Cw => glow::CW,
     });
-    gl.polygon_mode(
-        glow::FRONT_AND_BACK,
-        match st.polygon_mode {
-            crate::effect::PolygonMode::Fill => glow::FILL,
-            crate::effect::PolygonMode::Line => glow::LINE,
-            crate::effect::PolygonMode::Point => glow::POINT,
-        },
-    );
+    // OpenGL ES (WebGL2) fills every polygon: it has no polygon mode, nor offsets for lines
+    // and points.
+    let es = gl.version().is_embedded;
+    if !es {
+        gl.polygon_mode(
+            glow::FRONT_AND_BACK,
+            match st.polygon_mode {
+                crate::effect::PolygonMode::Fill => glow::FILL,
+                crate::effect::PolygonMode::Line => glow::LINE,
+                crate::effect::PolygonMode::Point => glow::POINT,
+            },
+        );
+    }
     match st.stencil {
         Some(t) => {
             gl.enable(glow::STENCIL_TEST);
@@ -64,7 +69,8 @@ pub(super) unsafe fn apply_states(gl: &glow::Context, st: &crate::effect::Render
         }
     }
     gl.line_width(st.line_width);
-    let offset = [glow::POLYGON_OFFSET_FILL, glow::POLYGON_OFFSET_LINE, glow::POLYGON_OFFSET_POINT];
+    let all = [glow::POLYGON_OFFSET_FILL, glow::POLYGON_OFFSET_LINE, glow::POLYGON_OFFSET_POINT];
+    let offset = if es { &all[..1] } else { &all[..] };
     match st.polygon_offset {
         Some([factor, units]) => {
             offset.iter().for_each(|cap| gl.enable(*cap));

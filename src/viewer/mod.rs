@@ -43,12 +43,13 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 use winit::window::WindowId;
 
-use crate::assets::{self, Material, Mesh};
+use crate::assets::{Material, Mesh};
 use crate::effect::{catalog, Effect};
 use crate::files::{Output, Wake, Watch};
 use crate::gl::context::Windowed;
 use crate::render::live::LiveEffect;
 use crate::render::{OutputMode, Renderer, Scene, Values, View};
+use crate::workspace::{menu, variable, Menu};
 use script::Step;
 
 /// What to show.
@@ -155,25 +156,6 @@ pub fn run(show: Show) -> Result<()> {
 }
 
 /// The techniques sorted by thesis section, the built-in materials and models.
-fn menu() -> Menu {
-    let mut techniques = Vec::new();
-    if let Ok(glsl) = crate::effect::catalog::glsl_dir() {
-        if let Ok(catalog) = catalog::catalog(&glsl) {
-            let mut effects = catalog.effects;
-            let key = |e: &Effect| -> Vec<u32> {
-                e.section.split(['.', '–', '-']).filter_map(|p| p.trim().parse().ok()).collect()
-            };
-            effects.sort_by_key(key);
-            techniques = effects.iter().map(|e| (format!("§{} {}", e.section, e.name), e.dir())).collect();
-        }
-    }
-    Menu {
-        techniques,
-        materials: assets::material::builtin_names(),
-        models: assets::shapes::BUILTIN.iter().map(|s| s.to_string()).collect(),
-    }
-}
-
 /// A technique's folder by name or path, as `--technique` takes it.
 fn technique_dir(name: &str) -> Result<PathBuf, String> {
     let glsl = crate::effect::catalog::glsl_dir().map_err(|e| e.to_string())?;

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use crate::effect::{Effect, Value, ValueType, VariableKind};
+use crate::effect::{Effect, VariableKind};
 use crate::render::{OutputMode, Scene, Values};
 
 use super::*;
@@ -278,58 +278,6 @@ fn flip_scale(ui: &mut egui::Ui, width: f32) {
         ui.small("0 same");
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| ui.small("1 different"));
     });
-}
-
-/// One editable variable's widget, by its type, within its manifest range.
-pub(super) fn variable(
-    ui: &mut egui::Ui,
-    name: &str,
-    e: &crate::effect::Editable,
-    value: &mut Value,
-) -> egui::Response {
-    let range = |v: &Option<Value>, fallback: f32| v.as_ref().map(|v| v.as_f32()).unwrap_or(fallback);
-    match (e.ty, value) {
-        // The name above its slider, so that a narrow panel cuts neither.
-        (ValueType::Float, Value::Float(f)) => {
-            ui.label(name);
-            ui.add(egui::Slider::new(f, range(&e.min, 0.0)..=range(&e.max, 1.0)))
-        }
-        (ValueType::Int, Value::Int(i)) => {
-            let (lo, hi) = (range(&e.min, 0.0) as i32, range(&e.max, 64.0) as i32);
-            ui.label(name);
-            ui.add(egui::Slider::new(i, lo..=hi))
-        }
-        (ValueType::Bool, Value::Bool(b)) => ui.checkbox(b, name),
-        (ValueType::Color, Value::Vector(v)) if v.len() == 4 => {
-            ui.horizontal(|ui| {
-                let mut rgba = [v[0], v[1], v[2], v[3]];
-                let r = ui.color_edit_button_rgba_unmultiplied(&mut rgba);
-                v.copy_from_slice(&rgba);
-                ui.label(name);
-                r
-            })
-            .inner
-        }
-        (_, Value::Vector(v)) => {
-            ui.horizontal(|ui| {
-                let mut changed = ui.label(name);
-                for c in v.iter_mut() {
-                    changed = changed.union(ui.add(egui::DragValue::new(c).speed(0.01)));
-                }
-                changed
-            })
-            .inner
-        }
-        (_, other) => ui.label(format!("{name} = {other:?}")),
-    }
-}
-
-/// What the panel offers: the catalog in the thesis's order, the built-in media.
-pub(super) struct Menu {
-    /// (label, technique folder).
-    pub(super) techniques: Vec<(String, PathBuf)>,
-    pub(super) materials: Vec<String>,
-    pub(super) models: Vec<String>,
 }
 
 /// What the panel asked for this frame, applied after it is drawn.
