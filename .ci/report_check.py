@@ -13,16 +13,11 @@ Usage: report_check.py REPORT.html SCREENSHOT.png
 Exits 1 naming each failure.
 """
 import base64
-import json
 import os
-import socket
-import struct
-import subprocess
 import sys
-import tempfile
-import time
-import urllib.request
-import zlib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from browser import Chromium, png_non_background  # noqa: E402
 
 CHECKS = r"""
 const done = arguments[arguments.length - 1];
@@ -51,96 +46,14 @@ const done = arguments[arguments.length - 1];
 """
 
 
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
-def call(base, method, path, body=None):
-    data = None if body is None else json.dumps(body).encode()
-    req = urllib.request.Request(base + path, data=data, method=method,
-                                 headers={"Content-Type": "application/json"})
-    with urllib.request.urlopen(req, timeout=300) as r:
-        return json.loads(r.read().decode())["value"]
-
-
-def png_non_background(png):
-    """The share of pixels of a PNG (8-bit RGB or RGBA) that differ from its most common colour."""
-    pos, idat, w = 8, b"", 0
-    while pos < len(png):
-        n = struct.unpack(">I", png[pos:pos + 4])[0]
-        kind, chunk = png[pos + 4:pos + 8], png[pos + 8:pos + 8 + n]
-        pos += 12 + n
-        if kind == b"IHDR":
-            w, h, depth, ctype = struct.unpack(">IIBB", chunk[:10])
-        elif kind == b"IDAT":
-            idat += chunk
-    bpp = 4 if ctype == 6 else 3
-    raw = zlib.decompress(idat)
-    stride = w * bpp
-    prev = bytearray(stride)
-    counts = {}
-    i = 0
-    for _ in range(h):
-        f = raw[i]
-        i += 1
-        line = bytearray(raw[i:i + stride])
-        i += stride
-        for x in range(stride):
-            a = line[x - bpp] if x >= bpp else 0
-            b = prev[x]
-            c = prev[x - bpp] if x >= bpp else 0
-            if f == 1:
-                line[x] = (line[x] + a) & 255
-            elif f == 2:
-                line[x] = (line[x] + b) & 255
-            elif f == 3:
-                line[x] = (line[x] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        for x in range(0, stride, bpp * 7):
-            key = bytes(line[x:x + 3])
-            counts[key] = counts.get(key, 0) + 1
-        prev = line
-    total = sum(counts.values())
-    return 1.0 - max(counts.values()) / total if total else 0.0
-
-
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     page, shot = os.path.abspath(sys.argv[1]), sys.argv[2]
-    port = free_port()
-    driver = subprocess.Popen(["chromedriver", f"--port={port}"], stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)
-    base = f"http://127.0.0.1:{port}"
     failures = []
-    try:
-        for _ in range(100):
-            try:
-                call(base, "GET", "/status")
-                break
-            except Exception:
-                time.sleep(0.1)
-        profile = tempfile.mkdtemp(prefix="report-chromium-")
-        caps = {"capabilities": {"alwaysMatch": {
-            "browserName": "chrome",
-            "goog:loggingPrefs": {"browser": "ALL"},
-            "goog:chromeOptions": {"binary": "/usr/bin/chromium", "args": [
-                "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                "--disable-sync", "--window-size=1280,900", f"--user-data-dir={profile}"]},
-        }}}
-        session = call(base, "POST", "/session", caps)["sessionId"]
-        s = f"/session/{session}"
-        call(base, "POST", s + "/timeouts", {"script": 240000, "pageLoad": 240000})
-        call(base, "POST", s + "/url", {"url": "file://" + page})
-        r = call(base, "POST", s + "/execute/async", {"script": CHECKS, "args": []})
+    with Chromium(["--disable-gpu"]) as c:
+        c.call("POST", "/url", {"url": "file://" + page})
+        r = c.call("POST", "/execute/async", {"script": CHECKS, "args": []})
         print(f"report: {r['techniques']} techniques, {r['images']} images, {r['maths']} equations, "
               f"{r['links']} internal links, {r['width']}x{r['height']} px")
         if r["broken"]:
@@ -153,8 +66,7 @@ def main():
             failures.append(f"links to missing anchors: {sorted(set(r['dangling']))[:10]}")
         if r["remote"]:
             failures.append(f"remote resources: {r['remote'][:5]}")
-        logs = call(base, "POST", s + "/se/log", {"type": "browser"})
-        errors = [l["message"] for l in logs if l.get("level") == "SEVERE"]
+        errors = c.console_errors()
         if errors:
             failures.append(f"console errors: {errors[:5]}")
         # The whole page, at a quarter of its size (a tall page).
@@ -162,16 +74,13 @@ def main():
         cdp = {"cmd": "Page.captureScreenshot", "params": {
             "format": "png", "captureBeyondViewport": True,
             "clip": {"x": 0, "y": 0, "width": int(r["width"]), "height": height, "scale": 0.25}}}
-        png = base64.b64decode(call(base, "POST", s + "/goog/cdp/execute", cdp)["data"])
+        png = base64.b64decode(c.call("POST", "/goog/cdp/execute", cdp)["data"])
         with open(shot, "wb") as f:
             f.write(png)
         share = png_non_background(png)
         print(f"screenshot {shot}: {len(png)} bytes, {share:.0%} of it not background")
         if share < 0.05:
             failures.append(f"the screenshot is blank ({share:.1%} not background)")
-        call(base, "DELETE", s)
-    finally:
-        driver.terminate()
     for f in failures:
         print("FAIL " + f)
     sys.exit(1 if failures else 0)

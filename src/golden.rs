@@ -144,3 +144,54 @@ pub fn check(path: &Path, actual: &RgbaImage, tolerance: Tolerance) -> Result<Fl
         sibling("diff").display()
     ))
 }
+
+/// One picture made elsewhere (the browser build's) compared with its golden image.
+#[derive(Debug)]
+pub struct Elsewhere {
+    /// The case, `<id>_<model>_<view>`.
+    pub name: String,
+    /// FLIP against the golden image, or why there is none (missing, unreadable, a size
+    /// that is not the golden's).
+    pub result: Result<FlipStats, String>,
+    /// The technique's bounds (mean, p99) for pictures made elsewhere.
+    pub bound: [f32; 2],
+}
+
+impl Elsewhere {
+    /// Whether the picture is there and within the bounds.
+    pub fn passes(&self) -> bool {
+        self.result.as_ref().is_ok_and(|s| s.mean <= self.bound[0] && s.p99 <= self.bound[1])
+    }
+}
+
+/// Every golden case of `effects` from `views`, as `dir/<case>.png`, against
+/// `goldens/<case>.png` by FLIP within each technique's browser bounds (`[check] web_flip`).
+/// A case missing from `dir` is a result too (an error): nothing expected goes unchecked.
+pub fn compare_dir(
+    dir: &Path,
+    goldens: &Path,
+    effects: &[crate::effect::Effect],
+    views: &[crate::render::View],
+) -> Vec<Elsewhere> {
+    let load = |path: &Path| crate::assets::image_io::load_rgba(path).map_err(|e| e.to_string());
+    let mut rows = Vec::new();
+    for effect in effects {
+        for case in crate::render::Case::of(effect, views) {
+            let name = case.name();
+            let file = format!("{name}.png");
+            let result = load(&dir.join(&file)).and_then(|test| {
+                let reference = load(&goldens.join(&file))?;
+                if reference.dimensions() != test.dimensions() {
+                    return Err(format!(
+                        "{file} is {:?}, its golden image {:?}",
+                        test.dimensions(),
+                        reference.dimensions()
+                    ));
+                }
+                Ok(flip(&reference, &test).0)
+            });
+            rows.push(Elsewhere { name, result, bound: effect.check.web_flip });
+        }
+    }
+    rows
+}

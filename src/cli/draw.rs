@@ -406,3 +406,39 @@ fn parse_pixel(text: &str) -> Result<(u32, u32)> {
     let (x, y) = text.split_once(',').ok_or_else(bad)?;
     Ok((x.trim().parse().map_err(|_| bad())?, y.trim().parse().map_err(|_| bad())?))
 }
+
+/// `relieflab goldens DIR`: the browser build's pictures against the golden images.
+pub(super) fn goldens(dir: &std::path::Path) -> Result<()> {
+    if !dir.is_dir() {
+        bail!("{}: no such folder (the pictures come from .ci/web_check.py)", dir.display());
+    }
+    let catalog = catalog::catalog(&glsl_dir()?)?;
+    let goldens = crate::assets::root().join("tests/golden");
+    let rows =
+        crate::golden::compare_dir(dir, &goldens, &catalog.effects, &crate::render::case::BROWSER_VIEWS);
+    println!("{:<36} {:>9} {:>9}   bounds (mean, p99)", "case", "FLIP mean", "p99");
+    for row in &rows {
+        let [mean, p99] = row.bound;
+        match &row.result {
+            Ok(s) => println!(
+                "{:<36} {:>9.4} {:>9.4}   {mean}, {p99}{}",
+                row.name,
+                s.mean,
+                s.p99,
+                if row.passes() { "" } else { "   BEYOND" }
+            ),
+            Err(e) => println!("{:<36} {e}", row.name),
+        }
+    }
+    let failed: Vec<&str> = rows.iter().filter(|r| !r.passes()).map(|r| r.name.as_str()).collect();
+    let worst = rows.iter().filter_map(|r| r.result.as_ref().ok()).map(|s| s.mean).fold(0.0, f32::max);
+    println!(
+        "{} of {} cases within their bounds; the largest FLIP mean {worst:.4}",
+        rows.len() - failed.len(),
+        rows.len()
+    );
+    if !failed.is_empty() {
+        bail!("{} cases missing or beyond their bounds: {}", failed.len(), failed.join(", "));
+    }
+    Ok(())
+}

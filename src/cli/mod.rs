@@ -9,7 +9,7 @@ mod rfx;
 
 use args::*;
 use bake::{bake, media};
-use draw::{compare, inspect, render, sheet, show};
+use draw::{compare, goldens, inspect, render, sheet, show};
 use list::{list, ListArgs};
 pub use progress::install_progress_bars;
 use rfx::{export, import};
@@ -177,6 +177,14 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Compare pictures rendered elsewhere with the golden images: the browser build's
+    /// (`.ci/web_check.py` writes them), each `<technique>_<model>_<view>.png` in DIR at 0°,
+    /// 45° and 80° against tests/golden by FLIP, within each technique's `[check] web_flip`;
+    /// one line per case, and an error when any is missing or beyond its bounds.
+    Goldens {
+        /// The folder of pictures.
+        dir: PathBuf,
+    },
     /// Regenerate the procedural materials and built-in models (or check them).
     Media {
         /// Compare instead of writing; fails when anything differs.
@@ -196,6 +204,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Show(args)) => show(args),
         Some(Command::Compare(args)) => compare(args),
+        Some(Command::Goldens { dir }) => goldens(&dir),
         Some(Command::Inspect(args)) => inspect(args),
         Some(Command::Report { quick, out }) => {
             let path = crate::report::write(&crate::report::Options { quick, out })?;

@@ -87,7 +87,16 @@ pub struct Check {
     pub min_spread: f32,
     /// Why the bounds are what they are, when they are not the defaults.
     pub reason: String,
+    /// FLIP mean and 99th percentile bounds for the same cases rendered by the browser build
+    /// (WebGL2 on another rasteriser) against the same golden images.
+    pub web_flip: [f32; 2],
+    /// Why the browser's bounds are what they are.
+    pub web_reason: String,
 }
+
+/// The browser build's default FLIP bounds (mean, p99) against the native golden images
+/// (see `Check::web_flip`).
+pub const WEB_FLIP: [f32; 2] = [0.02, 0.25];
 
 impl Default for Check {
     fn default() -> Self {
@@ -97,6 +106,8 @@ impl Default for Check {
             fuzzy: None,
             min_spread: 10.0,
             reason: String::new(),
+            web_flip: WEB_FLIP,
+            web_reason: String::new(),
         }
     }
 }

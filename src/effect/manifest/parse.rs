@@ -424,12 +424,18 @@ fn check(spec: Option<&super::schema::CheckSpec>) -> Result<crate::effect::Check
         }
         c.models = models.clone();
     }
+    let bounds =
+        |key: &str, flip: [f32; 2]| match flip.iter().all(|f| f.is_finite() && (0.0..=1.0).contains(f)) {
+            true => Ok(flip),
+            false => Err(format!("{key} = {flip:?}: FLIP bounds are from 0 to 1")),
+        };
     if let Some(flip) = spec.flip {
-        if !flip.iter().all(|f| f.is_finite() && (0.0..=1.0).contains(f)) {
-            return Err(format!("flip = {flip:?}: FLIP bounds are from 0 to 1"));
-        }
-        c.flip = flip;
+        c.flip = bounds("flip", flip)?;
     }
+    if let Some(flip) = spec.web_flip {
+        c.web_flip = bounds("web_flip", flip)?;
+    }
+    c.web_reason = spec.web_reason.clone().unwrap_or_default();
     if let Some(fuzzy) = spec.fuzzy {
         if fuzzy[0] > 255 {
             return Err(format!("fuzzy = {fuzzy:?}: a channel differs by at most 255"));

@@ -177,6 +177,13 @@ pub struct CheckSpec {
     pub min_spread: Option<f32>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// FLIP mean and 99th percentile bounds for the browser build's pictures of the same
+    /// cases against the same golden images (default: 0.02, 0.25).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub web_flip: Option<[f32; 2]>,
+    /// Why the browser's bounds are what they are.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub web_reason: Option<String>,
 }
 
 /// One `[[passes]]` entry.
