@@ -89,6 +89,17 @@ def png_non_background(png, left=0.0, right=1.0):
 
 
 
+def keep_screenshot(png, path, what, failures, least=0.2):
+    """Writes a screenshot to `path`; one with less than `least` of it not background is a
+    failure naming `what`."""
+    with open(path, "wb") as f:
+        f.write(png)
+    share = png_non_background(png)
+    print(f"{what}: {path}, {len(png)} bytes, {share:.0%} of it not background")
+    if share < least:
+        failures.append(f"{what}: the screenshot is blank ({share:.1%} not background)")
+
+
 class Chromium:
     """A chromedriver and one headless Chromium session: `with Chromium(args) as c:`,
     then `c.call(method, path, body)` on the session (path after /session/<id>)."""

@@ -17,7 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from browser import Chromium, png_non_background  # noqa: E402
+from browser import Chromium, keep_screenshot  # noqa: E402
 
 CHECKS = r"""
 const done = arguments[arguments.length - 1];
@@ -75,12 +75,7 @@ def main():
             "format": "png", "captureBeyondViewport": True,
             "clip": {"x": 0, "y": 0, "width": int(r["width"]), "height": height, "scale": 0.25}}}
         png = base64.b64decode(c.call("POST", "/goog/cdp/execute", cdp)["data"])
-        with open(shot, "wb") as f:
-            f.write(png)
-        share = png_non_background(png)
-        print(f"screenshot {shot}: {len(png)} bytes, {share:.0%} of it not background")
-        if share < 0.05:
-            failures.append(f"the screenshot is blank ({share:.1%} not background)")
+        keep_screenshot(png, shot, "report: screenshot", failures, least=0.05)
     for f in failures:
         print("FAIL " + f)
     sys.exit(1 if failures else 0)

@@ -22,7 +22,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from browser import Chromium, png_non_background  # noqa: E402
+from browser import Chromium, keep_screenshot, png_non_background  # noqa: E402
 
 # WebGL2 on SwiftShader, Chromium's CPU rasteriser (this machine has no GPU).
 WEBGL = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"]
@@ -74,6 +74,13 @@ def wait(c, what, test, seconds=180):
     raise RuntimeError(f"timed out waiting for {what} (state: {s})")
 
 
+def screenshot(c, path, what, failures):
+    """The page's screenshot, kept at `path` (a blank one is a failure naming `what`)."""
+    shot = c.screenshot()
+    keep_screenshot(shot, path, f"web: {what}", failures)
+    return shot
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -89,13 +96,7 @@ def main():
             print(f"web: started in {time.time() - started:.1f} s on {c.run(RENDERER)}, technique {s['technique']}")
             if s["error"]:
                 failures.append(f"the workspace starts with an error: {s['error']}")
-            shot = c.screenshot()
-            with open(os.path.join(out, "workspace.png"), "wb") as f:
-                f.write(shot)
-            share = png_non_background(shot)
-            print(f"web: screenshot {out}/workspace.png, {share:.0%} of it not background")
-            if share < 0.2:
-                failures.append(f"the workspace's screenshot is blank ({share:.1%} not background)")
+            screenshot(c, os.path.join(out, "workspace.png"), "the workspace", failures)
 
             # A | B side by side, and a debug view in both, drawn.
             for request, picture in [({"split": "pom"}, "workspace-split.png"),
@@ -106,17 +107,25 @@ def main():
                 if s["error"]:
                     failures.append(f"{request}: {s['error']}")
                 time.sleep(0.5)
-                shot = c.screenshot()
-                with open(os.path.join(out, picture), "wb") as f:
-                    f.write(shot)
+                shot = screenshot(c, os.path.join(out, picture), str(request), failures)
                 # The 3D view is right of the panel (300 of 1280 pixels): A and B, each not blank.
                 halves = [png_non_background(shot, 0.25, 0.6), png_non_background(shot, 0.65, 1.0)]
                 print(f"web: {request} drawn, A and B {halves[0]:.0%} and {halves[1]:.0%} not background "
                       f"({out}/{picture})")
                 if min(halves) < 0.2:
                     failures.append(f"{request}: a panel of the split view is blank ({halves})")
-            for request in [{"view": "color"}, {"split": ""}]:
-                c.run("window.relieflab.request(arguments[0]);", json.dumps(request))
+            c.run("window.relieflab.request(arguments[0]);", json.dumps({"view": "color"}))
+            # The ray inspector at a pixel of both panels: each shader's fetches, plotted.
+            c.run("window.relieflab.request(arguments[0]);", json.dumps({"inspect": "200,150"}))
+            for _ in range(3):
+                c.run("window.relieflab.request(arguments[0]);", json.dumps({"frame": ""}))
+                time.sleep(0.3)
+            s = wait(c, "the inspector's rays", lambda s: len(s["inspected"]) == 2)
+            print(f"web: the inspector at 200,150: {s['inspected']} fetches (A relief, B pom)")
+            if min(s["inspected"]) < 2:
+                failures.append(f"the inspector found too few fetches: {s['inspected']}")
+            screenshot(c, os.path.join(out, "workspace-inspect.png"), "the inspector", failures)
+            c.run("window.relieflab.request(arguments[0]);", json.dumps({"split": ""}))
 
             # Every golden case on WebGL2.
             cases = c.run("return window.relieflab.cases();")
@@ -154,13 +163,7 @@ def main():
                 c.run("window.relieflab.request(arguments[0]);", json.dumps({"frame": ""}))
                 time.sleep(0.3)
             s = wait(c, "frames after the broken edit", lambda s: s["frames"] > frames + 2)
-            shot = c.screenshot()
-            with open(os.path.join(out, "workspace-error.png"), "wb") as f:
-                f.write(shot)
-            share = png_non_background(shot)
-            print(f"web: after the broken edit, {share:.0%} of the screenshot is not background")
-            if share < 0.2:
-                failures.append("the view stopped drawing after a broken edit")
+            screenshot(c, os.path.join(out, "workspace-error.png"), "the view after the broken edit", failures)
             c.run("window.relieflab.request(arguments[0]);", json.dumps({"edit": good + "\n// edited\n"}))
             s = wait(c, "the good edit", lambda s: s["edited"] is not None)
             if not s["edited"] or s["error"]:

@@ -1,4 +1,5 @@
-//! `relieflab inspect`: one pixel's ray as a cross-section, from the shader itself.
+//! `relieflab inspect`: one pixel's ray as a cross-section, from the shader itself. The
+//! inspection is the core's (the browser draws it with egui); the plot (plotters) native.
 //!
 //! The probe ([`crate::render::probe`]) gives every height-map fetch the technique made at
 //! the pixel, its hit and the pixel's view ray; here they are set against the exact
@@ -8,13 +9,16 @@
 //! at the top, depth 1 at the bottom), the view ray from the polygon to depth 1, each
 //! fetch a numbered marker coloured by its kind, the technique's hit and the exact one.
 
-use anyhow::{Context, Result};
+#[cfg(feature = "native")]
+use anyhow::Context;
+use anyhow::Result;
 use glam::{DVec2, Vec2};
+#[cfg(feature = "native")]
 use image::RgbaImage;
 
 use crate::assets::{Material, Mesh};
 use crate::effect::Effect;
-use crate::render::probe::{Fetch, Probed};
+use crate::render::probe::Probed;
 use crate::render::{FetchKind, Renderer, Scene, Values};
 use crate::truth::{DepthField, Hit};
 
@@ -67,7 +71,40 @@ pub fn inspect(
     Ok(Inspection { technique: effect.id.clone(), pixel, probed, truth, field, traces_material, depth_scale })
 }
 
+/// The pixel's ray on the texture, measured in texels along it from its entry A: the
+/// cross-section's x axis, on the plot and in the browser's inspector alike.
+#[derive(Debug, Clone, Copy)]
+pub struct Footprint {
+    entry: DVec2,
+    dir: DVec2,
+    texels: DVec2,
+    /// How far the ray goes from depth 0 to depth 1, in texels.
+    pub length: f64,
+}
+
+impl Footprint {
+    /// Where `uv` lies along the footprint (its projection on the ray's direction), in texels.
+    pub fn along(&self, uv: DVec2) -> f64 {
+        ((uv - self.entry) * self.texels).dot(self.dir)
+    }
+
+    /// The texture coordinate `x` texels along the footprint.
+    pub fn uv_at(&self, x: f64) -> DVec2 {
+        self.entry + self.dir * x / self.texels
+    }
+}
+
 impl Inspection {
+    /// The footprint of the pixel's ray, where something was drawn.
+    pub fn footprint(&self) -> Option<Footprint> {
+        let ray = self.probed.ray?;
+        let texels = self.texels();
+        let foot = ray.step.as_dvec2() * texels;
+        let length = foot.length();
+        let dir = if length > 1e-12 { foot / length } else { DVec2::X };
+        Some(Footprint { entry: ray.entry.as_dvec2(), dir, texels, length })
+    }
+
     /// The texture's size in texels (u, v).
     fn texels(&self) -> DVec2 {
         DVec2::new(self.field.width as f64, self.field.height as f64)
@@ -170,6 +207,7 @@ pub fn kind_colour(kind: FetchKind) -> (u8, u8, u8) {
 }
 
 /// What a plot may draw besides the fetches (the thesis's figures use them).
+#[cfg(feature = "native")]
 #[derive(Default)]
 pub struct Extras<'a> {
     /// The segment of the profile between the last two view-ray fetches, as POM's secant
@@ -179,6 +217,7 @@ pub struct Extras<'a> {
     pub cone_ratio: Option<&'a dyn Fn(DVec2) -> f64>,
 }
 
+#[cfg(feature = "native")]
 /// The cross-section of one or more techniques' rays at one pixel (the first one's ray and
 /// profile; the others' fetches beside its own, another marker each), `size` pixels.
 pub fn plot(inspections: &[Inspection], title: &str, size: (u32, u32)) -> Result<RgbaImage> {
@@ -186,24 +225,22 @@ pub fn plot(inspections: &[Inspection], title: &str, size: (u32, u32)) -> Result
 }
 
 /// [`plot`] with [`Extras`].
+#[cfg(feature = "native")]
 pub fn plot_with(
     inspections: &[Inspection],
     title: &str,
     (w, h): (u32, u32),
     extras: &Extras,
 ) -> Result<RgbaImage> {
+    use crate::render::probe::Fetch;
     use plotters::prelude::*;
     let first = inspections.first().context("nothing to plot")?;
     let ray = first.probed.ray.context("nothing was drawn at that pixel: no ray to plot")?;
     crate::picture::register_plot_font();
     let texels = first.texels();
-    let entry = ray.entry.as_dvec2();
-    let step = ray.step.as_dvec2();
-    // Along the footprint, in texels: the projection of (uv − A) on the ray's direction.
-    let foot = step * texels;
-    let length = foot.length();
-    let along_dir = if length > 1e-12 { foot / length } else { DVec2::X };
-    let along = |uv: DVec2| ((uv - entry) * texels).dot(along_dir);
+    let footprint = first.footprint().context("nothing was drawn at that pixel: no ray to plot")?;
+    let length = footprint.length;
+    let along = |uv: DVec2| footprint.along(uv);
     let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot draw the plot: {e}");
     let mut buffer = vec![0u8; (w * h * 3) as usize];
     {
@@ -257,7 +294,7 @@ pub fn plot_with(
         let profile: Vec<(f64, f64)> = (0..=samples)
             .map(|k| {
                 let x = x0 + (x1 - x0) * k as f64 / samples as f64;
-                let uv = entry + along_dir * x / texels;
+                let uv = footprint.uv_at(x);
                 (x, -first.field.sample(uv))
             })
             .collect();

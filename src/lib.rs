@@ -36,7 +36,6 @@ pub mod cli;
 pub mod figures;
 #[cfg(feature = "native")]
 pub mod golden;
-#[cfg(feature = "native")]
 pub mod inspect;
 #[cfg(feature = "native")]
 pub mod offscreen;

@@ -558,3 +558,43 @@ fn a_blank_picture_says_its_real_cause() {
     ]);
     assert!(!ok && err.contains("2048 MiB"), "{err}");
 }
+
+/// `relieflab goldens DIR`: the golden images themselves pass; one technique's picture in
+/// another's place, a picture of the wrong size and a missing one fail, each named.
+#[test]
+fn goldens_holds_pictures_made_elsewhere_to_the_golden_images() {
+    let dir = common::scratch("goldens");
+    let golden = common::root().join("tests/golden");
+    let views = ["front", "oblique", "grazing"];
+    let mut copied = 0;
+    for entry in std::fs::read_dir(&golden).unwrap().flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.ends_with(".png")
+            && views.iter().any(|v| name.ends_with(&format!("_{v}.png")))
+            && !name.contains(".actual")
+            && !name.contains(".diff")
+        {
+            std::fs::copy(entry.path(), dir.join(&name)).unwrap();
+            copied += 1;
+        }
+    }
+    assert!(copied >= 60, "{copied} golden images");
+    let (ok, out, err) = relieflab(&["goldens", dir.to_str().unwrap()]);
+    assert!(ok, "{out}{err}");
+    assert!(out.contains(&format!("{copied} of {copied} cases within their bounds")), "{out}");
+    // Bump mapping where relief mapping belongs; a small picture; one missing.
+    std::fs::copy(golden.join("bump_plane_front.png"), dir.join("relief_plane_front.png")).unwrap();
+    image::RgbaImage::new(64, 64).save(dir.join("pom_sphere_oblique.png")).unwrap();
+    std::fs::remove_file(dir.join("cone_step_plane_grazing.png")).unwrap();
+    let (ok, out, err) = relieflab(&["goldens", dir.to_str().unwrap()]);
+    assert!(!ok, "{out}");
+    assert!(out.contains("relief_plane_front") && out.contains("BEYOND"), "{out}");
+    assert!(out.contains("pom_sphere_oblique.png is (64, 64), its golden image (256, 256)"), "{out}");
+    assert!(
+        out.lines().any(|l| l.starts_with("cone_step_plane_grazing") && l.contains("cannot read")),
+        "{out}"
+    );
+    assert!(err.contains("3 cases missing or beyond their bounds"), "{err}");
+    let (ok, _, err) = relieflab(&["goldens", dir.join("nope").to_str().unwrap()]);
+    assert!(!ok && err.contains("no such folder"), "{err}");
+}

@@ -336,3 +336,16 @@ fn a_variable_no_shader_declares_is_a_warning_that_names_the_nearest_uniform() {
     let err = relieflab::effect::catalog::find(&glsl, "bmup").unwrap_err().to_string();
     assert!(err.contains("did you mean `bump`"), "{err}");
 }
+
+#[test]
+fn the_browser_bounds_are_read_and_checked() {
+    let toml = format!("{GOOD}\n[check]\nweb_flip = [0.05, 0.3]\nweb_reason = \"another rasteriser\"\n");
+    let dir = technique("web-flip", &toml, VERT, FRAG);
+    let effect = manifest::load(&dir).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(effect.check.web_flip, [0.05, 0.3]);
+    assert_eq!(effect.check.web_reason, "another rasteriser");
+    let plain = manifest::load(&technique("web-flip-default", GOOD, VERT, FRAG)).unwrap();
+    assert_eq!(plain.check.web_flip, relieflab::effect::WEB_FLIP);
+    let text = load_error("web-flip-range", &format!("{GOOD}\n[check]\nweb_flip = [0.05, 1.5]\n"));
+    assert!(text.contains("web_flip = [0.05, 1.5]: FLIP bounds are from 0 to 1"), "{text}");
+}

@@ -61,6 +61,10 @@ pub fn with_gpu<R>(f: impl FnOnce(&mut Gpu) -> R) -> Option<R> {
 /// A file dropped on the page, as read: its name, and its bytes or why not.
 type Dropped = (String, Result<Vec<u8>, String>);
 
+/// Something the panel asked for that may compile and bake: done at the next frame, after
+/// one that says so (the page has one thread; a bake holds it).
+type Action = Box<dyn FnOnce(&mut App)>;
+
 /// One panel's technique (as loaded, or as the editor changed it) and its values.
 struct Side {
     effect: Effect,
@@ -102,6 +106,19 @@ pub struct App {
     panel_open: bool,
     pictures: Option<Pictures>,
     frames: u64,
+    /// What is to be done next frame, and whether a frame has said so.
+    pending: Option<(String, Action, bool)>,
+    /// The ray inspector: on, and the pixel it shows with each panel's inspection.
+    inspect_on: bool,
+    inspected: Option<Inspected>,
+}
+
+/// The inspected pixel (of each panel's picture, from its top-left) and its rays, made
+/// again when the frame changes.
+struct Inspected {
+    pixel: (u32, u32),
+    key: String,
+    inspections: Vec<relieflab::inspect::Inspection>,
 }
 
 impl App {
@@ -135,10 +152,41 @@ impl App {
             panel_open: true,
             pictures: None,
             frames: 0,
+            pending: None,
+            inspect_on: false,
+            inspected: None,
         };
         app.editor.text = app.source_text();
         app.prepare(0);
         Ok(app)
+    }
+
+    /// Does `action` at the frame after the next, the next one saying "preparing `what`"
+    /// (a bake may hold the page's one thread for seconds).
+    fn later(&mut self, what: String, action: impl FnOnce(&mut App) + 'static) {
+        if let Some((_, earlier, _)) = self.pending.take() {
+            earlier(self);
+        }
+        self.pending = Some((what, Box::new(action), false));
+    }
+
+    /// The pending action: announced this frame, done the next, timed.
+    fn run_pending(&mut self, ctx: &egui::Context) {
+        match self.pending.take() {
+            Some((what, action, false)) => {
+                self.status =
+                    format!("preparing {what}: compiling, baking its maps (in the page, on one thread)…");
+                self.pending = Some((what, action, true));
+                ctx.request_repaint();
+            }
+            Some((what, action, true)) => {
+                let started = js_sys::Date::now();
+                action(self);
+                self.status = format!("{what}: ready in {:.1} s", (js_sys::Date::now() - started) / 1000.0);
+                ctx.request_repaint();
+            }
+            None => {}
+        }
     }
 
     /// Prepares panel `k` (compiles, bakes, uploads); on failure the last good program
@@ -291,21 +339,7 @@ impl App {
         ui.heading("relieflab");
         ui.label("Relief texture mapping (Medić, 2009), on WebGL2 from the same GLSL files.");
         ui.separator();
-        let current = self.sides[0].effect.dir();
-        let mut open = None;
-        egui::ComboBox::from_label("technique")
-            .selected_text(&self.sides[0].effect.name)
-            .width(180.0)
-            .show_ui(ui, |ui| {
-                for (label, dir) in &self.menu.techniques {
-                    if ui.selectable_label(*dir == current, label).clicked() {
-                        open = Some(dir.clone());
-                    }
-                }
-            });
-        if let Some(dir) = open {
-            self.open(0, &dir);
-        }
+        self.technique_picker(ui, 0, "technique".into());
         let mut material = None;
         egui::ComboBox::from_label("material").selected_text(&self.material.name).show_ui(ui, |ui| {
             for name in &self.menu.materials {
@@ -315,7 +349,7 @@ impl App {
             }
         });
         if let Some(m) = material {
-            self.set_material(&m);
+            self.later(format!("material {m}"), move |app| app.set_material(&m));
         }
         let mut model = None;
         egui::ComboBox::from_label("model").selected_text(&self.model).show_ui(ui, |ui| {
@@ -326,7 +360,7 @@ impl App {
             }
         });
         if let Some(m) = model {
-            self.set_model(&m);
+            self.later(format!("model {m}"), move |app| app.set_model(&m));
         }
         let mut mode = self.mode;
         egui::ComboBox::from_label("view").selected_text(mode.name()).show_ui(ui, |ui| {
@@ -335,8 +369,10 @@ impl App {
             }
         });
         if mode != self.mode {
-            self.mode = mode;
-            self.prepare_all();
+            self.later(format!("the {} view", mode.name()), move |app| {
+                app.mode = mode;
+                app.prepare_all();
+            });
         }
         ui.horizontal(|ui| {
             for view in View::ALL {
@@ -351,7 +387,7 @@ impl App {
         if ui.checkbox(&mut split, "Side by side (A | B)").changed() {
             if split {
                 let dir = self.sides[0].effect.dir();
-                self.open(1, &dir);
+                self.later("B".into(), move |app| app.open(1, &dir));
             } else {
                 self.unsplit();
             }
@@ -367,26 +403,32 @@ impl App {
         });
     }
 
+    /// The techniques in the thesis's order, for panel `k`.
+    fn technique_picker(&mut self, ui: &mut egui::Ui, k: usize, label: String) {
+        let current = self.sides[k].effect.dir();
+        let mut open = None;
+        egui::ComboBox::from_label(label).selected_text(&self.sides[k].effect.name).width(160.0).show_ui(
+            ui,
+            |ui| {
+                for (label, dir) in &self.menu.techniques {
+                    if ui.selectable_label(*dir == current, label).clicked() {
+                        open = Some(dir.clone());
+                    }
+                }
+            },
+        );
+        if let Some(dir) = open {
+            let what = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            self.later(what, move |app| app.open(k, &dir));
+        }
+    }
+
     /// Panel `k`'s variables (and, for B, its technique).
     fn variables(&mut self, ui: &mut egui::Ui, k: usize) {
         ui.separator();
         let letter = ['A', 'B'][k];
         if k > 0 {
-            let current = self.sides[k].effect.dir();
-            let mut open = None;
-            egui::ComboBox::from_label(format!("technique {letter}"))
-                .selected_text(&self.sides[k].effect.name)
-                .width(160.0)
-                .show_ui(ui, |ui| {
-                    for (label, dir) in &self.menu.techniques {
-                        if ui.selectable_label(*dir == current, label).clicked() {
-                            open = Some(dir.clone());
-                        }
-                    }
-                });
-            if let Some(dir) = open {
-                self.open(k, &dir);
-            }
+            self.technique_picker(ui, k, format!("technique {letter}"));
         }
         ui.strong(format!("{letter}: {} (§{})", self.sides[k].effect.name, self.sides[k].effect.section));
         let mut changed = false;
@@ -519,7 +561,7 @@ impl App {
     /// The 3D view: one panel, or A | B; a debug view as a picture on one shared scale.
     fn view(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
-        let response = ui.allocate_rect(rect, egui::Sense::drag());
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         self.navigate(ui, &response);
         let n = self.sides.len();
         let ppp = ui.ctx().pixels_per_point();
@@ -606,6 +648,7 @@ impl App {
                 );
             }
         }
+        self.inspect(ui, &response, &cells, &scene, px(cells[0]), ppp);
         for (k, cell) in cells.iter().enumerate() {
             let title = format!("{} {}", ['A', 'B'][k], self.sides[k].effect.name);
             ui.painter().text(
@@ -615,6 +658,73 @@ impl App {
                 egui::FontId::proportional(15.0),
                 egui::Color32::WHITE,
             );
+        }
+    }
+
+    /// The inspector: a click picks the pixel (the same one in every panel, marked); its
+    /// rays are probed again whenever the frame changes.
+    #[allow(clippy::too_many_arguments)]
+    fn inspect(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        cells: &[egui::Rect],
+        scene: &Scene,
+        size: (u32, u32),
+        ppp: f32,
+    ) {
+        if !self.inspect_on {
+            return;
+        }
+        if let (true, Some(p)) = (response.clicked(), response.interact_pointer_pos()) {
+            if let Some(cell) = cells.iter().find(|c| c.contains(p)) {
+                let local = (p - cell.min) * ppp;
+                let pixel = ((local.x as u32).min(size.0 - 1), (local.y as u32).min(size.1 - 1));
+                self.inspected = Some(Inspected { pixel, key: String::new(), inspections: Vec::new() });
+            }
+        }
+        let Some(inspected) = &self.inspected else { return };
+        let values: Vec<&Values> = self.sides.iter().map(|s| &s.values).collect();
+        let key = format!("{:?}{:?}{size:?}{:?}{}", scene.camera, scene.light, values, self.sides.len());
+        if inspected.key != key {
+            let pixel = inspected.pixel;
+            let (material, mesh) = (&self.material, &self.mesh);
+            let probed: Vec<Result<relieflab::inspect::Inspection, String>> = self
+                .sides
+                .iter()
+                .map(|side| {
+                    with_gpu(|g| {
+                        relieflab::inspect::inspect(
+                            &mut g.renderer,
+                            &side.effect,
+                            material,
+                            mesh,
+                            scene,
+                            &side.values,
+                            size,
+                            pixel,
+                        )
+                        .map_err(|e| e.to_string())
+                    })
+                    .unwrap_or_else(|| Err("the workspace has not started".into()))
+                })
+                .collect();
+            let mut inspections = Vec::new();
+            for r in probed {
+                match r {
+                    Ok(i) => inspections.push(i),
+                    Err(e) => self.status = e,
+                }
+            }
+            self.inspected = Some(Inspected { pixel, key, inspections });
+        }
+        // The pixel, marked in every panel.
+        if let Some(inspected) = &self.inspected {
+            let (x, y) = inspected.pixel;
+            for cell in cells {
+                let p = cell.min + egui::vec2(x as f32, y as f32) / ppp;
+                ui.painter().circle_stroke(p, 6.0, (2.0, egui::Color32::YELLOW));
+            }
         }
     }
 
@@ -686,14 +796,18 @@ impl eframe::App for App {
         }
         for (name, read) in DROPPED.with(|d| std::mem::take(&mut *d.borrow_mut())) {
             match read {
-                Ok(bytes) => self.drop_height_map(&name, &bytes),
+                Ok(bytes) => self.later(name.clone(), move |app| app.drop_height_map(&name, &bytes)),
                 Err(e) => self.error = Some(format!("{name}: cannot read the dropped file: {e}")),
             }
         }
+        self.run_pending(&ctx);
         crate::check::serve(self);
         egui::Panel::top("bar").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.toggle_value(&mut self.panel_open, "Workspace");
+                ui.toggle_value(&mut self.inspect_on, "Inspect").on_hover_text(
+                    "click a pixel: its ray as the shader traced it, every panel's on one plot",
+                );
                 ui.strong(&self.sides[0].effect.name);
                 ui.label(format!("— {} on {} / {}", self.mode.title(), self.material.name, self.model));
                 if !self.status.is_empty() {
@@ -718,6 +832,12 @@ impl eframe::App for App {
         }
         if self.editor.open {
             self.editor(&ctx);
+        }
+        if let (true, Some(inspected)) = (self.inspect_on, &self.inspected) {
+            let title = relieflab::inspect::title(&inspected.inspections, Some(inspected.pixel));
+            egui::Panel::bottom("inspector").resizable(true).default_size(300.0).show(ui, |ui| {
+                crate::inspector::cross_section(ui, &inspected.inspections, &title, 220.0);
+            });
         }
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view(ui));
     }
@@ -787,6 +907,25 @@ impl App {
         self.editor.fragment = true;
         self.editor.text = text.to_owned();
         self.apply_edit()
+    }
+
+    /// The ray inspector on at a pixel ("x,y" of the panels' pictures, from the top-left).
+    pub fn inspect_at(&mut self, at: &str) {
+        let parsed =
+            at.split_once(',').and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)));
+        match parsed {
+            Some(pixel) => {
+                self.inspect_on = true;
+                self.inspected = Some(Inspected { pixel, key: String::new(), inspections: Vec::new() });
+            }
+            None => self.error = Some(format!("`{at}` is not a pixel (x,y)")),
+        }
+    }
+
+    /// The fetches each panel's shader made at the inspected pixel.
+    pub fn inspected_fetches(&self) -> Vec<usize> {
+        let inspections = self.inspected.iter().flat_map(|i| &i.inspections);
+        inspections.map(|i| i.probed.fetches.len()).collect()
     }
 
     /// A's fragment shader as it now draws.

@@ -7,10 +7,12 @@
 //! - `request(json)`: what the workspace does at its next frame — `{"open": "<id>"}` opens
 //!   a technique in panel A, `{"edit": "<text>"}` compiles text as A's fragment shader,
 //!   `{"split": "<id>"}` puts a technique beside A as B (`""`: none), `{"view": "steps"}`
-//!   shows an output mode, `{"frame": ""}` only draws a frame;
-//! - `state()`: JSON `{ready, frames, technique, error, edited, fragment}` (`error` the
-//!   message shown, `edited` whether the last edit compiled, `fragment` A's fragment
-//!   shader as it draws).
+//!   shows an output mode, `{"inspect": "x,y"}` turns the ray inspector on at that pixel,
+//!   `{"frame": ""}` only draws a frame;
+//! - `state()`: JSON `{ready, frames, technique, error, edited, fragment, inspected}`
+//!   (`error` the message shown, `edited` whether the last edit compiled, `fragment` A's
+//!   fragment shader as it draws, `inspected` the fetches each panel made at the inspected
+//!   pixel).
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -33,6 +35,8 @@ enum Request {
     Split(String),
     /// An output mode's name for the view (`color`, `steps`, …).
     View(String),
+    /// The ray inspector at a pixel of the panels ("x,y" from the top-left).
+    Inspect(String),
     /// Nothing but a frame drawn.
     Frame,
 }
@@ -45,6 +49,8 @@ struct State {
     error: Option<String>,
     edited: Option<bool>,
     fragment: String,
+    /// The ray inspector: the fetches each panel's shader made at the pixel.
+    inspected: Vec<usize>,
     /// Why the workspace did not start, if it did not.
     failed: Option<String>,
 }
@@ -75,6 +81,7 @@ pub(crate) fn serve(app: &mut App) {
             Request::Open(id) => app.open_id(&id),
             Request::Split(id) => app.split_id(&id),
             Request::View(name) => app.set_mode_name(&name),
+            Request::Inspect(at) => app.inspect_at(&at),
             Request::Frame => {}
             Request::Edit(text) => {
                 let failed = app.edit_fragment(&text).is_some();
@@ -89,6 +96,7 @@ pub(crate) fn serve(app: &mut App) {
         s.technique = app.technique().to_owned();
         s.error = app.error().map(str::to_owned);
         s.fragment = app.fragment_text();
+        s.inspected = app.inspected_fetches();
     });
 }
 
@@ -146,6 +154,8 @@ pub fn request(json: &str) -> Result<(), JsValue> {
         Request::Split(id)
     } else if let Some(name) = field("view") {
         Request::View(name)
+    } else if let Some(at) = field("inspect") {
+        Request::Inspect(at)
     } else if field("frame").is_some() {
         Request::Frame
     } else {
@@ -176,6 +186,11 @@ pub fn state() -> String {
         set("error", s.error.as_deref().map(JsValue::from_str).unwrap_or(JsValue::NULL));
         set("edited", s.edited.map(JsValue::from_bool).unwrap_or(JsValue::NULL));
         set("fragment", s.fragment.as_str().into());
+        let inspected = js_sys::Array::new();
+        for n in &s.inspected {
+            inspected.push(&(*n as f64).into());
+        }
+        set("inspected", inspected.into());
         set("failed", s.failed.as_deref().map(JsValue::from_str).unwrap_or(JsValue::NULL));
         js_sys::JSON::stringify(&object).map(String::from).unwrap_or_default()
     })

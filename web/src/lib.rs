@@ -6,6 +6,7 @@
 //! - `embed.rs`: `glsl/` and `media/` built into the `.wasm`, installed as the core's files;
 //! - `app.rs`: the workspace (eframe): panel, views side by side, debug views, orbit, the
 //!   shader editor, a dropped height map as a material;
+//! - `inspector.rs`: the ray inspector's cross-section, drawn with egui;
 //! - `check.rs`: what the page offers its tests (`.ci/web_check.py`): the golden cases
 //!   rendered to PNG, the shader editor driven from JavaScript, the app's state.
 #![cfg(target_arch = "wasm32")]
@@ -13,6 +14,7 @@
 mod app;
 mod check;
 mod embed;
+mod inspector;
 
 pub use check::*;
 
