@@ -598,3 +598,20 @@ fn goldens_holds_pictures_made_elsewhere_to_the_golden_images() {
     let (ok, _, err) = relieflab(&["goldens", dir.join("nope").to_str().unwrap()]);
     assert!(!ok && err.contains("no such folder"), "{err}");
 }
+
+/// Output into a pipe already closed (`relieflab list | head -1`) ends the program as any
+/// Unix tool ends, without a panic's message.
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_the_program_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_relieflab"))
+        .arg("list")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}
