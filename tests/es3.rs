@@ -1,8 +1,10 @@
-//! The browser build's shaders: every technique of the catalog, in every output mode,
-//! translated to GLSL ES 3.00 by `gl::es3` (after the legacy rewrite, as the harness does),
-//! compiles and links under the Khronos reference compiler at `#version 300 es` — the
-//! language WebGL2 takes. (CI installs glslang-tools; without it, outside CI, the test says
-//! so and passes.)
+//! The browser build's shaders: every technique of the catalog, in every output mode and the
+//! probe's (`render::fragment_for`: the probe's prelude and wrapped main, which no file on
+//! disk holds), translated to GLSL ES 3.00 by `gl::es3` (after the legacy rewrite, as the
+//! harness does), compiles and links under the Khronos reference compiler at `#version 300
+//! es` — the language WebGL2 takes — and as given, at its own version. (CI installs
+//! glslang-tools; without it, outside CI, the test says so and passes.) Then every golden
+//! case is drawn on an OpenGL ES 3.0 context.
 
 mod common;
 
@@ -11,6 +13,9 @@ use relieflab::gl::program::with_defines;
 use relieflab::gl::stage::Stage;
 use relieflab::render::OutputMode;
 
+/// Every pass in every output mode and, for the tracers, in the probe's mode (its prelude and
+/// wrapped main, which no file on disk holds), as the harness compiles it: at its own
+/// `#version` and as GLSL ES 3.00.
 #[test]
 fn every_technique_compiles_and_links_as_glsl_es_3() {
     if std::process::Command::new("glslangValidator").arg("--version").output().is_err() {
@@ -24,45 +29,52 @@ fn every_technique_compiles_and_links_as_glsl_es_3() {
     let mut checked = 0;
     for effect in &catalog.effects {
         for (k, pass) in effect.passes.iter().enumerate() {
-            for mode in OutputMode::ALL {
+            // Every output mode, and the probe where the technique reports its fetches: the
+            // fragment shader as the harness compiles it (its prelude, its wrapped main).
+            let probe = relieflab::render::probe::probed_by(effect).then_some(OutputMode::Probe);
+            for mode in OutputMode::ALL.into_iter().chain(probe) {
                 let mut defines = pass.defines.clone();
                 defines.extend(mode.defines());
-                let es = |text: &str, stage: Stage| {
-                    let legacy =
-                        relieflab::gl::legacy::translate(text, stage).unwrap_or_else(|| text.to_owned());
-                    with_defines(&to_es300(&legacy, stage), &defines)
-                };
-                let stem = dir.join(format!("{}_{k}_{}", effect.id, mode.name()));
-                let (vert, frag) = (stem.with_extension("vert"), stem.with_extension("frag"));
-                std::fs::write(&vert, es(&pass.vertex.text, Stage::Vertex)).unwrap();
-                std::fs::write(&frag, es(&pass.fragment.text, Stage::Fragment)).unwrap();
-                let out = std::process::Command::new("glslangValidator")
-                    .arg("-l")
-                    .arg(&vert)
-                    .arg(&frag)
-                    .output()
-                    .unwrap();
-                checked += 1;
-                if !out.status.success() {
-                    failures.push(format!(
-                        "{} pass {k} ({}): {}",
-                        effect.id,
-                        mode.name(),
-                        String::from_utf8_lossy(&out.stdout)
-                            .lines()
-                            .filter(|l| l.contains("ERROR"))
-                            .take(4)
-                            .collect::<Vec<_>>()
-                            .join(" | ")
-                    ));
+                let fragment = relieflab::render::fragment_for(pass, mode);
+                for es in [true, false] {
+                    let harness = |text: &str, stage: Stage| {
+                        let legacy =
+                            relieflab::gl::legacy::translate(text, stage).unwrap_or_else(|| text.to_owned());
+                        with_defines(&if es { to_es300(&legacy, stage) } else { legacy }, &defines)
+                    };
+                    let flavour = if es { "es" } else { "gl" };
+                    let stem = dir.join(format!("{}_{k}_{}_{flavour}", effect.id, mode.name()));
+                    let (vert, frag) = (stem.with_extension("vert"), stem.with_extension("frag"));
+                    std::fs::write(&vert, harness(&pass.vertex.text, Stage::Vertex)).unwrap();
+                    std::fs::write(&frag, harness(&fragment.text, Stage::Fragment)).unwrap();
+                    let out = std::process::Command::new("glslangValidator")
+                        .arg("-l")
+                        .arg(&vert)
+                        .arg(&frag)
+                        .output()
+                        .unwrap();
+                    checked += 1;
+                    if !out.status.success() {
+                        failures.push(format!(
+                            "{} pass {k} ({}, {flavour}): {}",
+                            effect.id,
+                            mode.name(),
+                            String::from_utf8_lossy(&out.stdout)
+                                .lines()
+                                .filter(|l| l.contains("ERROR"))
+                                .take(4)
+                                .collect::<Vec<_>>()
+                                .join(" | ")
+                        ));
+                    }
                 }
             }
         }
     }
-    assert!(checked >= catalog.effects.len() * OutputMode::ALL.len());
+    assert!(checked >= 2 * catalog.effects.len() * OutputMode::ALL.len());
     assert!(
         failures.is_empty(),
-        "{} of {checked} do not compile as ES 3.00:\n{}",
+        "{} of {checked} do not compile as the harness gives them (es: GLSL ES 3.00, gl: their own #version):\n{}",
         failures.len(),
         failures.join("\n")
     );

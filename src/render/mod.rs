@@ -681,10 +681,17 @@ impl Renderer {
 fn build(gl: &Gl, pass: &crate::effect::Pass, mode: OutputMode) -> Result<Program, RenderError> {
     let mut defines = pass.defines.clone();
     defines.extend(mode.defines());
+    let fragment = fragment_for(pass, mode);
+    Ok(Program::build(gl, &pass.vertex, &fragment, &defines).map_err(EffectError::from)?)
+}
+
+/// A pass's fragment shader as the harness compiles it in `mode` (before the defines): what
+/// the tests hold to the reference compiler, the probe's prelude included.
+pub fn fragment_for(pass: &crate::effect::Pass, mode: OutputMode) -> crate::gl::ShaderSource {
     // The fixed-function alpha test, which no GL 2 shader can be spared by glow (it has no
     // glAlphaFunc): the fragment shader's main is wrapped to discard what fails it. Only the
     // picture is tested; the debug outputs keep every fragment.
-    let fragment = match (pass.states.alpha_func, mode) {
+    match (pass.states.alpha_func, mode) {
         (Some(func), OutputMode::Color) => {
             let mut f = pass.fragment.clone();
             f.text = crate::gl::legacy::alpha_test(&f.text, func.glsl(), pass.states.alpha_ref);
@@ -699,8 +706,7 @@ fn build(gl: &Gl, pass: &crate::effect::Pass, mode: OutputMode) -> Result<Progra
             f
         }
         _ => pass.fragment.clone(),
-    };
-    Ok(Program::build(gl, &pass.vertex, &fragment, &defines).map_err(EffectError::from)?)
+    }
 }
 
 /// The baker a texture source names and its parameter values (the manifest's, variables'
