@@ -155,17 +155,23 @@ pub struct Elsewhere {
     pub result: Result<FlipStats, String>,
     /// The technique's bounds (mean, p99) for pictures made elsewhere.
     pub bound: [f32; 2],
+    /// Another technique whose golden image of the same model and view the picture is
+    /// nearer to (by FLIP mean) than to its own, with that mean: the picture is not this
+    /// technique's, whatever its bounds allow.
+    pub nearer: Option<(String, f32)>,
 }
 
 impl Elsewhere {
     /// Whether the picture is there and within the bounds.
     pub fn passes(&self) -> bool {
-        self.result.as_ref().is_ok_and(|s| s.mean <= self.bound[0] && s.p99 <= self.bound[1])
+        self.nearer.is_none()
+            && self.result.as_ref().is_ok_and(|s| s.mean <= self.bound[0] && s.p99 <= self.bound[1])
     }
 }
 
 /// Every golden case of `effects` from `views`, as `dir/<case>.png`, against
-/// `goldens/<case>.png` by FLIP within each technique's browser bounds (`[check] web_flip`).
+/// `goldens/<case>.png` by FLIP within each technique's browser bounds (`[check] web_flip`),
+/// and nearer to it than to any other technique's golden image of the same model and view.
 /// A case missing from `dir` is a result too (an error): nothing expected goes unchecked.
 pub fn compare_dir(
     dir: &Path,
@@ -173,13 +179,19 @@ pub fn compare_dir(
     effects: &[crate::effect::Effect],
     views: &[crate::render::View],
 ) -> Vec<Elsewhere> {
+    use rayon::prelude::*;
     let load = |path: &Path| crate::assets::image_io::load_rgba(path).map_err(|e| e.to_string());
-    let mut rows = Vec::new();
-    for effect in effects {
-        for case in crate::render::Case::of(effect, views) {
+    let cases: Vec<(&crate::effect::Effect, crate::render::Case)> = effects
+        .iter()
+        .flat_map(|e| crate::render::Case::of(e, views).into_iter().map(move |c| (e, c)))
+        .collect();
+    cases
+        .par_iter()
+        .map(|(effect, case)| {
             let name = case.name();
             let file = format!("{name}.png");
-            let result = load(&dir.join(&file)).and_then(|test| {
+            let test = load(&dir.join(&file));
+            let result = test.as_ref().map_err(Clone::clone).and_then(|test| {
                 let reference = load(&goldens.join(&file))?;
                 if reference.dimensions() != test.dimensions() {
                     return Err(format!(
@@ -188,10 +200,24 @@ pub fn compare_dir(
                         reference.dimensions()
                     ));
                 }
-                Ok(flip(&reference, &test).0)
+                Ok(flip(&reference, test).0)
             });
-            rows.push(Elsewhere { name, result, bound: effect.check.web_flip });
-        }
-    }
-    rows
+            // The other techniques' golden images of this model and view.
+            let nearer = match (&test, &result) {
+                (Ok(test), Ok(own)) => effects
+                    .iter()
+                    .filter(|other| other.id != effect.id)
+                    .filter_map(|other| {
+                        let case = crate::render::Case { id: other.id.clone(), ..case.clone() };
+                        let reference = load(&goldens.join(format!("{}.png", case.name()))).ok()?;
+                        (reference.dimensions() == test.dimensions())
+                            .then(|| (other.id.clone(), flip(&reference, test).0.mean))
+                    })
+                    .filter(|(_, mean)| *mean < own.mean)
+                    .min_by(|a, b| a.1.total_cmp(&b.1)),
+                _ => None,
+            };
+            Elsewhere { name, result, bound: effect.check.web_flip, nearer }
+        })
+        .collect()
 }

@@ -560,7 +560,8 @@ fn a_blank_picture_says_its_real_cause() {
 }
 
 /// `relieflab goldens DIR`: the golden images themselves pass; one technique's picture in
-/// another's place, a picture of the wrong size and a missing one fail, each named.
+/// another's place (nearer that technique's golden image), a picture of the wrong size and
+/// a missing one fail, each named.
 #[test]
 fn goldens_holds_pictures_made_elsewhere_to_the_golden_images() {
     let dir = common::scratch("goldens");
@@ -581,20 +582,21 @@ fn goldens_holds_pictures_made_elsewhere_to_the_golden_images() {
     assert!(copied >= 60, "{copied} golden images");
     let (ok, out, err) = relieflab(&["goldens", dir.to_str().unwrap()]);
     assert!(ok, "{out}{err}");
-    assert!(out.contains(&format!("{copied} of {copied} cases within their bounds")), "{out}");
+    assert!(out.contains(&format!("{copied} of {copied} cases within their bounds and nearest")), "{out}");
     // Bump mapping where relief mapping belongs; a small picture; one missing.
     std::fs::copy(golden.join("bump_plane_front.png"), dir.join("relief_plane_front.png")).unwrap();
     image::RgbaImage::new(64, 64).save(dir.join("pom_sphere_oblique.png")).unwrap();
     std::fs::remove_file(dir.join("cone_step_plane_grazing.png")).unwrap();
     let (ok, out, err) = relieflab(&["goldens", dir.to_str().unwrap()]);
     assert!(!ok, "{out}");
-    assert!(out.contains("relief_plane_front") && out.contains("BEYOND"), "{out}");
+    let relief = out.lines().find(|l| l.starts_with("relief_plane_front")).unwrap_or_default();
+    assert!(relief.contains("NEARER TO bump's golden image (0.0000)"), "{out}");
     assert!(out.contains("pom_sphere_oblique.png is (64, 64), its golden image (256, 256)"), "{out}");
     assert!(
         out.lines().any(|l| l.starts_with("cone_step_plane_grazing") && l.contains("cannot read")),
         "{out}"
     );
-    assert!(err.contains("3 cases missing or beyond their bounds"), "{err}");
+    assert!(err.contains("3 cases missing, beyond their bounds or nearer another"), "{err}");
     let (ok, _, err) = relieflab(&["goldens", dir.join("nope").to_str().unwrap()]);
     assert!(!ok && err.contains("no such folder"), "{err}");
 }

@@ -425,7 +425,11 @@ pub(super) fn goldens(dir: &std::path::Path) -> Result<()> {
                 row.name,
                 s.mean,
                 s.p99,
-                if row.passes() { "" } else { "   BEYOND" }
+                match (&row.nearer, row.passes()) {
+                    (Some((other, m)), _) => format!("   NEARER TO {other}'s golden image ({m:.4})"),
+                    (None, false) => "   BEYOND".into(),
+                    (None, true) => String::new(),
+                }
             ),
             Err(e) => println!("{:<36} {e}", row.name),
         }
@@ -433,12 +437,16 @@ pub(super) fn goldens(dir: &std::path::Path) -> Result<()> {
     let failed: Vec<&str> = rows.iter().filter(|r| !r.passes()).map(|r| r.name.as_str()).collect();
     let worst = rows.iter().filter_map(|r| r.result.as_ref().ok()).map(|s| s.mean).fold(0.0, f32::max);
     println!(
-        "{} of {} cases within their bounds; the largest FLIP mean {worst:.4}",
+        "{} of {} cases within their bounds and nearest their own golden image; the largest FLIP mean {worst:.4}",
         rows.len() - failed.len(),
         rows.len()
     );
     if !failed.is_empty() {
-        bail!("{} cases missing or beyond their bounds: {}", failed.len(), failed.join(", "));
+        bail!(
+            "{} cases missing, beyond their bounds or nearer another technique's golden image: {}",
+            failed.len(),
+            failed.join(", ")
+        );
     }
     Ok(())
 }

@@ -179,8 +179,9 @@ enum Command {
     },
     /// Compare pictures rendered elsewhere with the golden images: the browser build's
     /// (`.ci/web_check.py` writes them), each `<technique>_<model>_<view>.png` in DIR at 0°,
-    /// 45° and 80° against tests/golden by FLIP, within each technique's `[check] web_flip`;
-    /// one line per case, and an error when any is missing or beyond its bounds.
+    /// 45° and 80° against tests/golden by FLIP, within each technique's `[check] web_flip`
+    /// and nearer its own golden image than any other technique's of the same model and view;
+    /// one line per case, and an error when any is missing, beyond its bounds or nearer another.
     Goldens {
         /// The folder of pictures.
         dir: PathBuf,
