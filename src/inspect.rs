@@ -71,6 +71,29 @@ pub fn inspect(
     Ok(Inspection { technique: effect.id.clone(), pixel, probed, truth, field, traces_material, depth_scale })
 }
 
+/// What a cross-section of `inspections` shows — what happened, not the whole footprint:
+/// along it (texels) from before the polygon's entry to past the last sample and both hits
+/// (a grazing ray runs far beyond where the search stopped), and down to a little below the
+/// deepest of them. Returns ((x0, x1), the depth at the bottom).
+pub fn extent(inspections: &[Inspection], footprint: &Footprint) -> ((f64, f64), f64) {
+    let xs = inspections.iter().flat_map(|i| {
+        let fetches = i.probed.fetches.iter().map(|f| footprint.along(f.uv.as_dvec2()));
+        fetches
+            .chain(i.truth.map(|t| footprint.along(t.uv)))
+            .chain(i.hit().map(|(uv, _)| footprint.along(uv.as_dvec2())))
+    });
+    let (lo, hi) = xs.fold((0.0f64, 1.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    let pad = (hi - lo) * 0.12 + 0.5;
+    let deepest = inspections
+        .iter()
+        .flat_map(|i| {
+            let fetches = i.probed.fetches.iter().flat_map(|f| [f.ray_depth as f64, f.map_depth as f64]);
+            fetches.chain(i.truth.map(|t| t.depth)).chain(i.hit().map(|(_, d)| d as f64))
+        })
+        .fold(0.0f64, f64::max);
+    ((lo - pad, hi + pad), (deepest + 0.15).min(1.0) + 0.08)
+}
+
 /// The pixel's ray on the texture, measured in texels along it from its entry A: the
 /// cross-section's x axis, on the plot and in the browser's inspector alike.
 #[derive(Debug, Clone, Copy)]
@@ -246,32 +269,8 @@ pub fn plot_with(
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(&e))?;
-        let xs = inspections.iter().flat_map(|i| {
-            i.probed
-                .fetches
-                .iter()
-                .map(|f| along(f.uv.as_dvec2()))
-                .chain(i.truth.map(|t| along(t.uv)))
-                .chain(i.hit().map(|(uv, _)| along(uv.as_dvec2())))
-        });
-        // What happened, not the whole footprint: from the polygon to past the last sample
-        // and both hits (a grazing ray runs far beyond where the search stopped), and down
-        // to a little below the deepest of them.
-        let (x_lo, x_hi) = xs.fold((0.0f64, 1.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
-        let pad = (x_hi - x_lo) * 0.12 + 0.5;
-        let (x0, x1) = (x_lo - pad, x_hi + pad);
-        let deepest = inspections
-            .iter()
-            .flat_map(|i| {
-                i.probed
-                    .fetches
-                    .iter()
-                    .flat_map(|f| [f.ray_depth as f64, f.map_depth as f64])
-                    .chain(i.truth.map(|t| t.depth))
-                    .chain(i.hit().map(|(_, d)| d as f64))
-            })
-            .fold(0.0f64, f64::max);
-        let y_bottom = -(deepest + 0.15).min(1.0) - 0.08;
+        let ((x0, x1), depth) = extent(inspections, &footprint);
+        let y_bottom = -depth;
         let (plot, legend) = root.split_horizontally(w.saturating_sub(190));
         let mut chart = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 22))

@@ -19,24 +19,7 @@ pub fn cross_section(ui: &mut egui::Ui, inspections: &[Inspection], title: &str,
         ui.label("Nothing was drawn at that pixel: no ray to show.");
         return;
     };
-    let alongs = inspections.iter().flat_map(|i| {
-        let fetches = i.probed.fetches.iter().map(|f| foot.along(f.uv.as_dvec2()));
-        fetches
-            .chain(i.truth.map(|t| foot.along(t.uv)))
-            .chain(i.hit().map(|(uv, _)| foot.along(uv.as_dvec2())))
-    });
-    // What happened, not the whole footprint (as the plot frames it).
-    let (lo, hi) = alongs.fold((0.0f64, 1.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
-    let pad = (hi - lo) * 0.12 + 0.5;
-    let (x0, x1) = (lo - pad, hi + pad);
-    let deepest = inspections
-        .iter()
-        .flat_map(|i| {
-            let fetches = i.probed.fetches.iter().flat_map(|f| [f.ray_depth as f64, f.map_depth as f64]);
-            fetches.chain(i.truth.map(|t| t.depth)).chain(i.hit().map(|(_, d)| d as f64))
-        })
-        .fold(0.0f64, f64::max);
-    let bottom = (deepest + 0.15).min(1.0) + 0.08;
+    let ((x0, x1), bottom) = relieflab::inspect::extent(inspections, &foot);
     let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width(), height), egui::Sense::hover());
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, egui::Color32::WHITE);
