@@ -185,6 +185,28 @@ pub fn compare_dir(
         .iter()
         .flat_map(|e| crate::render::Case::of(e, views).into_iter().map(move |c| (e, c)))
         .collect();
+    // Every technique's golden image of every model and view the cases name, read once:
+    // each picture is held to its own and to the others' of its model and view.
+    let mut shown: Vec<(String, crate::render::View)> =
+        cases.iter().map(|(_, c)| (c.model.clone(), c.view)).collect();
+    shown.sort_by(|a, b| (&a.0, a.1.name()).cmp(&(&b.0, b.1.name())));
+    shown.dedup();
+    let names: Vec<String> = effects
+        .iter()
+        .flat_map(|e| {
+            let id = e.id.clone();
+            shown.iter().map(move |(model, view)| {
+                crate::render::Case { id: id.clone(), model: model.clone(), view: *view }.name()
+            })
+        })
+        .collect();
+    let golden: std::collections::HashMap<String, Result<RgbaImage, String>> = names
+        .into_par_iter()
+        .map(|name| {
+            let image = load(&goldens.join(format!("{name}.png")));
+            (name, image)
+        })
+        .collect();
     cases
         .par_iter()
         .map(|(effect, case)| {
@@ -192,7 +214,7 @@ pub fn compare_dir(
             let file = format!("{name}.png");
             let test = load(&dir.join(&file));
             let result = test.as_ref().map_err(Clone::clone).and_then(|test| {
-                let reference = load(&goldens.join(&file))?;
+                let reference = golden[&name].as_ref().map_err(Clone::clone)?;
                 if reference.dimensions() != test.dimensions() {
                     return Err(format!(
                         "{file} is {:?}, its golden image {:?}",
@@ -200,7 +222,7 @@ pub fn compare_dir(
                         reference.dimensions()
                     ));
                 }
-                Ok(flip(&reference, test).0)
+                Ok(flip(reference, test).0)
             });
             // The other techniques' golden images of this model and view.
             let nearer = match (&test, &result) {
@@ -209,9 +231,9 @@ pub fn compare_dir(
                     .filter(|other| other.id != effect.id)
                     .filter_map(|other| {
                         let case = crate::render::Case { id: other.id.clone(), ..case.clone() };
-                        let reference = load(&goldens.join(format!("{}.png", case.name()))).ok()?;
+                        let reference = golden[&case.name()].as_ref().ok()?;
                         (reference.dimensions() == test.dimensions())
-                            .then(|| (other.id.clone(), flip(&reference, test).0.mean))
+                            .then(|| (other.id.clone(), flip(reference, test).0.mean))
                     })
                     .filter(|(_, mean)| *mean < own.mean)
                     .min_by(|a, b| a.1.total_cmp(&b.1)),

@@ -57,9 +57,10 @@ pub fn list_dir(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     if holds_dir(dir) {
         let dir = normal(dir);
         let tree = TREE.get().expect("holds_dir saw the tree");
+        // The files under `dir` follow it in the tree's order, each child's together.
         let mut entries: Vec<PathBuf> = tree
-            .keys()
-            .filter_map(|p| Some(dir.join(p.strip_prefix(&dir).ok()?.components().next()?)))
+            .range(dir.clone()..)
+            .map_while(|(p, _)| Some(dir.join(p.strip_prefix(&dir).ok()?.components().next()?)))
             .collect();
         entries.dedup();
         return Ok(entries);

@@ -17,16 +17,15 @@
 use std::cell::RefCell;
 use std::collections::VecDeque;
 use std::io::Cursor;
+use std::rc::Rc;
 
 use base64::Engine;
 use relieflab::effect::{catalog, Effect};
-use relieflab::render::{Case, View};
+use relieflab::render::case::BROWSER_VIEWS;
+use relieflab::render::Case;
 use wasm_bindgen::prelude::*;
 
 use crate::app::{with_gpu, App};
-
-/// The views the browser's cases are rendered from: 0°, 45° and 80°.
-const VIEWS: [View; 3] = [View::Front, View::Oblique, View::Grazing];
 
 enum Request {
     Open(String),
@@ -58,7 +57,7 @@ struct State {
 thread_local! {
     static REQUESTS: RefCell<VecDeque<Request>> = const { RefCell::new(VecDeque::new()) };
     static STATE: RefCell<State> = RefCell::new(State::default());
-    static CATALOG: RefCell<Option<Vec<Effect>>> = const { RefCell::new(None) };
+    static CATALOG: RefCell<Option<Rc<Vec<Effect>>>> = const { RefCell::new(None) };
     /// The workspace's egui context, to ask it for a frame (it draws only on events).
     static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
@@ -100,7 +99,8 @@ pub(crate) fn serve(app: &mut App) {
     });
 }
 
-fn effects() -> Result<Vec<Effect>, JsValue> {
+/// The catalog, loaded once.
+fn effects() -> Result<Rc<Vec<Effect>>, JsValue> {
     CATALOG.with(|c| {
         if let Some(effects) = &*c.borrow() {
             return Ok(effects.clone());
@@ -110,23 +110,25 @@ fn effects() -> Result<Vec<Effect>, JsValue> {
         if let Some(b) = loaded.broken.first() {
             return Err(JsValue::from_str(&format!("glsl/{}: {}", b.id, b.error)));
         }
-        *c.borrow_mut() = Some(loaded.effects.clone());
-        Ok(loaded.effects)
+        let effects = Rc::new(loaded.effects);
+        *c.borrow_mut() = Some(effects.clone());
+        Ok(effects)
     })
 }
 
 /// The golden cases' names.
 #[wasm_bindgen]
 pub fn cases() -> Result<Vec<String>, JsValue> {
-    Ok(effects()?.iter().flat_map(|e| Case::of(e, &VIEWS)).map(|c| c.name()).collect())
+    Ok(effects()?.iter().flat_map(|e| Case::of(e, &BROWSER_VIEWS)).map(|c| c.name()).collect())
 }
 
 /// One golden case rendered on WebGL2, as a PNG data URL.
 #[wasm_bindgen]
 pub fn render_case(name: &str) -> Result<String, JsValue> {
     let effects = effects()?;
-    let found =
-        effects.iter().find_map(|e| Some((e, Case::of(e, &VIEWS).into_iter().find(|c| c.name() == name)?)));
+    let found = effects
+        .iter()
+        .find_map(|e| Some((e, Case::of(e, &BROWSER_VIEWS).into_iter().find(|c| c.name() == name)?)));
     let (effect, case) = found.ok_or_else(|| JsValue::from_str(&format!("no golden case `{name}`")))?;
     let image = with_gpu(|g| case.render(&mut g.renderer, effect))
         .ok_or_else(|| JsValue::from_str("the workspace has not started"))?
