@@ -66,100 +66,149 @@ fn scan_two_away(marks: &[bool], weight: i64, out: &mut [i64]) {
     }
 }
 
-/// Scratch for [`envelope`], kept per thread: the envelope's parabolas (vertex, f + w·r²).
+/// Scratch for [`Envelope::run`], kept per thread: a line's parabolas below the cut, and
+/// those of the lower envelope (vertex, f + w·r²).
 #[derive(Default)]
 struct Envelope {
+    points: Vec<(i64, i64)>,
     vertex: Vec<i64>,
     lifted: Vec<i64>,
 }
 
-/// Along one periodic line: for each position x, the least `f[r] + weight · (x − r)²` over
-/// every r (the nearest copy of each is within n/2 of x) with `f[r] < cut`, or FAR where
-/// that least is not below `cut` (pass FAR for no cut): exactly the least over every r
-/// wherever it is below `cut`, so callers that need only small distances leave the rest of
-/// the parabolas out. The lower envelope of parabolas (Felzenszwalb & Huttenlocher), in
-/// integers: parabola v leaves the envelope when the one after it overtakes it no later
-/// than it overtook the one before, compared by cross-multiplying.
-fn envelope<T: Copy + Into<i64>>(f: &[T], weight: i64, cut: i64, out: &mut [i64], scratch: &mut Envelope) {
-    let n = f.len() as i64;
-    // Copies beyond the cut's reach (weight · t² ≥ cut) cannot come below it anywhere.
-    let reach = ((cut as f64 / weight as f64).sqrt().ceil() as i64).saturating_add(1);
-    let half = (n / 2 + 1).min(reach);
-    // The cross products fit in 64 bits when every lifted value (below cut + weight · r²)
-    // times a span of vertices does; else 128.
-    let lifted_bound = cut.min(FAR) as i128 + weight as i128 * ((n + half) as i128).pow(2);
-    if lifted_bound * (n + 2 * half) as i128 * 2 < i64::MAX as i128 {
-        lower_envelope::<false, T>(f, weight, cut, half, out, scratch)
-    } else {
-        lower_envelope::<true, T>(f, weight, cut, half, out, scratch)
+impl Envelope {
+    /// Along one periodic line f of n positions: the lower envelope of the parabolas
+    /// `f[r] + weight · (x − r)²` over every r (the nearest copy of each is within n/2 of
+    /// x) with `f[r] < cut` (pass FAR for no cut), handed to `segment(from, to, v, base)`
+    /// parabola by parabola in order: over positions `from..to` the least is
+    /// `base + weight · (x − v)²`. Exactly the least over every r wherever it is below
+    /// `cut`, so callers that need only small distances leave the rest of the parabolas
+    /// out. The lower envelope of parabolas (Felzenszwalb & Huttenlocher), in integers:
+    /// parabola v leaves the envelope when the one after it overtakes it no later than it
+    /// overtook the one before, compared by cross-multiplying.
+    fn run<T: Copy + Into<i64>>(
+        &mut self,
+        f: &[T],
+        weight: i64,
+        cut: i64,
+        segment: impl FnMut(i64, i64, i64, i64),
+    ) {
+        let n = f.len() as i64;
+        // Copies beyond the cut's reach (weight · t² ≥ cut) cannot come below it anywhere.
+        let reach = ((cut as f64 / weight as f64).sqrt().ceil() as i64).saturating_add(1);
+        let half = (n / 2 + 1).min(reach);
+        self.points.clear();
+        for (r, &fr) in f.iter().enumerate() {
+            let fr: i64 = fr.into();
+            if fr < cut && fr < FAR {
+                self.points.push((r as i64, fr));
+            }
+        }
+        // The cross products fit in 64 bits when every lifted value (below cut + weight · r²)
+        // times a span of vertices does; else 128.
+        let lifted_bound = cut.min(FAR) as i128 + weight as i128 * ((n + half) as i128).pow(2);
+        if lifted_bound * (n + 2 * half) as i128 * 2 < i64::MAX as i128 {
+            self.lower::<false>(n, weight, half);
+        } else {
+            self.lower::<true>(n, weight, half);
+        }
+        self.segments(n, weight, segment);
+    }
+
+    /// The envelope of `points` with copies `half` either side, cross products in 128
+    /// bits if `WIDE`.
+    fn lower<const WIDE: bool>(&mut self, n: i64, weight: i64, half: i64) {
+        let Envelope { points, vertex, lifted } = self;
+        vertex.clear();
+        lifted.clear();
+        let mut add = |r: i64, fr: i64| {
+            let hr = fr + weight * r * r;
+            // Pop v while r overtakes v at or before v overtook u.
+            while vertex.len() >= 2 {
+                let k = vertex.len();
+                let (u, v) = (vertex[k - 2], vertex[k - 1]);
+                let (hu, hv) = (lifted[k - 2], lifted[k - 1]);
+                let pop = if WIDE {
+                    (hr - hv) as i128 * (v - u) as i128 <= (hv - hu) as i128 * (r - v) as i128
+                } else {
+                    (hr - hv) * (v - u) <= (hv - hu) * (r - v)
+                };
+                if !pop {
+                    break;
+                }
+                vertex.pop();
+                lifted.pop();
+            }
+            vertex.push(r);
+            lifted.push(hr);
+        };
+        // The points within `half` of the line's end, one tile to the left; all of them;
+        // those within `half` of its start, one tile to the right.
+        let tail = points.partition_point(|&(r, _)| r < n - half);
+        let head = points.partition_point(|&(r, _)| r < half);
+        for &(r, fr) in &points[tail..] {
+            add(r - n, fr);
+        }
+        for &(r, fr) in points.iter() {
+            add(r, fr);
+        }
+        for &(r, fr) in &points[..head] {
+            add(r + n, fr);
+        }
+    }
+
+    /// Hands each parabola of the envelope its positions: parabola k is the least from
+    /// the first x where it is no higher than parabola k − 1,
+    /// (h_k − h_{k−1}) / (2·weight·(v_k − v_{k−1})) rounded up, to where k + 1 takes over.
+    fn segments(&self, n: i64, weight: i64, mut segment: impl FnMut(i64, i64, i64, i64)) {
+        let (vertex, lifted) = (&self.vertex, &self.lifted);
+        let mut from = 0;
+        for k in 0..vertex.len() {
+            let to = if k + 1 == vertex.len() {
+                n
+            } else {
+                ceil_div_within(lifted[k + 1] - lifted[k], 2 * weight * (vertex[k + 1] - vertex[k]), n)
+            };
+            if to > from {
+                segment(from, to, vertex[k], lifted[k] - weight * vertex[k] * vertex[k]);
+            }
+            from = to;
+        }
     }
 }
 
-/// [`envelope`] with copies `half` either side, cross products in 128 bits if `WIDE`.
-fn lower_envelope<const WIDE: bool, T: Copy + Into<i64>>(
-    f: &[T],
-    weight: i64,
-    cut: i64,
-    half: i64,
-    out: &mut [i64],
-    scratch: &mut Envelope,
-) {
-    let n = f.len() as i64;
-    let Envelope { vertex, lifted } = scratch;
-    vertex.clear();
-    lifted.clear();
-    let mut add = |r: i64, fr: i64| {
-        if fr >= cut || fr >= FAR {
-            return;
-        }
-        let hr = fr + weight * r * r;
-        // Pop v while r overtakes v at or before v overtook u.
-        while vertex.len() >= 2 {
-            let k = vertex.len();
-            let (u, v) = (vertex[k - 2], vertex[k - 1]);
-            let (hu, hv) = (lifted[k - 2], lifted[k - 1]);
-            let pop = if WIDE {
-                (hr - hv) as i128 * (v - u) as i128 <= (hv - hu) as i128 * (r - v) as i128
-            } else {
-                (hr - hv) * (v - u) <= (hv - hu) * (r - v)
-            };
-            if pop {
-                vertex.pop();
-                lifted.pop();
-            } else {
-                break;
-            }
-        }
-        vertex.push(r);
-        lifted.push(hr);
-    };
-    for r in -half..0 {
-        add(r, f[(r + n) as usize].into());
+/// ⌈num / den⌉ clamped to 0..=n, for den > 0: estimated in floating point (a division of
+/// integers is several times slower), then made exact in integers.
+fn ceil_div_within(num: i64, den: i64, n: i64) -> i64 {
+    if num <= 0 {
+        return 0;
     }
-    for r in 0..n {
-        add(r, f[r as usize].into());
+    let estimate = (num as f64 / den as f64).ceil();
+    if estimate > (n + 1) as f64 {
+        return n;
     }
-    for r in n..n + half {
-        add(r, f[(r - n) as usize].into());
+    let (num, den) = (num as i128, den as i128);
+    let mut q = estimate as i128;
+    while q > 0 && (q - 1) * den >= num {
+        q -= 1;
     }
+    while q * den < num {
+        q += 1;
+    }
+    (q as i64).min(n)
+}
+
+/// Along one periodic line: for each position x, the least `f[r] + weight · (x − r)²`
+/// below `cut`, or FAR ([`Envelope::run`]).
+fn envelope<T: Copy + Into<i64>>(f: &[T], weight: i64, cut: i64, out: &mut [i64], scratch: &mut Envelope) {
     out.fill(FAR);
-    // Parabola k is the least from the first x where it is no higher than parabola k − 1,
-    // (h_k − h_{k−1}) / (2·weight·(v_k − v_{k−1})) rounded up, to where k + 1 takes over.
-    let takes_over = |k: usize| -> i64 {
-        let (num, den) = (lifted[k] - lifted[k - 1], 2 * weight * (vertex[k] - vertex[k - 1]));
-        -((-num).div_euclid(den))
-    };
-    for k in 0..vertex.len() {
-        let from = if k == 0 { 0 } else { takes_over(k).clamp(0, n) };
-        let to = if k + 1 == vertex.len() { n } else { takes_over(k + 1).clamp(0, n) };
-        let (v, base) = (vertex[k], lifted[k] - weight * vertex[k] * vertex[k]);
+    scratch.run(f, weight, cut, |from, to, v, base| {
         for x in from..to {
             let value = base + weight * (x - v) * (x - v);
             if value < cut {
                 out[x as usize] = value;
             }
         }
-    }
+    });
 }
 
 /// Per lattice point (texel) q: the shallowest corner of the four cells around it.
@@ -465,12 +514,7 @@ impl Sweep {
             let best = &mut self.best[y * n..(y + 1) * n];
             // Only distances below a texel's limit can narrow its cone: columns whose own
             // distance is already past the row's largest limit are left out of the envelope.
-            let mut row_limit = 0.0f64;
-            for (&dp, &b) in depths.iter().zip(best.iter()) {
-                if dp > m {
-                    row_limit = row_limit.max(b * (dp - m) * n as f64);
-                }
-            }
+            let row_limit = widest(depths, best, m) * n as f64;
             if row_limit <= 0.0 {
                 continue;
             }
@@ -550,6 +594,29 @@ impl Sweep {
     }
 }
 
+/// The largest `best · (depth − m)` over the texels deeper than m (0 if none): the widest
+/// a cone may reach at level m. In lanes of eight, so that it compiles to vector code.
+fn widest(depths: &[f64], best: &[f64], m: f64) -> f64 {
+    const LANES: usize = 8;
+    let mut lanes = [0.0f64; LANES];
+    let (d_chunks, b_chunks) = (depths.chunks_exact(LANES), best.chunks_exact(LANES));
+    let (d_rest, b_rest) = (d_chunks.remainder(), b_chunks.remainder());
+    for (d, b) in d_chunks.zip(b_chunks) {
+        for k in 0..LANES {
+            let rise = d[k] - m;
+            let t = if rise > 0.0 { b[k] * rise } else { 0.0 };
+            lanes[k] = if t > lanes[k] { t } else { lanes[k] };
+        }
+    }
+    let mut widest = lanes.iter().copied().fold(0.0, f64::max);
+    for (&d, &b) in d_rest.iter().zip(b_rest) {
+        if d > m {
+            widest = widest.max(b * (d - m));
+        }
+    }
+    widest
+}
+
 /// Along one periodic line of n positions, with marks at `positions` (ascending): folds
 /// into `out[x]` t² to the nearest mark at offset t ≠ 0 (either way round).
 fn nearest_other(positions: &[i64], out: &mut [i64]) {
@@ -593,6 +660,35 @@ fn scan_one_away(marks: &[bool], out: &mut [i64]) {
                 out[x] = if t >= FAR { FAR } else { t * t };
             }
             run = if marks[x] { 0 } else { run.saturating_add(1).min(FAR) };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ceil_div_within;
+
+    #[test]
+    fn the_rounded_up_quotient_is_the_integer_one_clamped() {
+        // A fixed generator over small, large and boundary numerators and denominators.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |bits: u32| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> (64 - bits)) as i64
+        };
+        for k in 0..200_000 {
+            let n = 1 + next(13);
+            let den = 1 + next([3, 20, 40][k % 3]);
+            let num = match k % 4 {
+                0 => next(50) - next(50),
+                1 => den * next(13) + next(2) - 1,
+                2 => den * n + next(3) - 4,
+                _ => next(62),
+            };
+            let exact = -((-num).div_euclid(den));
+            assert_eq!(ceil_div_within(num, den, n), exact.clamp(0, n), "{num} / {den} within {n}");
         }
     }
 }
