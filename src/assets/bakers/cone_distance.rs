@@ -120,27 +120,7 @@ impl Envelope {
         let Envelope { points, vertex, lifted } = self;
         vertex.clear();
         lifted.clear();
-        let mut add = |r: i64, fr: i64| {
-            let hr = fr + weight * r * r;
-            // Pop v while r overtakes v at or before v overtook u.
-            while vertex.len() >= 2 {
-                let k = vertex.len();
-                let (u, v) = (vertex[k - 2], vertex[k - 1]);
-                let (hu, hv) = (lifted[k - 2], lifted[k - 1]);
-                let pop = if WIDE {
-                    (hr - hv) as i128 * (v - u) as i128 <= (hv - hu) as i128 * (r - v) as i128
-                } else {
-                    (hr - hv) * (v - u) <= (hv - hu) * (r - v)
-                };
-                if !pop {
-                    break;
-                }
-                vertex.pop();
-                lifted.pop();
-            }
-            vertex.push(r);
-            lifted.push(hr);
-        };
+        let mut add = |r: i64, fr: i64| push::<WIDE>(vertex, lifted, r, fr + weight * r * r);
         // The points within `half` of the line's end, one tile to the left; all of them;
         // those within `half` of its start, one tile to the right.
         let tail = points.partition_point(|&(r, _)| r < n - half);
@@ -176,18 +156,43 @@ impl Envelope {
     }
 }
 
+/// Adds parabola (r, lifted hr) to the envelope's right end, first popping those it hides:
+/// v while r overtakes v at or before v overtook the one before it.
+#[inline(always)]
+fn push<const WIDE: bool>(vertex: &mut Vec<i64>, lifted: &mut Vec<i64>, r: i64, hr: i64) {
+    while vertex.len() >= 2 {
+        let k = vertex.len();
+        let (u, v) = (vertex[k - 2], vertex[k - 1]);
+        let (hu, hv) = (lifted[k - 2], lifted[k - 1]);
+        let pop = if WIDE {
+            (hr - hv) as i128 * (v - u) as i128 <= (hv - hu) as i128 * (r - v) as i128
+        } else {
+            (hr - hv) * (v - u) <= (hv - hu) * (r - v)
+        };
+        if !pop {
+            break;
+        }
+        vertex.pop();
+        lifted.pop();
+    }
+    vertex.push(r);
+    lifted.push(hr);
+}
+
 /// ⌈num / den⌉ clamped to 0..=n, for den > 0: estimated in floating point (a division of
 /// integers is several times slower), then made exact in integers.
 fn ceil_div_within(num: i64, den: i64, n: i64) -> i64 {
     if num <= 0 {
         return 0;
     }
-    let estimate = (num as f64 / den as f64).ceil();
+    // Truncated, plus one: at or above the quotient rounded up (f64::ceil is a library call
+    // on the baseline x86-64 target).
+    let estimate = num as f64 / den as f64;
     if estimate > (n + 1) as f64 {
         return n;
     }
     let (num, den) = (num as i128, den as i128);
-    let mut q = estimate as i128;
+    let mut q = estimate as i64 as i128 + 1;
     while q > 0 && (q - 1) * den >= num {
         q -= 1;
     }
@@ -577,19 +582,7 @@ impl Sweep {
         for y in (0..n).rev() {
             let marks = &self.marks[y * n..(y + 1) * n];
             let (out, old) = (&mut self.fresh[y * n..(y + 1) * n], &mut self.vertical[y * n..(y + 1) * n]);
-            let mut changed = false;
-            for (((o, r), &mark), old) in
-                out.iter_mut().zip(self.run.iter_mut()).zip(marks).zip(old.iter_mut())
-            {
-                let t = (*o).min(*r + 1).min(top);
-                let v = t * t;
-                let shrank = full || v < *old;
-                changed |= shrank;
-                *old = v;
-                *o = if shrank { v } else { u32::MAX };
-                *r = if mark { 0 } else { *r + 1 };
-            }
-            self.dirty[y] = changed;
+            self.dirty[y] = shrink(out, &mut self.run, marks, old, top, full);
         }
     }
 }
@@ -615,6 +608,38 @@ fn widest(depths: &[f64], best: &[f64], m: f64) -> f64 {
         }
     }
     widest
+}
+
+/// One row of the upward sweep of [`Sweep::columns`]: per column, the nearer of the mark
+/// above (`out`, rows to it) and below (`run`, rows since it, plus one), capped at a tile,
+/// squared, into `old`; `out` keeps it where it shrank (or all, if `full`), else u32::MAX;
+/// `run` steps on past the row's marks. Whether any shrank. In lanes of eight and without
+/// branches, so that it compiles to vector code.
+fn shrink(out: &mut [u32], run: &mut [u32], marks: &[bool], old: &mut [u32], top: u32, full: bool) -> bool {
+    const LANES: usize = 8;
+    let mut any = [0u32; LANES];
+    let lanes = out.len() / LANES * LANES;
+    let step = |o: &mut u32, r: &mut u32, mark: bool, old: &mut u32| -> u32 {
+        let t = (*o).min(*r + 1).min(top);
+        let v = t * t;
+        let shrank = (v < *old) | full;
+        *old = v;
+        *o = if shrank { v } else { u32::MAX };
+        *r = if mark { 0 } else { *r + 1 };
+        shrank as u32
+    };
+    for start in (0..lanes).step_by(LANES) {
+        let (o, r) = (&mut out[start..start + LANES], &mut run[start..start + LANES]);
+        let (m, d) = (&marks[start..start + LANES], &mut old[start..start + LANES]);
+        for k in 0..LANES {
+            any[k] |= step(&mut o[k], &mut r[k], m[k], &mut d[k]);
+        }
+    }
+    let mut shrank = any.iter().any(|&a| a != 0);
+    for k in lanes..out.len() {
+        shrank |= step(&mut out[k], &mut run[k], marks[k], &mut old[k]) != 0;
+    }
+    shrank
 }
 
 /// Along one periodic line of n positions, with marks at `positions` (ascending): folds
