@@ -94,8 +94,14 @@ impl Cells {
     /// Computed as sqrt(H²·gx² + W²·gy²) / (W·H): exact inside the root for whole texels,
     /// the form the distance-transform baker computes too (`cone_distance.rs`).
     pub fn distance(&self, gx: f64, gy: f64) -> f64 {
+        self.scaled_distance_squared(gx, gy).sqrt() / (self.width * self.height) as f64
+    }
+
+    /// H²·gx² + W²·gy²: the square of [`Cells::distance`] times W·H, for tests that can
+    /// leave the root out.
+    pub fn scaled_distance_squared(&self, gx: f64, gy: f64) -> f64 {
         let (w, h) = (self.width as f64, self.height as f64);
-        ((h * h) * (gx * gx) + (w * w) * (gy * gy)).sqrt() / (w * h)
+        (h * h) * (gx * gx) + (w * w) * (gy * gy)
     }
 }
 

@@ -128,9 +128,8 @@ impl CellBound for Relaxed {
             }
             let (gx, gy) =
                 (gap(corners[0].0 - px, corners[3].0 - px), gap(corners[0].1 - py, corners[3].1 - py));
-            // Squared first (`distance` is sqrt(h²·gx² + w²·gy²) / (w·h)): the root only for
-            // a sub-square that may come below `least`.
-            let square = (h * h) * (gx * gx) + (w * w) * (gy * gy);
+            // Squared first: the root only for a sub-square that may come below `least`.
+            let square = cells.scaled_distance_squared(gx, gy);
             let limit = least * (dp - shallowest) * (w * h);
             if square >= limit * limit * (1.0 + 1e-9) {
                 continue;
