@@ -97,8 +97,8 @@ impl Cells {
         self.scaled_distance_squared(gx, gy).sqrt() / (self.width * self.height) as f64
     }
 
-    /// H²·gx² + W²·gy²: the square of [`Cells::distance`] times W·H, for tests that can
-    /// leave the root out.
+    /// H²·gx² + W²·gy²: the square of [`Cells::distance`] times W·H, for comparisons
+    /// that can leave the root out.
     pub fn scaled_distance_squared(&self, gx: f64, gy: f64) -> f64 {
         let (w, h) = (self.width as f64, self.height as f64);
         (h * h) * (gx * gx) + (w * w) * (gy * gy)

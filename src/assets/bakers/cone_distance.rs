@@ -66,7 +66,7 @@ fn scan_two_away(marks: &[bool], weight: i64, out: &mut [i64]) {
     }
 }
 
-/// Scratch for [`Envelope::run`], kept per thread: a line's parabolas below the cut, and
+/// Scratch for [`Envelope::fill`], kept per thread: a line's parabolas below the cut, and
 /// those of the lower envelope (vertex, f + w·r²).
 #[derive(Default)]
 struct Envelope {
@@ -76,22 +76,15 @@ struct Envelope {
 }
 
 impl Envelope {
-    /// Along one periodic line f of n positions: the lower envelope of the parabolas
+    /// Along one periodic line f of n positions: into `out[x]`, the least
     /// `f[r] + weight · (x − r)²` over every r (the nearest copy of each is within n/2 of
-    /// x) with `f[r] < cut` (pass FAR for no cut), handed to `segment(from, to, v, base)`
-    /// parabola by parabola in order: over positions `from..to` the least is
-    /// `base + weight · (x − v)²`. Exactly the least over every r wherever it is below
-    /// `cut`, so callers that need only small distances leave the rest of the parabolas
-    /// out. The lower envelope of parabolas (Felzenszwalb & Huttenlocher), in integers:
-    /// parabola v leaves the envelope when the one after it overtakes it no later than it
-    /// overtook the one before, compared by cross-multiplying.
-    fn run<T: Copy + Into<i64>>(
-        &mut self,
-        f: &[T],
-        weight: i64,
-        cut: i64,
-        segment: impl FnMut(i64, i64, i64, i64),
-    ) {
+    /// x) with `f[r] < cut`, or FAR where that least is not below `cut` (pass FAR for no
+    /// cut): exactly the least over every r wherever it is below `cut`, so callers that
+    /// need only small distances leave the rest of the parabolas out. The lower envelope of
+    /// parabolas (Felzenszwalb & Huttenlocher), in integers: parabola v leaves the envelope
+    /// when the one after it overtakes it no later than it overtook the one before,
+    /// compared by cross-multiplying.
+    fn fill<T: Copy + Into<i64>>(&mut self, f: &[T], weight: i64, cut: i64, out: &mut [i64]) {
         let n = f.len() as i64;
         // Copies beyond the cut's reach (weight · t² ≥ cut) cannot come below it anywhere.
         let reach = ((cut as f64 / weight as f64).sqrt().ceil() as i64).saturating_add(1);
@@ -111,7 +104,7 @@ impl Envelope {
         } else {
             self.lower::<true>(n, weight, half);
         }
-        self.segments(n, weight, segment);
+        self.write(weight, cut, out);
     }
 
     /// The envelope of `points` with copies `half` either side, cross products in 128
@@ -136,11 +129,13 @@ impl Envelope {
         }
     }
 
-    /// Hands each parabola of the envelope its positions: parabola k is the least from
-    /// the first x where it is no higher than parabola k − 1,
+    /// The envelope's values below `cut` into `out`, FAR elsewhere: parabola k is the least
+    /// from the first x where it is no higher than parabola k − 1,
     /// (h_k − h_{k−1}) / (2·weight·(v_k − v_{k−1})) rounded up, to where k + 1 takes over.
-    fn segments(&self, n: i64, weight: i64, mut segment: impl FnMut(i64, i64, i64, i64)) {
+    fn write(&self, weight: i64, cut: i64, out: &mut [i64]) {
         let (vertex, lifted) = (&self.vertex, &self.lifted);
+        let n = out.len() as i64;
+        out.fill(FAR);
         let mut from = 0;
         for k in 0..vertex.len() {
             let to = if k + 1 == vertex.len() {
@@ -148,8 +143,12 @@ impl Envelope {
             } else {
                 ceil_div_within(lifted[k + 1] - lifted[k], 2 * weight * (vertex[k + 1] - vertex[k]), n)
             };
-            if to > from {
-                segment(from, to, vertex[k], lifted[k] - weight * vertex[k] * vertex[k]);
+            let (v, base) = (vertex[k], lifted[k] - weight * vertex[k] * vertex[k]);
+            for x in from..to {
+                let value = base + weight * (x - v) * (x - v);
+                if value < cut {
+                    out[x as usize] = value;
+                }
             }
             from = to;
         }
@@ -200,20 +199,6 @@ fn ceil_div_within(num: i64, den: i64, n: i64) -> i64 {
         q += 1;
     }
     (q as i64).min(n)
-}
-
-/// Along one periodic line: for each position x, the least `f[r] + weight · (x − r)²`
-/// below `cut`, or FAR ([`Envelope::run`]).
-fn envelope<T: Copy + Into<i64>>(f: &[T], weight: i64, cut: i64, out: &mut [i64], scratch: &mut Envelope) {
-    out.fill(FAR);
-    scratch.run(f, weight, cut, |from, to, v, base| {
-        for x in from..to {
-            let value = base + weight * (x - v) * (x - v);
-            if value < cut {
-                out[x as usize] = value;
-            }
-        }
-    });
 }
 
 /// Per lattice point (texel) q: the shallowest corner of the four cells around it.
@@ -275,7 +260,7 @@ pub fn cone_ratios_by_distance(d: &DepthField, cells: &Cells, progress: &Progres
         a_dist
             .par_chunks_mut(h)
             .zip(columns.par_chunks(h))
-            .for_each_init(Envelope::default, |e, (out, col)| envelope(col, wy, FAR, out, e));
+            .for_each_init(Envelope::default, |e, (out, col)| e.fill(col, wy, FAR, out));
         // B: |dy| ≥ 2 — the restricted scan down each column, then the envelope along rows.
         transpose(&marks, w, h, &mut column_marks);
         down.par_chunks_mut(h)
@@ -284,7 +269,7 @@ pub fn cone_ratios_by_distance(d: &DepthField, cells: &Cells, progress: &Progres
         transpose(&down, h, w, &mut along_y);
         dist.par_chunks_mut(w)
             .zip(along_y.par_chunks(w))
-            .for_each_init(Envelope::default, |e, (out, row)| envelope(row, wx, FAR, out, e));
+            .for_each_init(Envelope::default, |e, (out, row)| e.fill(row, wx, FAR, out));
         // dist is row-major (B); a_dist column-major (A).
         best.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
             for (i, slot) in row.iter_mut().enumerate() {
@@ -526,7 +511,7 @@ impl Sweep {
             // dx² + dy² below (row_limit)², with slack for rounding; n² and beyond give a
             // ratio of at least 1, never narrower than the cap.
             let cut = ((row_limit * row_limit * (1.0 + 1e-9)).ceil() as i64 + 1).min(nn);
-            envelope(&self.fresh[y * n..(y + 1) * n], 1, cut, &mut self.across, &mut self.scratch);
+            self.scratch.fill(&self.fresh[y * n..(y + 1) * n], 1, cut, &mut self.across);
             if full {
                 scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
                 for (a, s) in self.across.iter_mut().zip(&self.same_row) {
