@@ -601,7 +601,7 @@ impl<R: CellBound> Search<'_, R> {
 
     /// The offsets from p, [a0, a1) × [b0, b1), of the cells of a block's copy that lie in
     /// the window; None when none does.
-    #[inline]
+    #[inline(always)]
     fn extent(&self, node: Pending) -> Option<((i64, i64), (i64, i64))> {
         let span = 1usize << node.level;
         let (w, h) = (self.d.width, self.d.height);
@@ -619,7 +619,7 @@ impl<R: CellBound> Search<'_, R> {
     /// A block's copy clipped to p's window: the square of its lower bound (distance over
     /// the rise of its shallowest cell among those of the subset that can constrain p from
     /// where it lies), None when it cannot narrow `best`.
-    #[inline]
+    #[inline(always)]
     fn lower(&self, dp: f64, node: Pending, best: f64) -> Option<f64> {
         let ((a0, a1), (b0, b1)) = self.extent(node)?;
         let side = |lo: i64, hi: i64| {
