@@ -339,11 +339,17 @@ impl Slopes {
         }
     }
 
-    /// Whether some corner of the block, centred at `c` (texels from p), may fall away from p.
+    /// Whether some corner of the block may fall away from a texel p, the block's centre
+    /// lying between `cx.0` and `cx.1` texels from p along x and between `cy.0` and `cy.1`
+    /// along y (g · c is bilinear in the gradient and the centre: its largest value over
+    /// the ranges is at their ends).
     #[inline]
-    fn may_fall(&self, c: (f64, f64)) -> bool {
-        let tx = (self.gx[0] as f64 * c.0).max(self.gx[1] as f64 * c.0);
-        let ty = (self.gy[0] as f64 * c.1).max(self.gy[1] as f64 * c.1);
+    fn may_fall(&self, cx: (f64, f64), cy: (f64, f64)) -> bool {
+        let most = |g: [f32; 2], c: (f64, f64)| {
+            let (g0, g1) = (g[0] as f64, g[1] as f64);
+            (g0 * c.0).max(g0 * c.1).max(g1 * c.0).max(g1 * c.1)
+        };
+        let (tx, ty) = (most(self.gx, cx), most(self.gy, cy));
         let (m, t) = (self.m as f64, tx + ty);
         // The slack covers the bound's own rounding of f.
         m + t > -1e-9 * (m.abs() + tx.abs() + ty.abs())
@@ -400,6 +406,18 @@ const SLACK: f64 = 1.0 + 1e-9;
 /// Blocks at this level or below (2 × 2 cells) are searched cell by cell.
 const DIRECT: usize = 1;
 
+/// Texels searched together: a tile of up to `TILE` × `TILE` neighbours shares one descent of
+/// the pyramid (a block is opened while it may narrow any of their cones), and each texel
+/// tests the small blocks at the bottom on its own. Neighbours open nearly the same blocks,
+/// so the tile opens each once where every texel opened it alone (measured on the waves at
+/// 512², one thread: 198 block tests per texel alone, 104 in tiles — 26 shared, 78 of the
+/// texels' own at the bottom; tiles of 8² were no faster).
+const TILE: usize = 4;
+
+/// How much more area a group's shared bound may search than its texels' own bounds, in
+/// sum, before the group is split (3 made white noise 2.5 times slower, 1.2 was no faster).
+const COHERENT: f64 = 1.5;
+
 /// The search, depth first: a block's children are tried in order of their lower bound
 /// (the least first), and a block whose bound cannot narrow the cone found so far is
 /// skipped — the neighbours' cells give a good cone from the start, so diving to the cells
@@ -430,26 +448,36 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
         }),
         falls_only: rule.falls_only(),
         window: (rule.window(w), rule.window(h)),
+        widest_bar: bucket_floor(MAX_RATIO),
     };
     let mut out = vec![0.0; w * h];
     progress.start(h as u64);
     // Bands of rows, each searched in order so texels can start from their neighbours'.
-    const BAND: usize = 32;
+    const BAND: usize = 8 * TILE;
     out.par_chunks_mut(w * BAND).enumerate().for_each(|(band, rows)| {
         let mut scratch = Scratch { stack: Vec::with_capacity(256), xs: Vec::new(), ys: Vec::new() };
-        // Per column, the cell that bounded the cone of the texel in the row below.
+        // Per column, the cell that bounded the cone of the last texel searched in it, as an
+        // offset from that texel.
         let mut below: Vec<Option<(i64, i64)>> = vec![None; w];
-        for (r, row) in rows.chunks_mut(w).enumerate() {
-            let pj = band * BAND + r;
-            progress.advance(1);
-            // The cell that bounded the previous texel's cone, as an offset from that texel.
-            let mut witness: Option<(i64, i64)> = None;
-            for (pi, slot) in row.iter_mut().enumerate() {
-                let hints = [witness.map(|(a, b)| (a - 1, b)), below[pi].map(|(a, b)| (a, b - 1))];
-                let (ratio, bounded_by) = search.texel(pi, pj, hints, &mut scratch);
-                witness = bounded_by;
-                below[pi] = bounded_by;
-                *slot = ratio;
+        let band_rows = rows.len() / w;
+        for r0 in (0..band_rows).step_by(TILE) {
+            let th = TILE.min(band_rows - r0);
+            progress.advance(th as u64);
+            // Per row of the tile, the cell that bounded the cone of the texel to its left.
+            let mut left = [None; TILE];
+            for i0 in (0..w).step_by(TILE) {
+                let tw = TILE.min(w - i0);
+                let found =
+                    search.tile((i0, band * BAND + r0), (tw, th), &left, &below[i0..i0 + tw], &mut scratch);
+                for v in 0..th {
+                    for u in 0..tw {
+                        rows[(r0 + v) * w + i0 + u] = found[v * TILE + u].0;
+                    }
+                    left[v] = found[v * TILE + tw - 1].1;
+                }
+                for u in 0..tw {
+                    below[i0 + u] = found[(th - 1) * TILE + u].1;
+                }
             }
         }
     });
@@ -470,6 +498,8 @@ struct Search<'a, R: CellBound> {
     /// Whether blocks whose cells cannot fall away from p are skipped ([`Slopes`]).
     falls_only: bool,
     window: (std::ops::Range<i64>, std::ops::Range<i64>),
+    /// The bar of a texel with no bound yet.
+    widest_bar: f64,
 }
 
 /// One worker's reusable buffers.
@@ -481,6 +511,7 @@ struct Scratch {
 
 /// The best bound found so far for one texel: the ratio, the least ratio stored as the same
 /// byte (blocks are searched only for cells bounding the cone below it), and its cell.
+#[derive(Clone, Copy)]
 struct Best {
     ratio: f64,
     bar: f64,
@@ -494,6 +525,58 @@ impl Best {
             self.bar = bucket_floor(v);
             self.by = Some(cell);
         }
+    }
+}
+
+/// The texels a block's bound holds for: offsets are measured from the first, the others
+/// lie up to `extra` texels further along +x and +y; none deeper than `depth`, none with a
+/// bar above `bar`.
+#[derive(Clone, Copy)]
+struct Group {
+    extra: (i64, i64),
+    depth: f64,
+    bar: f64,
+}
+
+/// A rectangle of a tile's texels: its first texel (u0, v0) in the tile and its size.
+#[derive(Clone, Copy)]
+struct Rect {
+    u0: usize,
+    v0: usize,
+    w: usize,
+    h: usize,
+}
+
+impl Rect {
+    /// The live texels in it, as indices v · TILE + u.
+    fn members(self, live: &[Option<f64>; TILE * TILE]) -> impl Iterator<Item = usize> + '_ {
+        (self.v0..self.v0 + self.h)
+            .flat_map(move |v| (self.u0..self.u0 + self.w).map(move |u| v * TILE + u))
+            .filter(|&k| live[k].is_some())
+    }
+
+    /// The bound its live texels share: the deepest and the widest bar (0 when none lives).
+    fn group(self, live: &[Option<f64>; TILE * TILE], best: &[Best; TILE * TILE]) -> Group {
+        let mut g =
+            Group { extra: (self.w as i64 - 1, self.h as i64 - 1), depth: f64::NEG_INFINITY, bar: 0.0 };
+        for k in self.members(live) {
+            g = Group { depth: g.depth.max(live[k].unwrap_or(0.0)), bar: g.bar.max(best[k].bar), ..g };
+        }
+        g
+    }
+
+    /// Its quarters (one to four: none empty).
+    fn quarters(self) -> impl Iterator<Item = Rect> {
+        let (hw, hh) = (self.w.div_ceil(2), self.h.div_ceil(2));
+        [
+            (0, 0, hw, hh),
+            (hw, 0, self.w - hw, hh),
+            (0, hh, hw, self.h - hh),
+            (hw, hh, self.w - hw, self.h - hh),
+        ]
+        .into_iter()
+        .filter(|&(_, _, w, h)| w > 0 && h > 0)
+        .map(move |(du, dv, w, h)| Rect { u0: self.u0 + du, v0: self.v0 + dv, w, h })
     }
 }
 
@@ -513,63 +596,135 @@ fn blocks_along(p: usize, n: usize, span: usize, (lo, hi): (i64, i64), out: &mut
 }
 
 impl<R: CellBound> Search<'_, R> {
-    /// The cone ratio of texel (pi, pj) and the cell that bounds it. `hints` are cells that
-    /// bounded the neighbours' cones: mostly the same cell bounds this one, so its bound
-    /// (one of the candidates, so never below the answer) lets the search prune from the
-    /// first block on.
-    fn texel(
+    /// The cone ratios of the tw × th texels from (i0, j0), at [v · TILE + u], and the cells
+    /// that bound them. `left[v]` bounded the cone of the texel left of row v, `below[u]` that
+    /// of the texel below column u (as offsets from those texels): mostly the same cell
+    /// bounds the neighbours' cones, so its bound (one of the candidates, so never below the
+    /// answer) lets the search prune from the first block on.
+    fn tile(
         &self,
-        pi: usize,
-        pj: usize,
-        hints: [Option<(i64, i64)>; 2],
+        (i0, j0): (usize, usize),
+        (tw, th): (usize, usize),
+        left: &[Option<(i64, i64)>; TILE],
+        below: &[Option<(i64, i64)>],
         scratch: &mut Scratch,
-    ) -> (f64, Option<(i64, i64)>) {
-        let dp = self.d.data[pj * self.d.width + pi];
-        let apex = Apex { i: pi, j: pj, depth: dp };
+    ) -> [(f64, Option<(i64, i64)>); TILE * TILE] {
+        let w = self.d.width;
         let (wx, wy) = &self.window;
-        let mut best = Best { ratio: MAX_RATIO, bar: bucket_floor(MAX_RATIO), by: None };
-        for (a, b) in hints.into_iter().flatten() {
-            if wx.contains(&a) && wy.contains(&b) {
-                best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+        let none = Best { ratio: MAX_RATIO, bar: self.widest_bar, by: None };
+        let mut best = [none; TILE * TILE];
+        // The texels still searching, with their depths.
+        let mut live: [Option<f64>; TILE * TILE] = [None; TILE * TILE];
+        for v in 0..th {
+            for u in 0..tw {
+                let (pi, pj) = (i0 + u, j0 + v);
+                let dp = self.d.data[pj * w + pi];
+                let apex = Apex { i: pi, j: pj, depth: dp };
+                let best = &mut best[v * TILE + u];
+                let hints = [
+                    left[v].map(|(a, b)| (a - u as i64 - 1, b)),
+                    below[u].map(|(a, b)| (a, b - v as i64 - 1)),
+                ];
+                for (a, b) in hints.into_iter().flatten() {
+                    if wx.contains(&a) && wy.contains(&b) {
+                        best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+                    }
+                }
+                // Only cells within bar · (dp − shallowest anywhere) of p can narrow the cone.
+                if best.bar * (dp - self.shallowest_cell) > 0.0 {
+                    live[v * TILE + u] = Some(dp);
+                }
             }
         }
-        // Only cells within best · (dp − shallowest anywhere) of p can narrow the cone: start
-        // from the blocks of the level whose blocks are about half that reach, rather than
-        // from the top of the pyramid.
-        let reach = best.bar * (dp - self.shallowest_cell);
-        if reach <= 0.0 {
-            return (best.ratio, None);
-        }
+        self.descend((i0, j0), (0, 0, tw, th), &live, &mut best, scratch);
+        best.map(|b| (b.ratio, b.by))
+    }
+
+    /// The search for the live texels of the rectangle (u0, v0) + (rw, rh) of the tile at
+    /// (i0, j0): one descent for all of them, or, where their bounds differ so much that the
+    /// shared bound would open far more blocks than theirs (white noise: each texel's cone
+    /// ends at its own neighbour), one per quarter.
+    fn descend(
+        &self,
+        (i0, j0): (usize, usize),
+        (u0, v0, rw, rh): (usize, usize, usize, usize),
+        live: &[Option<f64>; TILE * TILE],
+        best: &mut [Best; TILE * TILE],
+        scratch: &mut Scratch,
+    ) {
         let (w, h) = (self.d.width, self.d.height);
+        let (wx, wy) = &self.window;
+        let rect = Rect { u0, v0, w: rw, h: rh };
+        let members = || rect.members(live);
+        let extra = (rw as i64 - 1, rh as i64 - 1);
+        let group = |best: &[Best; TILE * TILE]| rect.group(live, best);
+        let mut all = group(best);
+        if all.bar == 0.0 {
+            return;
+        }
+        // Reaches in texels (the larger scale): the group's bound sees cells within
+        // reach + extent of the first texel where each texel alone sees its own reach.
+        let scale = w.max(h) as f64;
+        let reach = all.bar * (all.depth - self.shallowest_cell);
+        if rw * rh > 1 {
+            let (n, own) = members().fold((0.0, 0.0), |(n, sum), k| {
+                let r = best[k].bar * (live[k].unwrap_or(0.0) - self.shallowest_cell) * scale;
+                (n + 1.0, sum + r * r)
+            });
+            let shared = reach * scale + extra.0.max(extra.1) as f64;
+            if n * shared * shared > COHERENT * own {
+                for q in rect.quarters() {
+                    self.descend((i0, j0), (q.u0, q.v0, q.w, q.h), live, best, scratch);
+                }
+                return;
+            }
+        }
+        // Offsets are measured from the rectangle's first texel.
+        let (gi, gj) = (i0 + u0, j0 + v0);
+        // Start from the blocks of the level whose blocks are about half the reach, rather
+        // than from the top of the pyramid.
         let (rx, ry) = ((reach * w as f64).ceil() as i64 + 1, (reach * h as f64).ceil() as i64 + 1);
         let level = (0..=self.top).find(|&l| (2i64 << l) >= rx && (2i64 << l) >= ry).unwrap_or(self.top);
         let span = 1usize << level;
         let Scratch { stack, xs, ys } = scratch;
         stack.clear();
-        blocks_along(pi, w, span, ((-rx - 1).max(wx.start), (rx + 1).min(wx.end)), xs);
-        blocks_along(pj, h, span, ((-ry - 1).max(wy.start), (ry + 1).min(wy.end)), ys);
+        blocks_along(gi, w, span, ((-rx - 1).max(wx.start), (rx + 1 + extra.0).min(wx.end + extra.0)), xs);
+        blocks_along(gj, h, span, ((-ry - 1).max(wy.start), (ry + 1 + extra.1).min(wy.end + extra.1)), ys);
         for &(y, b) in ys.iter() {
             for &(x, a) in xs.iter() {
                 let node = Pending { key: 0.0, level: level as u32, x, y, a: a as i32, b: b as i32 };
-                if let Some(key) = self.lower(dp, node, best.bar) {
+                if let Some(key) = self.lower(node, all) {
                     stack.push(Pending { key, ..node });
                 }
             }
         }
         stack.sort_by(|a, b| b.key.total_cmp(&a.key));
         while let Some(node) = stack.pop() {
-            if node.key >= best.bar * best.bar * SLACK {
+            if node.key >= all.bar * all.bar * SLACK {
                 continue;
             }
             let level = node.level as usize;
-            // Small blocks: every cell directly (cheaper than another level of blocks).
+            // Small blocks: every texel on its own, every cell directly (cheaper than
+            // another level of blocks).
             if level <= DIRECT {
-                let ((a0, a1), (b0, b1)) = self.extent(node).expect("pushed blocks are in the window");
-                for b in b0..b1 {
-                    for a in a0..a1 {
-                        best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+                for k in members() {
+                    let dp = live[k].unwrap_or(0.0);
+                    let (u, v) = (k % TILE - u0, k / TILE - v0);
+                    let own = Pending { a: node.a - u as i32, b: node.b - v as i32, ..node };
+                    let best = &mut best[k];
+                    if self.lower(own, Group { extra: (0, 0), depth: dp, bar: best.bar }).is_none() {
+                        continue;
+                    }
+                    let apex = Apex { i: gi + u, j: gj + v, depth: dp };
+                    let ((a0, a1), (b0, b1)) =
+                        self.extent(own, (0, 0)).expect("a bounded block is in the window");
+                    for b in b0..b1 {
+                        for a in a0..a1 {
+                            best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+                        }
                     }
                 }
+                all = group(best);
                 continue;
             }
             let (cw, ch) = (&self.levels[level - 1].w, &self.levels[level - 1].h);
@@ -589,20 +744,20 @@ impl<R: CellBound> Search<'_, R> {
                         a: node.a + cx as i32 * half,
                         b: node.b + cy as i32 * half,
                     };
-                    if let Some(key) = self.lower(dp, child, best.bar) {
+                    if let Some(key) = self.lower(child, all) {
                         stack.push(Pending { key, ..child });
                     }
                 }
             }
             stack[base..].sort_unstable_by(|a, b| b.key.total_cmp(&a.key));
         }
-        (best.ratio, best.by)
     }
 
-    /// The offsets from p, [a0, a1) × [b0, b1), of the cells of a block's copy that lie in
-    /// the window; None when none does.
+    /// The offsets from the first texel, [a0, a1) × [b0, b1), of the cells of a block's copy
+    /// that lie in the window of some texel of a group (`extra` as in [`Group`]); None when
+    /// none does.
     #[inline(always)]
-    fn extent(&self, node: Pending) -> Option<((i64, i64), (i64, i64))> {
+    fn extent(&self, node: Pending, extra: (i64, i64)) -> Option<((i64, i64), (i64, i64))> {
         let span = 1usize << node.level;
         let (w, h) = (self.d.width, self.d.height);
         let (nx, ny) = (
@@ -611,19 +766,22 @@ impl<R: CellBound> Search<'_, R> {
         );
         let (wx, wy) = &self.window;
         let (a, b) = (node.a as i64, node.b as i64);
-        let (a0, a1) = (a.max(wx.start), (a + nx).min(wx.end));
-        let (b0, b1) = (b.max(wy.start), (b + ny).min(wy.end));
+        let (a0, a1) = (a.max(wx.start), (a + nx).min(wx.end + extra.0));
+        let (b0, b1) = (b.max(wy.start), (b + ny).min(wy.end + extra.1));
         (a0 < a1 && b0 < b1).then_some(((a0, a1), (b0, b1)))
     }
 
-    /// A block's copy clipped to p's window: the square of its lower bound (distance over
-    /// the rise of its shallowest cell among those of the subset that can constrain p from
-    /// where it lies), None when it cannot narrow `best`.
+    /// A block's copy clipped to the group's windows: the square of its lower bound for
+    /// every texel of the group (distance over the rise of its shallowest cell among those
+    /// of the subset that can constrain them from where it lies), None when it cannot
+    /// narrow the cone of any.
     #[inline(always)]
-    fn lower(&self, dp: f64, node: Pending, best: f64) -> Option<f64> {
-        let ((a0, a1), (b0, b1)) = self.extent(node)?;
-        let side = |lo: i64, hi: i64| {
-            if lo >= 0 {
+    fn lower(&self, node: Pending, group: Group) -> Option<f64> {
+        let ((a0, a1), (b0, b1)) = self.extent(node, group.extra)?;
+        // Texel k sees the block's cells at offsets [a0 − k, a1 − k), k in 0..=extra.
+        let (ex, ey) = group.extra;
+        let side = |lo: i64, hi: i64, e: i64| {
+            if lo - e >= 0 {
                 2
             } else if hi <= 0 {
                 0
@@ -633,20 +791,22 @@ impl<R: CellBound> Search<'_, R> {
         };
         let (level, x, y) = (node.level as usize, node.x as usize, node.y as usize);
         let (node_a, node_b) = (node.a as f64, node.b as f64);
-        let node = self.levels[level].at(x, y);
-        let rise = dp - node.min[self.subset_of[side(a0, a1) * 3 + side(b0, b1)]] as f64;
+        let blocks = &self.levels[level];
+        let node = blocks.at(x, y);
+        let rise = group.depth - node.min[self.subset_of[side(a0, a1, ex) * 3 + side(b0, b1, ey)]] as f64;
         if rise <= 0.0 {
             return None;
         }
-        // Gaps in whole texels: max(a0, −a1, 0) is gap() without branches.
-        let (ga, gb) = (a0.max(-a1).max(0) as f64, b0.max(-b1).max(0) as f64);
+        // The least gap over the group, in whole texels: max(a0 − e, −a1, 0).
+        let (ga, gb) = ((a0 - ex).max(-a1).max(0) as f64, (b0 - ey).max(-b1).max(0) as f64);
         let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
-        let limit = best * rise;
+        let limit = group.bar * rise;
         if dist2 >= limit * limit * SLACK {
             return None;
         }
         let half = (1i64 << level) as f64 / 2.0;
-        if self.falls_only && !node.slopes.may_fall((node_a + half, node_b + half)) {
+        let (cx, cy) = (node_a + half, node_b + half);
+        if self.falls_only && !node.slopes.may_fall((cx - ex as f64, cx), (cy - ey as f64, cy)) {
             return None;
         }
         Some(dist2 / (rise * rise))
