@@ -436,6 +436,7 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
         // Exact (the pyramid's f32 is rounded down): a texel at the shallowest depth has
         // nothing to search.
         shallowest_cell: cells.min.iter().copied().fold(f64::INFINITY, f64::min),
+        floor: down(cells.min.iter().copied().fold(f64::INFINITY, f64::min)) as f64,
         inverse_squares: (1.0 / (w * w) as f64, 1.0 / (h * h) as f64),
         // The subset for a block by the side of p it lies on along x and y (−1, 0, +1).
         subset_of: std::array::from_fn(|k| {
@@ -492,6 +493,8 @@ struct Search<'a, R: CellBound> {
     levels: &'a [Level],
     top: usize,
     shallowest_cell: f64,
+    /// No block of the pyramid is shallower (its f32 depths are rounded down).
+    floor: f64,
     /// 1/w² and 1/h²: texels to texture units, squared.
     inverse_squares: (f64, f64),
     subset_of: [usize; 9],
@@ -555,14 +558,19 @@ impl Rect {
             .filter(|&k| live[k].is_some())
     }
 
-    /// The bound its live texels share: the deepest and the widest bar (0 when none lives).
-    fn group(self, live: &[Option<f64>; TILE * TILE], best: &[Best; TILE * TILE]) -> Group {
-        let mut g =
-            Group { extra: (self.w as i64 - 1, self.h as i64 - 1), depth: f64::NEG_INFINITY, bar: 0.0 };
-        for k in self.members(live) {
-            g = Group { depth: g.depth.max(live[k].unwrap_or(0.0)), bar: g.bar.max(best[k].bar), ..g };
-        }
-        g
+    /// The bound its live texels share (bar 0 when none lives). Texel k lets a block of
+    /// shallowest depth m through while its distance is below bar_k · (d_k − m); the most of
+    /// these lines over k is convex in m, so below its chord between `floor` (no block is
+    /// shallower) and the deepest texel's depth D, where it is 0: bar · (D − m) with
+    /// bar = max_k bar_k · (d_k − floor) / (D − floor), at most the widest bar and
+    /// tighter where the deeper texels have the narrower cones.
+    fn group(self, live: &[Option<f64>; TILE * TILE], best: &[Best; TILE * TILE], floor: f64) -> Group {
+        let depth = self.members(live).map(|k| live[k].unwrap_or(0.0)).fold(f64::NEG_INFINITY, f64::max);
+        let most =
+            self.members(live).map(|k| best[k].bar * (live[k].unwrap_or(0.0) - floor)).fold(0.0, f64::max);
+        // Rounded up by far more than the rounding of the terms.
+        let bar = if depth > floor { most / (depth - floor) * (1.0 + 1e-12) } else { 0.0 };
+        Group { extra: (self.w as i64 - 1, self.h as i64 - 1), depth, bar }
     }
 
     /// Its quarters (one to four: none empty).
@@ -657,7 +665,7 @@ impl<R: CellBound> Search<'_, R> {
         let rect = Rect { u0, v0, w: rw, h: rh };
         let members = || rect.members(live);
         let extra = (rw as i64 - 1, rh as i64 - 1);
-        let group = |best: &[Best; TILE * TILE]| rect.group(live, best);
+        let group = |best: &[Best; TILE * TILE]| rect.group(live, best, self.floor);
         let mut all = group(best);
         if all.bar == 0.0 {
             return;
