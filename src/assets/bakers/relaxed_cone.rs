@@ -277,6 +277,22 @@ mod tests {
     }
 
     #[test]
+    fn the_fast_baker_equals_the_brute_force_one_across_bands_and_part_tiles() {
+        // The search goes by bands of 32 rows and tiles of 4 × 4 texels, one descent per
+        // tile where its texels' bounds agree (smooth fields) and split down to single
+        // texels where they do not (noise): fields taller than two bands whose sides are no
+        // multiples of 4.
+        let waves = field(10, 70, |u, v| 0.5 + 0.4 * (u * 6.3).sin() * (v * 12.6).cos());
+        for (name, h) in [("waves 10×70", waves), ("random 7×45", random(7, 45, 11))] {
+            assert_same_map(
+                &relaxed_cone_ratios(&h, &Progress::quiet()),
+                &relaxed_cone_brute_force(&h),
+                name,
+            );
+        }
+    }
+
+    #[test]
     fn relaxed_cones_are_never_narrower_than_conservative_ones() {
         for (name, h) in inputs() {
             let (relaxed, conservative) =
