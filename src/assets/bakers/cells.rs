@@ -427,6 +427,7 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
     let (w, h) = (d.width, d.height);
     let pyramid = Pyramid::new(cells, &rule.subsets(), rule.falls_only());
     let top = pyramid.levels.len() - 1;
+    let shallowest_cell = cells.min.iter().copied().fold(f64::INFINITY, f64::min);
     let search = Search {
         d,
         cells,
@@ -435,8 +436,8 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
         top,
         // Exact (the pyramid's f32 is rounded down): a texel at the shallowest depth has
         // nothing to search.
-        shallowest_cell: cells.min.iter().copied().fold(f64::INFINITY, f64::min),
-        floor: down(cells.min.iter().copied().fold(f64::INFINITY, f64::min)) as f64,
+        shallowest_cell,
+        floor: down(shallowest_cell) as f64,
         inverse_squares: (1.0 / (w * w) as f64, 1.0 / (h * h) as f64),
         // The subset for a block by the side of p it lies on along x and y (−1, 0, +1).
         subset_of: std::array::from_fn(|k| {
@@ -551,11 +552,11 @@ struct Rect {
 }
 
 impl Rect {
-    /// The live texels in it, as indices v · TILE + u.
-    fn members(self, live: &[Option<f64>; TILE * TILE]) -> impl Iterator<Item = usize> + '_ {
+    /// The live texels in it, as indices v · TILE + u, with their depths.
+    fn members(self, live: &[Option<f64>; TILE * TILE]) -> impl Iterator<Item = (usize, f64)> + '_ {
         (self.v0..self.v0 + self.h)
             .flat_map(move |v| (self.u0..self.u0 + self.w).map(move |u| v * TILE + u))
-            .filter(|&k| live[k].is_some())
+            .filter_map(|k| live[k].map(|dp| (k, dp)))
     }
 
     /// The bound its live texels share (bar 0 when none lives). Texel k lets a block of
@@ -565,9 +566,9 @@ impl Rect {
     /// bar = max_k bar_k · (d_k − floor) / (D − floor), at most the widest bar and
     /// tighter where the deeper texels have the narrower cones.
     fn group(self, live: &[Option<f64>; TILE * TILE], best: &[Best; TILE * TILE], floor: f64) -> Group {
-        let depth = self.members(live).map(|k| live[k].unwrap_or(0.0)).fold(f64::NEG_INFINITY, f64::max);
-        let most =
-            self.members(live).map(|k| best[k].bar * (live[k].unwrap_or(0.0) - floor)).fold(0.0, f64::max);
+        let (depth, most) = self.members(live).fold((f64::NEG_INFINITY, 0.0f64), |(depth, most), (k, dp)| {
+            (depth.max(dp), most.max(best[k].bar * (dp - floor)))
+        });
         // Rounded up by far more than the rounding of the terms.
         let bar = if depth > floor { most / (depth - floor) * (1.0 + 1e-12) } else { 0.0 };
         Group { extra: (self.w as i64 - 1, self.h as i64 - 1), depth, bar }
@@ -644,51 +645,49 @@ impl<R: CellBound> Search<'_, R> {
                 }
             }
         }
-        self.descend((i0, j0), (0, 0, tw, th), &live, &mut best, scratch);
+        self.descend((i0, j0), Rect { u0: 0, v0: 0, w: tw, h: th }, &live, &mut best, scratch);
         best.map(|b| (b.ratio, b.by))
     }
 
-    /// The search for the live texels of the rectangle (u0, v0) + (rw, rh) of the tile at
-    /// (i0, j0): one descent for all of them, or, where their bounds differ so much that the
+    /// The search for the live texels of a rectangle of the tile at (i0, j0): one descent for all of them, or, where their bounds differ so much that the
     /// shared bound would open far more blocks than theirs (white noise: each texel's cone
     /// ends at its own neighbour), one per quarter.
     fn descend(
         &self,
         (i0, j0): (usize, usize),
-        (u0, v0, rw, rh): (usize, usize, usize, usize),
+        rect: Rect,
         live: &[Option<f64>; TILE * TILE],
         best: &mut [Best; TILE * TILE],
         scratch: &mut Scratch,
     ) {
         let (w, h) = (self.d.width, self.d.height);
         let (wx, wy) = &self.window;
-        let rect = Rect { u0, v0, w: rw, h: rh };
         let members = || rect.members(live);
-        let extra = (rw as i64 - 1, rh as i64 - 1);
         let group = |best: &[Best; TILE * TILE]| rect.group(live, best, self.floor);
         let mut all = group(best);
         if all.bar == 0.0 {
             return;
         }
+        let extra = all.extra;
         // Reaches in texels (the larger scale): the group's bound sees cells within
         // reach + extent of the first texel where each texel alone sees its own reach.
         let scale = w.max(h) as f64;
         let reach = all.bar * (all.depth - self.shallowest_cell);
-        if rw * rh > 1 {
-            let (n, own) = members().fold((0.0, 0.0), |(n, sum), k| {
-                let r = best[k].bar * (live[k].unwrap_or(0.0) - self.shallowest_cell) * scale;
+        if rect.w * rect.h > 1 {
+            let (n, own) = members().fold((0.0, 0.0), |(n, sum), (k, dp)| {
+                let r = best[k].bar * (dp - self.shallowest_cell) * scale;
                 (n + 1.0, sum + r * r)
             });
             let shared = reach * scale + extra.0.max(extra.1) as f64;
             if n * shared * shared > COHERENT * own {
                 for q in rect.quarters() {
-                    self.descend((i0, j0), (q.u0, q.v0, q.w, q.h), live, best, scratch);
+                    self.descend((i0, j0), q, live, best, scratch);
                 }
                 return;
             }
         }
         // Offsets are measured from the rectangle's first texel.
-        let (gi, gj) = (i0 + u0, j0 + v0);
+        let (gi, gj) = (i0 + rect.u0, j0 + rect.v0);
         // Start from the blocks of the level whose blocks are about half the reach, rather
         // than from the top of the pyramid.
         let (rx, ry) = ((reach * w as f64).ceil() as i64 + 1, (reach * h as f64).ceil() as i64 + 1);
@@ -715,9 +714,8 @@ impl<R: CellBound> Search<'_, R> {
             // Small blocks: every texel on its own, every cell directly (cheaper than
             // another level of blocks).
             if level <= DIRECT {
-                for k in members() {
-                    let dp = live[k].unwrap_or(0.0);
-                    let (u, v) = (k % TILE - u0, k / TILE - v0);
+                for (k, dp) in members() {
+                    let (u, v) = (k % TILE - rect.u0, k / TILE - rect.v0);
                     let own = Pending { a: node.a - u as i32, b: node.b - v as i32, ..node };
                     let best = &mut best[k];
                     if self.lower(own, Group { extra: (0, 0), depth: dp, bar: best.bar }).is_none() {
