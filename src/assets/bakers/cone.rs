@@ -69,7 +69,7 @@ pub fn cone_map_brute_force(height: &HeightMap) -> Vec<f64> {
 pub const DISTANCE_LEVELS: usize = 48;
 
 /// The fast cone ratios, the same stored map as [`cone_map_brute_force`] in every case: on
-/// a square field of at least 3 × 3, one distance transform per depth level
+/// a square field of 3 × 3 to 65536², one distance transform per depth level
 /// ([`cone_distance::cone_ratios_square`](super::cone_distance::cone_ratios_square): its
 /// time depends on the size and the number of levels, not the shape, and its worst case
 /// on smooth fields is a quarter of the search's); on other terraced fields (at most
@@ -77,7 +77,7 @@ pub const DISTANCE_LEVELS: usize = 48;
 pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
     let cells = Cells::new(&d);
-    if d.width == d.height && d.width >= 3 {
+    if d.width == d.height && (3..=super::cone_distance::SQUARE_MAX).contains(&d.width) {
         return super::cone_distance::cone_ratios_square(&d, &cells, progress);
     }
     if super::cone_distance::level_count(&d, &cells) <= DISTANCE_LEVELS {
@@ -87,8 +87,8 @@ pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     }
 }
 
-/// Cone ratios by one distance transform per depth level, on a square field of at least
-/// 3 × 3 (`cone_distance.rs`): the brute force's, bit for bit, in time that depends on the
+/// Cone ratios by one distance transform per depth level, on a square field of 3 × 3 to
+/// 65536² (`cone_distance.rs`): the brute force's, bit for bit, in time that depends on the
 /// size and the number of levels, not the shape.
 pub fn cone_ratios_by_level(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);

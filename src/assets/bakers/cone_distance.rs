@@ -71,8 +71,9 @@ fn scan_two_away(marks: &[bool], weight: i64, out: &mut [i64]) {
 #[derive(Default)]
 struct Envelope {
     points: Vec<(i64, i64)>,
-    vertex: Vec<i64>,
-    lifted: Vec<i64>,
+    /// The envelope's parabolas left to right, (vertex, lifted value): the first `len`.
+    env: Vec<(i64, i64)>,
+    len: usize,
 }
 
 impl Envelope {
@@ -86,15 +87,35 @@ impl Envelope {
     /// compared by cross-multiplying.
     fn fill<T: Copy + Into<i64>>(&mut self, f: &[T], weight: i64, cut: i64, out: &mut [i64]) {
         let n = f.len() as i64;
+        self.build(f, weight, cut, (0, n - 1));
+        self.write(weight, cut, out);
+    }
+
+    /// The lower envelope of the parabolas of f below `cut` (as [`Envelope::fill`]) that
+    /// can come below it somewhere in `lo..=hi` (a stretch of the periodic line), for
+    /// [`Envelope::write`] or [`Envelope::at`].
+    fn build<T: Copy + Into<i64>>(&mut self, f: &[T], weight: i64, cut: i64, (lo, hi): (i64, i64)) {
+        let n = f.len() as i64;
         // Copies beyond the cut's reach (weight · t² ≥ cut) cannot come below it anywhere.
         let reach = ((cut as f64 / weight as f64).sqrt().ceil() as i64).saturating_add(1);
         let half = (n / 2 + 1).min(reach);
         self.points.clear();
-        for (r, &fr) in f.iter().enumerate() {
-            let fr: i64 = fr.into();
+        let take = |r: i64| {
+            let fr: i64 = f[r as usize].into();
             if fr < cut && fr < FAR {
-                self.points.push((r as i64, fr));
+                self.points.push((r, fr));
             }
+        };
+        // The columns within reach of the stretch, in order round the line from 0.
+        let (from, to) = (lo - reach, hi + reach);
+        if to - from + 1 >= n {
+            (0..n).for_each(take);
+        } else if from < 0 {
+            (0..=to).chain(from + n..n).for_each(take);
+        } else if to >= n {
+            (0..=to - n).chain(from..n).for_each(take);
+        } else {
+            (from..=to).for_each(take);
         }
         // The cross products fit in 64 bits when every lifted value (below cut + weight · r²)
         // times a span of vertices does; else 128.
@@ -104,16 +125,48 @@ impl Envelope {
         } else {
             self.lower::<true>(n, weight, half);
         }
-        self.write(weight, cut, out);
+    }
+
+    /// The envelope's least value at each of `xs` (ascending) into `out`, FAR where it is
+    /// empty: walking its parabolas left to right, the next one takes over at x once it is
+    /// no higher there (consecutive parabolas of the envelope cross once, the later one
+    /// below to the right), so no breakpoint need be computed.
+    fn at(&self, xs: &[u32], weight: i64, out: &mut [i64]) {
+        let env = &self.env[..self.len];
+        if env.is_empty() {
+            out.fill(FAR);
+            return;
+        }
+        let value = |k: usize, x: i64| {
+            let (v, h) = env[k];
+            h - weight * v * v + weight * (x - v) * (x - v)
+        };
+        let mut k = 0;
+        for (o, &x) in out.iter_mut().zip(xs) {
+            let x = x as i64;
+            let mut here = value(k, x);
+            while k + 1 < env.len() {
+                let next = value(k + 1, x);
+                if next > here {
+                    break;
+                }
+                k += 1;
+                here = next;
+            }
+            *o = here;
+        }
     }
 
     /// The envelope of `points` with copies `half` either side, cross products in 128
     /// bits if `WIDE`.
     fn lower<const WIDE: bool>(&mut self, n: i64, weight: i64, half: i64) {
-        let Envelope { points, vertex, lifted } = self;
-        vertex.clear();
-        lifted.clear();
-        let mut add = |r: i64, fr: i64| push::<WIDE>(vertex, lifted, r, fr + weight * r * r);
+        let Envelope { points, env, len } = self;
+        // Room for every point and its copies.
+        if env.len() <= points.len() * 3 {
+            env.resize(points.len() * 3 + 1, (0, 0));
+        }
+        *len = 0;
+        let mut add = |r: i64, fr: i64| push::<WIDE>(env, len, r, fr + weight * r * r);
         // The points within `half` of the line's end, one tile to the left; all of them;
         // those within `half` of its start, one tile to the right.
         let tail = points.partition_point(|&(r, _)| r < n - half);
@@ -133,17 +186,16 @@ impl Envelope {
     /// from the first x where it is no higher than parabola k − 1,
     /// (h_k − h_{k−1}) / (2·weight·(v_k − v_{k−1})) rounded up, to where k + 1 takes over.
     fn write(&self, weight: i64, cut: i64, out: &mut [i64]) {
-        let (vertex, lifted) = (&self.vertex, &self.lifted);
+        let env = &self.env[..self.len];
         let n = out.len() as i64;
         out.fill(FAR);
         let mut from = 0;
-        for k in 0..vertex.len() {
-            let to = if k + 1 == vertex.len() {
-                n
-            } else {
-                ceil_div_within(lifted[k + 1] - lifted[k], 2 * weight * (vertex[k + 1] - vertex[k]), n)
+        for (k, &(v, h)) in env.iter().enumerate() {
+            let to = match env.get(k + 1) {
+                None => n,
+                Some(&(v1, h1)) => ceil_div_within(h1 - h, 2 * weight * (v1 - v), n),
             };
-            let (v, base) = (vertex[k], lifted[k] - weight * vertex[k] * vertex[k]);
+            let base = h - weight * v * v;
             for x in from..to {
                 let value = base + weight * (x - v) * (x - v);
                 if value < cut {
@@ -155,14 +207,14 @@ impl Envelope {
     }
 }
 
-/// Adds parabola (r, lifted hr) to the envelope's right end, first popping those it hides:
-/// v while r overtakes v at or before v overtook the one before it.
+/// Adds parabola (r, lifted hr) to the envelope `env[..len]`'s right end, first popping
+/// those it hides: v while r overtakes v at or before v overtook the one before it.
 #[inline(always)]
-fn push<const WIDE: bool>(vertex: &mut Vec<i64>, lifted: &mut Vec<i64>, r: i64, hr: i64) {
-    while vertex.len() >= 2 {
-        let k = vertex.len();
-        let (u, v) = (vertex[k - 2], vertex[k - 1]);
-        let (hu, hv) = (lifted[k - 2], lifted[k - 1]);
+fn push<const WIDE: bool>(env: &mut [(i64, i64)], len: &mut usize, r: i64, hr: i64) {
+    let mut k = *len;
+    assert!(k < env.len(), "room for one more parabola");
+    while k >= 2 {
+        let ((u, hu), (v, hv)) = (env[k - 2], env[k - 1]);
         let pop = if WIDE {
             (hr - hv) as i128 * (v - u) as i128 <= (hv - hu) as i128 * (r - v) as i128
         } else {
@@ -171,11 +223,10 @@ fn push<const WIDE: bool>(vertex: &mut Vec<i64>, lifted: &mut Vec<i64>, r: i64, 
         if !pop {
             break;
         }
-        vertex.pop();
-        lifted.pop();
+        k -= 1;
     }
-    vertex.push(r);
-    lifted.push(hr);
+    env[k] = (r, hr);
+    *len = k + 1;
 }
 
 /// ⌈num / den⌉ clamped to 0..=n, for den > 0: estimated in floating point (a division of
@@ -329,9 +380,27 @@ fn transpose<T: Copy + Send + Sync>(src: &[T], w: usize, h: usize, dst: &mut [T]
 /// four cells around p are evaluated exactly, as the brute force does. Θ(L·N²) for L
 /// depth levels (at most 256: the field is the 8-bit one the tracers sample), whatever the
 /// field's shape.
+///
+/// **Texels sit out the levels where they cannot narrow.** The levels run in blocks of up
+/// to [`BLOCK`]. The marks of a block's last level are a superset of every earlier level's,
+/// so the distance to them, D_end(p), bounds D_m(p) from below for every level m of the
+/// block: where D_end(p) ≥ best(p) · (d_p − m) already, no mark of level m can narrow p's
+/// cone, nor of any later level of the block (the right side only shrinks). So each
+/// worker first computes D_end for its block (the block's marks put in, one transform, the
+/// marks taken out), and a row's envelope is built and read only at the texels still in —
+/// only from the columns within their reach, read by walking its parabolas, no breakpoint
+/// divided out. The bound prunes well only where best(p) is near its final value, so
+/// before the blocks run, every block's last level runs alone, every texel taking part:
+/// each is a real level, its ratios upper bounds, and together they come near the final
+/// cones (two extra transforms per block: blocks shorter than [`MIN_BOUNDED`] run without).
+/// Down the columns only the strips that got a mark at the level are swept again. None of
+/// this changes a bit of the result: a texel that sits a level out would have been refused
+/// by the per-texel test (a distance at least its bound), and a column distance left out
+/// of a later level's envelope because it did not change gives a wider cone there than the
+/// bound or the level that saw it.
 pub fn cone_ratios_square(d: &DepthField, cells: &Cells, progress: &Progress) -> Vec<f64> {
     let n = d.width;
-    assert!(d.height == n && n >= 3, "a square field of at least 3 × 3");
+    assert!(d.height == n && (3..=SQUARE_MAX).contains(&n), "a square field of 3 × 3 to {SQUARE_MAX}²");
     let reach = reach(d, cells);
     // The four cells around each apex bound its cone by their slope, as the brute force's.
     let mut best = vec![MAX_RATIO; n * n];
@@ -356,28 +425,70 @@ pub fn cone_ratios_square(d: &DepthField, cells: &Cells, progress: &Progress) ->
             start = k;
         }
     }
-    progress.start(runs.len() as u64);
-    // Each worker sweeps chunks of consecutive levels with its own marks, distances and
-    // best ratios (a level's transform needs nothing from another's), taking chunks in
-    // increasing order so its marks only grow; a chunk's results are merged into the shared
-    // best, and the next chunk starts from it (any upper bound is a valid limit to prune by).
+    // Blocks of consecutive levels, at least four per worker (so that they share the work
+    // evenly) and at most BLOCK levels long. Blocks of MIN_BOUNDED levels or more: first the
+    // last level of each alone, for every texel (an upper bound on every cone near its
+    // final one), then each block whole, a texel taking part in a level only while the
+    // block's last marks leave it room to narrow; shorter blocks run whole, every texel.
     let workers = rayon::current_num_threads().max(1);
-    let chunk = runs.len().div_ceil(workers * 4).max(1);
+    let size = runs.len().div_ceil(workers * 4).clamp(1, BLOCK);
+    let bounded = size >= MIN_BOUNDED;
+    let blocks: Vec<std::ops::Range<usize>> =
+        (0..runs.len()).step_by(size).map(|first| first..(first + size).min(runs.len())).collect();
+    progress.start((runs.len() + if bounded { blocks.len() } else { 0 }) as u64);
+    // Each run's reach; the per-point reaches are no longer needed (at 4096², 128 MiB).
+    let depth: Vec<f64> = runs.iter().map(|r| reach[order[r.start] as usize]).collect();
+    drop(reach);
+    let levels = Levels { d, depth: &depth, order: &order, runs: &runs };
+    let best = if bounded {
+        let ends: Vec<std::ops::Range<usize>> = blocks.iter().map(|b| b.end - 1..b.end).collect();
+        sweep_blocks(&levels, &ends, false, best, progress)
+    } else {
+        best
+    };
+    let best = sweep_blocks(&levels, &blocks, bounded, best, progress);
+    best.iter().map(|&c| c.min(MAX_RATIO)).collect()
+}
+
+/// The widest square field [`cone_ratios_square`] takes (its lists of texels hold 16 bits).
+pub const SQUARE_MAX: usize = 1 << 16;
+
+/// The most levels per block of [`cone_ratios_square`], and the fewest for which the
+/// bounds pay for their two extra transforms per block (one level alone, one for the
+/// bound).
+const BLOCK: usize = 32;
+const MIN_BOUNDED: usize = 8;
+
+/// Each worker takes blocks of consecutive levels in increasing order with marks, distances
+/// and best ratios of its own (a level's transform needs nothing from another's), so its
+/// marks only grow; a block's results are merged into the shared best, and the next block
+/// starts from it (any upper bound is a valid limit to prune by). With `bounded`, a texel
+/// sits out a level of the block where the block's last marks, nearer than that level's,
+/// already give it no narrower cone.
+fn sweep_blocks(
+    levels: &Levels,
+    blocks: &[std::ops::Range<usize>],
+    bounded: bool,
+    best: Vec<f64>,
+    progress: &Progress,
+) -> Vec<f64> {
+    let n = levels.d.width;
+    let workers = rayon::current_num_threads().max(1);
     let next = std::sync::atomic::AtomicUsize::new(0);
     let shared = std::sync::Mutex::new(best);
-    let levels = Levels { d, reach: &reach, order: &order, runs: &runs };
     (0..workers).into_par_iter().for_each(|_| {
         let mut sweep: Option<Sweep> = None;
         loop {
-            let first = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed) * chunk;
-            if first >= runs.len() {
-                break;
-            }
+            let b = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let Some(block) = blocks.get(b) else { break };
             let s = sweep.get_or_insert_with(|| Sweep::new(n));
             s.take(&shared.lock().unwrap_or_else(|e| e.into_inner()));
-            s.catch_up(&levels, first);
-            for run in first..(first + chunk).min(runs.len()) {
-                s.level(&levels, run);
+            s.catch_up(levels, block.start);
+            if bounded {
+                s.bound_by(levels, block.clone());
+            }
+            for run in block.clone() {
+                s.level(levels, run, run == block.start, bounded);
                 progress.advance(1);
             }
             let mut best = shared.lock().unwrap_or_else(|e| e.into_inner());
@@ -386,15 +497,14 @@ pub fn cone_ratios_square(d: &DepthField, cells: &Cells, progress: &Progress) ->
             }
         }
     });
-    let best = shared.into_inner().unwrap_or_else(|e| e.into_inner());
-    best.iter().map(|&c| c.min(MAX_RATIO)).collect()
+    shared.into_inner().unwrap_or_else(|e| e.into_inner())
 }
 
-/// What every worker of [`cone_ratios_square`] reads: the field, each lattice point's
-/// reach, the points in order of reach and the runs of equal reach (the levels).
+/// What every worker of [`cone_ratios_square`] reads: the field, the lattice points in
+/// order of reach, the runs of equal reach (the levels) and each run's reach.
 struct Levels<'a> {
     d: &'a DepthField,
-    reach: &'a [f64],
+    depth: &'a [f64],
     order: &'a [u32],
     runs: &'a [std::ops::Range<usize>],
 }
@@ -415,9 +525,23 @@ struct Sweep {
     /// holding any.
     fresh: Vec<u32>,
     dirty: Vec<bool>,
+    /// Per strip of columns: whether the level's marks touch it, and whether its `fresh`
+    /// may hold distances of an earlier level.
+    touched: Vec<bool>,
+    stale: Vec<bool>,
     run: Vec<u32>,
     best: Vec<f64>,
+    /// Per texel, the squared distance (texels) to the nearest other mark of the current
+    /// block's last level: no level of the block has one nearer.
+    bound: Vec<f32>,
+    /// Per row (at y · n), the texels still in the current block after the last level that
+    /// swept the row (x, in 16 bits: at 4096², 64 MiB a worker), and how many.
+    lists: Vec<u16>,
+    listed: Vec<u32>,
     scratch: Envelope,
+    /// The texels of the row being swept that may narrow at this level (ascending), and
+    /// the squared distances to their nearest marks.
+    active: Vec<u32>,
     across: Vec<i64>,
     same_row: Vec<i64>,
 }
@@ -435,9 +559,15 @@ impl Sweep {
             vertical: vec![u32::MAX; n * n],
             fresh: vec![u32::MAX; n * n],
             dirty: vec![true; n],
+            touched: Vec::new(),
+            stale: vec![true; n.div_ceil(STRIP)],
             run: vec![0; n],
             best: vec![MAX_RATIO; n * n],
+            bound: Vec::new(),
+            lists: Vec::new(),
+            listed: vec![0; n],
             scratch: Envelope::default(),
+            active: Vec::with_capacity(n),
             across: vec![0; n],
             same_row: vec![0; n],
         }
@@ -450,17 +580,19 @@ impl Sweep {
         }
     }
 
-    /// Add level `run`'s points as marks.
-    fn mark(&mut self, levels: &Levels, run: usize) {
+    /// Set or clear the marks of level `run`'s points.
+    fn mark(&mut self, levels: &Levels, run: usize, on: bool) {
         let n = self.n;
         for &k in &levels.order[levels.runs[run].clone()] {
             let (x, y) = (k as usize % n, (k as usize / n) as u32);
-            self.marks[k as usize] = true;
-            if self.first[x] == NO_ROW || y < self.first[x] {
-                self.first[x] = y;
-            }
-            if self.last[x] == NO_ROW || y > self.last[x] {
-                self.last[x] = y;
+            self.marks[k as usize] = on;
+            if on {
+                if self.first[x] == NO_ROW || y < self.first[x] {
+                    self.first[x] = y;
+                }
+                if self.last[x] == NO_ROW || y > self.last[x] {
+                    self.last[x] = y;
+                }
             }
         }
     }
@@ -468,24 +600,58 @@ impl Sweep {
     /// Add the marks of every level before `run` not yet in.
     fn catch_up(&mut self, levels: &Levels, run: usize) {
         for r in self.done..run {
-            self.mark(levels, r);
+            self.mark(levels, r, true);
         }
+        self.done = self.done.max(run);
+    }
+
+    /// `bound`: per texel the squared distance to the nearest other mark once the levels of
+    /// `block` are in — then the marks are as before (the block's first level must then
+    /// run in full: the column distances are those of the block's end).
+    fn bound_by(&mut self, levels: &Levels, block: std::ops::Range<usize>) {
+        let n = self.n;
+        let (first, last) = (self.first.clone(), self.last.clone());
+        for r in block.clone() {
+            self.mark(levels, r, true);
+        }
+        self.columns(true, &[]);
+        self.bound.resize(n * n, 0.0);
+        self.lists.resize(n * n, 0);
+        // Column distances are at most n² (none nearer than a tile), so a cut above it
+        // keeps every parabola and the envelope's products in 64 bits.
+        let top = (n * n) as i64;
+        for y in 0..n {
+            self.scratch.fill(&self.fresh[y * n..(y + 1) * n], 1, top + 1, &mut self.across);
+            scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
+            for ((o, &a), &s) in
+                self.bound[y * n..(y + 1) * n].iter_mut().zip(&self.across).zip(&self.same_row)
+            {
+                // Rounded down: f32 holds every integer to 2²⁴ and those above to within
+                // one part in 2²⁴.
+                *o = (a.min(s).min(top) as f64 * (1.0 - 1e-7)) as f32;
+            }
+        }
+        for r in block {
+            self.mark(levels, r, false);
+        }
+        (self.first, self.last) = (first, last);
     }
 
     /// Level `run`: its marks, then the transform and each deeper texel's ratio.
     ///
-    /// Only what changed since the level before counts, when this worker ran that level:
-    /// a texel's distance to the marks can only shrink as levels are added while its rise
-    /// d_p − m shrinks, so an unchanged distance gives a wider cone than the level before
-    /// did. So the envelope takes only the columns whose distance shrank (and the row's new
-    /// marks), and a row where nothing changed is skipped.
-    fn level(&mut self, levels: &Levels, run: usize) {
-        let full = self.done != run;
-        self.mark(levels, run);
+    /// Unless `full`, only what changed since the level before counts (this worker ran
+    /// it): a texel's distance to the marks can only shrink as levels are added while its
+    /// rise d_p − m shrinks, so an unchanged distance gives a wider cone than the level
+    /// before did — or than the bound that kept the texel out of it. So the envelope takes
+    /// only the columns whose distance shrank (and the row's new marks), and a row where
+    /// nothing changed is skipped. With `bounded`, a texel whose `bound` already gives no
+    /// narrower cone at this level sits it out (and every later level of the block).
+    fn level(&mut self, levels: &Levels, run: usize, full: bool, bounded: bool) {
+        self.mark(levels, run, true);
         self.done = run + 1;
         let n = self.n;
-        let m = levels.reach[levels.order[levels.runs[run].start] as usize];
-        self.columns(full);
+        let m = levels.depth[run];
+        self.columns(full, &levels.order[levels.runs[run].clone()]);
         let (scale, nn) = ((n * n) as f64, (n * n) as i64);
         // The level's new marks, in order of index: row by row.
         let new = &levels.order[levels.runs[run].clone()];
@@ -502,33 +668,47 @@ impl Sweep {
             }
             let depths = &levels.d.data[y * n..(y + 1) * n];
             let best = &mut self.best[y * n..(y + 1) * n];
-            // Only distances below a texel's limit can narrow its cone: columns whose own
-            // distance is already past the row's largest limit are left out of the envelope.
-            let row_limit = widest(depths, best, m) * n as f64;
-            if row_limit <= 0.0 {
+            // The texels that may narrow, and the farthest a useful mark can be (texels).
+            // In a block, a texel once out stays out (its reach only shrinks), so after the
+            // block's first level only the row's texels still in are tested again.
+            let row_limit = if bounded {
+                let list = &mut self.lists[y * n..(y + 1) * n];
+                let from = (!full).then(|| &list[..self.listed[y] as usize]);
+                let bound = &self.bound[y * n..(y + 1) * n];
+                let widest = gather::<true>(depths, best, bound, (m, n as f64), from, &mut self.active);
+                for (l, &x) in list.iter_mut().zip(&self.active) {
+                    *l = x as u16;
+                }
+                self.listed[y] = self.active.len() as u32;
+                widest
+            } else {
+                gather::<false>(depths, best, &[], (m, n as f64), None, &mut self.active)
+            };
+            if self.active.is_empty() {
                 continue;
             }
-            // dx² + dy² below (row_limit)², with slack for rounding; n² and beyond give a
-            // ratio of at least 1, never narrower than the cap.
+            // Columns whose own distance is past the row's limit are left out of the
+            // envelope: dx² + dy² below (row_limit)², with slack for rounding; n² and
+            // beyond give a ratio of at least 1, never narrower than the cap.
             let cut = ((row_limit * row_limit * (1.0 + 1e-9)).ceil() as i64 + 1).min(nn);
-            self.scratch.fill(&self.fresh[y * n..(y + 1) * n], 1, cut, &mut self.across);
+            let span = (self.active[0] as i64, self.active[self.active.len() - 1] as i64);
+            self.scratch.build(&self.fresh[y * n..(y + 1) * n], 1, cut, span);
+            let across = &mut self.across[..self.active.len()];
+            self.scratch.at(&self.active, 1, across);
             if full {
                 scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
-                for (a, s) in self.across.iter_mut().zip(&self.same_row) {
-                    *a = (*a).min(*s);
+                for (a, &x) in across.iter_mut().zip(&self.active) {
+                    *a = (*a).min(self.same_row[x as usize]);
                 }
             } else {
-                nearest_other(&positions, &mut self.across);
+                nearest_other(&positions, n as i64, &self.active, across);
             }
-            for x in 0..n {
-                let q = self.across[x];
+            for (&q, &x) in across.iter().zip(&self.active) {
+                let x = x as usize;
                 if q >= FAR {
                     continue;
                 }
                 let dp = depths[x];
-                if dp <= m {
-                    continue;
-                }
                 let q = q * nn; // texture units · N², squared: N²·(dx² + dy²)
                 let limit = best[x] * (dp - m) * scale;
                 if q as f64 > limit * limit * (1.0 + 1e-9) {
@@ -546,51 +726,101 @@ impl Sweep {
     /// torus), squared — one sweep down from the column's last mark and one up from its
     /// first, every column at once. `fresh` keeps the distances that shrank since the
     /// last level (all of them if `full`), `dirty` the rows holding any.
-    fn columns(&mut self, full: bool) {
+    fn columns(&mut self, full: bool, new: &[u32]) {
         let n = self.n;
         let top = n as u32;
-        for (r, &last) in self.run.iter_mut().zip(&self.last) {
-            // Rows since the last mark above row 0, through the wrap (none: a tile).
-            *r = if last == NO_ROW { top } else { top - 1 - last };
+        // Only the columns that got marks can change: the rest keep their distances, and
+        // their `fresh` is cleared where an earlier level left some (in strips of STRIP).
+        let strips = n.div_ceil(STRIP);
+        self.touched.clear();
+        self.touched.resize(strips, full);
+        for &k in new {
+            self.touched[k as usize % n / STRIP] = true;
         }
+        let spans = |on: &dyn Fn(usize) -> bool| {
+            let mut spans: Vec<std::ops::Range<usize>> = Vec::new();
+            for c in (0..strips).filter(|&c| on(c)) {
+                let (from, to) = (c * STRIP, ((c + 1) * STRIP).min(n));
+                match spans.last_mut() {
+                    Some(last) if last.end == from => last.end = to,
+                    _ => spans.push(from..to),
+                }
+            }
+            spans
+        };
+        let stale = spans(&|c| self.stale[c] && !self.touched[c]);
+        let spans = spans(&|c| self.touched[c]);
         for y in 0..n {
-            let (marks, out) = (&self.marks[y * n..(y + 1) * n], &mut self.fresh[y * n..(y + 1) * n]);
-            for ((o, r), &mark) in out.iter_mut().zip(self.run.iter_mut()).zip(marks) {
-                *o = *r + 1;
-                *r = if mark { 0 } else { *r + 1 };
+            for span in &stale {
+                self.fresh[y * n + span.start..y * n + span.end].fill(u32::MAX);
             }
         }
-        for (r, &first) in self.run.iter_mut().zip(&self.first) {
-            // Rows to the first mark below row n − 1, through the wrap.
-            *r = if first == NO_ROW { top } else { first };
+        for (s, &t) in self.stale.iter_mut().zip(&self.touched) {
+            *s = t;
+        }
+        for span in &spans {
+            for (r, &last) in self.run[span.clone()].iter_mut().zip(&self.last[span.clone()]) {
+                // Rows since the last mark above row 0, through the wrap (none: a tile).
+                *r = if last == NO_ROW { top } else { top - 1 - last };
+            }
+        }
+        for y in 0..n {
+            for span in &spans {
+                let row = y * n + span.start..y * n + span.end;
+                let (marks, out) = (&self.marks[row.clone()], &mut self.fresh[row]);
+                for ((o, r), &mark) in out.iter_mut().zip(self.run[span.clone()].iter_mut()).zip(marks) {
+                    *o = *r + 1;
+                    *r = if mark { 0 } else { *r + 1 };
+                }
+            }
+        }
+        for span in &spans {
+            for (r, &first) in self.run[span.clone()].iter_mut().zip(&self.first[span.clone()]) {
+                // Rows to the first mark below row n − 1, through the wrap.
+                *r = if first == NO_ROW { top } else { first };
+            }
         }
         for y in (0..n).rev() {
-            let marks = &self.marks[y * n..(y + 1) * n];
-            let (out, old) = (&mut self.fresh[y * n..(y + 1) * n], &mut self.vertical[y * n..(y + 1) * n]);
-            self.dirty[y] = shrink(out, &mut self.run, marks, old, top, full);
+            let mut dirty = false;
+            for span in &spans {
+                let row = y * n + span.start..y * n + span.end;
+                let marks = &self.marks[row.clone()];
+                let (out, old) = (&mut self.fresh[row.clone()], &mut self.vertical[row]);
+                dirty |= shrink(out, &mut self.run[span.clone()], marks, old, top, full);
+            }
+            self.dirty[y] = dirty;
         }
     }
 }
 
-/// The largest `best · (depth − m)` over the texels deeper than m (0 if none): the widest
-/// a cone may reach at level m. In lanes of eight, so that it compiles to vector code.
-fn widest(depths: &[f64], best: &[f64], m: f64) -> f64 {
-    const LANES: usize = 8;
-    let mut lanes = [0.0f64; LANES];
-    let (d_chunks, b_chunks) = (depths.chunks_exact(LANES), best.chunks_exact(LANES));
-    let (d_rest, b_rest) = (d_chunks.remainder(), b_chunks.remainder());
-    for (d, b) in d_chunks.zip(b_chunks) {
-        for k in 0..LANES {
-            let rise = d[k] - m;
-            let t = if rise > 0.0 { b[k] * rise } else { 0.0 };
-            lanes[k] = if t > lanes[k] { t } else { lanes[k] };
+/// Columns per strip of [`Sweep::columns`].
+const STRIP: usize = 16;
+
+/// The texels of a row that may narrow at level m into `active` (ascending), taken from
+/// `from` (ascending, or every texel if None): deeper than m, and reaching past their
+/// bound (if `BOUNDED`; with slack for rounding), a cone of `best · (depth − m)` texture
+/// units; the largest such reach, in texels (`n` per unit).
+fn gather<const BOUNDED: bool>(
+    depths: &[f64],
+    best: &[f64],
+    bound: &[f32],
+    (m, n): (f64, f64),
+    from: Option<&[u16]>,
+    active: &mut Vec<u32>,
+) -> f64 {
+    active.clear();
+    let mut widest = 0.0f64;
+    let mut test = |x: usize| {
+        let (d, b) = (depths[x], best[x]);
+        let t = b * (d - m) * n;
+        if d > m && t > 0.0 && (!BOUNDED || bound[x] as f64 <= t * t * (1.0 + 1e-9)) {
+            active.push(x as u32);
+            widest = widest.max(t);
         }
-    }
-    let mut widest = lanes.iter().copied().fold(0.0, f64::max);
-    for (&d, &b) in d_rest.iter().zip(b_rest) {
-        if d > m {
-            widest = widest.max(b * (d - m));
-        }
+    };
+    match from {
+        Some(from) => from.iter().for_each(|&x| test(x as usize)),
+        None => (0..depths.len()).for_each(test),
     }
     widest
 }
@@ -628,14 +858,15 @@ fn shrink(out: &mut [u32], run: &mut [u32], marks: &[bool], old: &mut [u32], top
 }
 
 /// Along one periodic line of n positions, with marks at `positions` (ascending): folds
-/// into `out[x]` t² to the nearest mark at offset t ≠ 0 (either way round).
-fn nearest_other(positions: &[i64], out: &mut [i64]) {
-    let (n, k) = (out.len() as i64, positions.len());
+/// into `out[i]` t² to the nearest mark at offset t ≠ 0 from `xs[i]` (either way round;
+/// `xs` ascending).
+fn nearest_other(positions: &[i64], n: i64, xs: &[u32], out: &mut [i64]) {
+    let k = positions.len();
     if k == 0 {
         return;
     }
     let mut j = 0;
-    for (x, slot) in out.iter_mut().enumerate() {
+    for (slot, &x) in out.iter_mut().zip(xs) {
         let x = x as i64;
         // positions[j]: the first at or after x.
         while j < k && positions[j] < x {
