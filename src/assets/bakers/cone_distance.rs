@@ -539,9 +539,10 @@ struct Sweep {
     lists: Vec<u16>,
     listed: Vec<u32>,
     scratch: Envelope,
-    /// The texels of the row being swept that may narrow at this level (ascending), and
-    /// the squared distances to their nearest marks.
+    /// The texels of the row being swept that may narrow at this level (ascending).
     active: Vec<u32>,
+    /// Squared distances (texels) to the nearest marks: of the active texels, by the
+    /// envelope (or of every texel, for the bound); in the row itself, of every texel.
     across: Vec<i64>,
     same_row: Vec<i64>,
 }
@@ -724,8 +725,9 @@ impl Sweep {
 
     /// Down each column: rows to the nearest mark in another row (either way round the
     /// torus), squared — one sweep down from the column's last mark and one up from its
-    /// first, every column at once. `fresh` keeps the distances that shrank since the
-    /// last level (all of them if `full`), `dirty` the rows holding any.
+    /// first, every column of the strips that got one of the level's marks `new` at once
+    /// (every strip if `full`). `fresh` keeps the distances that shrank since the last
+    /// level (all of them if `full`), `dirty` the rows holding any.
     fn columns(&mut self, full: bool, new: &[u32]) {
         let n = self.n;
         let top = n as u32;
