@@ -649,9 +649,10 @@ impl<R: CellBound> Search<'_, R> {
         best.map(|b| (b.ratio, b.by))
     }
 
-    /// The search for the live texels of a rectangle of the tile at (i0, j0): one descent for all of them, or, where their bounds differ so much that the
-    /// shared bound would open far more blocks than theirs (white noise: each texel's cone
-    /// ends at its own neighbour), one per quarter.
+    /// The search for the live texels of a rectangle of the tile at (i0, j0): one descent
+    /// for all of them, or, where their bounds differ so much that the shared bound would
+    /// open far more blocks than theirs (white noise: each texel's cone ends at its own
+    /// neighbour), one per quarter.
     fn descend(
         &self,
         (i0, j0): (usize, usize),

@@ -581,7 +581,9 @@ impl Sweep {
         }
     }
 
-    /// Set or clear the marks of level `run`'s points.
+    /// Set or clear the marks of level `run`'s points. Clearing leaves each column's first
+    /// and last marked row as they were: [`Sweep::bound_by`], the one caller that clears,
+    /// puts back the ones it saved.
     fn mark(&mut self, levels: &Levels, run: usize, on: bool) {
         let n = self.n;
         for &k in &levels.order[levels.runs[run].clone()] {
@@ -652,10 +654,10 @@ impl Sweep {
         self.done = run + 1;
         let n = self.n;
         let m = levels.depth[run];
-        self.columns(full, &levels.order[levels.runs[run].clone()]);
-        let (scale, nn) = ((n * n) as f64, (n * n) as i64);
         // The level's new marks, in order of index: row by row.
         let new = &levels.order[levels.runs[run].clone()];
+        self.columns(full, new);
+        let (scale, nn) = ((n * n) as f64, (n * n) as i64);
         let mut next_new = 0;
         let mut positions: Vec<i64> = Vec::new();
         for y in 0..n {
