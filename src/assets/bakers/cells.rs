@@ -316,25 +316,41 @@ impl Slopes {
         m: f32::NEG_INFINITY,
     };
 
-    /// The slopes of every block of one level, from every corner of its cells.
+    /// The slopes of every block of one level, from every corner of its cells (gathered in
+    /// f64 a row of blocks at a time, rounded into f32 once per block).
     fn fill(cells: &Cells, level: usize, out: &mut Level) {
         let (w, h) = (cells.width, cells.height);
         let span = 1usize << level;
         let half = span as f64 / 2.0;
-        for j in 0..h {
-            for i in 0..w {
-                let k = j * w + i;
-                let at = out.index(i / span, j / span);
-                let s = &mut out.nodes[at].slopes;
-                // The corner positions relative to the block's centre, in texels.
-                let (ox, oy) = ((i % span) as f64 - half, (j % span) as f64 - half);
-                for c in 0..4 {
-                    let (gx, gy) = cells.gradient(k, c);
-                    let (x, y) = (ox + (c & 1) as f64, oy + (c >> 1) as f64);
-                    s.gx = [s.gx[0].min(down(gx)), s.gx[1].max(up(gx))];
-                    s.gy = [s.gy[0].min(down(gy)), s.gy[1].max(up(gy))];
-                    s.m = s.m.max(up(gx * x + gy * y));
+        // Per block of the row: least and most gx, least and most gy, most g · (y − c).
+        let none = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+        let mut row = vec![none; out.w];
+        for j0 in (0..h).step_by(span) {
+            row.fill(none);
+            for j in j0..(j0 + span).min(h) {
+                let oy = (j - j0) as f64 - half;
+                for i in 0..w {
+                    let k = j * w + i;
+                    let s = &mut row[i / span];
+                    // The corner positions relative to the block's centre, in texels.
+                    let ox = (i % span) as f64 - half;
+                    for c in 0..4 {
+                        let (gx, gy) = cells.gradient(k, c);
+                        let (x, y) = (ox + (c & 1) as f64, oy + (c >> 1) as f64);
+                        *s = [
+                            s[0].min(gx),
+                            s[1].max(gx),
+                            s[2].min(gy),
+                            s[3].max(gy),
+                            s[4].max(gx * x + gy * y),
+                        ];
+                    }
                 }
+            }
+            for (x, s) in row.iter().enumerate() {
+                let at = out.index(x, j0 / span);
+                out.nodes[at].slopes =
+                    Slopes { gx: [down(s[0]), up(s[1])], gy: [down(s[2]), up(s[3])], m: up(s[4]) };
             }
         }
     }
@@ -523,11 +539,16 @@ struct Best {
 }
 
 impl Best {
-    fn offer(&mut self, v: f64, cell: (i64, i64)) {
+    /// Whether `v` (the bound of `cell`) narrowed the bar.
+    fn offer(&mut self, v: f64, cell: (i64, i64)) -> bool {
         if v < self.ratio {
+            let bar = self.bar;
             self.ratio = v;
             self.bar = bucket_floor(v);
             self.by = Some(cell);
+            self.bar != bar
+        } else {
+            false
         }
     }
 }
@@ -715,6 +736,7 @@ impl<R: CellBound> Search<'_, R> {
             // Small blocks: every texel on its own, every cell directly (cheaper than
             // another level of blocks).
             if level <= DIRECT {
+                let mut narrowed = false;
                 for (k, dp) in members() {
                     let (u, v) = (k % TILE - rect.u0, k / TILE - rect.v0);
                     let own = Pending { a: node.a - u as i32, b: node.b - v as i32, ..node };
@@ -727,11 +749,14 @@ impl<R: CellBound> Search<'_, R> {
                         self.extent(own, (0, 0)).expect("a bounded block is in the window");
                     for b in b0..b1 {
                         for a in a0..a1 {
-                            best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+                            narrowed |= best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
                         }
                     }
                 }
-                all = group(best);
+                // The shared bound depends only on the bars.
+                if narrowed {
+                    all = group(best);
+                }
                 continue;
             }
             let (cw, ch) = (&self.levels[level - 1].w, &self.levels[level - 1].h);

@@ -142,8 +142,12 @@ impl CellBound for Relaxed {
                 if corners.iter().all(|&(x, y)| f(x, y) < -margin) {
                     continue;
                 }
+                // The quarter nearest p last, so it is searched first and `least` falls soon.
                 let half = side / 2;
-                for (dx, dy) in [(0, 0), (half, 0), (0, half), (half, half)] {
+                let near = |o: usize, p: f64| if p < (o + half) as f64 * step { 0 } else { half };
+                let (nx, ny) = (near(x0, px), near(y0, py));
+                let (fx, fy) = (half - nx, half - ny);
+                for (dx, dy) in [(fx, fy), (fx, ny), (nx, fy), (nx, ny)] {
                     stack[len] = (x0 + dx, y0 + dy, half);
                     len += 1;
                 }
