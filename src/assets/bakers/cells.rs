@@ -403,6 +403,9 @@ fn step_f32(f: f32, dir: i8) -> f32 {
     }
 }
 
+/// The offsets [a0, a1) × [b0, b1) of a block's cells that a group sees, if any.
+type Extent = Option<((i64, i64), (i64, i64))>;
+
 /// A copy of a block waiting in the search: the square of its lower bound on the ratio, its
 /// level and place in the pyramid, and the offset from p of its first cell.
 #[derive(Clone, Copy)]
@@ -737,16 +740,19 @@ impl<R: CellBound> Search<'_, R> {
             // another level of blocks).
             if level <= DIRECT {
                 let mut narrowed = false;
+                let (size, block) =
+                    (self.size(node), self.levels[level].at(node.x as usize, node.y as usize));
                 for (k, dp) in members() {
                     let (u, v) = (k % TILE - rect.u0, k / TILE - rect.v0);
-                    let own = Pending { a: node.a - u as i32, b: node.b - v as i32, ..node };
+                    let copy = (node.a as i64 - u as i64, node.b as i64 - v as i64);
                     let best = &mut best[k];
-                    if self.lower(own, Group { extra: (0, 0), depth: dp, bar: best.bar }).is_none() {
+                    let Some(extent) = self.extent(copy, size, (0, 0)) else { continue };
+                    let own = Group { extra: (0, 0), depth: dp, bar: best.bar };
+                    if self.lower_within(block, node.level, copy, extent, own).is_none() {
                         continue;
                     }
                     let apex = Apex { i: gi + u, j: gj + v, depth: dp };
-                    let ((a0, a1), (b0, b1)) =
-                        self.extent(own, (0, 0)).expect("a bounded block is in the window");
+                    let ((a0, a1), (b0, b1)) = extent;
                     for b in b0..b1 {
                         for a in a0..a1 {
                             narrowed |= best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
@@ -785,21 +791,25 @@ impl<R: CellBound> Search<'_, R> {
         }
     }
 
-    /// The offsets from the first texel, [a0, a1) × [b0, b1), of the cells of a block's copy
-    /// that lie in the window of some texel of a group (`extra` as in [`Group`]); None when
-    /// none does.
+    /// The cells a block has along x and y (the last of a row or column may be narrower).
     #[inline(always)]
-    fn extent(&self, node: Pending, extra: (i64, i64)) -> Option<((i64, i64), (i64, i64))> {
+    fn size(&self, node: Pending) -> (i64, i64) {
         let span = 1usize << node.level;
         let (w, h) = (self.d.width, self.d.height);
-        let (nx, ny) = (
+        (
             (((node.x as usize + 1) * span).min(w) - node.x as usize * span) as i64,
             (((node.y as usize + 1) * span).min(h) - node.y as usize * span) as i64,
-        );
+        )
+    }
+
+    /// The offsets from the first texel, [a0, a1) × [b0, b1), of the cells of a block's copy
+    /// (`size` cells from its first at (a, b)) that lie in the window of some texel of a
+    /// group (`extra` as in [`Group`]); None when none does.
+    #[inline(always)]
+    fn extent(&self, (a, b): (i64, i64), size: (i64, i64), extra: (i64, i64)) -> Extent {
         let (wx, wy) = &self.window;
-        let (a, b) = (node.a as i64, node.b as i64);
-        let (a0, a1) = (a.max(wx.start), (a + nx).min(wx.end + extra.0));
-        let (b0, b1) = (b.max(wy.start), (b + ny).min(wy.end + extra.1));
+        let (a0, a1) = (a.max(wx.start), (a + size.0).min(wx.end + extra.0));
+        let (b0, b1) = (b.max(wy.start), (b + size.1).min(wy.end + extra.1));
         (a0 < a1 && b0 < b1).then_some(((a0, a1), (b0, b1)))
     }
 
@@ -809,7 +819,23 @@ impl<R: CellBound> Search<'_, R> {
     /// narrow the cone of any.
     #[inline(always)]
     fn lower(&self, node: Pending, group: Group) -> Option<f64> {
-        let ((a0, a1), (b0, b1)) = self.extent(node, group.extra)?;
+        let copy = (node.a as i64, node.b as i64);
+        let extent = self.extent(copy, self.size(node), group.extra)?;
+        let block = self.levels[node.level as usize].at(node.x as usize, node.y as usize);
+        self.lower_within(block, node.level, copy, extent, group)
+    }
+
+    /// [`Search::lower`] for a block already looked up, its copy at `copy` clipped to
+    /// `extent`.
+    #[inline(always)]
+    fn lower_within(
+        &self,
+        block: &Node,
+        level: u32,
+        (node_a, node_b): (i64, i64),
+        ((a0, a1), (b0, b1)): ((i64, i64), (i64, i64)),
+        group: Group,
+    ) -> Option<f64> {
         // Texel k sees the block's cells at offsets [a0 − k, a1 − k), k in 0..=extra.
         let (ex, ey) = group.extra;
         let side = |lo: i64, hi: i64, e: i64| {
@@ -821,11 +847,7 @@ impl<R: CellBound> Search<'_, R> {
                 1
             }
         };
-        let (level, x, y) = (node.level as usize, node.x as usize, node.y as usize);
-        let (node_a, node_b) = (node.a as f64, node.b as f64);
-        let blocks = &self.levels[level];
-        let node = blocks.at(x, y);
-        let rise = group.depth - node.min[self.subset_of[side(a0, a1, ex) * 3 + side(b0, b1, ey)]] as f64;
+        let rise = group.depth - block.min[self.subset_of[side(a0, a1, ex) * 3 + side(b0, b1, ey)]] as f64;
         if rise <= 0.0 {
             return None;
         }
@@ -837,8 +859,8 @@ impl<R: CellBound> Search<'_, R> {
             return None;
         }
         let half = (1i64 << level) as f64 / 2.0;
-        let (cx, cy) = (node_a + half, node_b + half);
-        if self.falls_only && !node.slopes.may_fall((cx - ex as f64, cx), (cy - ey as f64, cy)) {
+        let (cx, cy) = (node_a as f64 + half, node_b as f64 + half);
+        if self.falls_only && !block.slopes.may_fall((cx - ex as f64, cx), (cy - ey as f64, cy)) {
             return None;
         }
         Some(dist2 / (rise * rise))
