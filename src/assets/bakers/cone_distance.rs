@@ -137,23 +137,23 @@ impl Envelope {
             out.fill(FAR);
             return;
         }
-        let value = |k: usize, x: i64| {
-            let (v, h) = env[k];
-            h - weight * v * v + weight * (x - v) * (x - v)
-        };
+        // Parabola k at x is h_k − w·v_k² + w·(x − v_k)² = (h_k − 2w·v_k·x) + w·x²: the
+        // parabolas are compared without the term they share.
         let mut k = 0;
         for (o, &x) in out.iter_mut().zip(xs) {
             let x = x as i64;
-            let mut here = value(k, x);
+            let slope = 2 * weight * x;
+            let value = |k: usize| env[k].1 - env[k].0 * slope;
+            let mut here = value(k);
             while k + 1 < env.len() {
-                let next = value(k + 1, x);
+                let next = value(k + 1);
                 if next > here {
                     break;
                 }
                 k += 1;
                 here = next;
             }
-            *o = here;
+            *o = here + weight * x * x;
         }
     }
 
