@@ -403,8 +403,8 @@ fn step_f32(f: f32, dir: i8) -> f32 {
     }
 }
 
-/// The offsets [a0, a1) × [b0, b1) of a block's cells that a group sees, if any.
-type Extent = Option<((i64, i64), (i64, i64))>;
+/// The offsets [a0, a1) × [b0, b1) of a block's cells that a group sees.
+type Extent = ((i64, i64), (i64, i64));
 
 /// A copy of a block waiting in the search: the square of its lower bound on the ratio, its
 /// level and place in the pyramid, and the offset from p of its first cell.
@@ -806,7 +806,7 @@ impl<R: CellBound> Search<'_, R> {
     /// (`size` cells from its first at (a, b)) that lie in the window of some texel of a
     /// group (`extra` as in [`Group`]); None when none does.
     #[inline(always)]
-    fn extent(&self, (a, b): (i64, i64), size: (i64, i64), extra: (i64, i64)) -> Extent {
+    fn extent(&self, (a, b): (i64, i64), size: (i64, i64), extra: (i64, i64)) -> Option<Extent> {
         let (wx, wy) = &self.window;
         let (a0, a1) = (a.max(wx.start), (a + size.0).min(wx.end + extra.0));
         let (b0, b1) = (b.max(wy.start), (b + size.1).min(wy.end + extra.1));
@@ -833,7 +833,7 @@ impl<R: CellBound> Search<'_, R> {
         block: &Node,
         level: u32,
         (node_a, node_b): (i64, i64),
-        ((a0, a1), (b0, b1)): ((i64, i64), (i64, i64)),
+        ((a0, a1), (b0, b1)): Extent,
         group: Group,
     ) -> Option<f64> {
         // Texel k sees the block's cells at offsets [a0 − k, a1 − k), k in 0..=extra.

@@ -143,7 +143,7 @@ impl Envelope {
         for (o, &x) in out.iter_mut().zip(xs) {
             let x = x as i64;
             let slope = 2 * weight * x;
-            let value = |k: usize| env[k].1 - env[k].0 * slope;
+            let value = |j: usize| env[j].1 - env[j].0 * slope;
             let mut here = value(k);
             while k + 1 < env.len() {
                 let next = value(k + 1);
