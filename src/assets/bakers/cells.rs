@@ -62,11 +62,18 @@ impl Cells {
         let mut corners = Vec::with_capacity(w * h);
         for j in 0..h as i64 {
             for i in 0..w as i64 {
-                corners.push([d.texel(i, j), d.texel(i + 1, j), d.texel(i, j + 1), d.texel(i + 1, j + 1)]);
+                corners.push(Cells::corners_of(d, i, j));
             }
         }
-        let min = corners.iter().map(|c| c[0].min(c[1]).min(c[2]).min(c[3])).collect();
+        let min = corners.iter().map(|&c| shallowest(c)).collect();
         Cells { width: w, height: h, corners, min }
+    }
+
+    /// The corner depths t00, t10, t01, t11 of cell (i, j) of `d` (wrapped), without
+    /// building the cells.
+    #[inline]
+    pub fn corners_of(d: &DepthField, i: i64, j: i64) -> [f64; 4] {
+        [d.texel(i, j), d.texel(i + 1, j), d.texel(i, j + 1), d.texel(i + 1, j + 1)]
     }
 
     /// Index of the cell at offset (a, b) from texel (pi, pj), wrapped.
@@ -79,15 +86,12 @@ impl Cells {
     /// The patch's gradient (∂D/∂x, ∂D/∂y per texel) at corner k (0: (0,0), 1: (1,0),
     /// 2: (0,1), 3: (1,1)). D = t00 + A·x + B·y + C·x·y, ∇D = (A + C·y, B + C·x).
     pub fn gradient(&self, cell: usize, k: usize) -> (f64, f64) {
-        let [t00, t10, t01, t11] = self.corners[cell];
-        let (a, b, c) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
-        let (x, y) = ((k & 1) as f64, (k >> 1) as f64);
-        (a + c * y, b + c * x)
+        gradient(self.corners[cell], k)
     }
 
     /// Length in texture units of a gradient given per texel.
     pub fn slope(&self, g: (f64, f64)) -> f64 {
-        ((g.0 * self.width as f64).powi(2) + (g.1 * self.height as f64).powi(2)).sqrt()
+        slope(g, self.width, self.height)
     }
 
     /// Distance in texture units of an offset of (gx, gy) texels.
@@ -102,6 +106,39 @@ impl Cells {
     pub fn scaled_distance_squared(&self, gx: f64, gy: f64) -> f64 {
         let (w, h) = (self.width as f64, self.height as f64);
         (h * h) * (gx * gx) + (w * w) * (gy * gy)
+    }
+}
+
+/// A cell's shallowest corner.
+#[inline]
+pub fn shallowest(c: [f64; 4]) -> f64 {
+    c[0].min(c[1]).min(c[2]).min(c[3])
+}
+
+/// [`Cells::gradient`] of a cell given by its corners.
+fn gradient([t00, t10, t01, t11]: [f64; 4], k: usize) -> (f64, f64) {
+    let (a, b, c) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
+    let (x, y) = ((k & 1) as f64, (k >> 1) as f64);
+    (a + c * y, b + c * x)
+}
+
+/// [`Cells::slope`] on a field of `w` × `h` texels.
+fn slope(g: (f64, f64), w: usize, h: usize) -> f64 {
+    ((g.0 * w as f64).powi(2) + (g.1 * h as f64).powi(2)).sqrt()
+}
+
+/// The conservative bound a cell *around* the apex (distance 0) puts on its cone: 1 / L, L
+/// the steepest gradient of its patch (at a corner), or the cap where the cell does not
+/// reach above the apex (`rise` ≤ 0) or is flat. On a field of `w` × `h` texels.
+pub fn apex_cell_bound(corners: [f64; 4], rise: f64, (w, h): (usize, usize)) -> f64 {
+    if rise <= 0.0 {
+        return MAX_RATIO;
+    }
+    let steepest = (0..4).map(|c| slope(gradient(corners, c), w, h)).fold(0.0, f64::max);
+    if steepest > 0.0 {
+        (1.0 / steepest).min(MAX_RATIO)
+    } else {
+        MAX_RATIO
     }
 }
 
@@ -882,12 +919,7 @@ impl CellBound for Conservative {
         }
         let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
         if gx == 0.0 && gy == 0.0 {
-            let steepest = (0..4).map(|c| cells.slope(cells.gradient(k, c))).fold(0.0, f64::max);
-            if steepest > 0.0 {
-                (1.0 / steepest).min(MAX_RATIO)
-            } else {
-                MAX_RATIO
-            }
+            apex_cell_bound(cells.corners[k], rise, (cells.width, cells.height))
         } else {
             (cells.distance(gx, gy) / rise).min(MAX_RATIO)
         }

@@ -69,18 +69,18 @@ pub fn cone_map_brute_force(height: &HeightMap) -> Vec<f64> {
 pub const DISTANCE_LEVELS: usize = 48;
 
 /// The fast cone ratios, the same stored map as [`cone_map_brute_force`] in every case: on
-/// a square field of 3 × 3 to 65536², one distance transform per depth level
+/// a square field of 3 × 3 to 32768², one distance transform per depth level
 /// ([`cone_distance::cone_ratios_square`](super::cone_distance::cone_ratios_square): its
 /// time depends on the size and the number of levels, not the shape, and its worst case
 /// on smooth fields is a quarter of the search's); on other terraced fields (at most
 /// [`DISTANCE_LEVELS`]) a pair of restricted transforms per level; else the pyramid search.
 pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    let cells = Cells::new(&d);
     if d.width == d.height && (3..=super::cone_distance::SQUARE_MAX).contains(&d.width) {
-        return super::cone_distance::cone_ratios_square(&d, &cells, progress);
+        return super::cone_distance::cone_ratios_square(&d, progress);
     }
-    if super::cone_distance::level_count(&d, &cells) <= DISTANCE_LEVELS {
+    let cells = Cells::new(&d);
+    if super::cone_distance::level_count(&d) <= DISTANCE_LEVELS {
         super::cone_distance::cone_ratios_by_distance(&d, &cells, progress)
     } else {
         min_by_search(&d, &cells, &Conservative, progress)
@@ -88,11 +88,11 @@ pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
 }
 
 /// Cone ratios by one distance transform per depth level, on a square field of 3 × 3 to
-/// 65536² (`cone_distance.rs`): the brute force's, bit for bit, in time that depends on the
+/// 32768² (`cone_distance.rs`): the brute force's, bit for bit, in time that depends on the
 /// size and the number of levels, not the shape.
 pub fn cone_ratios_by_level(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
-    super::cone_distance::cone_ratios_square(&d, &Cells::new(&d), progress)
+    super::cone_distance::cone_ratios_square(&d, progress)
 }
 
 /// Cone ratios by distance transforms (`cone_distance.rs`): the brute force's, bit for bit.

@@ -25,7 +25,7 @@
 use rayon::prelude::*;
 
 use super::cells::Conservative;
-use super::cells::{offsets, Apex, CellBound, Cells, MAX_RATIO};
+use super::cells::{apex_cell_bound, offsets, shallowest, Apex, CellBound, Cells, MAX_RATIO};
 use super::Progress;
 use crate::assets::DepthField;
 
@@ -100,30 +100,37 @@ impl Envelope {
         let reach = ((cut as f64 / weight as f64).sqrt().ceil() as i64).saturating_add(1);
         let half = (n / 2 + 1).min(reach);
         self.points.clear();
-        let take = |r: i64| {
-            let fr: i64 = f[r as usize].into();
-            if fr < cut && fr < FAR {
-                self.points.push((r, fr));
-            }
-        };
-        // The columns within reach of the stretch, in order round the line from 0.
+        // The columns within reach of the stretch: where they span less than the line, each
+        // once, at its offset along the stretch (r may lie outside 0..n), no copies needed;
+        // else every column, with copies either side.
         let (from, to) = (lo - reach, hi + reach);
-        if to - from + 1 >= n {
-            (0..n).for_each(take);
-        } else if from < 0 {
-            (0..=to).chain(from + n..n).for_each(take);
-        } else if to >= n {
-            (0..=to - n).chain(from..n).for_each(take);
+        let copies = if to - from + 1 >= n {
+            for r in 0..n {
+                let fr: i64 = f[r as usize].into();
+                if fr < cut && fr < FAR {
+                    self.points.push((r, fr));
+                }
+            }
+            half
         } else {
-            (from..=to).for_each(take);
-        }
+            // The stretch's parts before 0, within the line, past its end (shifted by n).
+            for (part, shift) in [(from..0, n), (from.max(0)..to.min(n - 1) + 1, 0), (n..to + 1, -n)] {
+                for r in part {
+                    let fr: i64 = f[(r + shift) as usize].into();
+                    if fr < cut && fr < FAR {
+                        self.points.push((r, fr));
+                    }
+                }
+            }
+            0
+        };
         // The cross products fit in 64 bits when every lifted value (below cut + weight · r²)
         // times a span of vertices does; else 128.
         let lifted_bound = cut.min(FAR) as i128 + weight as i128 * ((n + half) as i128).pow(2);
         if lifted_bound * (n + 2 * half) as i128 * 2 < i64::MAX as i128 {
-            self.lower::<false>(n, weight, half);
+            self.lower::<false>(n, weight, copies);
         } else {
-            self.lower::<true>(n, weight, half);
+            self.lower::<true>(n, weight, copies);
         }
     }
 
@@ -157,8 +164,8 @@ impl Envelope {
         }
     }
 
-    /// The envelope of `points` with copies `half` either side, cross products in 128
-    /// bits if `WIDE`.
+    /// The envelope of `points` with copies `half` either side (none if 0: the points lie
+    /// along a stretch shorter than the line), cross products in 128 bits if `WIDE`.
     fn lower<const WIDE: bool>(&mut self, n: i64, weight: i64, half: i64) {
         let Envelope { points, env, len } = self;
         // Room for every point and its copies.
@@ -167,6 +174,12 @@ impl Envelope {
         }
         *len = 0;
         let mut add = |r: i64, fr: i64| push::<WIDE>(env, len, r, fr + weight * r * r);
+        if half == 0 {
+            for &(r, fr) in points.iter() {
+                add(r, fr);
+            }
+            return;
+        }
         // The points within `half` of the line's end, one tile to the left; all of them;
         // those within `half` of its start, one tile to the right.
         let tail = points.partition_point(|&(r, _)| r < n - half);
@@ -252,21 +265,50 @@ fn ceil_div_within(num: i64, den: i64, n: i64) -> i64 {
     (q as i64).min(n)
 }
 
-/// Per lattice point (texel) q: the shallowest corner of the four cells around it.
-fn reach(d: &DepthField, cells: &Cells) -> Vec<f64> {
+/// The 3 × 3 texels around each texel of row `j`, left to right (`[row][column]`, offsets
+/// −1 to 1, wrapped).
+fn windows(d: &DepthField, j: usize) -> impl Iterator<Item = [[f64; 3]; 3]> + '_ {
     let (w, h) = (d.width, d.height);
-    (0..w * h)
-        .map(|k| {
-            let (i, j) = (k % w, k / w);
-            let mut m = f64::INFINITY;
-            for b in -1..=0 {
-                for a in -1..=0 {
-                    m = m.min(cells.min[cells.index(i, j, a, b)]);
-                }
+    let before = |k: usize, n: usize| if k == 0 { n - 1 } else { k - 1 };
+    let after = |k: usize, n: usize| if k + 1 == n { 0 } else { k + 1 };
+    let rows = [before(j, h), j, after(j, h)].map(|r| &d.data[r * w..(r + 1) * w]);
+    (0..w).map(move |i| {
+        let columns = [before(i, w), i, after(i, w)];
+        rows.map(|row| columns.map(|c| row[c]))
+    })
+}
+
+/// Per lattice point (texel) q: the shallowest corner of the four cells around it, the
+/// shallowest of the 3 × 3 texels around q.
+fn reach(d: &DepthField) -> Vec<f64> {
+    let w = d.width;
+    let mut reach = vec![0.0; w * d.height];
+    reach.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
+        for (r, t) in row.iter_mut().zip(windows(d, j)) {
+            *r = t.iter().flatten().fold(f64::INFINITY, |m, &v| m.min(v));
+        }
+    });
+    reach
+}
+
+/// Per texel p: the bound the four cells around it put on its cone, by their slope
+/// ([`apex_cell_bound`], what the brute force computes for them), read from the texels
+/// without building the cells.
+fn apex_bounds(d: &DepthField) -> Vec<f64> {
+    let w = d.width;
+    let mut best = vec![MAX_RATIO; w * d.height];
+    best.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
+        for (slot, t) in row.iter_mut().zip(windows(d, j)) {
+            // The cells at offsets (−1, −1), (0, −1), (−1, 0), (0, 0): corners t00, t10,
+            // t01, t11 from the window.
+            for (a, b) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let corners = [t[b][a], t[b][a + 1], t[b + 1][a], t[b + 1][a + 1]];
+                *slot =
+                    slot.min(apex_cell_bound(corners, t[1][1] - shallowest(corners), (d.width, d.height)));
             }
-            m
-        })
-        .collect()
+        }
+    });
+    best
 }
 
 /// The depth levels the transforms run at: the distinct reaches above the deepest texel.
@@ -279,14 +321,14 @@ fn levels(d: &DepthField, reach: &[f64]) -> Vec<f64> {
 }
 
 /// How many distance transforms [`cone_ratios_by_distance`] would run on `d`.
-pub fn level_count(d: &DepthField, cells: &Cells) -> usize {
-    levels(d, &reach(d, cells)).len()
+pub fn level_count(d: &DepthField) -> usize {
+    levels(d, &reach(d)).len()
 }
 
 /// The cone ratios of the brute force, by distance transforms (`cells` = `Cells::new(d)`).
 pub fn cone_ratios_by_distance(d: &DepthField, cells: &Cells, progress: &Progress) -> Vec<f64> {
     let (w, h) = (d.width, d.height);
-    let reach = reach(d, cells);
+    let reach = reach(d);
     let levels = levels(d, &reach);
     // Distances in texture units · W·H, squared: H²·dx² + W²·dy².
     let (wx, wy) = ((h * h) as i64, (w * w) as i64);
@@ -398,20 +440,12 @@ fn transpose<T: Copy + Send + Sync>(src: &[T], w: usize, h: usize, dst: &mut [T]
 /// by the per-texel test (a distance at least its bound), and a column distance left out
 /// of a later level's envelope because it did not change gives a wider cone there than the
 /// bound or the level that saw it.
-pub fn cone_ratios_square(d: &DepthField, cells: &Cells, progress: &Progress) -> Vec<f64> {
+pub fn cone_ratios_square(d: &DepthField, progress: &Progress) -> Vec<f64> {
     let n = d.width;
     assert!(d.height == n && (3..=SQUARE_MAX).contains(&n), "a square field of 3 × 3 to {SQUARE_MAX}²");
-    let reach = reach(d, cells);
+    let reach = reach(d);
     // The four cells around each apex bound its cone by their slope, as the brute force's.
-    let mut best = vec![MAX_RATIO; n * n];
-    best.par_chunks_mut(n).enumerate().for_each(|(j, best)| {
-        for (i, slot) in best.iter_mut().enumerate() {
-            let apex = Apex { i, j, depth: d.data[j * n + i] };
-            for (a, b) in [(-1, -1), (0, -1), (-1, 0), (0, 0)] {
-                *slot = slot.min(Conservative.bound(cells, apex, a, b, *slot));
-            }
-        }
-    });
+    let best = apex_bounds(d);
     let deepest = d.data.iter().copied().fold(0.0, f64::max);
     // Lattice points in order of reach; each run of equal reach is a level, adding its
     // points as marks.
@@ -450,8 +484,9 @@ pub fn cone_ratios_square(d: &DepthField, cells: &Cells, progress: &Progress) ->
     best.iter().map(|&c| c.min(MAX_RATIO)).collect()
 }
 
-/// The widest square field [`cone_ratios_square`] takes (its lists of texels hold 16 bits).
-pub const SQUARE_MAX: usize = 1 << 16;
+/// The widest square field [`cone_ratios_square`] takes (its lists of texels and its
+/// column distances hold 16 bits).
+pub const SQUARE_MAX: usize = 1 << 15;
 
 /// The most levels per block of [`cone_ratios_square`], and the fewest for which the
 /// bounds pay for their two extra transforms per block (one level alone, one for the
@@ -518,18 +553,19 @@ struct Sweep {
     marks: Vec<bool>,
     first: Vec<u32>,
     last: Vec<u32>,
-    /// Per texel, rows to the nearest mark in another row of its column, squared (at most
-    /// n², which stands for none nearer than a tile: a ratio of at least 1).
-    vertical: Vec<u32>,
-    /// The distances of `vertical` that shrank at this level (else u32::MAX), and the rows
-    /// holding any.
-    fresh: Vec<u32>,
+    /// Per texel, rows to the nearest mark in another row of its column (at most n, which
+    /// stands for none nearer than a tile: a ratio of at least 1). In 16 bits, as the
+    /// sweeps read and write them at every level.
+    vertical: Vec<u16>,
+    /// The distances of `vertical` that shrank at this level (else [`Rows::NONE`]), and
+    /// the rows holding any.
+    fresh: Vec<Rows>,
     dirty: Vec<bool>,
     /// Per strip of columns: whether the level's marks touch it, and whether its `fresh`
     /// may hold distances of an earlier level.
     touched: Vec<bool>,
     stale: Vec<bool>,
-    run: Vec<u32>,
+    run: Vec<u16>,
     best: Vec<f64>,
     /// Per texel, the squared distance (texels) to the nearest other mark of the current
     /// block's last level: no level of the block has one nearer.
@@ -557,8 +593,8 @@ impl Sweep {
             marks: vec![false; n * n],
             first: vec![NO_ROW; n],
             last: vec![NO_ROW; n],
-            vertical: vec![u32::MAX; n * n],
-            fresh: vec![u32::MAX; n * n],
+            vertical: vec![u16::MAX; n * n],
+            fresh: vec![Rows::NONE; n * n],
             dirty: vec![true; n],
             touched: Vec::new(),
             stale: vec![true; n.div_ceil(STRIP)],
@@ -732,7 +768,7 @@ impl Sweep {
     /// level (all of them if `full`), `dirty` the rows holding any.
     fn columns(&mut self, full: bool, new: &[u32]) {
         let n = self.n;
-        let top = n as u32;
+        let top = n as u16;
         // Only the columns that got marks can change: the rest keep their distances, and
         // their `fresh` is cleared where an earlier level left some (in strips of STRIP).
         let strips = n.div_ceil(STRIP);
@@ -756,7 +792,7 @@ impl Sweep {
         let spans = spans(&|c| self.touched[c]);
         for y in 0..n {
             for span in &stale {
-                self.fresh[y * n + span.start..y * n + span.end].fill(u32::MAX);
+                self.fresh[y * n + span.start..y * n + span.end].fill(Rows::NONE);
             }
         }
         for (s, &t) in self.stale.iter_mut().zip(&self.touched) {
@@ -765,7 +801,7 @@ impl Sweep {
         for span in &spans {
             for (r, &last) in self.run[span.clone()].iter_mut().zip(&self.last[span.clone()]) {
                 // Rows since the last mark above row 0, through the wrap (none: a tile).
-                *r = if last == NO_ROW { top } else { top - 1 - last };
+                *r = if last == NO_ROW { top } else { top - 1 - last as u16 };
             }
         }
         for y in 0..n {
@@ -773,15 +809,16 @@ impl Sweep {
                 let row = y * n + span.start..y * n + span.end;
                 let (marks, out) = (&self.marks[row.clone()], &mut self.fresh[row]);
                 for ((o, r), &mark) in out.iter_mut().zip(self.run[span.clone()].iter_mut()).zip(marks) {
-                    *o = *r + 1;
-                    *r = if mark { 0 } else { *r + 1 };
+                    // Capped at a tile, as every distance is.
+                    *o = Rows((*r + 1).min(top));
+                    *r = if mark { 0 } else { (*r + 1).min(top) };
                 }
             }
         }
         for span in &spans {
             for (r, &first) in self.run[span.clone()].iter_mut().zip(&self.first[span.clone()]) {
                 // Rows to the first mark below row n − 1, through the wrap.
-                *r = if first == NO_ROW { top } else { first };
+                *r = if first == NO_ROW { top } else { first as u16 };
             }
         }
         for y in (0..n).rev() {
@@ -831,21 +868,21 @@ fn gather<const BOUNDED: bool>(
 
 /// One row of the upward sweep of [`Sweep::columns`]: per column, the nearer of the mark
 /// above (`out`, rows to it) and below (`run`, rows since it, plus one), capped at a tile,
-/// squared, into `old`; `out` keeps it where it shrank (or all, if `full`), else u32::MAX;
-/// `run` steps on past the row's marks. Whether any shrank. In lanes of eight and without
-/// branches, so that it compiles to vector code.
-fn shrink(out: &mut [u32], run: &mut [u32], marks: &[bool], old: &mut [u32], top: u32, full: bool) -> bool {
-    const LANES: usize = 8;
-    let mut any = [0u32; LANES];
+/// into `old`; `out` keeps it where it shrank (or all, if `full`), else [`Rows::NONE`];
+/// `run` steps on past the row's marks (capped at a tile too). Whether any shrank. In
+/// lanes of sixteen and without branches, so that it compiles to vector code.
+fn shrink(out: &mut [Rows], run: &mut [u16], marks: &[bool], old: &mut [u16], top: u16, full: bool) -> bool {
+    const LANES: usize = 16;
+    let mut any = [0u16; LANES];
     let lanes = out.len() / LANES * LANES;
-    let step = |o: &mut u32, r: &mut u32, mark: bool, old: &mut u32| -> u32 {
-        let t = (*o).min(*r + 1).min(top);
-        let v = t * t;
-        let shrank = (v < *old) | full;
-        *old = v;
-        *o = if shrank { v } else { u32::MAX };
-        *r = if mark { 0 } else { *r + 1 };
-        shrank as u32
+    let step = |o: &mut Rows, r: &mut u16, mark: bool, old: &mut u16| -> u16 {
+        let below = (*r + 1).min(top);
+        let t = o.0.min(below);
+        let shrank = (t < *old) | full;
+        *old = t;
+        o.0 = if shrank { t } else { Rows::NONE.0 };
+        *r = if mark { 0 } else { below };
+        shrank as u16
     };
     for start in (0..lanes).step_by(LANES) {
         let (o, r) = (&mut out[start..start + LANES], &mut run[start..start + LANES]);
@@ -859,6 +896,26 @@ fn shrink(out: &mut [u32], run: &mut [u32], marks: &[bool], old: &mut [u32], top
         shrank |= step(&mut out[k], &mut run[k], marks[k], &mut old[k]) != 0;
     }
     shrank
+}
+
+/// Rows to a mark along a column (at most a tile, n ≤ [`SQUARE_MAX`]), or none: read by
+/// the envelopes as the squared distance ([`FAR`] for none).
+#[derive(Clone, Copy)]
+struct Rows(u16);
+
+impl Rows {
+    const NONE: Rows = Rows(u16::MAX);
+}
+
+impl From<Rows> for i64 {
+    #[inline]
+    fn from(r: Rows) -> i64 {
+        if r.0 == Rows::NONE.0 {
+            FAR
+        } else {
+            (r.0 as i64) * (r.0 as i64)
+        }
+    }
 }
 
 /// Along one periodic line of n positions, with marks at `positions` (ascending): folds
