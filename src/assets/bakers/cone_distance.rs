@@ -575,7 +575,8 @@ struct Sweep {
     lists: Vec<u16>,
     listed: Vec<u32>,
     scratch: Envelope,
-    /// The texels of the row being swept that may narrow at this level (ascending).
+    /// The texels of the row being swept that may narrow at this level (ascending), in
+    /// the first of its slots (one per texel of a row).
     active: Vec<u32>,
     /// Squared distances (texels) to the nearest marks: of the active texels, by the
     /// envelope (or of every texel, for the bound); in the row itself, of every texel.
@@ -604,7 +605,7 @@ impl Sweep {
             lists: Vec::new(),
             listed: vec![0; n],
             scratch: Envelope::default(),
-            active: Vec::with_capacity(n),
+            active: vec![0; n],
             across: vec![0; n],
             same_row: vec![0; n],
         }
@@ -710,39 +711,41 @@ impl Sweep {
             // The texels that may narrow, and the farthest a useful mark can be (texels).
             // In a block, a texel once out stays out (its reach only shrinks), so after the
             // block's first level only the row's texels still in are tested again.
-            let row_limit = if bounded {
+            let (count, row_limit) = if bounded {
                 let list = &mut self.lists[y * n..(y + 1) * n];
                 let from = (!full).then(|| &list[..self.listed[y] as usize]);
                 let bound = &self.bound[y * n..(y + 1) * n];
-                let widest = gather::<true>(depths, best, bound, (m, n as f64), from, &mut self.active);
-                for (l, &x) in list.iter_mut().zip(&self.active) {
+                let (count, widest) =
+                    gather::<true>(depths, best, bound, (m, n as f64), from, &mut self.active);
+                for (l, &x) in list.iter_mut().zip(&self.active[..count]) {
                     *l = x as u16;
                 }
-                self.listed[y] = self.active.len() as u32;
-                widest
+                self.listed[y] = count as u32;
+                (count, widest)
             } else {
                 gather::<false>(depths, best, &[], (m, n as f64), None, &mut self.active)
             };
-            if self.active.is_empty() {
+            if count == 0 {
                 continue;
             }
+            let active = &self.active[..count];
             // Columns whose own distance is past the row's limit are left out of the
             // envelope: dx² + dy² below (row_limit)², with slack for rounding; n² and
             // beyond give a ratio of at least 1, never narrower than the cap.
             let cut = ((row_limit * row_limit * (1.0 + 1e-9)).ceil() as i64 + 1).min(nn);
-            let span = (self.active[0] as i64, self.active[self.active.len() - 1] as i64);
+            let span = (active[0] as i64, active[count - 1] as i64);
             self.scratch.build(&self.fresh[y * n..(y + 1) * n], 1, cut, span);
-            let across = &mut self.across[..self.active.len()];
-            self.scratch.at(&self.active, 1, across);
+            let across = &mut self.across[..count];
+            self.scratch.at(active, 1, across);
             if full {
                 scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
-                for (a, &x) in across.iter_mut().zip(&self.active) {
+                for (a, &x) in across.iter_mut().zip(active) {
                     *a = (*a).min(self.same_row[x as usize]);
                 }
             } else {
-                nearest_other(&positions, n as i64, &self.active, across);
+                nearest_other(&positions, n as i64, active, across);
             }
-            for (&q, &x) in across.iter().zip(&self.active) {
+            for (&q, &x) in across.iter().zip(active) {
                 let x = x as usize;
                 if q >= FAR {
                     continue;
@@ -837,33 +840,34 @@ impl Sweep {
 /// Columns per strip of [`Sweep::columns`].
 const STRIP: usize = 16;
 
-/// The texels of a row that may narrow at level m into `active` (ascending), taken from
-/// `from` (ascending, or every texel if None): deeper than m, and reaching past their
-/// bound (if `BOUNDED`; with slack for rounding), a cone of `best · (depth − m)` texture
-/// units; the largest such reach, in texels (`n` per unit).
+/// The texels of a row that may narrow at level m into the first of `active` (ascending;
+/// a slot per texel of the row), taken from `from` (ascending, or every texel if None):
+/// deeper than m, and reaching past their bound (if `BOUNDED`; with slack for rounding), a
+/// cone of `best · (depth − m)` texture units. How many, and the largest such reach, in
+/// texels (`n` per unit). Without branches: which texels stay is unpredictable, so each
+/// is written and the count steps on only if it stays.
 fn gather<const BOUNDED: bool>(
     depths: &[f64],
     best: &[f64],
     bound: &[f32],
     (m, n): (f64, f64),
     from: Option<&[u16]>,
-    active: &mut Vec<u32>,
-) -> f64 {
-    active.clear();
-    let mut widest = 0.0f64;
+    active: &mut [u32],
+) -> (usize, f64) {
+    let (mut count, mut widest) = (0, 0.0f64);
     let mut test = |x: usize| {
         let (d, b) = (depths[x], best[x]);
         let t = b * (d - m) * n;
-        if d > m && t > 0.0 && (!BOUNDED || bound[x] as f64 <= t * t * (1.0 + 1e-9)) {
-            active.push(x as u32);
-            widest = widest.max(t);
-        }
+        let stays = (d > m) & (t > 0.0) & (!BOUNDED || bound[x] as f64 <= t * t * (1.0 + 1e-9));
+        active[count] = x as u32;
+        count += stays as usize;
+        widest = widest.max(if stays { t } else { 0.0 });
     };
     match from {
         Some(from) => from.iter().for_each(|&x| test(x as usize)),
         None => (0..depths.len()).for_each(test),
     }
-    widest
+    (count, widest)
 }
 
 /// One row of the upward sweep of [`Sweep::columns`]: per column, the nearer of the mark
@@ -899,7 +903,8 @@ fn shrink(out: &mut [Rows], run: &mut [u16], marks: &[bool], old: &mut [u16], to
 }
 
 /// Rows to a mark along a column (at most a tile, n ≤ [`SQUARE_MAX`]), or none: read by
-/// the envelopes as the squared distance ([`FAR`] for none).
+/// the envelopes as the squared distance — none as 65535², beyond every cut the sweeps
+/// pass (at most n² + 1 ≤ 2³⁰ + 1), so that the envelope leaves it out.
 #[derive(Clone, Copy)]
 struct Rows(u16);
 
@@ -910,11 +915,7 @@ impl Rows {
 impl From<Rows> for i64 {
     #[inline]
     fn from(r: Rows) -> i64 {
-        if r.0 == Rows::NONE.0 {
-            FAR
-        } else {
-            (r.0 as i64) * (r.0 as i64)
-        }
+        (r.0 as i64) * (r.0 as i64)
     }
 }
 
