@@ -854,18 +854,34 @@ fn gather<const BOUNDED: bool>(
     from: Option<&[u16]>,
     active: &mut [u32],
 ) -> (usize, f64) {
+    match from {
+        Some(from) => {
+            gather_over::<BOUNDED>(from.iter().map(|&x| x as usize), depths, best, bound, (m, n), active)
+        }
+        None => gather_over::<BOUNDED>(0..depths.len(), depths, best, bound, (m, n), active),
+    }
+}
+
+/// [`gather`] over the texels `xs`, in a plain loop: the count and the widest reach stay in
+/// registers (captured by a closure, they went through memory at every texel).
+#[inline(always)]
+fn gather_over<const BOUNDED: bool>(
+    xs: impl Iterator<Item = usize>,
+    depths: &[f64],
+    best: &[f64],
+    bound: &[f32],
+    (m, n): (f64, f64),
+    active: &mut [u32],
+) -> (usize, f64) {
     let (mut count, mut widest) = (0, 0.0f64);
-    let mut test = |x: usize| {
+    for x in xs {
         let (d, b) = (depths[x], best[x]);
         let t = b * (d - m) * n;
         let stays = (d > m) & (t > 0.0) & (!BOUNDED || bound[x] as f64 <= t * t * (1.0 + 1e-9));
         active[count] = x as u32;
         count += stays as usize;
-        widest = widest.max(if stays { t } else { 0.0 });
-    };
-    match from {
-        Some(from) => from.iter().for_each(|&x| test(x as usize)),
-        None => (0..depths.len()).for_each(test),
+        let reach = if stays { t } else { 0.0 };
+        widest = if reach > widest { reach } else { widest };
     }
     (count, widest)
 }
