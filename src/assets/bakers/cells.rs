@@ -69,10 +69,9 @@ impl Cells {
         Cells { width: w, height: h, corners, min }
     }
 
-    /// The corner depths t00, t10, t01, t11 of cell (i, j) of `d` (wrapped), without
-    /// building the cells.
+    /// The corner depths t00, t10, t01, t11 of cell (i, j) of `d` (wrapped).
     #[inline]
-    pub fn corners_of(d: &DepthField, i: i64, j: i64) -> [f64; 4] {
+    fn corners_of(d: &DepthField, i: i64, j: i64) -> [f64; 4] {
         [d.texel(i, j), d.texel(i + 1, j), d.texel(i, j + 1), d.texel(i + 1, j + 1)]
     }
 

@@ -104,26 +104,21 @@ impl Envelope {
         // once, at its offset along the stretch (r may lie outside 0..n), no copies needed;
         // else every column, with copies either side.
         let (from, to) = (lo - reach, hi + reach);
-        let copies = if to - from + 1 >= n {
-            for r in 0..n {
-                let fr: i64 = f[r as usize].into();
+        // As parts of the line, each read at its offset plus a shift: the whole line (and
+        // `half` copies), or the stretch's parts before 0, within the line and past its end.
+        let (parts, copies) = if to - from + 1 >= n {
+            ([(0..0, 0), (0..n, 0), (0..0, 0)], half)
+        } else {
+            ([(from..0, n), (from.max(0)..to.min(n - 1) + 1, 0), (n..to + 1, -n)], 0)
+        };
+        for (part, shift) in parts {
+            for r in part {
+                let fr: i64 = f[(r + shift) as usize].into();
                 if fr < cut && fr < FAR {
                     self.points.push((r, fr));
                 }
             }
-            half
-        } else {
-            // The stretch's parts before 0, within the line, past its end (shifted by n).
-            for (part, shift) in [(from..0, n), (from.max(0)..to.min(n - 1) + 1, 0), (n..to + 1, -n)] {
-                for r in part {
-                    let fr: i64 = f[(r + shift) as usize].into();
-                    if fr < cut && fr < FAR {
-                        self.points.push((r, fr));
-                    }
-                }
-            }
-            0
-        };
+        }
         // The cross products fit in 64 bits when every lifted value (below cut + weight · r²)
         // times a span of vertices does; else 128.
         let lifted_bound = cut.min(FAR) as i128 + weight as i128 * ((n + half) as i128).pow(2);
@@ -813,8 +808,9 @@ impl Sweep {
                 let (marks, out) = (&self.marks[row.clone()], &mut self.fresh[row]);
                 for ((o, r), &mark) in out.iter_mut().zip(self.run[span.clone()].iter_mut()).zip(marks) {
                     // Capped at a tile, as every distance is.
-                    *o = Rows((*r + 1).min(top));
-                    *r = if mark { 0 } else { (*r + 1).min(top) };
+                    let above = (*r + 1).min(top);
+                    *o = Rows(above);
+                    *r = if mark { 0 } else { above };
                 }
             }
         }
