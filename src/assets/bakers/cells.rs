@@ -338,6 +338,12 @@ impl Pyramid {
 /// `f = g · (y − p) = g · (y − c) + g · (c − p)`, at most `m + max over the range of g · (c − p)`:
 /// where that is not positive, no corner falls away from p and the block cannot bound its cone.
 /// Stored in f32 rounded outward (the range) and up (m), so the test is never too strict.
+///
+/// Corners where the gradient is zero are left out: f = 0 there, which is not falling. On
+/// the terraces of an 8-bit field most cells are flat, and ranges that took in their zero
+/// gradients paired the flat corners' g = 0 in `g · (c − p)` with a step's g in `m`, so
+/// that a block whose only steps face p passed the test. A block with no step at all has
+/// the empty ranges of [`Slopes::NONE`] and never passes.
 #[derive(Clone, Copy)]
 struct Slopes {
     gx: [f32; 2],
@@ -372,6 +378,9 @@ impl Slopes {
                     let ox = (i % span) as f64 - half;
                     for c in 0..4 {
                         let (gx, gy) = cells.gradient(k, c);
+                        if gx == 0.0 && gy == 0.0 {
+                            continue; // f = 0 there: not falling
+                        }
                         let (x, y) = (ox + (c & 1) as f64, oy + (c >> 1) as f64);
                         *s = [
                             s[0].min(gx),
@@ -397,6 +406,9 @@ impl Slopes {
     /// the ranges is at their ends).
     #[inline]
     fn may_fall(&self, cx: (f64, f64), cy: (f64, f64)) -> bool {
+        if self.m == f32::NEG_INFINITY {
+            return false; // no corner with a nonzero gradient
+        }
         let most = |g: [f32; 2], c: (f64, f64)| {
             let (g0, g1) = (g[0] as f64, g[1] as f64);
             (g0 * c.0).max(g0 * c.1).max(g1 * c.0).max(g1 * c.1)
