@@ -64,7 +64,7 @@ fn the_scale_bench_shows_the_linear_searches_and_the_hierarchy_apart() {
     // fetches do not grow with the field while its error does; the maximum mipmap's error
     // stays below relief 64 + 8's at every size while its fetches grow by about as much as
     // log2 N (×1.33 here), far less than N (×4).
-    let (rows, table) = relieflab::bench::scale::run(true).unwrap();
+    let (rows, table) = relieflab::bench::scale::run("emblem", true).unwrap();
     eprintln!("{table}");
     let of = |label: &str| -> Vec<&relieflab::bench::scale::ScaleRow> {
         rows.iter().filter(|r| r.label == label).collect()

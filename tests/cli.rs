@@ -496,9 +496,41 @@ fn new_makes_a_technique_that_renders_and_bench_grades_it_alone() {
     assert!(rows[0].starts_with("| homework"), "{}", rows[0]);
     // What a subcommand does not use is refused.
     let (ok, _, err) = relieflab(&["bench", "--material", "nosuch"]);
-    assert!(!ok && err.contains("--material is for `bench bake`"), "{err}");
+    assert!(!ok && err.contains("--material is for `bench bake` and `bench scale`"), "{err}");
     let (ok, _, err) = relieflab(&["bench", "bake", "--out", "x"]);
     assert!(!ok && err.contains("--out"), "{err}");
+}
+
+#[test]
+fn bench_scale_measures_the_users_own_height_map() {
+    // A field the project never saw: low waves with a ridge, as a greyscale PNG. `bench
+    // scale --material` resamples it to three sizes and says, at each, how the
+    // hierarchical tracers stand against relief 64 + 8.
+    let dir = common::scratch("cli-scale");
+    let png = dir.join("ridges.png");
+    image::GrayImage::from_fn(96, 80, |x, y| {
+        let (u, v) = (x as f32 / 96.0, y as f32 / 80.0);
+        let tau = std::f32::consts::TAU;
+        let h =
+            0.5 + 0.3 * (u * 2.0 * tau).sin() * (v * tau).cos() + 0.2 * (1.0 - (2.0 * u - 1.0).abs()).powi(4);
+        image::Luma([(h.clamp(0.0, 1.0) * 255.0) as u8])
+    })
+    .save(&png)
+    .unwrap();
+    let (ok, stdout, err) = relieflab(&["bench", "scale", "--quick", "--material", png.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("The tracers on `ridges.png`"), "{stdout}");
+    for tracer in ["max_mip", "qdm"] {
+        for n in [64, 128, 256] {
+            let line = format!("`{tracer}` against `relief 64+8` at {n}²: hit error");
+            assert!(stdout.contains(&line), "no line `{line}`:\n{stdout}");
+        }
+    }
+    // A file that is no image: its name and the problem, nothing measured.
+    let bad = dir.join("broken.png");
+    std::fs::write(&bad, b"not a picture").unwrap();
+    let (ok, stdout, err) = relieflab(&["bench", "scale", "--quick", "--material", bad.to_str().unwrap()]);
+    assert!(!ok && err.contains("broken.png") && stdout.is_empty(), "{err}");
 }
 
 #[test]

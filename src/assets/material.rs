@@ -101,6 +101,26 @@ impl Material {
         Material::resolve_in(arg, Path::new(""))
     }
 
+    /// For the tools that need only a height field (`bake`, `bench bake`, `bench scale`): a
+    /// height-map image (any greyscale or colour image; its colour a plain grey), a
+    /// material folder or a built-in material's name — paths first. With it, what it is,
+    /// for messages: the image's path, or "material NAME".
+    pub fn resolve_field(arg: &str) -> Result<(Material, String), AssetError> {
+        if let Ok(Named::Path(path)) = crate::files::lookup(arg, Path::new("")) {
+            if path.is_file() {
+                let height = image_io::load_height(&path)?;
+                let color =
+                    RgbaImage::from_pixel(height.width, height.height, image::Rgba([160, 160, 160, 255]));
+                let dir = path.parent().map(Path::to_owned).unwrap_or_default();
+                let name = path.display().to_string();
+                return Ok((Material::from_maps(&name, &dir, color, height), name));
+            }
+        }
+        let material = Material::resolve(arg)?;
+        let what = format!("material {}", material.name);
+        Ok((material, what))
+    }
+
     /// A folder path (relative to `base`) or a built-in name: paths first, see
     /// [`crate::files::lookup`].
     pub fn resolve_in(arg: &str, base: &Path) -> Result<Material, AssetError> {

@@ -49,9 +49,10 @@ fn same_maps(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(r, f)| stored(*r) == stored(*f))
 }
 
-/// Runs the measurements on `material` (`quick`: smaller sizes, for tests).
+/// Runs the measurements on `material` (a height-map image, a material folder or a
+/// built-in's name: [`Material::resolve_field`]; `quick`: smaller sizes, for tests).
 pub fn run(material: &str, quick: bool) -> Result<(Vec<BakeRow>, String)> {
-    let material = Material::resolve(material)?;
+    let (material, _) = Material::resolve_field(material)?;
     let bakers: [(&'static str, Ratios, Ratios); 2] = [
         ("cone", |h, _| cone_map_brute_force(h), cone_ratios),
         ("relaxed_cone", |h, _| relaxed_cone_brute_force(h), relaxed_cone_ratios),

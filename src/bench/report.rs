@@ -137,13 +137,23 @@ pub fn compare(rows: &[Row], fast: &str, reference: &str, view: f32) -> Option<S
         let fetches = mine.iter().map(|r| r.fetches.map(|f| f.0)).sum::<Option<f64>>()? / n;
         (!mine.is_empty()).then_some((hit, fetches))
     };
-    let ((fh, ff), (rh, rf)) = (stats(fast)?, stats(reference)?);
-    Some(format!(
-        "`{fast}` against `{reference}` at {view}°: hit error {fh:.2} vs {rh:.2} texels ({}), {ff:.1} vs {rf:.1} \
-         fetches per pixel (ratio {:.2}).",
+    Some(verdict((fast, stats(fast)?), (reference, stats(reference)?), &format!("at {view}°")))
+}
+
+/// `fast` against `reference` (each a label with its mean hit error in texels and mean
+/// fetches per pixel) `where`: the sentence [`compare`] and `bench scale` print.
+pub fn verdict(
+    (fast, (fh, ff)): (&str, (f64, f64)),
+    (reference, (rh, rf)): (&str, (f64, f64)),
+    at: &str,
+) -> String {
+    format!(
+        "`{fast}` against `{reference}` {at}: hit error {fh:.2} vs {rh:.2} texels ({}), {ff:.1} vs {rf:.1} \
+         fetches per pixel (ratio {:.2}{}).",
         if fh <= rh { "as accurate or better" } else { "less accurate" },
-        ff / rf
-    ))
+        ff / rf,
+        if ff * 4.0 <= rf { ", a quarter or less" } else { "" }
+    )
 }
 
 /// Error against cost: one point per technique and view (mean over materials), log scales.

@@ -1,11 +1,13 @@
 //! `relieflab bench scale`: how the tracers grow with the height field's size. One field —
-//! the `emblem` material resampled to N² — at 80° on the plane, at three sizes: each
+//! the `emblem` material, or the user's (`--material`: a height-map image, a material
+//! folder or a built-in), resampled to N² — at 80° on the plane, at three sizes: each
 //! tracer's hit error (texels of that field) and fetches per pixel, their growth from the
 //! smallest size to the largest, the bakes each needs timed beside its frame time, so a
 //! user sees when a bake pays. A linear search's fetches stay fixed while its error grows
 //! with N (its steps are a fixed share of the depth); the hierarchical tracers' fetches
 //! grow with log N and their error does not.
 
+use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -44,9 +46,10 @@ pub struct ScaleRow {
     pub bake_s: f64,
 }
 
-/// Runs the measurements (`quick`: 64², 128², 256² instead of 256², 1024², 4096²) and
-/// returns the rows and the table.
-pub fn run(quick: bool) -> Result<(Vec<ScaleRow>, String)> {
+/// Runs the measurements on `field` (a height-map image, a material folder or a built-in's
+/// name: [`Material::resolve_field`]; `quick`: 64², 128², 256² instead of 256², 1024²,
+/// 4096²) and returns the rows and the table.
+pub fn run(field: &str, quick: bool) -> Result<(Vec<ScaleRow>, String)> {
     let sizes: [u32; 3] = if quick { [64, 128, 256] } else { [256, 1024, 4096] };
     let catalog = catalog::catalog(&super::glsl_dir()?)?;
     let find = |id: &str| {
@@ -66,16 +69,18 @@ pub fn run(quick: bool) -> Result<(Vec<ScaleRow>, String)> {
     let context = crate::gl::headless()?;
     let mut renderer = Renderer::new(context.gl.clone());
     let clock = Clock::for_context(&context.info, &context.gl);
-    let source = Material::resolve("emblem")?;
+    let (source, _) = Material::resolve_field(field)?;
+    let name =
+        Path::new(&source.name).file_name().map_or(source.name.clone(), |f| f.to_string_lossy().into_owned());
     let plane = assets::resolve_model("plane")?;
     let scene = Scene { camera: camera_at(80.0), ..Scene::default() };
     let picture = 256;
     let mut rows = Vec::new();
     for &n in &sizes {
-        eprintln!("bench scale: emblem at {n}²");
+        eprintln!("bench scale: {name} at {n}²");
         let height = resized(&source.height, n);
         let color = imageops::resize(&source.color, n, n, imageops::FilterType::Triangle);
-        let material = Material::from_maps(&format!("emblem {n}²"), &source.dir, color, height);
+        let material = Material::from_maps(&format!("{name} {n}²"), &source.dir, color, height);
         // The bakes, each timed once (the renderer then bakes again through its cache).
         let mut bake_times = std::collections::HashMap::new();
         for (_, _, _, needs) in TRACERS {
@@ -113,14 +118,14 @@ pub fn run(quick: bool) -> Result<(Vec<ScaleRow>, String)> {
             });
         }
     }
-    let table = table(&rows, &sizes, &context.info.to_string());
+    let table = table(&name, &rows, &sizes, &context.info.to_string());
     Ok((rows, table))
 }
 
 /// The rows as Markdown: per tracer and size, then the growth from the first size to the last.
-pub fn table(rows: &[ScaleRow], sizes: &[u32; 3], device: &str) -> String {
+pub fn table(field: &str, rows: &[ScaleRow], sizes: &[u32; 3], device: &str) -> String {
     let mut s = format!(
-        "The tracers on `emblem` resampled to N², plane at 80°, 256² pictures ({device}; hit error in texels \
+        "The tracers on `{field}` resampled to N², plane at 80°, 256² pictures ({device}; hit error in texels \
          of the N² field; bakes timed on an empty cache):\n\n| tracer |"
     );
     for n in sizes {
@@ -155,6 +160,24 @@ pub fn table(rows: &[ScaleRow], sizes: &[u32; 3], device: &str) -> String {
             if last.bake_s > 0.0 { format!("{:.3}", last.bake_s) } else { "–".into() }
         );
     }
+    // The hierarchical tracers against the finer linear search, at each size.
+    let at = |label: &str, n: u32| rows.iter().find(|r| r.label == label && r.size == n);
+    for &n in sizes {
+        for tracer in ["max_mip", "qdm"] {
+            if let (Some(t), Some(r)) = (at(tracer, n), at("relief 64+8", n)) {
+                let stats = |r: &ScaleRow| (r.hit_error, r.fetches);
+                s += &format!(
+                    "\n{}",
+                    super::report::verdict(
+                        (tracer, stats(t)),
+                        ("relief 64+8", stats(r)),
+                        &format!("at {n}²")
+                    )
+                );
+            }
+        }
+    }
+    s += "\n";
     s += &format!(
         "\nlog2 N grows ×{:.2} from {}² to {}²; N grows ×{}. A bake pays when its seconds are less than the \
          frames it saves: (frame ms of the tracer it replaces − its own) × frames drawn.\n",

@@ -46,19 +46,14 @@ pub(super) fn bake(name: &str, input: &str, set: &[String], out: Option<PathBuf>
         bail!("baker `{name}` bakes height maps, not models; bakers of models: dual_depth");
     }
     // A height-map image, a material folder, or a built-in material: paths first.
-    let (height, what) = match crate::files::lookup(input, std::path::Path::new("")) {
-        Ok(crate::files::Named::Path(path)) if path.is_file() => {
-            (assets::image_io::load_height(&path)?, path.display().to_string())
-        }
-        _ => {
-            let material =
-                Material::resolve(input).map_err(|e| anyhow!("{e} (or give a height-map image)"))?;
-            for w in &material.warnings {
-                warn(w);
-            }
-            (material.height, format!("material {}", material.name))
-        }
-    };
+    let (material, what) = Material::resolve_field(input).map_err(|e| match e {
+        assets::AssetError::Unknown { .. } => anyhow!("{e} (or give a height-map image)"),
+        e => anyhow!("{e}"),
+    })?;
+    for w in &material.warnings {
+        warn(w);
+    }
+    let height = material.height;
     let progress = assets::bakers::Progress::new(&format!("baking {name} for {what}"));
     let cache = assets::bakers::cache::BakeCache::user();
     let (baked, source) = cache.bake(baker, &height, &params, &progress);

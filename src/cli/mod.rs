@@ -132,7 +132,8 @@ enum Command {
         /// A short run: two materials at 128², three timed frames (bake: small sizes).
         #[arg(long)]
         quick: bool,
-        /// The material `bench bake` resamples [default: emblem] (bake only).
+        /// The height field `bench bake` and `bench scale` resample: a height-map image, a
+        /// material folder or a built-in material [default: emblem] (bake and scale only).
         #[arg(long)]
         material: Option<String>,
         /// Folder for table1.md, bench.csv, chart.png and error_<technique>_80.png
@@ -226,10 +227,12 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Media { check, dir }) => media(check, dir),
         Some(Command::Bench { suite, quick, out, material, techniques }) => {
             if suite == Suite::Scale {
-                if out.is_some() || !techniques.is_empty() || material.is_some() {
-                    bail!("bench scale prints its table and writes nothing; it takes no --out, --technique or --material");
+                if out.is_some() || !techniques.is_empty() {
+                    bail!(
+                        "bench scale prints its table and writes nothing; it takes no --out or --technique"
+                    );
                 }
-                println!("{}", crate::bench::scale::run(quick)?.1);
+                println!("{}", crate::bench::scale::run(material.as_deref().unwrap_or("emblem"), quick)?.1);
                 return Ok(());
             }
             if suite == Suite::Bake {
@@ -241,7 +244,7 @@ pub fn run(cli: Cli) -> Result<()> {
             }
             if material.is_some() {
                 bail!(
-                    "--material is for `bench bake`; `bench` measures every technique on its own materials"
+                    "--material is for `bench bake` and `bench scale`; `bench` measures every technique on its own materials"
                 );
             }
             let out = out.unwrap_or_else(|| PathBuf::from("out/bench"));
