@@ -14,12 +14,13 @@
 // interpolates bilinearly) and holds their least depth - the highest point of the relief
 // there. Per fragment:
 //   1. the view ray from depth 0, in cell units (x = u*W - 1/2, y = v*H - 1/2);
-//   2. at the top level, one node for the whole tile; at each node the ray is at depth t:
+//   2. from a node about as wide as (a share of) the ray's run; at each node the ray is
+//      at depth t:
 //      - above the node's least depth m: nothing in the node is reached before depth m,
-//        so step to depth m if the ray gets there inside the node (and look closer: one
-//        level down), else to where it leaves the node (and look wider: one level up
+//        so step to depth m if the ray gets there inside the node (and look closer: two
+//        levels down), else to where it leaves the node (and look wider: one level up
 //        where it leaves the parent too, else at the sibling);
-//      - at or below m: one level down, without moving;
+//      - at or below m: two levels down, without moving;
 //   3. at level 0 the cell is a box at its highest corner (Drobot's texel box); where the
 //      ray enters it and where it leaves the cell, the depth follows from the cell's four
 //      corners, which the node read brought. Inside the relief at the entry: the hit; at
@@ -69,6 +70,15 @@ varying vec3 view_os;
 
 const int MAX_STEPS = 512;   // the manifest's ranges stop here
 const int MAX_REFINE = 16;
+// Additions to Tevs et al.'s walk, measured in fetches per pixel at 80 deg on fields it
+// was not tuned on (`relieflab bench scale --material`; README, "The tracers as the field
+// grows"): the view ray starts at the level whose nodes are a quarter of its run across
+// the texture (the light's ray, shorter, at its whole run), and the walk goes down two
+// levels at a time - any node holding the ray bounds it, so the child's read, which the
+// grandchild's tightens, is saved where the ray goes on down. Fewer reads, the same hits.
+const float VIEW_START = 0.25;
+const float LIGHT_START = 1.0;
+const float DOWN = 2.0;
 const float MIN_COS = 0.05;  // as relief mapping: a floor on V.z keeps the ray finite
 
 float fetches = 0.0;  // map reads made, for the hit and steps outputs
@@ -188,7 +198,6 @@ float up(float level, vec2 cell, vec2 next, float top)
     vec2 after = floor(floor(next) / parent);
     return (before == after) ? level : min(level + 1.0, top);
 }
-
 // Walks the hierarchy along the ray from `start` (depth 0) going `down` per unit of depth,
 // from depth t_from; returns the first depth where it meets the relief, or t_end if it
 // meets nothing before. `shadow`: the light's ray (probe kind SHADOW).
@@ -198,12 +207,14 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
     vec2 slope = down * cells;
     vec2 ahead = vec2(slope.x > 0.0 ? 1.0 : (slope.x < 0.0 ? -1.0 : 0.0),
                       slope.y > 0.0 ? 1.0 : (slope.y < 0.0 ? -1.0 : 0.0));
-    // Start at the smallest level whose nodes are as wide as the ray's whole run across
-    // the texture: the levels above would each cost a read and step no farther.
+    // Start at the smallest level whose nodes are as wide as a share of the ray's run
+    // across the texture (VIEW_START, LIGHT_START): the levels above would each cost a
+    // read and step little farther.
     float run = max(abs(slope.x), abs(slope.y)) * (t_end - t_from) + 1.0;
+    float share = run * (shadow ? LIGHT_START : VIEW_START);
     float level = top;
     for (int i = 0; i < 17; i++) {
-        if (level <= 0.0 || exp2(level - 1.0) < run) break;
+        if (level <= 0.0 || exp2(level - 1.0) < share) break;
         level -= 1.0;
     }
     float t = t_from;
@@ -233,10 +244,10 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
             t = t_exit;
             level = up(level, cell, origin + slope * t + ahead * 1e-3, top);
         } else if (m <= t) {
-            level -= 1.0;
+            level = max(level - DOWN, 0.0);
         } else if (m < t_exit) {
             t = m;
-            level -= 1.0;
+            level = max(level - DOWN, 0.0);
         } else {
             t = t_exit;
             level = up(level, cell, origin + slope * t + ahead * 1e-3, top);
