@@ -95,8 +95,10 @@ pub fn run(material: &str, quick: bool) -> Result<(Vec<BakeRow>, String)> {
 
 /// Height fields of every shape a student may bring, generated at `n`²: the built-in
 /// materials, a hemisphere, low waves, white noise, a single spike, a constant, a ramp,
-/// terraces. A baker's time should depend on the size, not the shape: the worst of these
-/// is what the table shows.
+/// terraces, and two the issue did not name that measured slower than all of those (README,
+/// "On fields the bench does not hold"): one low bump per quarter of the tile and a
+/// pyramid. A baker's time should depend on the size, not the shape: the worst of these is
+/// what the table shows.
 pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
     let field = |f: &dyn Fn(f32, f32) -> f32| HeightMap {
         width: n,
@@ -141,6 +143,11 @@ pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
         ("constant", field(&|_, _| 0.5)),
         ("ramp", field(&|u, _| u)),
         ("terraces", field(&|u, v| ((u + v) * 4.0).floor() / 8.0)),
+        (
+            "low bumps",
+            field(&|u, v| 0.5 + 0.45 * (u * std::f32::consts::TAU).sin() * (v * std::f32::consts::TAU).sin()),
+        ),
+        ("pyramid", field(&|u, v| 1.0 - 2.0 * (u - 0.5).abs().max((v - 0.5).abs()))),
     ])
 }
 
