@@ -198,6 +198,7 @@ float up(float level, vec2 cell, vec2 next, float top)
     vec2 after = floor(floor(next) / parent);
     return (before == after) ? level : min(level + 1.0, top);
 }
+
 // Walks the hierarchy along the ray from `start` (depth 0) going `down` per unit of depth,
 // from depth t_from; returns the first depth where it meets the relief, or t_end if it
 // meets nothing before. `shadow`: the light's ray (probe kind SHADOW).

@@ -103,8 +103,9 @@ impl Material {
 
     /// For the tools that need only a height field (`bake`, `bench bake`, `bench scale`): a
     /// height-map image (any greyscale or colour image; its colour a plain grey), a
-    /// material folder or a built-in material's name — paths first. With it, what it is,
-    /// for messages: the image's path, or "material NAME".
+    /// material folder or a built-in material's name — paths first. An image's material is
+    /// named by its file name, as a folder's by the folder's. With it, what it is, for
+    /// messages: the image's path, or "material NAME".
     pub fn resolve_field(arg: &str) -> Result<(Material, String), AssetError> {
         if let Ok(Named::Path(path)) = crate::files::lookup(arg, Path::new("")) {
             if path.is_file() {
@@ -112,8 +113,9 @@ impl Material {
                 let color =
                     RgbaImage::from_pixel(height.width, height.height, image::Rgba([160, 160, 160, 255]));
                 let dir = path.parent().map(Path::to_owned).unwrap_or_default();
-                let name = path.display().to_string();
-                return Ok((Material::from_maps(&name, &dir, color, height), name));
+                let name =
+                    path.file_name().map_or_else(|| arg.to_owned(), |f| f.to_string_lossy().into_owned());
+                return Ok((Material::from_maps(&name, &dir, color, height), path.display().to_string()));
             }
         }
         let material = Material::resolve(arg)?;

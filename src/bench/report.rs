@@ -141,7 +141,8 @@ pub fn compare(rows: &[Row], fast: &str, reference: &str, view: f32) -> Option<S
 }
 
 /// `fast` against `reference` (each a label with its mean hit error in texels and mean
-/// fetches per pixel) `where`: the sentence [`compare`] and `bench scale` print.
+/// fetches per pixel), `at` saying where ("at 80°"): the sentence [`compare`] and `bench
+/// scale` print.
 pub fn verdict(
     (fast, (fh, ff)): (&str, (f64, f64)),
     (reference, (rh, rf)): (&str, (f64, f64)),

@@ -7,7 +7,6 @@
 //! with N (its steps are a fixed share of the depth); the hierarchical tracers' fetches
 //! grow with log N and their error does not.
 
-use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -70,8 +69,7 @@ pub fn run(field: &str, quick: bool) -> Result<(Vec<ScaleRow>, String)> {
     let mut renderer = Renderer::new(context.gl.clone());
     let clock = Clock::for_context(&context.info, &context.gl);
     let (source, _) = Material::resolve_field(field)?;
-    let name =
-        Path::new(&source.name).file_name().map_or(source.name.clone(), |f| f.to_string_lossy().into_owned());
+    let name = &source.name;
     let plane = assets::resolve_model("plane")?;
     let scene = Scene { camera: camera_at(80.0), ..Scene::default() };
     let picture = 256;
@@ -118,7 +116,7 @@ pub fn run(field: &str, quick: bool) -> Result<(Vec<ScaleRow>, String)> {
             });
         }
     }
-    let table = table(&name, &rows, &sizes, &context.info.to_string());
+    let table = table(name, &rows, &sizes, &context.info.to_string());
     Ok((rows, table))
 }
 
