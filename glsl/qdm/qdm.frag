@@ -11,8 +11,10 @@
 //
 // The map (the `max_mip` baker, src/assets/bakers/max_mip.rs): a node of level k covers
 // 2^k x 2^k cells (a cell is the square between four texel centres, where GL_LINEAR
-// interpolates bilinearly) and holds their least depth - the highest point of the relief
-// there. Per fragment:
+// interpolates bilinearly); its least depth m is the highest point of the relief there.
+// A node's texel holds its four children's m (R, G, B, A), so one read serves the ray
+// while it crosses them, and the last two texels read are held: a node's m costs a read
+// only where the ray enters a parent it has not just read. Per fragment:
 //   1. the view ray from depth 0, in cell units (x = u*W - 1/2, y = v*H - 1/2);
 //   2. from a node about as wide as (a share of) the ray's run; at each node the ray is
 //      at depth t:
@@ -23,7 +25,7 @@
 //      - at or below m: two levels down, without moving;
 //   3. at level 0 the cell is a box at its highest corner (Drobot's texel box); where the
 //      ray enters it and where it leaves the cell, the depth follows from the cell's four
-//      corners, which the node read brought. Inside the relief at the entry: the hit; at
+//      corners, read from the cell's texel. Inside the relief at the entry: the hit; at
 //      the exit: `refine_steps` halvings of a binary search between the two, reading the
 //      bilinear height map (Drobot's refinement), then one secant step between the last
 //      bracket's ends (no read) find the crossing; else the walk goes on.
@@ -72,12 +74,13 @@ const int MAX_STEPS = 512;   // the manifest's ranges stop here
 const int MAX_REFINE = 16;
 // Additions to Tevs et al.'s walk, measured in fetches per pixel at 80 deg on fields it
 // was not tuned on (`relieflab bench scale --material`; README, "The tracers as the field
-// grows"): the view ray starts at the level whose nodes are a quarter of its run across
-// the texture (the light's ray, shorter, at its whole run), and the walk goes down two
-// levels at a time - any node holding the ray bounds it, so the child's read, which the
-// grandchild's tightens, is saved where the ray goes on down. Fewer reads, the same hits.
-const float VIEW_START = 0.25;
-const float LIGHT_START = 1.0;
+// grows"): the view ray starts at the level whose nodes are a sixteenth of its run
+// across the texture (the light's ray, shorter, at half its run), and the walk goes down
+// two levels at a time - any node holding the ray bounds it, so the child's read, which
+// the grandchild's tightens, is saved where the ray goes on down; the last two texels
+// read are held (above). Fewer reads, the same hits.
+const float VIEW_START = 0.0625;
+const float LIGHT_START = 0.5;
 const float DOWN = 2.0;
 const float MIN_COS = 0.05;  // as relief mapping: a floor on V.z keeps the ray finite
 
@@ -123,16 +126,21 @@ void read_layout()
     atlas = vec2(cells.x + max(pw * 0.5, 1.0), max(cells.y, rows) + 1.0);
 }
 
-// Node `node` (within the tile) of `level`: level 0 gives the cell's corner depths
-// (t00, t10, t01, t11), a higher level its least depth in every channel. Counted.
-vec4 node_at(float level, vec2 node)
+// The texel of node `node` (within the tile) of `level`: level 0 gives the cell's corner
+// depths (t00, t10, t01, t11), a higher level the least depths of its four children
+// (nodes 2n, 2n + (1, 0), 2n + (0, 1), 2n + (1, 1) of the level below, as R, G, B, A).
+// Counted, and reported to the probe at the ray's point x (cell units), depth t.
+vec4 node_at(float level, vec2 node, vec2 x, float t, bool shadow)
 {
     fetches += 1.0;
     vec2 texel = node;
     if (level > 0.0) {
         texel += vec2(cells.x, ph - max(ph / exp2(level - 1.0), 1.0) + max(level - 1.0 - log_ph, 0.0));
     }
-    return texture2D(max_mip, (texel + 0.5) / atlas);
+    vec4 v = texture2D(max_mip, (texel + 0.5) / atlas);
+    RELIEFLAB_PROBE(shadow ? RELIEFLAB_SHADOW : RELIEFLAB_CONE, (x + 0.5) / cells, t,
+                    min(min(v.r, v.g), min(v.b, v.a)));
+    return v;
 }
 
 // Depth of the relief at uv (the normal map's alpha, bilinear), counted.
@@ -218,6 +226,13 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
         if (level <= 0.0 || exp2(level - 1.0) < share) break;
         level -= 1.0;
     }
+    // The last two texels read above the cells (their level and node): the parent of the
+    // node the ray is in, and the one before - most often the parent's parent, which the
+    // ray climbs back to when it leaves the parent (Tevs et al. read a node per step).
+    vec4 held = vec4(1.0);
+    vec3 held_at = vec3(-1.0);
+    vec4 prev = vec4(1.0);
+    vec3 prev_at = vec3(-1.0);
     float t = t_from;
     for (int i = 0; i < MAX_STEPS; i++) {
         if (i >= max_steps || t >= t_end) break;
@@ -229,9 +244,25 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
         vec2 node = floor((cell - tile) / size);
         vec2 lo = tile + node * size;
         vec2 hi = tile + min((node + 1.0) * size, cells);
-        vec4 v = node_at(level, node);
-        float m = level > 0.0 ? v.r : min(min(v.r, v.g), min(v.b, v.a));
-        RELIEFLAB_PROBE(shadow ? RELIEFLAB_SHADOW : RELIEFLAB_CONE, (x + 0.5) / cells, t, m);
+        // The node's least depth m: a channel of its parent's texel, read unless it is
+        // held (the top node, which has no parent, from its own).
+        vec2 parent = level < top ? floor(node * 0.5) : node;
+        vec3 want = vec3(min(level + 1.0, top), parent);
+        vec4 kids = held;
+        if (held_at != want) {
+            kids = prev_at == want ? prev : node_at(want.x, parent, x, t, shadow);
+            prev = held;
+            prev_at = held_at;
+            held = kids;
+            held_at = want;
+        }
+        float m;
+        if (level >= top) {
+            m = min(min(kids.r, kids.g), min(kids.b, kids.a));
+        } else {
+            vec2 k = node - 2.0 * parent;
+            m = k.y < 0.5 ? (k.x < 0.5 ? kids.r : kids.g) : (k.x < 0.5 ? kids.b : kids.a);
+        }
         // Where the ray leaves the node.
         vec2 exits = vec2(slope.x > 0.0 ? (hi.x - origin.x) / slope.x : (slope.x < 0.0 ? (lo.x - origin.x) / slope.x : 1e9),
                           slope.y > 0.0 ? (hi.y - origin.y) / slope.y : (slope.y < 0.0 ? (lo.y - origin.y) / slope.y : 1e9));
@@ -239,7 +270,9 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
         if (level == 0.0) {
             float from = max(t, m);  // nothing in the cell is shallower than m
             if (from <= t_exit) {
-                float hit = refine(start, down, v, lo, origin, slope, from, min(t_exit, t_end), shadow);
+                // The cell's corners (a 1-texel field's top node is its one cell: read).
+                vec4 c = top > 0.0 ? node_at(0.0, node, x, t, shadow) : kids;
+                float hit = refine(start, down, c, lo, origin, slope, from, min(t_exit, t_end), shadow);
                 if (hit >= 0.0) return hit;
             }
             t = t_exit;

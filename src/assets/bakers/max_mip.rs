@@ -16,8 +16,12 @@
 //! - level 0 at texels (i, j), i < W, j < H: the cell's four corner depths
 //!   (R, G, B, A) = (t00, t10, t01, t11), the bytes of the relief texture's alpha — the
 //!   tracer intersects the patch exactly from them, and takes their least as the node;
-//! - level k ≥ 1 at (W + x, Y_k + y), x < ⌈W/2^k⌉, y < ⌈H/2^k⌉, the node's least depth in
-//!   every channel, with Y_k = Σ_{l=1}^{k−1} max(P_h / 2^l, 1), P_h the power of two ≥ H;
+//! - level k ≥ 1 at (W + x, Y_k + y), x < ⌈W/2^k⌉, y < ⌈H/2^k⌉, the least depths of the
+//!   node's four children (R, G, B, A: the level k − 1 nodes (2x, 2y), (2x + 1, 2y),
+//!   (2x, 2y + 1), (2x + 1, 2y + 1)), with Y_k = Σ_{l=1}^{k−1} max(P_h / 2^l, 1), P_h the
+//!   power of two ≥ H. The node's own least depth is the least of the four; one read
+//!   brings a 2 × 2 block of the level below, so a tracer steps from child to child of a
+//!   node it has read without reading again (Tevs et al. read one node per step);
 //! - the top row (texture row AH − 1, read at v = 0.99999): texel 0 holds W and H as
 //!   16-bit numbers (R·256 + G, B·256 + A), so the shader derives the whole layout.
 //!
@@ -39,7 +43,7 @@ impl Baker for MaxMip {
         "maximum mipmap of the bilinear field for hierarchical tracing (Tevs et al. 2008, Drobot 2010; beyond the thesis)"
     }
     fn encoding(&self) -> &'static str {
-        "RGBA8 atlas: level 0 = each cell's corner depths (t00, t10, t01, t11); level k = the least depth of 2^k x 2^k cells to its right; top row: W, H as 16-bit numbers"
+        "RGBA8 atlas: level 0 = each cell's corner depths (t00, t10, t01, t11); level k = the least depths of its four children (level k - 1 nodes 2x+i, 2y+j as R, G, B, A); top row: W, H as 16-bit numbers"
     }
     fn params(&self) -> &'static [ParamSpec] {
         &[]
@@ -101,6 +105,24 @@ impl Levels {
     }
 }
 
+impl Levels {
+    /// What the atlas holds for node (x, y) of `level` ≥ 1: the least depths of its four
+    /// children, the nodes (2x, 2y), (2x + 1, 2y), (2x, 2y + 1), (2x + 1, 2y + 1) of the
+    /// level below, as R, G, B, A; a child past the tile's edge (a side that is no power of
+    /// two) as 255, the deepest depth, which no ray inside the tile reads.
+    pub fn children(&self, level: usize, x: usize, y: usize) -> [u8; 4] {
+        let (cw, ch, below) = &self.mins[level - 1];
+        [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(dx, dy)| {
+            let (i, j) = (2 * x + dx, 2 * y + dy);
+            if i < *cw && j < *ch {
+                below[j * cw + i]
+            } else {
+                u8::MAX
+            }
+        })
+    }
+}
+
 /// K: the level whose one node covers the whole tile.
 pub fn top_level(w: usize, h: usize) -> usize {
     w.max(h).next_power_of_two().trailing_zeros() as usize
@@ -132,12 +154,11 @@ fn atlas(levels: &Levels, progress: &Progress) -> RgbaImage {
         put(k % w, k / w, *c);
     }
     progress.advance(1);
-    for (level, (nw, nh, mins)) in levels.mins.iter().enumerate().skip(1) {
+    for (level, &(nw, nh, _)) in levels.mins.iter().enumerate().skip(1) {
         let row = level_row(h, level);
-        for y in 0..*nh {
-            for x in 0..*nw {
-                let m = mins[y * nw + x];
-                put(w + x, row + y, [m; 4]);
+        for y in 0..nh {
+            for x in 0..nw {
+                put(w + x, row + y, levels.children(level, x, y));
             }
         }
         progress.advance(1);
@@ -163,7 +184,7 @@ mod tests {
     }
 
     #[test]
-    fn every_node_holds_the_least_depth_of_its_cells_corners() {
+    fn every_node_holds_its_childrens_least_depths_and_its_own_is_its_cells_least_corner() {
         let mut fields = inputs();
         fields.push(("random 37×5", random(37, 5, 3)));
         fields.push(("random 64²", random(64, 64, 11)));
@@ -193,13 +214,29 @@ mod tests {
                                 "{name}"
                             );
                         } else {
-                            assert_eq!(got[0], least, "{name}: level {level} node ({x}, {y})");
+                            let own = got.iter().copied().min().unwrap();
+                            assert_eq!(own, least, "{name}: level {level} node ({x}, {y})");
+                            // Each channel: the child's least depth, read as the shader
+                            // reads that child (its corners' least at level 0).
+                            for (c, (dx, dy)) in [(0, 0), (1, 0), (0, 1), (1, 1)].into_iter().enumerate() {
+                                let (cx, cy) = (2 * x + dx, 2 * y + dy);
+                                let below = 1usize << (level - 1);
+                                let expected = if cx * below < w && cy * below < h {
+                                    node(&img, level - 1, cx, cy).into_iter().min().unwrap()
+                                } else {
+                                    u8::MAX
+                                };
+                                assert_eq!(
+                                    got[c], expected,
+                                    "{name}: level {level} node ({x}, {y}) child {c}"
+                                );
+                            }
                         }
                     }
                 }
             }
             // The top level is one node: the shallowest point of the whole tile.
-            let top = node(&img, top_level(w, h), 0, 0)[0];
+            let top = node(&img, top_level(w, h), 0, 0).into_iter().min().unwrap();
             assert_eq!(top, *d.iter().min().unwrap(), "{name}");
         }
     }
