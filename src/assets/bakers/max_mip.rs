@@ -103,9 +103,7 @@ impl Levels {
         }
         Levels { width: w, height: h, corners, mins }
     }
-}
 
-impl Levels {
     /// What the atlas holds for node (x, y) of `level` ≥ 1: the least depths of its four
     /// children, the nodes (2x, 2y), (2x + 1, 2y), (2x, 2y + 1), (2x + 1, 2y + 1) of the
     /// level below, as R, G, B, A; a child past the tile's edge (a side that is no power of
