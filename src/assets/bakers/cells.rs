@@ -246,31 +246,23 @@ pub fn min_over_all_cells(
 /// The most cell subsets a rule may name, subset 0 (every cell) included.
 const SUBSETS: usize = 5;
 
-/// A block of the pyramid: the minimum depth of its cells in each subset and its slopes.
-#[derive(Clone, Copy)]
-struct Node {
-    min: [f32; SUBSETS],
-    slopes: Slopes,
-}
-
-/// One level of the pyramid: `w` × `h` blocks of 2^level cells a side, stored with the rows
-/// paired, (x, y) at (y / 2)·2w + 2x + y mod 2, so that the four children of a block lie side
-/// by side in memory.
+/// One level of the pyramid: `w` × `h` blocks of 2^level cells a side, per block the minimum
+/// depth of its cells in each subset and (for a rule that [falls only](CellBound::falls_only))
+/// its slopes, in two arrays: every block the search reaches is tested by its depth, few of
+/// them by their slopes, and the four children's depths fit in one cache line. Stored with
+/// the rows paired, (x, y) at (y / 2)·2w + 2x + y mod 2, so that the four children of a block
+/// lie side by side in memory.
 struct Level {
     w: usize,
     h: usize,
-    nodes: Vec<Node>,
+    min: Vec<[u16; SUBSETS]>,
+    slopes: Vec<Slopes>,
 }
 
 impl Level {
     #[inline]
     fn index(&self, x: usize, y: usize) -> usize {
         (y >> 1) * 2 * self.w + (x << 1) + (y & 1)
-    }
-
-    #[inline]
-    fn at(&self, x: usize, y: usize) -> &Node {
-        &self.nodes[self.index(x, y)]
     }
 }
 
@@ -287,11 +279,12 @@ impl Pyramid {
     fn new(cells: &Cells, subsets: &[Member<'_>], slopes: bool) -> Pyramid {
         assert!(subsets.len() < SUBSETS, "at most {} cell subsets", SUBSETS - 1);
         let (w, h) = (cells.width, cells.height);
-        let blank = Node { min: [f32::INFINITY; SUBSETS], slopes: Slopes::NONE };
         let mut levels = Vec::new();
         let (mut lw, mut lh) = (w, h);
         loop {
-            levels.push(Level { w: lw, h: lh, nodes: vec![blank; lh.div_ceil(2) * 2 * lw] });
+            let len = lh.div_ceil(2) * 2 * lw;
+            let slopes = if slopes { vec![Slopes::NONE; len] } else { Vec::new() };
+            levels.push(Level { w: lw, h: lh, min: vec![[NO_CELL; SUBSETS]; len], slopes });
             if lw == 1 && lh == 1 {
                 break;
             }
@@ -301,12 +294,12 @@ impl Pyramid {
             let base = &mut levels[0];
             for k in 0..w * h {
                 let i = base.index(k % w, k / w);
-                let node = &mut base.nodes[i];
+                let min = &mut base.min[i];
                 // Rounded down so a block's bound never exceeds its cells'.
-                node.min[0] = down(cells.min[k]);
+                min[0] = depth_down(cells.min[k]);
                 for (s, member) in subsets.iter().enumerate() {
                     if member(cells, k) {
-                        node.min[s + 1] = node.min[0];
+                        min[s + 1] = min[0];
                     }
                 }
             }
@@ -316,8 +309,8 @@ impl Pyramid {
             let (prev, next) = (&done[l - 1], &mut rest[0]);
             for y in 0..prev.h {
                 for x in 0..prev.w {
-                    let (child, k) = (prev.at(x, y).min, next.index(x / 2, y / 2));
-                    let min = &mut next.nodes[k].min;
+                    let (child, k) = (prev.min[prev.index(x, y)], next.index(x / 2, y / 2));
+                    let min = &mut next.min[k];
                     for s in 0..SUBSETS {
                         min[s] = min[s].min(child[s]);
                     }
@@ -394,7 +387,7 @@ impl Slopes {
             }
             for (x, s) in row.iter().enumerate() {
                 let at = out.index(x, j0 / span);
-                out.nodes[at].slopes =
+                out.slopes[at] =
                     Slopes { gx: [down(s[0]), up(s[1])], gy: [down(s[2]), up(s[3])], m: up(s[4]) };
             }
         }
@@ -419,6 +412,29 @@ impl Slopes {
         m + t > -1e-9 * (m.abs() + tx.abs() + ty.abs())
     }
 }
+
+/// A block's depth (in [0, 1]) in 16 bits, half the memory of f32 (reading the blocks'
+/// depths is where the search waits most): q / 65535, rounded down so that a block's bound
+/// never exceeds its cells'. The bakers' depths, bytes k / 255 = 257·k / 65535, are held
+/// exactly.
+fn depth_down(v: f64) -> u16 {
+    let q = (v.clamp(0.0, 1.0) * 65535.0).round() as u16;
+    if depth_of(q) > v {
+        q.saturating_sub(1)
+    } else {
+        q
+    }
+}
+
+/// The depth a 16-bit block depth stands for.
+#[inline(always)]
+fn depth_of(q: u16) -> f64 {
+    q as f64 / 65535.0
+}
+
+/// A subset of a block that holds no cell: depth 1, the deepest, which no texel lies below,
+/// so the block bounds no cone (its rise is never positive).
+const NO_CELL: u16 = u16::MAX;
 
 /// The largest f32 not above `v` (a block's bound must never exceed its cells').
 fn down(v: f64) -> f32 {
@@ -482,8 +498,11 @@ const DIRECT: usize = 1;
 const TILE: usize = 4;
 
 /// How much more area a group's shared bound may search than its texels' own bounds, in
-/// sum, before the group is split (3 made white noise 2.5 times slower, 1.2 was no faster).
-const COHERENT: f64 = 1.5;
+/// sum, before the group is split. Measured on 1024² fields, one bake each, 2 threads: 4
+/// against 1.5 took the low bumps of `bench bake` from 3.9 s to 3.5 s (the slowest field),
+/// a hemisphere and white noise 5–10 % less; 1 and 2 were slower, and never splitting no
+/// faster than 4.
+const COHERENT: f64 = 4.0;
 
 /// The search, depth first: a block's children are tried in order of their lower bound
 /// (the least first), and a block whose bound cannot narrow the cone found so far is
@@ -501,10 +520,10 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
         rule,
         levels: &pyramid.levels,
         top,
-        // Exact (the pyramid's f32 is rounded down): a texel at the shallowest depth has
-        // nothing to search.
+        // Exact (the pyramid's depths are rounded down): a texel at the shallowest depth
+        // has nothing to search.
         shallowest_cell,
-        floor: down(shallowest_cell) as f64,
+        floor: depth_of(depth_down(shallowest_cell)),
         inverse_squares: (1.0 / (w * w) as f64, 1.0 / (h * h) as f64),
         // The subset for a block by the side of p it lies on along x and y (−1, 0, +1).
         subset_of: std::array::from_fn(|k| {
@@ -761,6 +780,15 @@ impl<R: CellBound> Search<'_, R> {
         }
         // Offsets are measured from the rectangle's first texel.
         let (gi, gj) = (i0 + rect.u0, j0 + rect.v0);
+        // The live texels, listed once for the cell-by-cell tests at the bottom: each as its
+        // index in the tile, its place (u, v) in the rectangle and its depth.
+        let mut list = [(0usize, (0i64, 0i64), 0.0f64); TILE * TILE];
+        let mut count = 0;
+        for (k, dp) in members() {
+            list[count] = (k, ((k % TILE - rect.u0) as i64, (k / TILE - rect.v0) as i64), dp);
+            count += 1;
+        }
+        let list = &list[..count];
         // Start from the blocks of the level whose blocks are about half the reach, rather
         // than from the top of the pyramid.
         let (rx, ry) = ((reach * w as f64).ceil() as i64 + 1, (reach * h as f64).ceil() as i64 + 1);
@@ -788,18 +816,17 @@ impl<R: CellBound> Search<'_, R> {
             // another level of blocks).
             if level <= DIRECT {
                 let mut narrowed = false;
-                let (size, block) =
-                    (self.size(node), self.levels[level].at(node.x as usize, node.y as usize));
-                for (k, dp) in members() {
-                    let (u, v) = (k % TILE - rect.u0, k / TILE - rect.v0);
-                    let copy = (node.a as i64 - u as i64, node.b as i64 - v as i64);
+                let block = (&self.levels[level], self.levels[level].index(node.x as usize, node.y as usize));
+                let size = self.size(node);
+                for &(k, (u, v), dp) in list {
+                    let copy = (node.a as i64 - u, node.b as i64 - v);
                     let best = &mut best[k];
                     let Some(extent) = self.extent(copy, size, (0, 0)) else { continue };
                     let own = Group { extra: (0, 0), depth: dp, bar: best.bar };
                     if self.lower_within(block, node.level, copy, extent, own).is_none() {
                         continue;
                     }
-                    let apex = Apex { i: gi + u, j: gj + v, depth: dp };
+                    let apex = Apex { i: gi + u as usize, j: gj + v as usize, depth: dp };
                     let ((a0, a1), (b0, b1)) = extent;
                     for b in b0..b1 {
                         for a in a0..a1 {
@@ -869,8 +896,14 @@ impl<R: CellBound> Search<'_, R> {
     fn lower(&self, node: Pending, group: Group) -> Option<f64> {
         let copy = (node.a as i64, node.b as i64);
         let extent = self.extent(copy, self.size(node), group.extra)?;
-        let block = self.levels[node.level as usize].at(node.x as usize, node.y as usize);
-        self.lower_within(block, node.level, copy, extent, group)
+        let level = &self.levels[node.level as usize];
+        self.lower_within(
+            (level, level.index(node.x as usize, node.y as usize)),
+            node.level,
+            copy,
+            extent,
+            group,
+        )
     }
 
     /// [`Search::lower`] for a block already looked up, its copy at `copy` clipped to
@@ -878,7 +911,7 @@ impl<R: CellBound> Search<'_, R> {
     #[inline(always)]
     fn lower_within(
         &self,
-        block: &Node,
+        (block, at): (&Level, usize),
         level: u32,
         (node_a, node_b): (i64, i64),
         ((a0, a1), (b0, b1)): Extent,
@@ -895,7 +928,8 @@ impl<R: CellBound> Search<'_, R> {
                 1
             }
         };
-        let rise = group.depth - block.min[self.subset_of[side(a0, a1, ex) * 3 + side(b0, b1, ey)]] as f64;
+        let rise =
+            group.depth - depth_of(block.min[at][self.subset_of[side(a0, a1, ex) * 3 + side(b0, b1, ey)]]);
         if rise <= 0.0 {
             return None;
         }
@@ -908,7 +942,7 @@ impl<R: CellBound> Search<'_, R> {
         }
         let half = (1i64 << level) as f64 / 2.0;
         let (cx, cy) = (node_a as f64 + half, node_b as f64 + half);
-        if self.falls_only && !block.slopes.may_fall((cx - ex as f64, cx), (cy - ey as f64, cy)) {
+        if self.falls_only && !block.slopes[at].may_fall((cx - ex as f64, cx), (cy - ey as f64, cy)) {
             return None;
         }
         Some(dist2 / (rise * rise))
@@ -993,5 +1027,30 @@ pub mod samples {
             ("one pixel tall", field(11, 1, |u, _| (u * 9.0).sin() * 0.5 + 0.5)),
             ("odd 7×5 waves", field(7, 5, |u, v| (u * 6.3).sin() * (v * 6.3).cos() * 0.5 + 0.5)),
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{depth_down, depth_of};
+
+    #[test]
+    fn block_depths_hold_every_byte_exactly_and_round_the_rest_down() {
+        for k in 0..=255u32 {
+            let v = k as f64 / 255.0;
+            assert_eq!(depth_of(depth_down(v)), v, "byte {k}");
+        }
+        // Any other depth: the stored one is not above it, and within one step below.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        for _ in 0..100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let v = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let q = depth_of(depth_down(v));
+            assert!(q <= v && v - q < 1.0 / 65535.0, "{v} stored as {q}");
+        }
+        assert_eq!(depth_of(depth_down(1.0)), 1.0);
+        assert_eq!(depth_of(depth_down(0.0)), 0.0);
     }
 }

@@ -85,6 +85,15 @@ impl CellBound for Relaxed {
         if cells.min[k] >= dp {
             return MAX_RATIO;
         }
+        let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
+        let apex_cell = gx == 0.0 && gy == 0.0;
+        // The cell's own bound first, squared (no root): most cells the search reaches
+        // cannot narrow the cone below `best`, and this needs no corner of the cell.
+        let (w, h) = (cells.width as f64, cells.height as f64);
+        let limit = best.min(MAX_RATIO) * (dp - cells.min[k]) * (w * h);
+        if !apex_cell && cells.scaled_distance_squared(gx, gy) >= limit * limit * (1.0 + 1e-9) {
+            return MAX_RATIO;
+        }
         let [t00, t10, t01, t11] = cells.corners[k];
         let (ca, cb, cc) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
         // p in the cell's local coordinates (texels): the cell is [0, 1]², p at (px, py).
@@ -93,8 +102,7 @@ impl CellBound for Relaxed {
         if [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().all(|&(x, y)| f(x, y) <= 0.0) {
             return MAX_RATIO;
         }
-        let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
-        if gx == 0.0 && gy == 0.0 {
+        if apex_cell {
             // p is the corner (px, py) of this cell.
             let g = cells.slope((ca + cc * py, cb + cc * px));
             return if g > 0.0 { (2.0 / g).min(MAX_RATIO) } else { MAX_RATIO };
@@ -109,7 +117,6 @@ impl CellBound for Relaxed {
         // patch's extremes on a square lie at its corners), so it is skipped whole. Only
         // sub-squares below `best` matter (above it this returns MAX_RATIO).
         let step = 1.0 / SPLIT as f64;
-        let (w, h) = (cells.width as f64, cells.height as f64);
         let mut least = best.min(MAX_RATIO);
         let margin = 1e-12 * (ca.abs() + cb.abs() + 2.0 * cc.abs()) * (px.abs() + py.abs() + 2.0);
         // Squares as (x, y, side) in units of `step`.
