@@ -700,7 +700,10 @@ impl<R: CellBound> Search<'_, R> {
     /// that bound them. `left[v]` bounded the cone of the texel left of row v, `below[u]` that
     /// of the texel below column u (as offsets from those texels): mostly the same cell
     /// bounds the neighbours' cones, so its bound (one of the candidates, so never below the
-    /// answer) lets the search prune from the first block on.
+    /// answer) lets the search prune from the first block on. Each texel tries the cells of
+    /// the rows and columns beside its own too (six in all): on the 1024² low bumps that
+    /// took the bake from 3.4–3.55 s to 2.95–3.0 s (four rounds each, in turn), the other
+    /// shapes within the noise, every map the same.
     fn tile(
         &self,
         (i0, j0): (usize, usize),
@@ -721,9 +724,18 @@ impl<R: CellBound> Search<'_, R> {
                 let dp = self.d.data[pj * w + pi];
                 let apex = Apex { i: pi, j: pj, depth: dp };
                 let best = &mut best[v * TILE + u];
+                let (ui, vi) = (u as i64, v as i64);
+                let l =
+                    |r: usize| left.get(r).copied().flatten().map(|(a, b)| (a - ui - 1, b + r as i64 - vi));
+                let bl =
+                    |c: usize| below.get(c).copied().flatten().map(|(a, b)| (a + c as i64 - ui, b - vi - 1));
                 let hints = [
-                    left[v].map(|(a, b)| (a - u as i64 - 1, b)),
-                    below[u].map(|(a, b)| (a, b - v as i64 - 1)),
+                    l(v),
+                    bl(u),
+                    v.checked_sub(1).and_then(l),
+                    l(v + 1),
+                    u.checked_sub(1).and_then(bl),
+                    bl(u + 1),
                 ];
                 for (a, b) in hints.into_iter().flatten() {
                     if wx.contains(&a) && wy.contains(&b) {
