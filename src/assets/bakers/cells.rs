@@ -249,7 +249,8 @@ const SUBSETS: usize = 5;
 /// One level of the pyramid: `w` × `h` blocks of 2^level cells a side, per block the minimum
 /// depth of its cells in each subset and (for a rule that [falls only](CellBound::falls_only))
 /// its slopes, in two arrays: every block the search reaches is tested by its depth, few of
-/// them by their slopes, and the four children's depths fit in one cache line. Stored with
+/// them by their slopes, and the four children's depths take 40 bytes (one or two cache
+/// lines, where as nodes with their slopes they took 160). Stored with
 /// the rows paired, (x, y) at (y / 2)·2w + 2x + y mod 2, so that the four children of a block
 /// lie side by side in memory.
 struct Level {
