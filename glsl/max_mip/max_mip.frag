@@ -14,7 +14,9 @@
 // interpolates bilinearly); its least depth m is the highest point of the relief there.
 // A node's texel holds its four children's m (R, G, B, A), so one read serves the ray
 // while it crosses them, and the last two texels read are held: a node's m costs a read
-// only where the ray enters a parent it has not just read. Per fragment:
+// only where the ray enters a parent it has not just read. A cell's m is the least of
+// its four corners, which its own texel holds: one read gives the bound and the patch.
+// Per fragment:
 //   1. the view ray from depth 0, in cell units (x = u*W - 1/2, y = v*H - 1/2);
 //   2. from a node about as wide as (a share of) the ray's run; at each node the ray is
 //      at depth t:
@@ -216,24 +218,34 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
         vec2 node = floor((cell - tile) / size);
         vec2 lo = tile + node * size;
         vec2 hi = tile + min((node + 1.0) * size, cells);
-        // The node's least depth m: a channel of its parent's texel, read unless it is
-        // held (the top node, which has no parent, from its own).
-        vec2 parent = level < top ? floor(node * 0.5) : node;
-        vec3 want = vec3(min(level + 1.0, top), parent);
-        vec4 kids = held;
-        if (held_at != want) {
-            kids = prev_at == want ? prev : node_at(want.x, parent, x, t, shadow);
-            prev = held;
-            prev_at = held_at;
-            held = kids;
-            held_at = want;
-        }
+        // The node's least depth m. A cell's is the least of its corners, read from its
+        // own texel: the patch needs them anyway, so one read serves both (its parent's
+        // texel, read first, would save the corners' read only where the bound is not
+        // reached - seldom where the ray walks the cells). A higher node's m is a channel
+        // of its parent's texel, read unless it is held (the top node, which has no
+        // parent, from its own; a 1-texel field's top node is its one cell: its corners).
+        vec4 corners;
         float m;
-        if (level >= top) {
-            m = min(min(kids.r, kids.g), min(kids.b, kids.a));
+        if (level == 0.0 && top > 0.0) {
+            corners = node_at(0.0, node, x, t, shadow);
+            m = min(min(corners.r, corners.g), min(corners.b, corners.a));
         } else {
-            vec2 k = node - 2.0 * parent;
-            m = k.y < 0.5 ? (k.x < 0.5 ? kids.r : kids.g) : (k.x < 0.5 ? kids.b : kids.a);
+            vec2 parent = level < top ? floor(node * 0.5) : node;
+            vec3 want = vec3(min(level + 1.0, top), parent);
+            if (held_at != want) {
+                vec4 kids = prev_at == want ? prev : node_at(want.x, parent, x, t, shadow);
+                prev = held;
+                prev_at = held_at;
+                held = kids;
+                held_at = want;
+            }
+            corners = held;
+            if (level >= top) {
+                m = min(min(held.r, held.g), min(held.b, held.a));
+            } else {
+                vec2 k = node - 2.0 * parent;
+                m = k.y < 0.5 ? (k.x < 0.5 ? held.r : held.g) : (k.x < 0.5 ? held.b : held.a);
+            }
         }
         // Where the ray leaves the node.
         vec2 exits = vec2(slope.x > 0.0 ? (hi.x - origin.x) / slope.x : (slope.x < 0.0 ? (lo.x - origin.x) / slope.x : 1e9),
@@ -242,9 +254,7 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
         if (level == 0.0) {
             float from = max(t, m);  // nothing in the cell is shallower than m
             if (from <= t_exit) {
-                // The cell's corners (a 1-texel field's top node is its one cell: read).
-                vec4 c = top > 0.0 ? node_at(0.0, node, x, t, shadow) : kids;
-                float hit = patch_hit(c, lo, origin, slope, from, min(t_exit, t_end));
+                float hit = patch_hit(corners, lo, origin, slope, from, min(t_exit, t_end));
                 if (hit >= 0.0) return hit;
             }
             t = t_exit;
