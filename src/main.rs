@@ -15,7 +15,7 @@ fn main() -> std::process::ExitCode {
             // `check`'s own statuses: 1 a case failed (the table said which), 2 nothing ran.
             if let Some(exit) = e.downcast_ref::<relieflab::cli::Exit>() {
                 if !exit.message.is_empty() {
-                    eprintln!("{}", exit.message);
+                    eprintln!("{}", relieflab::files::shown(&exit.message));
                 }
                 return std::process::ExitCode::from(exit.code);
             }

@@ -724,3 +724,42 @@ fn one_broken_technique_hides_nothing() {
     assert!(sheet.join("sheet.png").is_file() && sheet.join("bump.v2_grazing.png").is_file());
     assert!(!sheet.join("typo_front.png").exists() && !sheet.join("marble_front.png").exists());
 }
+
+/// A name from outside — a height map's, a workspace's — reaches the terminal with its
+/// control characters escaped: an escape sequence in it cannot clear the screen or retitle
+/// the window, and the message still names the file.
+#[test]
+fn control_characters_in_names_reach_the_terminal_escaped() {
+    let w = World::new("control-names");
+    let evil = "evil\u{1b}[2J\u{1b}]0;owned\u{7}\rname";
+    let height = w.dir.join(format!("{evil}.png"));
+    std::fs::write(&height, b"not a png at all").unwrap();
+    let workspaces = w.dir.join("workspaces");
+    std::fs::create_dir_all(&workspaces).unwrap();
+    std::fs::copy("tests/fixtures/rfx/malformed.rfx", workspaces.join(format!("{evil}.rfx"))).unwrap();
+    std::fs::copy("tests/fixtures/rfx/features.rfx", workspaces.join(format!("{evil}2.rfx"))).unwrap();
+    let os = |parts: &[&std::path::Path]| parts.iter().map(|p| p.as_os_str().to_owned()).collect::<Vec<_>>();
+    let (cone, imported) = (w.dir.join("cone.png"), w.dir.join("imported"));
+    let (one, two) = (workspaces.join(format!("{evil}.rfx")), workspaces.join(format!("{evil}2.rfx")));
+    let runs = [
+        os(&["bake".as_ref(), "cone".as_ref(), &height, "-o".as_ref(), &cone]),
+        os(&["import".as_ref(), &one, &two, "--out".as_ref(), &imported]),
+    ];
+    for args in runs {
+        let out = Command::new(env!("CARGO_BIN_EXE_relieflab"))
+            .args(&args)
+            .env_remove("RELIEFLAB_ROOT")
+            .output()
+            .unwrap();
+        let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        let all = format!("{stdout}{stderr}");
+        assert!(!out.status.success() || args[0] == "import", "{args:?}: {all}");
+        for c in ['\u{1b}', '\u{7}', '\r'] {
+            assert!(!all.contains(c), "{args:?} printed {c:?} raw: {all:?}");
+        }
+        assert!(
+            all.contains("evil\\u{1b}[2J\\u{1b}]0;owned\\u{7}\\u{d}name"),
+            "{args:?}: names the file: {all}"
+        );
+    }
+}

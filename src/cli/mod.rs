@@ -294,7 +294,7 @@ fn parse_vec3(what: &str, text: &str) -> Result<Vec3> {
 
 /// Prints a warning on stderr.
 fn warn(message: &str) {
-    eprintln!("warning: {message}");
+    eprintln!("warning: {}", crate::files::shown(message));
 }
 
 pub use check::Exit;
@@ -313,7 +313,7 @@ pub fn message(e: &anyhow::Error) -> String {
         }
         text.push_str(&line);
     }
-    text
+    crate::files::shown(&text).into_owned()
 }
 
 /// `relieflab new`: `from`'s folder copied as `dir/name`, every file whose stem is `from`'s

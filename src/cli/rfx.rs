@@ -3,7 +3,7 @@
 use crate::assets::{self, Material};
 use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, TextureSource};
-use crate::files::{Format, Output};
+use crate::files::{shown, Format, Output};
 use crate::gl;
 use crate::offscreen::{self, Shot};
 use crate::render::{Renderer, Scene, Values, View};
@@ -43,7 +43,7 @@ pub(super) fn import(
         let ws = match rfx::read(path) {
             Ok(ws) => ws,
             Err(e) => {
-                eprintln!("failed   {}: {}", path.display(), e.message);
+                eprintln!("{}", shown(&format!("failed   {}: {}", path.display(), e.message)));
                 rows.push(format!("| `{}` | — | failed: {} |", file_name(path), e.message));
                 failed += 1;
                 unreadable += 1;
@@ -62,7 +62,10 @@ pub(super) fn import(
                 // One workspace that cannot be written (a full disk, a name the file system
                 // refuses) is a failure of its own — `rfx::write` is one batch, so it left
                 // nothing — and the batch goes on.
-                eprintln!("failed   {}: cannot write its effects: {e}", path.display());
+                eprintln!(
+                    "{}",
+                    shown(&format!("failed   {}: cannot write its effects: {e}", path.display()))
+                );
                 rows.push(format!("| `{}` | — | failed: cannot write: {e} |", file_name(path)));
                 failed += 1;
                 unreadable += 1;
@@ -70,7 +73,7 @@ pub(super) fn import(
             }
         };
         for (name, why) in &ws.refused {
-            println!("refused  {} : {name}: {why}", path.display());
+            println!("{}", shown(&format!("refused  {} : {name}: {why}", path.display())));
             rows.push(format!("| `{}` | {name} | refused: {why} |", file_name(path)));
             refused += 1;
         }
@@ -80,7 +83,10 @@ pub(super) fn import(
                 warn(&format!("{}: {}: {w}", path.display(), imported.name));
             }
             if !render {
-                println!("imported {} : {} -> {}", path.display(), imported.name, dir.display());
+                println!(
+                    "{}",
+                    shown(&format!("imported {} : {} -> {}", path.display(), imported.name, dir.display()))
+                );
                 continue;
             }
             if renderer.is_none() {
@@ -114,7 +120,15 @@ pub(super) fn import(
             match result {
                 Ok(png) => {
                     rendered += 1;
-                    println!("rendered {} : {} -> {}", path.display(), imported.name, png.display());
+                    println!(
+                        "{}",
+                        shown(&format!(
+                            "rendered {} : {} -> {}",
+                            path.display(),
+                            imported.name,
+                            png.display()
+                        ))
+                    );
                     let n = imported.warnings.len();
                     let notes = match n {
                         0 => String::new(),
@@ -126,7 +140,10 @@ pub(super) fn import(
                 Err(e) => {
                     failed += 1;
                     let why = message(&e).replace('\n', " ");
-                    eprintln!("failed   {} : {}: {why}", path.display(), imported.name);
+                    eprintln!(
+                        "{}",
+                        shown(&format!("failed   {} : {}: {why}", path.display(), imported.name))
+                    );
                     let short: String = why.chars().take(160).collect();
                     rows.push(format!("| `{}` | {} | failed: {short} |", file_name(path), imported.name));
                 }

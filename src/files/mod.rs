@@ -22,6 +22,7 @@ mod input;
 mod lookup;
 mod nearest;
 mod output;
+mod shown;
 mod watch;
 
 pub use embedded::{is_dir, is_file, list_dir};
@@ -29,6 +30,7 @@ pub use input::{read_bounded, read_text, ReadError, MAX_BINARY_BYTES, MAX_TEXT_B
 pub use lookup::{cache_dir, describe, lookup, Named};
 pub use nearest::{did_you_mean, nearest};
 pub use output::{ensure_dir, png_bytes, write_all, write_bytes, write_png, Existing, Output};
+pub use shown::shown;
 pub use watch::{Wake, Watch};
 
 /// A file format relieflab writes, known by its extension.

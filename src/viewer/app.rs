@@ -196,7 +196,7 @@ impl App {
             LiveEffect::open_mode(&mut renderer, &opened, &s.material, &s.mesh, &s.values, self.mode)?;
         effect.on_change(self.wake.clone());
         if let Some(e) = effect.watch_error() {
-            eprintln!("relieflab show: {e}");
+            eprintln!("relieflab show: {}", crate::files::shown(e));
         }
         let egui = egui_glow::EguiGlow::new(event_loop, windowed.gl.glow(), None, None, true);
         windowed.window().request_redraw();
@@ -323,7 +323,11 @@ impl App {
         for (k, o) in live.others.iter_mut().enumerate() {
             let s = &self.show;
             if let Some(Err(m)) = o.poll(&mut live.renderer, &s.material, &s.mesh, &self.split.values[k]) {
-                eprintln!("relieflab show ({}): {m}", panel_letter(k + 1));
+                eprintln!(
+                    "relieflab show ({}): {}",
+                    panel_letter(k + 1),
+                    crate::files::shown(&m.to_string())
+                );
             }
         }
         self.live = Some(live);

@@ -102,10 +102,13 @@ impl App {
             Some(Ok(())) => {
                 self.reloads += 1;
                 self.status = format!("reloaded {}", live.effect.effect().source.display());
-                println!("relieflab show: {}", self.status);
+                println!("relieflab show: {}", crate::files::shown(&self.status));
             }
             Some(Err(message)) => {
-                eprintln!("relieflab show: {message}\n(the last good program keeps drawing)")
+                eprintln!(
+                    "relieflab show: {}\n(the last good program keeps drawing)",
+                    crate::files::shown(&message.to_string())
+                )
             }
             None => {}
         }
