@@ -80,7 +80,7 @@ pub(super) fn check(args: CheckArgs) -> Result<()> {
         Ok(r) => r,
         Err(e) => return Err(Exit { code: 2, message: format!("error: {e}") }.into()),
     };
-    print!("{}", crate::check::report::table(&report));
+    print!("{}", crate::files::shown(&crate::check::report::table(&report)));
     if let Some(out) = &junit {
         out.write(crate::check::report::junit(&report).as_bytes())?;
         println!("wrote {}", out.path().display());

@@ -232,14 +232,16 @@ pub fn run(cli: Cli) -> Result<()> {
                         "bench scale prints its table and writes nothing; it takes no --out or --technique"
                     );
                 }
-                println!("{}", crate::bench::scale::run(material.as_deref().unwrap_or("emblem"), quick)?.1);
+                let table = crate::bench::scale::run(material.as_deref().unwrap_or("emblem"), quick)?.1;
+                println!("{}", crate::files::shown(&table));
                 return Ok(());
             }
             if suite == Suite::Bake {
                 if out.is_some() || !techniques.is_empty() {
                     bail!("bench bake prints its table and writes nothing: --out and --technique are for `bench` (the techniques)");
                 }
-                println!("{}", crate::bench::bake::run(material.as_deref().unwrap_or("emblem"), quick)?.1);
+                let table = crate::bench::bake::run(material.as_deref().unwrap_or("emblem"), quick)?.1;
+                println!("{}", crate::files::shown(&table));
                 return Ok(());
             }
             if material.is_some() {
@@ -250,7 +252,7 @@ pub fn run(cli: Cli) -> Result<()> {
             let out = out.unwrap_or_else(|| PathBuf::from("out/bench"));
             let (_, table) =
                 crate::bench::run(&crate::bench::Options { quick, out: out.clone(), techniques })?;
-            println!("{table}");
+            println!("{}", crate::files::shown(&table));
             println!("wrote {}/table1.md, bench.csv, chart.png and error_<technique>_80.png", out.display());
             Ok(())
         }
