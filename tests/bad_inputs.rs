@@ -762,4 +762,27 @@ fn control_characters_in_names_reach_the_terminal_escaped() {
             "{args:?}: names the file: {all}"
         );
     }
+    // XML refuses C0 controls in a workspace, but not C1 ones (U+009B is a terminal's CSI):
+    // an effect so named is imported, and `list` shows its name escaped.
+    let rfx = std::fs::read_to_string("tests/fixtures/rfx/features.rfx").unwrap();
+    assert!(rfx.contains("RmOpenGLEffect NAME=\"Two Passes\""));
+    let csi = workspaces.join("csi.rfx");
+    std::fs::write(&csi, rfx.replace("NAME=\"Two Passes\"", "NAME=\"Two\u{9b}2JPasses\"")).unwrap();
+    let root = w.dir.join("root");
+    std::fs::create_dir_all(root.join("media")).unwrap();
+    let run = |args: &[&std::ffi::OsStr], root: Option<&Path>| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_relieflab"));
+        command.args(args).env_remove("RELIEFLAB_ROOT");
+        if let Some(root) = root {
+            command.env("RELIEFLAB_ROOT", root);
+        }
+        let out = command.output().unwrap();
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
+    };
+    run(&["import".as_ref(), csi.as_os_str(), "--out".as_ref(), root.as_os_str()], None);
+    std::fs::rename(root.join("csi"), root.join("glsl")).unwrap();
+    let listed = run(&["list".as_ref(), "techniques".as_ref()], Some(&root));
+    assert!(!listed.contains('\u{9b}'), "list printed U+009B raw: {listed:?}");
+    assert!(listed.contains("Two\\u{9b}2JPasses"), "list names the effect: {listed}");
 }

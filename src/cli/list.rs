@@ -5,6 +5,18 @@
 use anyhow::Result;
 
 use super::warn;
+
+/// `println!` through [`crate::files::shown`]: a technique's name, summary or error comes
+/// from its own folder (an imported workspace's, a user's), so its control characters are
+/// escaped before they reach the terminal.
+macro_rules! say {
+    () => {
+        println!()
+    };
+    ($($arg:tt)*) => {
+        println!("{}", crate::files::shown(&format!($($arg)*)))
+    };
+}
 use crate::assets::{self, material, shapes};
 use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, sources, VariableKind};
@@ -48,31 +60,31 @@ pub(super) fn list(args: &ListArgs) -> Result<()> {
         bakers();
     }
     if show(What::Materials) {
-        println!("materials: {}", material::builtin_names().join(", "));
+        say!("materials: {}", material::builtin_names().join(", "));
     }
     if show(What::Models) {
-        println!("models:    {}", shapes::BUILTIN.join(", "));
+        say!("models:    {}", shapes::BUILTIN.join(", "));
     }
     if show(What::Views) {
         let views: Vec<String> = View::ALL.iter().map(|v| format!("{} ({}°)", v.name(), v.pitch())).collect();
-        println!("views:     {}", views.join(", "));
+        say!("views:     {}", views.join(", "));
     }
     if show(What::Sources) {
-        println!("texture sources ([textures.NAME] of a manifest):");
+        say!("texture sources ([textures.NAME] of a manifest):");
         for s in sources::SOURCES {
-            println!("    {:<40} {}", s.spelling, s.doc);
+            say!("    {:<40} {}", s.spelling, s.doc);
         }
     }
     if show(What::Outputs) {
-        println!("output modes (render --output, show --debug; the shader sees the define):");
+        say!("output modes (render --output, show --debug; the shader sees the define):");
         for m in OutputMode::ALL {
-            println!("    {:<8} {:<24} {}", m.name(), m.define(), m.doc());
+            say!("    {:<8} {:<24} {}", m.name(), m.define(), m.doc());
         }
     }
     if show(What::Figures) {
-        println!("figures (relieflab figure NAME):");
+        say!("figures (relieflab figure NAME):");
         for (name, what) in crate::figures::FIGURES {
-            println!("    {name:<8} {what}");
+            say!("    {name:<8} {what}");
         }
     }
     Ok(())
@@ -93,7 +105,7 @@ fn plain(what: What) -> Result<()> {
         What::Figures => crate::figures::FIGURES.iter().map(|(n, _)| n.to_string()).collect(),
     };
     for line in lines {
-        println!("{line}");
+        say!("{line}");
     }
     Ok(())
 }
@@ -110,14 +122,14 @@ fn techniques() -> Result<()> {
     let renderer = context.as_ref().ok().map(|c| Renderer::new(c.gl.clone()));
     for effect in &catalog.effects {
         if let Some(Err(e)) = renderer.as_ref().map(|r| r.check(effect)) {
-            println!("{:<10} BROKEN: {e}", effect.id);
-            println!();
+            say!("{:<10} BROKEN: {e}", effect.id);
+            say!();
             continue;
         }
-        println!("{:<10} §{:<8} {}", effect.id, effect.section, effect.name);
-        println!("           {}", effect.summary);
-        println!("           paper: {}", effect.paper);
-        println!("           default material {}, model {}", effect.material, effect.model);
+        say!("{:<10} §{:<8} {}", effect.id, effect.section, effect.name);
+        say!("           {}", effect.summary);
+        say!("           paper: {}", effect.paper);
+        say!("           default material {}, model {}", effect.material, effect.model);
         for v in &effect.variables {
             match &v.kind {
                 VariableKind::Editable(e) => {
@@ -127,15 +139,15 @@ fn techniques() -> Result<()> {
                         (None, Some(hi)) => format!(" ≤ {hi}"),
                         (None, None) => String::new(),
                     };
-                    println!("    {:<22} {:<6} = {}{range}  {}", v.name, e.ty.name(), e.default, e.doc);
+                    say!("    {:<22} {:<6} = {}{range}  {}", v.name, e.ty.name(), e.default, e.doc);
                 }
                 VariableKind::Predefined(s) => {
-                    println!("    {:<22} {:<6}   (predefined: {})", v.name, "", s.name())
+                    say!("    {:<22} {:<6}   (predefined: {})", v.name, "", s.name())
                 }
                 VariableKind::Array { ty, count, values, doc } => {
                     let set =
                         if values.is_some() { "set by the manifest" } else { "as the shader initialises it" };
-                    println!("    {:<22} {:<6}   (array of {count}, {set})  {doc}", v.name, ty.name())
+                    say!("    {:<22} {:<6}   (array of {count}, {set})  {doc}", v.name, ty.name())
                 }
             }
         }
@@ -146,25 +158,25 @@ fn techniques() -> Result<()> {
                     let summary = assets::bakers::find(baker).map(|b| b.summary()).unwrap_or("unknown baker");
                     source.push_str(&format!(": {summary}"));
                 }
-                println!("    {:<22} {:<6}   unit {}: {source}", t.uniform, "tex", t.unit);
+                say!("    {:<22} {:<6}   unit {}: {source}", t.uniform, "tex", t.unit);
             }
         }
-        println!();
+        say!();
     }
     for broken in &catalog.broken {
-        println!("{:<10} BROKEN: {}", broken.id, broken.error);
-        println!();
+        say!("{:<10} BROKEN: {}", broken.id, broken.error);
+        say!();
     }
     Ok(())
 }
 
 fn bakers() {
-    println!("bakers:");
+    say!("bakers:");
     for b in assets::bakers::BAKERS {
-        println!("    {:<22} {}", b.name(), b.summary());
-        println!("    {:<22} {}", "", b.encoding());
+        say!("    {:<22} {}", b.name(), b.summary());
+        say!("    {:<22} {}", "", b.encoding());
         for p in b.params() {
-            println!("    {:<22} {} = {} in [{}, {}]: {}", "", p.name, p.default, p.min, p.max, p.doc);
+            say!("    {:<22} {} = {} in [{}, {}]: {}", "", p.name, p.default, p.min, p.max, p.doc);
         }
     }
 }
