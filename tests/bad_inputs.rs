@@ -738,22 +738,28 @@ fn control_characters_in_names_reach_the_terminal_escaped() {
     std::fs::create_dir_all(&workspaces).unwrap();
     std::fs::copy("tests/fixtures/rfx/malformed.rfx", workspaces.join(format!("{evil}.rfx"))).unwrap();
     std::fs::copy("tests/fixtures/rfx/features.rfx", workspaces.join(format!("{evil}2.rfx"))).unwrap();
-    let os = |parts: &[&std::path::Path]| parts.iter().map(|p| p.as_os_str().to_owned()).collect::<Vec<_>>();
+    // The binary on `args` (under RELIEFLAB_ROOT = `root`, if any): whether it succeeded, and
+    // what it printed on stdout and stderr.
+    let relieflab = |args: &[&std::ffi::OsStr], root: Option<&Path>| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_relieflab"));
+        command.args(args).env_remove("RELIEFLAB_ROOT");
+        if let Some(root) = root {
+            command.env("RELIEFLAB_ROOT", root);
+        }
+        let out = command.output().unwrap();
+        let printed =
+            format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        (out.status.success(), printed)
+    };
     let (cone, imported) = (w.dir.join("cone.png"), w.dir.join("imported"));
     let (one, two) = (workspaces.join(format!("{evil}.rfx")), workspaces.join(format!("{evil}2.rfx")));
-    let runs = [
-        os(&["bake".as_ref(), "cone".as_ref(), &height, "-o".as_ref(), &cone]),
-        os(&["import".as_ref(), &one, &two, "--out".as_ref(), &imported]),
+    let runs: [&[&std::ffi::OsStr]; 2] = [
+        &["bake".as_ref(), "cone".as_ref(), height.as_os_str(), "-o".as_ref(), cone.as_os_str()],
+        &["import".as_ref(), one.as_os_str(), two.as_os_str(), "--out".as_ref(), imported.as_os_str()],
     ];
     for args in runs {
-        let out = Command::new(env!("CARGO_BIN_EXE_relieflab"))
-            .args(&args)
-            .env_remove("RELIEFLAB_ROOT")
-            .output()
-            .unwrap();
-        let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-        let all = format!("{stdout}{stderr}");
-        assert!(!out.status.success() || args[0] == "import", "{args:?}: {all}");
+        let (ok, all) = relieflab(args, None);
+        assert!(!ok || args[0] == "import", "{args:?}: {all}");
         for c in ['\u{1b}', '\u{7}', '\r'] {
             assert!(!all.contains(c), "{args:?} printed {c:?} raw: {all:?}");
         }
@@ -770,19 +776,12 @@ fn control_characters_in_names_reach_the_terminal_escaped() {
     std::fs::write(&csi, rfx.replace("NAME=\"Two Passes\"", "NAME=\"Two\u{9b}2JPasses\"")).unwrap();
     let root = w.dir.join("root");
     std::fs::create_dir_all(root.join("media")).unwrap();
-    let run = |args: &[&std::ffi::OsStr], root: Option<&Path>| {
-        let mut command = Command::new(env!("CARGO_BIN_EXE_relieflab"));
-        command.args(args).env_remove("RELIEFLAB_ROOT");
-        if let Some(root) = root {
-            command.env("RELIEFLAB_ROOT", root);
-        }
-        let out = command.output().unwrap();
-        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-        format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
-    };
-    run(&["import".as_ref(), csi.as_os_str(), "--out".as_ref(), root.as_os_str()], None);
+    let (ok, printed) =
+        relieflab(&["import".as_ref(), csi.as_os_str(), "--out".as_ref(), root.as_os_str()], None);
+    assert!(ok, "import: {printed}");
     std::fs::rename(root.join("csi"), root.join("glsl")).unwrap();
-    let listed = run(&["list".as_ref(), "techniques".as_ref()], Some(&root));
+    let (ok, listed) = relieflab(&["list".as_ref(), "techniques".as_ref()], Some(&root));
+    assert!(ok, "list: {listed}");
     assert!(!listed.contains('\u{9b}'), "list printed U+009B raw: {listed:?}");
     assert!(listed.contains("Two\\u{9b}2JPasses"), "list names the effect: {listed}");
 }

@@ -324,7 +324,7 @@ pub(super) fn sheet(out: &std::path::Path, size: u32) -> Result<()> {
     }
     if !report.failures.is_empty() {
         for f in &report.failures {
-            eprintln!("failed: {}", crate::files::shown(&f.to_string()));
+            say_err!("failed: {f}");
         }
         bail!(
             "{} technique(s) failed (listed above); {}",

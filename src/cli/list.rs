@@ -5,18 +5,6 @@
 use anyhow::Result;
 
 use super::warn;
-
-/// `println!` through [`crate::files::shown`]: a technique's name, summary or error comes
-/// from its own folder (an imported workspace's, a user's), so its control characters are
-/// escaped before they reach the terminal.
-macro_rules! say {
-    () => {
-        println!()
-    };
-    ($($arg:tt)*) => {
-        println!("{}", crate::files::shown(&format!($($arg)*)))
-    };
-}
 use crate::assets::{self, material, shapes};
 use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, sources, VariableKind};

@@ -1,5 +1,24 @@
 //! The command line: `relieflab` (the main job), `list`, `render`, `sheet`, `media`.
 
+/// `println!` through [`crate::files::shown`]: what a command prints of a name or text from
+/// outside (a file's, a workspace's, a technique folder's) has its control characters
+/// escaped before it reaches the terminal. Defined before the modules, so that each has it.
+macro_rules! say {
+    () => {
+        println!()
+    };
+    ($($arg:tt)*) => {
+        println!("{}", crate::files::shown(&format!($($arg)*)))
+    };
+}
+
+/// [`say!`] on stderr.
+macro_rules! say_err {
+    ($($arg:tt)*) => {
+        eprintln!("{}", crate::files::shown(&format!($($arg)*)))
+    };
+}
+
 mod args;
 mod bake;
 mod check;
@@ -232,16 +251,14 @@ pub fn run(cli: Cli) -> Result<()> {
                         "bench scale prints its table and writes nothing; it takes no --out or --technique"
                     );
                 }
-                let table = crate::bench::scale::run(material.as_deref().unwrap_or("emblem"), quick)?.1;
-                println!("{}", crate::files::shown(&table));
+                say!("{}", crate::bench::scale::run(material.as_deref().unwrap_or("emblem"), quick)?.1);
                 return Ok(());
             }
             if suite == Suite::Bake {
                 if out.is_some() || !techniques.is_empty() {
                     bail!("bench bake prints its table and writes nothing: --out and --technique are for `bench` (the techniques)");
                 }
-                let table = crate::bench::bake::run(material.as_deref().unwrap_or("emblem"), quick)?.1;
-                println!("{}", crate::files::shown(&table));
+                say!("{}", crate::bench::bake::run(material.as_deref().unwrap_or("emblem"), quick)?.1);
                 return Ok(());
             }
             if material.is_some() {
@@ -252,7 +269,7 @@ pub fn run(cli: Cli) -> Result<()> {
             let out = out.unwrap_or_else(|| PathBuf::from("out/bench"));
             let (_, table) =
                 crate::bench::run(&crate::bench::Options { quick, out: out.clone(), techniques })?;
-            println!("{}", crate::files::shown(&table));
+            say!("{table}");
             println!("wrote {}/table1.md, bench.csv, chart.png and error_<technique>_80.png", out.display());
             Ok(())
         }
@@ -296,7 +313,7 @@ fn parse_vec3(what: &str, text: &str) -> Result<Vec3> {
 
 /// Prints a warning on stderr.
 fn warn(message: &str) {
-    eprintln!("warning: {}", crate::files::shown(message));
+    say_err!("warning: {message}");
 }
 
 pub use check::Exit;

@@ -3,7 +3,7 @@
 use crate::assets::{self, Material};
 use crate::effect::catalog::glsl_dir;
 use crate::effect::{catalog, TextureSource};
-use crate::files::{shown, Format, Output};
+use crate::files::{Format, Output};
 use crate::gl;
 use crate::offscreen::{self, Shot};
 use crate::render::{Renderer, Scene, Values, View};
@@ -43,7 +43,7 @@ pub(super) fn import(
         let ws = match rfx::read(path) {
             Ok(ws) => ws,
             Err(e) => {
-                eprintln!("{}", shown(&format!("failed   {}: {}", path.display(), e.message)));
+                say_err!("failed   {}: {}", path.display(), e.message);
                 rows.push(format!("| `{}` | — | failed: {} |", file_name(path), e.message));
                 failed += 1;
                 unreadable += 1;
@@ -62,10 +62,7 @@ pub(super) fn import(
                 // One workspace that cannot be written (a full disk, a name the file system
                 // refuses) is a failure of its own — `rfx::write` is one batch, so it left
                 // nothing — and the batch goes on.
-                eprintln!(
-                    "{}",
-                    shown(&format!("failed   {}: cannot write its effects: {e}", path.display()))
-                );
+                say_err!("failed   {}: cannot write its effects: {e}", path.display());
                 rows.push(format!("| `{}` | — | failed: cannot write: {e} |", file_name(path)));
                 failed += 1;
                 unreadable += 1;
@@ -73,7 +70,7 @@ pub(super) fn import(
             }
         };
         for (name, why) in &ws.refused {
-            println!("{}", shown(&format!("refused  {} : {name}: {why}", path.display())));
+            say!("refused  {} : {name}: {why}", path.display());
             rows.push(format!("| `{}` | {name} | refused: {why} |", file_name(path)));
             refused += 1;
         }
@@ -83,10 +80,7 @@ pub(super) fn import(
                 warn(&format!("{}: {}: {w}", path.display(), imported.name));
             }
             if !render {
-                println!(
-                    "{}",
-                    shown(&format!("imported {} : {} -> {}", path.display(), imported.name, dir.display()))
-                );
+                say!("imported {} : {} -> {}", path.display(), imported.name, dir.display());
                 continue;
             }
             if renderer.is_none() {
@@ -120,15 +114,7 @@ pub(super) fn import(
             match result {
                 Ok(png) => {
                     rendered += 1;
-                    println!(
-                        "{}",
-                        shown(&format!(
-                            "rendered {} : {} -> {}",
-                            path.display(),
-                            imported.name,
-                            png.display()
-                        ))
-                    );
+                    say!("rendered {} : {} -> {}", path.display(), imported.name, png.display());
                     let n = imported.warnings.len();
                     let notes = match n {
                         0 => String::new(),
@@ -140,10 +126,7 @@ pub(super) fn import(
                 Err(e) => {
                     failed += 1;
                     let why = message(&e).replace('\n', " ");
-                    eprintln!(
-                        "{}",
-                        shown(&format!("failed   {} : {}: {why}", path.display(), imported.name))
-                    );
+                    say_err!("failed   {} : {}: {why}", path.display(), imported.name);
                     let short: String = why.chars().take(160).collect();
                     rows.push(format!("| `{}` | {} | failed: {short} |", file_name(path), imported.name));
                 }
