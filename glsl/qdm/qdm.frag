@@ -15,7 +15,10 @@
 // A node's texel holds its four children's m (R, G, B, A), so one read serves the ray
 // while it crosses them, and the last two texels read are held: a node's m costs a read
 // only where the ray enters a parent it has not just read. A cell's m is the least of
-// its four corners, which its own texel holds: one read gives the bound and the patch.
+// its four corners, which its own texel holds: one read gives the bound and the patch;
+// neighbouring cells share corners, so a cell entered from the last one takes their
+// common edge from it and reads the texel a cell further on: along a row of cells one
+// read serves two.
 // Per fragment:
 //   1. the view ray from depth 0, in cell units (x = u*W - 1/2, y = v*H - 1/2);
 //   2. from a node about as wide as (a share of) the ray's run; at each node the ray is
@@ -32,8 +35,11 @@
 //      bilinear height map (Drobot's refinement), then one secant step between the last
 //      bracket's ends (no read) find the crossing; else the walk goes on.
 //      (Maximum mipmaps, glsl/max_mip/, solve the patch exactly instead.)
-// Self-shadowing (Sec. 6.1.3 as in relief mapping) traces the light's ray the same way;
-// depth correction as in relief mapping. Node steps are reported to the probe as
+// Self-shadowing (Sec. 6.1.3 as in relief mapping) walks the light's ray the same way,
+// up from the hit toward the light (going up, a ray is deepest where it enters a node:
+// above the node's m there, it passes over the whole node). It only asks whether the
+// relief blocks the light, which on a rough field it mostly does near the hit, where the
+// view ray's texels are still held. Depth correction as in relief mapping. Node steps are reported to the probe as
 // RELIEFLAB_CONE (a step over empty space by precomputed bounds, as the cones do).
 // =====================================================================================
 
@@ -76,18 +82,34 @@ const int MAX_STEPS = 512;   // the manifest's ranges stop here
 const int MAX_REFINE = 16;
 // Additions to Tevs et al.'s walk, measured in fetches per pixel at 80 deg on fields it
 // was not tuned on (`relieflab bench scale --material`; README, "The tracers as the field
-// grows"): the view ray starts at the level whose nodes are a sixteenth of its run
-// across the texture (the light's ray, shorter, at half its run), and the walk goes down
-// two levels at a time - any node holding the ray bounds it, so the child's read, which
-// the grandchild's tightens, is saved where the ray goes on down; the last two texels
-// read are held (above). Fewer reads, the same hits.
-const float VIEW_START = 0.0625;
-const float LIGHT_START = 0.5;
+// grows"): the view ray starts at the level whose nodes are an eighth of its run across
+// the texture (the light's ray, from the hit, at a sixteenth of its run), and the walk
+// goes down two levels at a time - any node holding the ray bounds it, so the child's
+// read, which the grandchild's tightens, is saved where the ray goes on down; texels read
+// are held (above). Fewer reads, the same hits.
+const float VIEW_START = 0.125;
+const float LIGHT_START = 0.0625;
 const float DOWN = 2.0;
 const float MIN_COS = 0.05;  // as relief mapping: a floor on V.z keeps the ray finite
 
 float fetches = 0.0;  // map reads made, for the hit and steps outputs
 float bracket = 0.0;  // the depth span the last refinement left (the hit lies in it)
+
+// Texels held between reads, for the view's ray and then the light's, which starts where
+// the view's ended. Above the cells, the last two read (their level and node): the parent
+// of the node the ray is in, and the one before - most often the parent's parent, which
+// the ray climbs back to when it leaves the parent (Tevs et al. read a node per step).
+vec4 held = vec4(1.0);
+vec3 held_at = vec3(-1.0);
+vec4 prev = vec4(1.0);
+vec3 prev_at = vec3(-1.0);
+// At the bottom, the last cell walked (its corner depths) and the last cell texel read,
+// which may be of a cell ahead of it, with the cells they are of (cell units, not
+// wrapped).
+vec4 last_cell = vec4(1.0);
+vec2 last_cell_at = vec2(-1e9);
+vec4 last_read = vec4(1.0);
+vec2 last_read_at = vec2(-1e9);
 
 // The atlas's layout (src/assets/bakers/max_mip.rs), read from its top row in main().
 vec2 cells;       // W, H: the height field's size, cells per tile
@@ -143,6 +165,39 @@ vec4 node_at(float level, vec2 node, vec2 x, float t, bool shadow)
     RELIEFLAB_PROBE(shadow ? RELIEFLAB_SHADOW : RELIEFLAB_CONE, (x + 0.5) / cells, t,
                     min(min(v.r, v.g), min(v.b, v.a)));
     return v;
+}
+
+// The corner depths (t00, t10, t01, t11) of `cell` (cell units, not wrapped) for the
+// walk at the bottom. Neighbouring cells share an edge's two corners: a cell entered from
+// the last one walked takes that edge from it and reads the texel one cell further on,
+// which holds the cell's far edge and, where the ray goes on straight, all of the next
+// cell - along a row of cells one read serves two. Reads counted and reported as node_at.
+vec4 cell_corners(vec2 cell, vec2 x, float t, bool shadow)
+{
+    if (cell == last_read_at) {
+        last_cell = last_read;
+        last_cell_at = cell;
+        return last_read;
+    }
+    if (cell == last_cell_at) return last_cell;  // the light's ray from the view's hit
+    vec2 step = cell - last_cell_at;
+    bool edge = abs(step.x) + abs(step.y) == 1.0;
+    vec2 q = edge ? cell + step : cell;
+    vec2 tile = floor(q / cells) * cells;
+    vec4 read = node_at(0.0, q - tile, x, t, shadow);
+    vec4 c = read;
+    if (edge) {
+        vec4 near = last_cell;
+        c = step.x > 0.5 ? vec4(near.g, read.r, near.a, read.b)
+          : (step.x < -0.5 ? vec4(read.g, near.r, read.a, near.b)
+          : (step.y > 0.5 ? vec4(near.b, near.a, read.r, read.g)
+          : vec4(read.b, read.a, near.r, near.g)));
+    }
+    last_read = read;
+    last_read_at = q;
+    last_cell = c;
+    last_cell_at = cell;
+    return c;
 }
 
 // Depth of the relief at uv (the normal map's alpha, bilinear), counted.
@@ -210,34 +265,29 @@ float up(float level, vec2 cell, vec2 next, float top)
 }
 
 // Walks the hierarchy along the ray from `start` (depth 0) going `down` per unit of depth,
-// from depth t_from; returns the first depth where it meets the relief, or t_end if it
-// meets nothing before. `shadow`: the light's ray (probe kind SHADOW).
-float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
+// from depth t_from to t_end. Down (dir 1, t_end > t_from): returns the first depth
+// where it meets the relief, or t_end if it meets nothing before. Up (dir -1, t_end <
+// t_from: the light's ray from the hit): returns a depth where it meets the relief, or -1
+// if it meets none. `shadow`: the light's ray (probe kind SHADOW).
+float trace(vec2 start, vec2 down, float t_from, float t_end, float dir, bool shadow)
 {
     vec2 origin = start * cells - 0.5;
     vec2 slope = down * cells;
-    vec2 ahead = vec2(slope.x > 0.0 ? 1.0 : (slope.x < 0.0 ? -1.0 : 0.0),
+    vec2 ahead = dir * vec2(slope.x > 0.0 ? 1.0 : (slope.x < 0.0 ? -1.0 : 0.0),
                       slope.y > 0.0 ? 1.0 : (slope.y < 0.0 ? -1.0 : 0.0));
     // Start at the smallest level whose nodes are as wide as a share of the ray's run
     // across the texture (VIEW_START, LIGHT_START): the levels above would each cost a
     // read and step little farther.
-    float run = max(abs(slope.x), abs(slope.y)) * (t_end - t_from) + 1.0;
+    float run = max(abs(slope.x), abs(slope.y)) * abs(t_end - t_from) + 1.0;
     float share = run * (shadow ? LIGHT_START : VIEW_START);
     float level = top;
     for (int i = 0; i < 17; i++) {
         if (level <= 0.0 || exp2(level - 1.0) < share) break;
         level -= 1.0;
     }
-    // The last two texels read above the cells (their level and node): the parent of the
-    // node the ray is in, and the one before - most often the parent's parent, which the
-    // ray climbs back to when it leaves the parent (Tevs et al. read a node per step).
-    vec4 held = vec4(1.0);
-    vec3 held_at = vec3(-1.0);
-    vec4 prev = vec4(1.0);
-    vec3 prev_at = vec3(-1.0);
     float t = t_from;
     for (int i = 0; i < MAX_STEPS; i++) {
-        if (i >= max_steps || t >= t_end) break;
+        if (i >= max_steps || dir * (t - t_end) >= 0.0) break;
         float size = exp2(level);
         vec2 x = origin + slope * t;
         // The cell the ray is entering (a thousandth of a cell ahead), and its node.
@@ -255,7 +305,7 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
         vec4 corners;
         float m;
         if (level == 0.0 && top > 0.0) {
-            corners = node_at(0.0, node, x, t, shadow);
+            corners = cell_corners(cell, x, t, shadow);
             m = min(min(corners.r, corners.g), min(corners.b, corners.a));
         } else {
             vec2 parent = level < top ? floor(node * 0.5) : node;
@@ -276,20 +326,26 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
             }
         }
         // Where the ray leaves the node.
-        vec2 exits = vec2(slope.x > 0.0 ? (hi.x - origin.x) / slope.x : (slope.x < 0.0 ? (lo.x - origin.x) / slope.x : 1e9),
-                          slope.y > 0.0 ? (hi.y - origin.y) / slope.y : (slope.y < 0.0 ? (lo.y - origin.y) / slope.y : 1e9));
-        float t_exit = max(min(exits.x, exits.y), t);
+        vec2 far = vec2(ahead.x > 0.0 ? hi.x : lo.x, ahead.y > 0.0 ? hi.y : lo.y);
+        vec2 exits = vec2(slope.x != 0.0 ? (far.x - origin.x) / slope.x : dir * 1e9,
+                          slope.y != 0.0 ? (far.y - origin.y) / slope.y : dir * 1e9);
+        float t_exit = dir > 0.0 ? max(min(exits.x, exits.y), t) : min(max(exits.x, exits.y), t);
         if (level == 0.0) {
-            float from = max(t, m);  // nothing in the cell is shallower than m
-            if (from <= t_exit) {
-                float hit = refine(start, down, corners, lo, origin, slope, from, min(t_exit, t_end), shadow);
+            if (dir > 0.0) {
+                float from = max(t, m);  // nothing in the cell is shallower than m
+                if (from <= t_exit) {
+                    float hit = refine(start, down, corners, lo, origin, slope, from, min(t_exit, t_end), shadow);
+                    if (hit >= 0.0) return hit;
+                }
+            } else if (m <= t) {
+                float hit = refine(start, down, corners, lo, origin, slope, max(t_exit, t_end), t, shadow);
                 if (hit >= 0.0) return hit;
             }
             t = t_exit;
             level = up(level, cell, origin + slope * t + ahead * 1e-3, top);
         } else if (m <= t) {
             level = max(level - DOWN, 0.0);
-        } else if (m < t_exit) {
+        } else if (dir > 0.0 && m < t_exit) {
             t = m;
             level = max(level - DOWN, 0.0);
         } else {
@@ -297,7 +353,7 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, bool shadow)
             level = up(level, cell, origin + slope * t + ahead * 1e-3, top);
         }
     }
-    return min(t, t_end);
+    return dir > 0.0 ? min(t, t_end) : -1.0;
 }
 
 // ---- Shading: Phong, eq. 4.2.1.5, the same in every technique -------------------------
@@ -335,24 +391,25 @@ void main()
     float cos_view = max(v.z, MIN_COS);
     vec2 down_view = -v.xy / cos_view * depth_scale;  // texture units per unit of depth
     // Depth 1 is the deepest the relief goes: the ray is inside it there at the latest.
-    float hit = trace(tex_coord, down_view, 0.0, 1.0, false);
+    float hit = trace(tex_coord, down_view, 0.0, 1.0, 1.0, false);
     vec2 uv = tex_coord + down_view * hit;
 
     if (clip_tile && (uv.x < 0.0 || uv.x > 1.0 || uv.y < 0.0 || uv.y > 1.0)) {
         discard;
     }
 
-    // ---- Self-shadowing, Sec. 6.1.3: the light's ray from depth 0 down to the hit -------
+    // ---- Self-shadowing, Sec. 6.1.3: the light's ray from the hit up to depth 0 ----------
     float lit = 1.0;
     if (self_shadow) {
         vec3 l = normalize(light_ts);
         vec2 down_light = -l.xy / max(l.z, MIN_COS) * depth_scale;
         vec2 entry = uv - down_light * hit;
-        // Blocked if it meets the relief clearly before the hit. (Addition: a margin of
-        // two depth steps of the 8-bit map and the refinement's last bracket keeps a
-        // point from shadowing itself.)
-        float margin = 2.0 / 255.0 + bracket;
-        if (hit > margin && trace(entry, down_light, 0.0, hit - margin, true) < hit - margin) {
+        // Blocked if it meets the relief clearly above the hit. (Addition: a margin of two
+        // depth steps of the 8-bit map and the refinement's last bracket keeps a point
+        // from shadowing itself; a hair more, so that a ray starting level with a plateau
+        // - at whole steps - is not blocked by it either way it is walked.)
+        float margin = 2.0 / 255.0 + bracket + 1e-6;
+        if (hit > margin && trace(entry, down_light, hit - margin, 0.0, -1.0, true) >= 0.0) {
             lit = 0.0;
         }
     }
