@@ -427,10 +427,15 @@ fn depth_down(v: f64) -> u16 {
     }
 }
 
-/// The depth a 16-bit block depth stands for.
+/// The depth a 16-bit block depth stands for. By the reciprocal: a division here was the
+/// search's slowest instruction, every block it tests. The product is not always the
+/// quotient's value (88 of the 65536 differ in the last bit), but [`depth_down`] rounds by
+/// this very function, so a block's depth never exceeds its cells', and for every byte
+/// depth k / 255 it is exact.
 #[inline(always)]
 fn depth_of(q: u16) -> f64 {
-    q as f64 / 65535.0
+    const STEP: f64 = 1.0 / 65535.0;
+    q as f64 * STEP
 }
 
 /// A subset of a block that holds no cell: depth 1, the deepest, which no texel lies below,
