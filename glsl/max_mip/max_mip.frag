@@ -35,8 +35,9 @@
 // up from the hit toward the light (going up, a ray is deepest where it enters a node:
 // above the node's m there, it passes over the whole node). It only asks whether the
 // relief blocks the light, which on a rough field it mostly does near the hit, where the
-// view ray's texels are still held. Depth correction as in relief mapping. Node steps are reported to the probe as
-// RELIEFLAB_CONE (a step over empty space by precomputed bounds, as the cones do).
+// view ray's texels are still held. Depth correction as in relief mapping. Node steps
+// are reported to the probe as RELIEFLAB_CONE (a step over empty space by precomputed
+// bounds, as the cones do).
 // =====================================================================================
 
 // ---- Output mode (the harness defines one; ARCHITECTURE.md, "Output modes") -------------
