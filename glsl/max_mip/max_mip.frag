@@ -25,9 +25,9 @@
 //      at depth t:
 //      - above the node's least depth m: nothing in the node is reached before depth m,
 //        so step to depth m if the ray gets there inside the node (and look closer: two
-//        levels down), else to where it leaves the node (and look wider: one level up
-//        where it leaves the parent too, else at the sibling);
-//      - at or below m: two levels down, without moving;
+//        levels down, one from level 2), else to where it leaves the node (and look
+//        wider: one level up where it leaves the parent too, else at the sibling);
+//      - at or below m: two levels down (one from level 2), without moving;
 //   3. at level 0, the cell's patch D = t00 + A x + B y + C x y meets the ray where the
 //      quadratic D(ray(t)) - t changes sign: solved exactly (Tevs et al. Sec. 4.2), so the
 //      hit is the bilinear field's, not an approximation.
@@ -80,12 +80,19 @@ const int MAX_STEPS = 512;   // the manifest's range stops here
 // grows"): the view ray starts at the level whose nodes are an eighth of its run across
 // the texture (the light's ray, from the hit, at a sixteenth of its run), and the walk
 // goes down two levels at a time - any node holding the ray bounds it, so the child's
-// read, which the grandchild's tightens, is saved where the ray goes on down; texels read
-// are held (above). Fewer reads, the same hits.
+// read, which the grandchild's tightens, is saved where the ray goes on down - but one
+// from level 2, whose texel holds the level-1 bounds that the climb back from the cells
+// reads anyway; texels read are held (above). Fewer reads, the same hits.
 const float VIEW_START = 0.125;
 const float LIGHT_START = 0.0625;
 const float DOWN = 2.0;
 const float MIN_COS = 0.05;  // as relief mapping: a floor on V.z keeps the ray finite
+
+// The level to look at below `level`: DOWN levels down, but one from level 2.
+float down_from(float level)
+{
+    return max(level - (level <= 2.0 ? 1.0 : DOWN), 0.0);
+}
 
 float fetches = 0.0;  // map reads made, for the hit and steps outputs
 
@@ -317,10 +324,10 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, float dir, bool sh
             t = t_exit;
             level = up(level, cell, origin + slope * t + ahead * 1e-3, top);
         } else if (m <= t) {
-            level = max(level - DOWN, 0.0);
+            level = down_from(level);
         } else if (dir > 0.0 && m < t_exit) {
             t = m;
-            level = max(level - DOWN, 0.0);
+            level = down_from(level);
         } else {
             t = t_exit;
             level = up(level, cell, origin + slope * t + ahead * 1e-3, top);
