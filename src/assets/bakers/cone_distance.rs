@@ -597,15 +597,16 @@ fn sweep_blocks(
                 progress.advance(1);
             } else {
                 s.catch_up(levels, block.start);
-                // A bounded block's last level ran in the pass before, for every texel: it
-                // has nothing left to narrow.
-                let mut runs = block.clone();
-                if let Pass::Bounded(bounds) = pass {
+                let bounded = if let Pass::Bounded(bounds) = pass {
                     s.bound = std::mem::take(&mut *bounds[b].lock().unwrap_or_else(|e| e.into_inner()));
                     s.lists.resize(n * n, 0);
-                    runs.end -= 1;
-                }
-                let bounded = matches!(pass, Pass::Bounded(_));
+                    true
+                } else {
+                    false
+                };
+                // A bounded block's last level ran in the pass before, for every texel: it
+                // has nothing left to narrow.
+                let runs = if bounded { block.start..block.end - 1 } else { block.clone() };
                 for run in runs {
                     s.level(levels, run, run == block.start, bounded);
                     progress.advance(1);
