@@ -46,33 +46,81 @@ pub fn bucket_floor(c: f64) -> f64 {
     t
 }
 
+/// The depth of byte k, k / 255: what the relief map's alpha holds, and so every depth a
+/// baker's field has ([`DepthField::from_height`], [`DepthField::from_relief_map`]), bit
+/// for bit.
+const DEPTHS: [f64; 256] = {
+    let mut t = [0.0; 256];
+    let mut k = 0;
+    while k < 256 {
+        t[k] = k as f64 / 255.0;
+        k += 1;
+    }
+    t
+};
+
+/// The depth of byte `k` ([`DEPTHS`]).
+#[inline(always)]
+fn depth_of(k: u8) -> f64 {
+    DEPTHS[k as usize]
+}
+
+/// The byte of a depth k / 255.
+///
+/// # Panics
+/// On any other depth: the cells hold bytes, and every baker's field is made of them.
+fn byte_of(depth: f64) -> u8 {
+    let k = (depth.clamp(0.0, 1.0) * 255.0).round() as u8;
+    assert!(depth_of(k) == depth, "depth {depth} is no byte k / 255: the bakers' fields hold bytes");
+    k
+}
+
 /// Per cell: its corners' depths, its shallowest corner and the gradient of its patch at
-/// each corner (depth per texel along x and y).
+/// each corner (depth per texel along x and y). The depths are held as their bytes
+/// ([`DEPTHS`]): 5 bytes a cell where f64s took 40, so that the cells a texel's search
+/// reads stay in the caches (at 1024², 5 MiB against 40).
 pub struct Cells {
     pub width: usize,
     pub height: usize,
-    /// Corner depths t00, t10, t01, t11 per cell.
-    pub corners: Vec<[f64; 4]>,
-    pub min: Vec<f64>,
+    /// Corner bytes t00, t10, t01, t11 per cell.
+    corners: Vec<[u8; 4]>,
+    /// The byte of its shallowest corner, per cell.
+    least: Vec<u8>,
 }
 
 impl Cells {
+    /// # Panics
+    /// Where a depth of `d` is no byte k / 255 (see [`byte_of`]).
     pub fn new(d: &DepthField) -> Cells {
         let (w, h) = (d.width, d.height);
+        let bytes: Vec<u8> = d.data.iter().map(|&v| byte_of(v)).collect();
+        let at = |i: usize, j: usize| bytes[(j % h) * w + i % w];
         let mut corners = Vec::with_capacity(w * h);
-        for j in 0..h as i64 {
-            for i in 0..w as i64 {
-                corners.push(Cells::corners_of(d, i, j));
+        for j in 0..h {
+            for i in 0..w {
+                corners.push([at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)]);
             }
         }
-        let min = corners.iter().map(|&c| shallowest(c)).collect();
-        Cells { width: w, height: h, corners, min }
+        let least = corners.iter().map(|c| c[0].min(c[1]).min(c[2]).min(c[3])).collect();
+        Cells { width: w, height: h, corners, least }
     }
 
-    /// The corner depths t00, t10, t01, t11 of cell (i, j) of `d` (wrapped).
-    #[inline]
-    fn corners_of(d: &DepthField, i: i64, j: i64) -> [f64; 4] {
-        [d.texel(i, j), d.texel(i + 1, j), d.texel(i, j + 1), d.texel(i + 1, j + 1)]
+    /// The corner depths t00, t10, t01, t11 of a cell (by index).
+    #[inline(always)]
+    pub fn corners(&self, cell: usize) -> [f64; 4] {
+        self.corners[cell].map(depth_of)
+    }
+
+    /// The corner bytes t00, t10, t01, t11 of a cell (depths times 255).
+    #[inline(always)]
+    pub fn corner_bytes(&self, cell: usize) -> [u8; 4] {
+        self.corners[cell]
+    }
+
+    /// The depth of a cell's shallowest corner.
+    #[inline(always)]
+    pub fn min(&self, cell: usize) -> f64 {
+        depth_of(self.least[cell])
     }
 
     /// Index of the cell at offset (a, b) from texel (pi, pj), wrapped.
@@ -85,7 +133,7 @@ impl Cells {
     /// The patch's gradient (∂D/∂x, ∂D/∂y per texel) at corner k (0: (0,0), 1: (1,0),
     /// 2: (0,1), 3: (1,1)). D = t00 + A·x + B·y + C·x·y, ∇D = (A + C·y, B + C·x).
     pub fn gradient(&self, cell: usize, k: usize) -> (f64, f64) {
-        gradient(self.corners[cell], k)
+        gradient(self.corners(cell), k)
     }
 
     /// Length in texture units of a gradient given per texel.
@@ -249,14 +297,14 @@ const SUBSETS: usize = 5;
 /// One level of the pyramid: `w` × `h` blocks of 2^level cells a side, per block the minimum
 /// depth of its cells in each subset and (for a rule that [falls only](CellBound::falls_only))
 /// its slopes, in two arrays: every block the search reaches is tested by its depth, few of
-/// them by their slopes, and the four children's depths take 40 bytes (one or two cache
-/// lines, where as nodes with their slopes they took 160). Stored with
+/// them by their slopes, and the four children's depths take 20 bytes (where as nodes
+/// with their slopes they would take 68). Stored with
 /// the rows paired, (x, y) at (y / 2)·2w + 2x + y mod 2, so that the four children of a block
 /// lie side by side in memory.
 struct Level {
     w: usize,
     h: usize,
-    min: Vec<[u16; SUBSETS]>,
+    min: Vec<[u8; SUBSETS]>,
     slopes: Vec<Slopes>,
 }
 
@@ -296,8 +344,7 @@ impl Pyramid {
             for k in 0..w * h {
                 let i = base.index(k % w, k / w);
                 let min = &mut base.min[i];
-                // Rounded down so a block's bound never exceeds its cells'.
-                min[0] = depth_down(cells.min[k]);
+                min[0] = cells.least[k];
                 for (s, member) in subsets.iter().enumerate() {
                     if member(cells, k) {
                         min[s + 1] = min[0];
@@ -331,7 +378,10 @@ impl Pyramid {
 /// being the block's nominal centre. At a corner y with gradient g,
 /// `f = g · (y − p) = g · (y − c) + g · (c − p)`, at most `m + max over the range of g · (c − p)`:
 /// where that is not positive, no corner falls away from p and the block cannot bound its cone.
-/// Stored in f32 rounded outward (the range) and up (m), so the test is never too strict.
+/// Held exactly, in integers: the depths are bytes k / 255, so a corner's gradient is a
+/// whole number of 255ths per texel (`g`, within ±255) and, the corners lying on whole or
+/// half texels from the centre, `m` a whole number of 510ths (12 bytes a block, where f32s
+/// took 20).
 ///
 /// Corners where the gradient is zero are left out: f = 0 there, which is not falling. On
 /// the terraces of an 8-bit field most cells are flat, and ranges that took in their zero
@@ -340,56 +390,51 @@ impl Pyramid {
 /// the empty ranges of [`Slopes::NONE`] and never passes.
 #[derive(Clone, Copy)]
 struct Slopes {
-    gx: [f32; 2],
-    gy: [f32; 2],
-    m: f32,
+    /// Least and most gx, in 255ths of depth per texel.
+    gx: [i16; 2],
+    /// Least and most gy, likewise.
+    gy: [i16; 2],
+    /// The most g · (corner − centre), in 510ths of depth.
+    m: i32,
 }
 
 impl Slopes {
-    const NONE: Slopes = Slopes {
-        gx: [f32::INFINITY, f32::NEG_INFINITY],
-        gy: [f32::INFINITY, f32::NEG_INFINITY],
-        m: f32::NEG_INFINITY,
-    };
+    const NONE: Slopes = Slopes { gx: [i16::MAX, i16::MIN], gy: [i16::MAX, i16::MIN], m: i32::MIN };
 
-    /// The slopes of every block of one level, from every corner of its cells (gathered in
-    /// f64 a row of blocks at a time, rounded into f32 once per block).
+    /// The slopes of every block of one level, from every corner of its cells (gathered a
+    /// row of blocks at a time).
     fn fill(cells: &Cells, level: usize, out: &mut Level) {
         let (w, h) = (cells.width, cells.height);
         let span = 1usize << level;
-        let half = span as f64 / 2.0;
-        // Per block of the row: least and most gx, least and most gy, most g · (y − c).
-        let none = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
-        let mut row = vec![none; out.w];
+        let mut row = vec![Slopes::NONE; out.w];
         for j0 in (0..h).step_by(span) {
-            row.fill(none);
+            row.fill(Slopes::NONE);
             for j in j0..(j0 + span).min(h) {
-                let oy = (j - j0) as f64 - half;
+                // Corner positions from the block's centre in half texels: 2 (j − j0) − span
+                // for the cell's first row of corners, 2 more for its second.
+                let oy = 2 * (j - j0) as i32 - span as i32;
                 for i in 0..w {
-                    let k = j * w + i;
                     let s = &mut row[i / span];
-                    // The corner positions relative to the block's centre, in texels.
-                    let ox = (i % span) as f64 - half;
-                    for c in 0..4 {
-                        let (gx, gy) = cells.gradient(k, c);
-                        if gx == 0.0 && gy == 0.0 {
+                    let ox = 2 * (i % span) as i32 - span as i32;
+                    let [t00, t10, t01, t11] = cells.corners[j * w + i].map(i32::from);
+                    let (a, b, c) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
+                    for k in 0..4i32 {
+                        let (cx, cy) = (k & 1, k >> 1);
+                        let (gx, gy) = (a + c * cy, b + c * cx);
+                        if gx == 0 && gy == 0 {
                             continue; // f = 0 there: not falling
                         }
-                        let (x, y) = (ox + (c & 1) as f64, oy + (c >> 1) as f64);
-                        *s = [
-                            s[0].min(gx),
-                            s[1].max(gx),
-                            s[2].min(gy),
-                            s[3].max(gy),
-                            s[4].max(gx * x + gy * y),
-                        ];
+                        let (x, y) = (ox + 2 * cx, oy + 2 * cy);
+                        let (gx16, gy16) = (gx as i16, gy as i16);
+                        s.gx = [s.gx[0].min(gx16), s.gx[1].max(gx16)];
+                        s.gy = [s.gy[0].min(gy16), s.gy[1].max(gy16)];
+                        s.m = s.m.max(gx * x + gy * y);
                     }
                 }
             }
             for (x, s) in row.iter().enumerate() {
                 let at = out.index(x, j0 / span);
-                out.slopes[at] =
-                    Slopes { gx: [down(s[0]), up(s[1])], gy: [down(s[2]), up(s[3])], m: up(s[4]) };
+                out.slopes[at] = *s;
             }
         }
     }
@@ -397,14 +442,14 @@ impl Slopes {
     /// Whether some corner of the block may fall away from a texel p, the block's centre
     /// lying between `cx.0` and `cx.1` texels from p along x and between `cy.0` and `cy.1`
     /// along y (g · c is bilinear in the gradient and the centre: its largest value over
-    /// the ranges is at their ends).
+    /// the ranges is at their ends). In 510ths of depth, as `m`.
     #[inline]
     fn may_fall(&self, cx: (f64, f64), cy: (f64, f64)) -> bool {
-        if self.m == f32::NEG_INFINITY {
+        if self.m == i32::MIN {
             return false; // no corner with a nonzero gradient
         }
-        let most = |g: [f32; 2], c: (f64, f64)| {
-            let (g0, g1) = (g[0] as f64, g[1] as f64);
+        let most = |g: [i16; 2], c: (f64, f64)| {
+            let (g0, g1) = (2.0 * g[0] as f64, 2.0 * g[1] as f64);
             (g0 * c.0).max(g0 * c.1).max(g1 * c.0).max(g1 * c.1)
         };
         let (tx, ty) = (most(self.gx, cx), most(self.gy, cy));
@@ -414,64 +459,9 @@ impl Slopes {
     }
 }
 
-/// A block's depth (in [0, 1]) in 16 bits, half the memory of f32 (reading the blocks'
-/// depths is where the search waits most): q / 65535, rounded down so that a block's bound
-/// never exceeds its cells'. The bakers' depths, bytes k / 255 = 257·k / 65535, are held
-/// exactly.
-fn depth_down(v: f64) -> u16 {
-    let q = (v.clamp(0.0, 1.0) * 65535.0).round() as u16;
-    if depth_of(q) > v {
-        q.saturating_sub(1)
-    } else {
-        q
-    }
-}
-
-/// The depth a 16-bit block depth stands for. By the reciprocal: a division here was the
-/// search's slowest instruction, every block it tests. The product is not always the
-/// quotient's value (88 of the 65536 differ in the last bit), but [`depth_down`] rounds by
-/// this very function, so a block's depth never exceeds its cells', and for every byte
-/// depth k / 255 it is exact.
-#[inline(always)]
-fn depth_of(q: u16) -> f64 {
-    const STEP: f64 = 1.0 / 65535.0;
-    q as f64 * STEP
-}
-
 /// A subset of a block that holds no cell: depth 1, the deepest, which no texel lies below,
 /// so the block bounds no cone (its rise is never positive).
-const NO_CELL: u16 = u16::MAX;
-
-/// The largest f32 not above `v` (a block's bound must never exceed its cells').
-fn down(v: f64) -> f32 {
-    let f = v as f32;
-    if f as f64 > v {
-        step_f32(f, -1)
-    } else {
-        f
-    }
-}
-
-/// The least f32 not below `v`.
-fn up(v: f64) -> f32 {
-    let f = v as f32;
-    if (f as f64) < v {
-        step_f32(f, 1)
-    } else {
-        f
-    }
-}
-
-/// The neighbouring f32 of a finite `f` toward +∞ (`dir` = 1) or −∞ (−1).
-fn step_f32(f: f32, dir: i8) -> f32 {
-    if f == 0.0 {
-        f32::from_bits(1) * dir as f32
-    } else if (f > 0.0) == (dir > 0) {
-        f32::from_bits(f.to_bits() + 1)
-    } else {
-        f32::from_bits(f.to_bits() - 1)
-    }
-}
+const NO_CELL: u8 = u8::MAX;
 
 /// The offsets [a0, a1) × [b0, b1) of a block's cells that a group sees.
 type Extent = ((i64, i64), (i64, i64));
@@ -519,17 +509,16 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
     let (w, h) = (d.width, d.height);
     let pyramid = Pyramid::new(cells, &rule.subsets(), rule.falls_only());
     let top = pyramid.levels.len() - 1;
-    let shallowest_cell = cells.min.iter().copied().fold(f64::INFINITY, f64::min);
+    let shallowest_cell = depth_of(cells.least.iter().copied().min().unwrap_or(NO_CELL));
     let search = Search {
         d,
         cells,
         rule,
         levels: &pyramid.levels,
         top,
-        // Exact (the pyramid's depths are rounded down): a texel at the shallowest depth
-        // has nothing to search.
+        // A texel at the shallowest depth has nothing to search.
         shallowest_cell,
-        floor: depth_of(depth_down(shallowest_cell)),
+        floor: shallowest_cell,
         inverse_squares: (1.0 / (w * w) as f64, 1.0 / (h * h) as f64),
         // The subset for a block by the side of p it lies on along x and y (−1, 0, +1).
         subset_of: std::array::from_fn(|k| {
@@ -586,7 +575,7 @@ struct Search<'a, R: CellBound> {
     levels: &'a [Level],
     top: usize,
     shallowest_cell: f64,
-    /// No block of the pyramid is shallower (its f32 depths are rounded down).
+    /// No block of the pyramid is shallower.
     floor: f64,
     /// 1/w² and 1/h²: texels to texture units, squared.
     inverse_squares: (f64, f64),
@@ -976,13 +965,13 @@ impl CellBound for Conservative {
     fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, _best: f64) -> f64 {
         let k = cells.index(p.i, p.j, a, b);
         let dp = p.depth;
-        let rise = dp - cells.min[k];
+        let rise = dp - cells.min(k);
         if rise <= 0.0 {
             return MAX_RATIO;
         }
         let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
         if gx == 0.0 && gy == 0.0 {
-            apex_cell_bound(cells.corners[k], rise, (cells.width, cells.height))
+            apex_cell_bound(cells.corners(k), rise, (cells.width, cells.height))
         } else {
             (cells.distance(gx, gy) / rise).min(MAX_RATIO)
         }
@@ -1050,25 +1039,31 @@ pub mod samples {
 
 #[cfg(test)]
 mod tests {
-    use super::{depth_down, depth_of};
+    use super::{byte_of, depth_of};
+    use crate::assets::{DepthField, HeightMap};
 
     #[test]
-    fn block_depths_hold_every_byte_exactly_and_round_the_rest_down() {
-        for k in 0..=255u32 {
-            let v = k as f64 / 255.0;
-            assert_eq!(depth_of(depth_down(v)), v, "byte {k}");
+    fn the_cells_hold_the_depths_of_the_field_bit_for_bit() {
+        // The table is filled at compile time; the fields divide at run time.
+        for k in 0..=255u8 {
+            let v = std::hint::black_box(k as f64) / 255.0;
+            assert_eq!(depth_of(k).to_bits(), v.to_bits(), "byte {k}");
+            assert_eq!(byte_of(v), k);
         }
-        // Any other depth: the stored one is not above it, and within one step below.
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
-        for _ in 0..100_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let v = (state >> 11) as f64 / (1u64 << 53) as f64;
-            let q = depth_of(depth_down(v));
-            assert!(q <= v && v - q < 1.0 / 65535.0, "{v} stored as {q}");
+        let h = HeightMap { width: 3, height: 2, data: vec![0.0, 0.25, 0.5, 0.75, 1.0, 0.1] };
+        let d = DepthField::from_height(&h);
+        let cells = super::Cells::new(&d);
+        for k in 0..6 {
+            let (i, j) = (k % 3, k / 3);
+            let expect = [d.texel(i, j), d.texel(i + 1, j), d.texel(i, j + 1), d.texel(i + 1, j + 1)];
+            assert_eq!(cells.corners(k as usize), expect, "cell {k}");
+            assert_eq!(cells.min(k as usize), expect.iter().copied().fold(1.0, f64::min));
         }
-        assert_eq!(depth_of(depth_down(1.0)), 1.0);
-        assert_eq!(depth_of(depth_down(0.0)), 0.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "no byte")]
+    fn a_depth_that_is_no_byte_is_refused() {
+        byte_of(0.3);
     }
 }

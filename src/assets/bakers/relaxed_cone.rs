@@ -55,6 +55,10 @@ impl Baker for RelaxedCone {
     fn format(&self) -> TexelFormat {
         TexelFormat::Rgba8
     }
+    /// 2: the falling test in exact 255ths (cones at ties of f = 0 are wider).
+    fn version(&self) -> u32 {
+        2
+    }
     fn bake(&self, height: &HeightMap, _params: &[f32], progress: &Progress) -> Baked {
         Baked::Rgba8(encode(&DepthField::from_height(height), &relaxed_cone_ratios(height, progress)))
     }
@@ -82,7 +86,8 @@ impl CellBound for Relaxed {
     fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, best: f64) -> f64 {
         let k = cells.index(p.i, p.j, a, b);
         let dp = p.depth;
-        if cells.min[k] >= dp {
+        let least = cells.min(k);
+        if least >= dp {
             return MAX_RATIO;
         }
         let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
@@ -90,15 +95,20 @@ impl CellBound for Relaxed {
         // The cell's own bound first, squared (no root): most cells the search reaches
         // cannot narrow the cone below `best`, and this needs no corner of the cell.
         let (w, h) = (cells.width as f64, cells.height as f64);
-        let limit = best.min(MAX_RATIO) * (dp - cells.min[k]) * (w * h);
+        let limit = best.min(MAX_RATIO) * (dp - least) * (w * h);
         if !apex_cell && cells.scaled_distance_squared(gx, gy) >= limit * limit * (1.0 + 1e-9) {
             return MAX_RATIO;
         }
-        let [t00, t10, t01, t11] = cells.corners[k];
+        let [t00, t10, t01, t11] = cells.corners(k);
         let (ca, cb, cc) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
         // p in the cell's local coordinates (texels): the cell is [0, 1]², p at (px, py).
         let (px, py) = (-a as f64, -b as f64);
-        let f = |x: f64, y: f64| (ca + cc * y) * (x - px) + (cb + cc * x) * (y - py);
+        // f in 255ths of depth, from the corners' bytes: exact on the sub-squares' grid of
+        // 1/SPLIT (whole numbers times eighths), so its sign is the true one — the one the
+        // pyramid's slopes, held in whole 255ths, bound.
+        let [k00, k10, k01, k11] = cells.corner_bytes(k).map(f64::from);
+        let (ia, ib, ic) = (k10 - k00, k01 - k00, k00 - k10 - k01 + k11);
+        let f = |x: f64, y: f64| (ia + ic * y) * (x - px) + (ib + ic * x) * (y - py);
         if [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().all(|&(x, y)| f(x, y) <= 0.0) {
             return MAX_RATIO;
         }
@@ -107,7 +117,7 @@ impl CellBound for Relaxed {
             let g = cells.slope((ca + cc * py, cb + cc * px));
             return if g > 0.0 { (2.0 / g).min(MAX_RATIO) } else { MAX_RATIO };
         }
-        let coarse = (cells.distance(gx, gy) / (dp - cells.min[k])).min(MAX_RATIO);
+        let coarse = (cells.distance(gx, gy) / (dp - least)).min(MAX_RATIO);
         if coarse >= best {
             return MAX_RATIO; // cannot narrow the cone below `best`
         }
@@ -118,7 +128,6 @@ impl CellBound for Relaxed {
         // sub-squares below `best` matter (above it this returns MAX_RATIO).
         let step = 1.0 / SPLIT as f64;
         let mut least = best.min(MAX_RATIO);
-        let margin = 1e-12 * (ca.abs() + cb.abs() + 2.0 * cc.abs()) * (px.abs() + py.abs() + 2.0);
         // Squares as (x, y, side) in units of `step`.
         let mut stack = [(0usize, 0usize, 0usize); 4 * SPLIT.ilog2() as usize + 1];
         let mut len = 1;
@@ -142,11 +151,10 @@ impl CellBound for Relaxed {
                 continue;
             }
             if side > 1 {
-                // f is bilinear too (2C·xy plus linear terms), so where it is negative at a
-                // square's four corners it is negative all over it: no sub-square inside
-                // can fall away from p. (With a margin far above f's rounding, so that
-                // the leaves' own test would have said the same.)
-                if corners.iter().all(|&(x, y)| f(x, y) < -margin) {
+                // f is bilinear too (2C·xy plus linear terms), so where it is not positive at
+                // a square's four corners it is nowhere positive on it: no sub-square inside
+                // can fall away from p.
+                if corners.iter().all(|&(x, y)| f(x, y) <= 0.0) {
                     continue;
                 }
                 // The quarter nearest p last, so it is searched first and `least` falls soon.
