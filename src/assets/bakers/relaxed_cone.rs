@@ -122,6 +122,28 @@ impl CellBound for Relaxed {
             return MAX_RATIO; // cannot narrow the cone below `best`
         }
         let depth = |x: f64, y: f64| t00 + ca * x + cb * y + cc * x * y;
+        // Before the sub-squares, a bound that takes distance and depth together. A
+        // sub-square S narrows the cone only if dist(S) < bar · (dp − D(z)), z its shallowest
+        // corner. Along the unit vector u from p to the cell's centre (texture units),
+        // dist(S) ≥ u · (z − p) − δ, δ the most u · y varies over a sub-square; so no S
+        // does where u · (y − p) + bar · D(y) − bar · dp − δ ≥ 0 at every grid point y of
+        // the cell — and that function is bilinear in y, least at one of the cell's four
+        // corners. Far from p, where the search spends its time refuting cells within a
+        // stored step of the answer, u · (y − p) is within a hair of the distance, and
+        // this refutes most of them with four corners in place of the search below.
+        let bar = best.min(MAX_RATIO);
+        let (ux, uy) = ((0.5 - px) / w, (0.5 - py) / h);
+        let length = (ux * ux + uy * uy).sqrt();
+        let (ux, uy) = (ux / length, uy / length);
+        let delta = (ux.abs() / w + uy.abs() / h) / SPLIT as f64;
+        let lowest = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+            .iter()
+            .zip([t00, t10, t01, t11])
+            .map(|(&(x, y), t)| ux * (x - px) / w + uy * (y - py) / h + bar * t)
+            .fold(f64::INFINITY, f64::min);
+        if lowest - bar * dp - delta > 1e-12 {
+            return MAX_RATIO;
+        }
         // The SPLIT × SPLIT sub-squares, coarse to fine: a square whose distance over the rise
         // of its shallowest corner is not below `least` holds no sub-square that is (the
         // patch's extremes on a square lie at its corners), so it is skipped whole. Only
