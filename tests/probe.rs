@@ -171,16 +171,9 @@ fn check_search(
             assert!(nodes.windows(2).all(|w| w[1] >= w[0]), "{at}: the walk went back up: {nodes:?}");
             // The hit is at or after the last node read (the patch, or the halvings, below it).
             assert!(hit >= *nodes.last().unwrap() - 1e-6, "{at}: hit {hit} above the last node {nodes:?}");
-            if id == "qdm" {
-                // Drobot's refinement: each halving halves the bracket.
-                let halvings: Vec<f32> =
-                    view.iter().filter(|f| f.kind == FetchKind::Binary).map(|f| f.ray_depth).collect();
-                for k in 2..halvings.len() {
-                    let (a, b) =
-                        ((halvings[k] - halvings[k - 1]).abs(), (halvings[k - 1] - halvings[k - 2]).abs());
-                    assert!((a - b / 2.0).abs() < 1e-5, "{at}: halving {k} moved {a}, not half of {b}");
-                }
-            }
+            // Neither reads the height map: max_mip solves the cell's patch, QDM's halvings
+            // (Drobot's refinement) evaluate it from the corners its node read brought.
+            assert!(view.iter().all(|f| f.kind == FetchKind::Cone), "{at}: a read that is no node's");
         }
         "pom" => {
             let last = view.len() - 1;

@@ -31,9 +31,11 @@
 //   3. at level 0 the cell is a box at its highest corner (Drobot's texel box); where the
 //      ray enters it and where it leaves the cell, the depth follows from the cell's four
 //      corners, read from the cell's texel. Inside the relief at the entry: the hit; at
-//      the exit: `refine_steps` halvings of a binary search between the two, reading the
+//      the exit: `refine_steps` halvings of a binary search between the two on the
 //      bilinear height map (Drobot's refinement), then one secant step between the last
-//      bracket's ends (no read) find the crossing; else the walk goes on.
+//      bracket's ends find the crossing; else the walk goes on. Inside one cell the
+//      bilinear height map is the patch of the four corners already read, so the
+//      halvings evaluate it from them and read nothing more.
 //      (Maximum mipmaps, glsl/max_mip/, solve the patch exactly instead.)
 // Self-shadowing (Sec. 6.1.3 as in relief mapping) walks the light's ray the same way,
 // up from the hit toward the light (going up, a ray is deepest where it enters a node:
@@ -208,13 +210,6 @@ vec4 cell_corners(vec2 cell, vec2 x, float t, bool shadow)
     return c;
 }
 
-// Depth of the relief at uv (the normal map's alpha, bilinear), counted.
-float depth_at(vec2 uv)
-{
-    fetches += 1.0;
-    return texture2D(normal_map, uv).a;
-}
-
 // The patch's depth at x (cell units) from the cell's corners (t00, t10, t01, t11) with
 // its origin at `corner`: the bilinear interpolation GL_LINEAR does, without a read.
 float patch_depth(vec4 c, vec2 corner, vec2 x)
@@ -225,9 +220,10 @@ float patch_depth(vec4 c, vec2 corner, vec2 x)
 
 // Drobot's refinement in one cell: the ray from depth t0 (where it reaches the cell's
 // box) to t1 (where it leaves the cell); the first depth found inside the relief, or -1.
-// Whether the ray is inside at either end comes from the corners the node read brought;
-// the halvings read the bilinear-filtered height map, as the chapter's refinement does.
-float refine(vec2 start, vec2 down, vec4 c, vec2 corner, vec2 origin, vec2 slope, float t0, float t1, bool shadow)
+// Whether the ray is inside at either end, and at each halving, comes from the corners
+// the node read brought: the bilinear height map that the chapter's refinement samples is,
+// inside the cell, their patch (what GL_LINEAR returns, but for its 8-bit rounding).
+float refine(vec4 c, vec2 corner, vec2 origin, vec2 slope, float t0, float t1, bool shadow)
 {
     bracket = 0.0;
     // f = ray depth - relief depth: < 0 above the relief, >= 0 inside.
@@ -243,9 +239,7 @@ float refine(vec2 start, vec2 down, vec4 c, vec2 corner, vec2 origin, vec2 slope
     for (int i = 0; i < MAX_REFINE; i++) {
         if (i >= refine_steps) break;
         float middle = 0.5 * (outside + inside);
-        vec2 p = start + down * middle;
-        float h = depth_at(p);
-        RELIEFLAB_PROBE(RELIEFLAB_BINARY, p, middle, h);
+        float h = patch_depth(c, corner, origin + slope * middle);
         if (middle >= h) {
             inside = middle;
             f_in = middle - h;
@@ -255,8 +249,8 @@ float refine(vec2 start, vec2 down, vec4 c, vec2 corner, vec2 origin, vec2 slope
         }
     }
     bracket = inside - outside;
-    // The last bracket's ends, joined by a straight line (a secant step, as POM's, without
-    // a further read): where it crosses the relief.
+    // The last bracket's ends, joined by a straight line (a secant step, as POM's): where
+    // it crosses the relief.
     return outside + bracket * (-f_out) / max(f_in - f_out, 1e-6);
 }
 
@@ -342,11 +336,11 @@ float trace(vec2 start, vec2 down, float t_from, float t_end, float dir, bool sh
             if (dir > 0.0) {
                 float from = max(t, m);  // nothing in the cell is shallower than m
                 if (from <= t_exit) {
-                    float hit = refine(start, down, corners, lo, origin, slope, from, min(t_exit, t_end), shadow);
+                    float hit = refine(corners, lo, origin, slope, from, min(t_exit, t_end), shadow);
                     if (hit >= 0.0) return hit;
                 }
             } else if (m <= t) {
-                float hit = refine(start, down, corners, lo, origin, slope, max(t_exit, t_end), t, shadow);
+                float hit = refine(corners, lo, origin, slope, max(t_exit, t_end), t, shadow);
                 if (hit >= 0.0) return hit;
             }
             t = t_exit;
