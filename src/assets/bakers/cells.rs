@@ -111,12 +111,6 @@ impl Cells {
         self.corners[cell].map(depth_of)
     }
 
-    /// The corner bytes t00, t10, t01, t11 of a cell (depths times 255).
-    #[inline(always)]
-    pub fn corner_bytes(&self, cell: usize) -> [u8; 4] {
-        self.corners[cell]
-    }
-
     /// The depth of a cell's shallowest corner.
     #[inline(always)]
     pub fn min(&self, cell: usize) -> f64 {
@@ -130,10 +124,19 @@ impl Cells {
         wrap(pj as i64 + b, h) as usize * self.width + wrap(pi as i64 + a, w) as usize
     }
 
-    /// The patch's gradient (∂D/∂x, ∂D/∂y per texel) at corner k (0: (0,0), 1: (1,0),
-    /// 2: (0,1), 3: (1,1)). D = t00 + A·x + B·y + C·x·y, ∇D = (A + C·y, B + C·x).
-    pub fn gradient(&self, cell: usize, k: usize) -> (f64, f64) {
-        gradient(self.corners(cell), k)
+    /// The cell's patch in 255ths of depth, exactly, from its corners' bytes:
+    /// 255 · D = t00 + A·x + B·y + C·x·y (x, y in texels from its first corner), as (A, B, C).
+    pub fn patch_bytes(&self, cell: usize) -> (i32, i32, i32) {
+        let [t00, t10, t01, t11] = self.corners[cell].map(i32::from);
+        (t10 - t00, t01 - t00, t00 - t10 - t01 + t11)
+    }
+
+    /// The patch's gradient (∂D/∂x, ∂D/∂y) at corner k (0: (0,0), 1: (1,0), 2: (0,1),
+    /// 3: (1,1)) in 255ths of depth per texel, exactly: (A + C·y, B + C·x).
+    pub fn gradient_bytes(&self, cell: usize, k: usize) -> (i32, i32) {
+        let (a, b, c) = self.patch_bytes(cell);
+        let (x, y) = ((k & 1) as i32, (k >> 1) as i32);
+        (a + c * y, b + c * x)
     }
 
     /// Length in texture units of a gradient given per texel.
@@ -416,15 +419,12 @@ impl Slopes {
                 for i in 0..w {
                     let s = &mut row[i / span];
                     let ox = 2 * (i % span) as i32 - span as i32;
-                    let [t00, t10, t01, t11] = cells.corners[j * w + i].map(i32::from);
-                    let (a, b, c) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
-                    for k in 0..4i32 {
-                        let (cx, cy) = (k & 1, k >> 1);
-                        let (gx, gy) = (a + c * cy, b + c * cx);
+                    for k in 0..4 {
+                        let (gx, gy) = cells.gradient_bytes(j * w + i, k);
                         if gx == 0 && gy == 0 {
                             continue; // f = 0 there: not falling
                         }
-                        let (x, y) = (ox + 2 * cx, oy + 2 * cy);
+                        let (x, y) = (ox + 2 * (k & 1) as i32, oy + 2 * (k >> 1) as i32);
                         let (gx16, gy16) = (gx as i16, gy as i16);
                         s.gx = [s.gx[0].min(gx16), s.gx[1].max(gx16)];
                         s.gy = [s.gy[0].min(gy16), s.gy[1].max(gy16)];

@@ -77,8 +77,8 @@ const QUADRANTS: [(i8, i8); 4] = [(1, 1), (-1, 1), (1, -1), (-1, -1)];
 
 fn may_fall(cells: &Cells, k: usize, sx: i8, sy: i8) -> bool {
     (0..4).any(|c| {
-        let (gx, gy) = cells.gradient(k, c);
-        sx as f64 * gx > 0.0 || sy as f64 * gy > 0.0
+        let (gx, gy) = cells.gradient_bytes(k, c);
+        sx as i32 * gx > 0 || sy as i32 * gy > 0
     })
 }
 
@@ -86,8 +86,8 @@ impl CellBound for Relaxed {
     fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, best: f64) -> f64 {
         let k = cells.index(p.i, p.j, a, b);
         let dp = p.depth;
-        let least = cells.min(k);
-        if least >= dp {
+        let cell_min = cells.min(k);
+        if cell_min >= dp {
             return MAX_RATIO;
         }
         let (gx, gy) = (gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0));
@@ -95,7 +95,8 @@ impl CellBound for Relaxed {
         // The cell's own bound first, squared (no root): most cells the search reaches
         // cannot narrow the cone below `best`, and this needs no corner of the cell.
         let (w, h) = (cells.width as f64, cells.height as f64);
-        let limit = best.min(MAX_RATIO) * (dp - least) * (w * h);
+        let bar = best.min(MAX_RATIO);
+        let limit = bar * (dp - cell_min) * (w * h);
         if !apex_cell && cells.scaled_distance_squared(gx, gy) >= limit * limit * (1.0 + 1e-9) {
             return MAX_RATIO;
         }
@@ -106,8 +107,8 @@ impl CellBound for Relaxed {
         // f in 255ths of depth, from the corners' bytes: exact on the sub-squares' grid of
         // 1/SPLIT (whole numbers times eighths), so its sign is the true one — the one the
         // pyramid's slopes, held in whole 255ths, bound.
-        let [k00, k10, k01, k11] = cells.corner_bytes(k).map(f64::from);
-        let (ia, ib, ic) = (k10 - k00, k01 - k00, k00 - k10 - k01 + k11);
+        let (ia, ib, ic) = cells.patch_bytes(k);
+        let (ia, ib, ic) = (ia as f64, ib as f64, ic as f64);
         let f = |x: f64, y: f64| (ia + ic * y) * (x - px) + (ib + ic * x) * (y - py);
         if [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().all(|&(x, y)| f(x, y) <= 0.0) {
             return MAX_RATIO;
@@ -117,7 +118,7 @@ impl CellBound for Relaxed {
             let g = cells.slope((ca + cc * py, cb + cc * px));
             return if g > 0.0 { (2.0 / g).min(MAX_RATIO) } else { MAX_RATIO };
         }
-        let coarse = (cells.distance(gx, gy) / (dp - least)).min(MAX_RATIO);
+        let coarse = (cells.distance(gx, gy) / (dp - cell_min)).min(MAX_RATIO);
         if coarse >= best {
             return MAX_RATIO; // cannot narrow the cone below `best`
         }
@@ -131,7 +132,6 @@ impl CellBound for Relaxed {
         // corners. Far from p, where the search spends its time refuting cells within a
         // stored step of the answer, u · (y − p) is within a hair of the distance, and
         // this refutes most of them with four corners in place of the search below.
-        let bar = best.min(MAX_RATIO);
         let (ux, uy) = ((0.5 - px) / w, (0.5 - py) / h);
         let length = (ux * ux + uy * uy).sqrt();
         let (ux, uy) = (ux / length, uy / length);
@@ -149,7 +149,7 @@ impl CellBound for Relaxed {
         // patch's extremes on a square lie at its corners), so it is skipped whole. Only
         // sub-squares below `best` matter (above it this returns MAX_RATIO).
         let step = 1.0 / SPLIT as f64;
-        let mut least = best.min(MAX_RATIO);
+        let mut least = bar;
         // Squares as (x, y, side) in units of `step`.
         let mut stack = [(0usize, 0usize, 0usize); 4 * SPLIT.ilog2() as usize + 1];
         let mut len = 1;
