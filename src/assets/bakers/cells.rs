@@ -30,20 +30,37 @@ pub const MAX_RATIO: f64 = 1.0;
 /// The byte a ratio is stored as: sqrt(c) in 8 bits, rounded down (Dummer 2006 stores the
 /// square root; rounding down means the cone read back is never wider than the one found).
 pub fn stored(c: f64) -> u8 {
-    (c.clamp(0.0, MAX_RATIO).sqrt() * 255.0).floor() as u8
+    // `as` truncates toward zero, which for the non-negative root is the floor (a library
+    // call on the baseline x86-64 target).
+    (c.clamp(0.0, MAX_RATIO).sqrt() * 255.0) as u8
 }
 
 /// The least ratio stored as the same byte as `c`: below it the map would change.
 pub fn bucket_floor(c: f64) -> f64 {
-    let k = stored(c);
-    let mut t = (k as f64 / 255.0).powi(2).min(c);
-    while stored(t) < k {
-        t = f64::from_bits(t.to_bits() + 1);
-    }
-    while t > 0.0 && stored(f64::from_bits(t.to_bits() - 1)) == k {
-        t = f64::from_bits(t.to_bits() - 1);
-    }
-    t
+    floor_of(stored(c)).min(c)
+}
+
+/// The least ratio stored as byte `k`.
+pub fn floor_of(k: u8) -> f64 {
+    floors()[k as usize]
+}
+
+/// [`floor_of`] for every byte, computed once.
+pub fn floors() -> &'static [f64; 256] {
+    static FLOORS: std::sync::OnceLock<[f64; 256]> = std::sync::OnceLock::new();
+    FLOORS.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let k = k as u8;
+            let mut t = (k as f64 / 255.0).powi(2);
+            while stored(t) < k {
+                t = f64::from_bits(t.to_bits() + 1);
+            }
+            while t > 0.0 && stored(f64::from_bits(t.to_bits() - 1)) == k {
+                t = f64::from_bits(t.to_bits() - 1);
+            }
+            t
+        })
+    })
 }
 
 /// The depth of byte k, k / 255: what the relief map's alpha holds, and so every depth a
@@ -61,7 +78,7 @@ const DEPTHS: [f64; 256] = {
 
 /// The depth of byte `k` ([`DEPTHS`]).
 #[inline(always)]
-fn depth_of(k: u8) -> f64 {
+pub(super) fn depth_of(k: u8) -> f64 {
     DEPTHS[k as usize]
 }
 
@@ -69,7 +86,7 @@ fn depth_of(k: u8) -> f64 {
 ///
 /// # Panics
 /// On any other depth: the cells hold bytes, and every baker's field is made of them.
-fn byte_of(depth: f64) -> u8 {
+pub(super) fn byte_of(depth: f64) -> u8 {
     let k = (depth.clamp(0.0, 1.0) * 255.0).round() as u8;
     assert!(depth_of(k) == depth, "depth {depth} is no byte k / 255: the bakers' fields hold bytes");
     k
@@ -1013,6 +1030,15 @@ pub mod samples {
         assert_eq!(fast.len(), brute.len());
         for (k, (f, b)) in fast.iter().zip(brute).enumerate() {
             assert!(f >= b, "{name}: texel {k}: {f} below the exact {b}");
+            assert_eq!(super::stored(*f), super::stored(*b), "{name}: texel {k}: {f} vs exact {b}");
+        }
+    }
+
+    /// Ratios stored as the same bytes as the brute force's (what the map holds; the
+    /// transforms keep only the byte, returning the least ratio stored as it).
+    pub fn assert_same_bytes(fast: &[f64], brute: &[f64], name: &str) {
+        assert_eq!(fast.len(), brute.len());
+        for (k, (f, b)) in fast.iter().zip(brute).enumerate() {
             assert_eq!(super::stored(*f), super::stored(*b), "{name}: texel {k}: {f} vs exact {b}");
         }
     }

@@ -88,8 +88,9 @@ pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
 }
 
 /// Cone ratios by one distance transform per depth level, on a square field of 3 × 3 to
-/// 32768² (`cone_distance.rs`): the brute force's, bit for bit, in time that depends on the
-/// size and the number of levels, not the shape.
+/// 32768² (`cone_distance.rs`): stored as the brute force's bytes (each the least ratio
+/// stored as its byte), in time that depends on the size and the number of levels, not the
+/// shape.
 pub fn cone_ratios_by_level(height: &HeightMap, progress: &Progress) -> Vec<f64> {
     let d = DepthField::from_height(height);
     super::cone_distance::cone_ratios_square(&d, progress)
@@ -127,7 +128,7 @@ pub fn decode_ratio(g: u8) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assets::bakers::cells::samples::{assert_same_map, field, inputs};
+    use crate::assets::bakers::cells::samples::{assert_same_bytes, assert_same_map, field, inputs};
 
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {
@@ -138,10 +139,10 @@ mod tests {
             assert_eq!(cone_ratios_by_distance(&h, &Progress::quiet()), brute, "{name}");
             assert_same_map(&cone_ratios_by_search(&h, &Progress::quiet()), &brute, name);
             let fast = cone_ratios(&h, &Progress::quiet());
-            assert_same_map(&fast, &brute, name);
+            assert_same_bytes(&fast, &brute, name);
             if h.width == h.height && h.width >= 3 {
-                // One transform per level: the brute force's ratios, bit for bit.
-                assert_eq!(cone_ratios_by_level(&h, &Progress::quiet()), brute, "{name}");
+                // One transform per level: the brute force's bytes.
+                assert_same_bytes(&cone_ratios_by_level(&h, &Progress::quiet()), &brute, name);
             }
             let d = DepthField::from_height(&h);
             assert_eq!(encode(&d, &fast), encode(&d, &brute), "{name}");
@@ -167,10 +168,11 @@ mod tests {
         for n in [3u32, 4, 5, 6, 7, 8, 9, 12, 16, 17, 31, 33] {
             for seed in 1..5u64 {
                 let f = crate::assets::bakers::cells::samples::random(n, n, seed * 7 + n as u64);
-                assert_eq!(
-                    cone_ratios_by_level(&f, &Progress::quiet()),
-                    cone_map_brute_force(&f),
-                    "{n}² seed {seed}"
+                let name = format!("{n}² seed {seed}");
+                assert_same_bytes(
+                    &cone_ratios_by_level(&f, &Progress::quiet()),
+                    &cone_map_brute_force(&f),
+                    &name,
                 );
             }
             // Smooth and terraced, where many cells nearly tie.
@@ -178,10 +180,11 @@ mod tests {
                 field(n, n, |u, v| (0.2 - (u - 0.5).powi(2) - (v - 0.5).powi(2)).max(0.0).sqrt() * 2.0);
             let steps = field(n, n, |u, v| ((u + v) * 3.0).floor() / 6.0);
             for (name, f) in [("dome", dome), ("steps", steps)] {
-                assert_eq!(
-                    cone_ratios_by_level(&f, &Progress::quiet()),
-                    cone_map_brute_force(&f),
-                    "{name} {n}²"
+                let name = format!("{name} {n}²");
+                assert_same_bytes(
+                    &cone_ratios_by_level(&f, &Progress::quiet()),
+                    &cone_map_brute_force(&f),
+                    &name,
                 );
             }
         }

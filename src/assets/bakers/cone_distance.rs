@@ -1,7 +1,9 @@
-//! The conservative cone map by distance transforms: the same ratios as the brute force,
-//! bit for bit, in O(L·N²) for L distinct depth levels (at most 256), whatever the shape —
-//! on square fields the baker's path; the pyramid search of [`super::cells`] is faster on
-//! some rough fields but several times slower on smooth ones.
+//! The conservative cone map by distance transforms: the same map as the brute force, in
+//! O(L·N²) for L distinct depth levels (at most 256), whatever the shape — on square fields
+//! the baker's path, which keeps each ratio as the byte it is stored as; the pair of
+//! restricted transforms below, for other fields, gives the brute force's ratios bit for
+//! bit. The pyramid search of [`super::cells`] is faster on some rough fields but several
+//! times slower on smooth ones.
 //!
 //! A cell's distance from a texel p is the distance from p to the cell's nearest corner
 //! (texel centres are lattice points, cells the unit squares between them). So for a depth
@@ -25,7 +27,10 @@
 use rayon::prelude::*;
 
 use super::cells::Conservative;
-use super::cells::{apex_cell_bound, offsets, shallowest, Apex, CellBound, Cells, MAX_RATIO};
+use super::cells::{
+    apex_cell_bound, byte_of, depth_of, floors, offsets, shallowest, stored, Apex, CellBound, Cells,
+    MAX_RATIO,
+};
 use super::Progress;
 use crate::assets::DepthField;
 
@@ -130,32 +135,49 @@ impl Envelope {
     }
 
     /// The envelope's least value at each of `xs` (ascending) into `out`, FAR where it is
-    /// empty: walking its parabolas left to right, the next one takes over at x once it is
-    /// no higher there (consecutive parabolas of the envelope cross once, the later one
-    /// below to the right), so no breakpoint need be computed.
-    fn at(&self, xs: &[u32], weight: i64, out: &mut [i64]) {
+    /// empty: parabola j + 1 takes over from j at x once it is no higher there (consecutive
+    /// parabolas of the envelope cross once, the later one below to the right), so the
+    /// parabola that holds x is found by comparing values, no breakpoint divided out; and
+    /// as that test is true for every j before the holder and false from it on, by
+    /// galloping from the last x's holder — one test where x's are dense, a logarithm of
+    /// the parabolas passed where they are sparse.
+    fn at(&self, xs: impl Iterator<Item = u32>, weight: i64, out: &mut [i64]) {
         let env = &self.env[..self.len];
         if env.is_empty() {
             out.fill(FAR);
             return;
         }
-        // Parabola k at x is h_k − w·v_k² + w·(x − v_k)² = (h_k − 2w·v_k·x) + w·x²: the
-        // parabolas are compared without the term they share.
+        let last = env.len() - 1;
         let mut k = 0;
-        for (o, &x) in out.iter_mut().zip(xs) {
+        for (o, x) in out.iter_mut().zip(xs) {
             let x = x as i64;
+            // Parabola j at x is h_j − w·v_j² + w·(x − v_j)² = (h_j − 2w·v_j·x) + w·x²:
+            // the parabolas are compared without the term they share.
             let slope = 2 * weight * x;
             let value = |j: usize| env[j].1 - env[j].0 * slope;
-            let mut here = value(k);
-            while k + 1 < env.len() {
-                let next = value(k + 1);
-                if next > here {
-                    break;
+            let passed = |j: usize| value(j + 1) <= value(j);
+            if k < last && passed(k) {
+                // passed(lo) holds; the holder is in lo + 1 ..= hi.
+                let (mut lo, mut hi, mut step) = (k, last, 1);
+                while lo + step < last {
+                    if !passed(lo + step) {
+                        hi = lo + step;
+                        break;
+                    }
+                    lo += step;
+                    step *= 2;
                 }
-                k += 1;
-                here = next;
+                while hi - lo > 1 {
+                    let mid = (lo + hi) / 2;
+                    if passed(mid) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                k = hi;
             }
-            *o = here + weight * x * x;
+            *o = value(k) + weight * x * x;
         }
     }
 
@@ -425,7 +447,7 @@ fn transpose<T: Copy + Send + Sync>(src: &[T], w: usize, h: usize, dst: &mut [T]
 }
 
 /// The conservative cone ratios of a square field (W = H ≥ 3) by **one** distance transform
-/// per depth level, the brute force's ratios bit for bit. On a square grid a lattice point q
+/// per depth level, the brute force's map byte for byte. On a square grid a lattice point q
 /// next to p (along an axis or a diagonal) can stand in for the cells it touches: the value
 /// |p − q| / (d_p − m) it gives is never below the least bound of a real cell — the four
 /// cells around p are bounded by their steepest slope, which is at least their rise over
@@ -438,6 +460,12 @@ fn transpose<T: Copy + Send + Sync>(src: &[T], w: usize, h: usize, dst: &mut [T]
 /// four cells around p are evaluated exactly, as the brute force does. Θ(L·N²) for L
 /// depth levels (at most 256: the field is the 8-bit one the tracers sample), whatever the
 /// field's shape.
+///
+/// **Ratios as bytes.** What the map holds of a ratio is its byte ([`stored`]), so each
+/// texel keeps only that (a byte where an f64 took eight: the state a worker sweeps stays
+/// in the caches) and narrows only where a level's ratio falls below the least ratio
+/// stored as it ([`floors`]): the same bytes as the brute force, each returned as the least
+/// ratio stored as it, which is what a tracer reads back.
 ///
 /// **Texels sit out the levels where they cannot narrow.** The levels run in blocks of up
 /// to [`BLOCK`]. The marks of a block's last level are a superset of every earlier level's,
@@ -462,7 +490,10 @@ pub fn cone_ratios_square(d: &DepthField, progress: &Progress) -> Vec<f64> {
     assert!(d.height == n && (3..=SQUARE_MAX).contains(&n), "a square field of 3 × 3 to {SQUARE_MAX}²");
     let reach = reach(d);
     // The four cells around each apex bound its cone by their slope, as the brute force's.
-    let best = apex_bounds(d);
+    // Ratios are kept as the bytes they are stored as: a texel's cone narrows only where a
+    // ratio falls below the least of its byte's ([`floors`]), and the map is the same.
+    let best: Vec<u8> = apex_bounds(d).iter().map(|&c| stored(c)).collect();
+    let bytes: Vec<u8> = d.data.iter().map(|&v| byte_of(v)).collect();
     let deepest = d.data.iter().copied().fold(0.0, f64::max);
     // Lattice points in order of reach; each run of equal reach is a level, adding its
     // points as marks.
@@ -492,7 +523,7 @@ pub fn cone_ratios_square(d: &DepthField, progress: &Progress) -> Vec<f64> {
     // Each run's reach; the per-point reaches are no longer needed (at 4096², 128 MiB).
     let depth: Vec<f64> = runs.iter().map(|r| reach[order[r.start] as usize]).collect();
     drop(reach);
-    let levels = Levels { d, depth: &depth, order: &order, runs: &runs };
+    let levels = Levels { n, bytes: &bytes, depth: &depth, order: &order, runs: &runs };
     let best = if bounded {
         let bounds: Vec<std::sync::Mutex<Vec<f32>>> = blocks.iter().map(|_| Default::default()).collect();
         let best = sweep_blocks(&levels, &blocks, Pass::Ends(&bounds), best, progress);
@@ -500,7 +531,8 @@ pub fn cone_ratios_square(d: &DepthField, progress: &Progress) -> Vec<f64> {
     } else {
         sweep_blocks(&levels, &blocks, Pass::Plain, best, progress)
     };
-    best.iter().map(|&c| c.min(MAX_RATIO)).collect()
+    let floors = floors();
+    best.iter().map(|&k| floors[k as usize]).collect()
 }
 
 /// The lattice points shallower than `deepest` in order of reach, those of equal reach in
@@ -575,10 +607,10 @@ fn sweep_blocks(
     levels: &Levels,
     blocks: &[std::ops::Range<usize>],
     pass: Pass,
-    best: Vec<f64>,
+    best: Vec<u8>,
     progress: &Progress,
-) -> Vec<f64> {
-    let n = levels.d.width;
+) -> Vec<u8> {
+    let n = levels.n;
     let workers = rayon::current_num_threads().max(1);
     let next = std::sync::atomic::AtomicUsize::new(0);
     let shared = std::sync::Mutex::new(best);
@@ -614,7 +646,7 @@ fn sweep_blocks(
             }
             let mut best = shared.lock().unwrap_or_else(|e| e.into_inner());
             for (b, v) in best.iter_mut().zip(&s.best) {
-                *b = b.min(*v);
+                *b = (*b).min(*v);
             }
         }
     });
@@ -624,7 +656,9 @@ fn sweep_blocks(
 /// What every worker of [`cone_ratios_square`] reads: the field, the lattice points in
 /// order of reach, the runs of equal reach (the levels) and each run's reach.
 struct Levels<'a> {
-    d: &'a DepthField,
+    n: usize,
+    /// The field's depths as their bytes.
+    bytes: &'a [u8],
     depth: &'a [f64],
     order: &'a [u32],
     runs: &'a [std::ops::Range<usize>],
@@ -652,7 +686,8 @@ struct Sweep {
     touched: Vec<bool>,
     stale: Vec<bool>,
     run: Vec<u16>,
-    best: Vec<f64>,
+    /// Per texel, the byte its cone ratio is stored as so far.
+    best: Vec<u8>,
     /// Per texel, the squared distance (texels) to the nearest other mark of the current
     /// block's last level: no level of the block has one nearer.
     bound: Vec<f32>,
@@ -686,7 +721,7 @@ impl Sweep {
             touched: Vec::new(),
             stale: vec![true; n.div_ceil(STRIP)],
             run: vec![0; n],
-            best: vec![MAX_RATIO; n * n],
+            best: vec![stored(MAX_RATIO); n * n],
             bound: Vec::new(),
             lists: Vec::new(),
             listed: vec![0; n],
@@ -698,9 +733,9 @@ impl Sweep {
     }
 
     /// Start from the shared best, where it is better than this worker's.
-    fn take(&mut self, shared: &[f64]) {
+    fn take(&mut self, shared: &[u8]) {
         for (b, s) in self.best.iter_mut().zip(shared) {
-            *b = b.min(*s);
+            *b = (*b).min(*s);
         }
     }
 
@@ -743,12 +778,13 @@ impl Sweep {
         self.columns(true, &[]);
         let (scale, nn) = ((n * n) as f64, (n * n) as i64);
         let mut bound = vec![0.0f32; n * n];
+        let (rise, floors) = (Rise::new(m0, n), floors());
         for y in 0..n {
-            let depths = &levels.d.data[y * n..(y + 1) * n];
+            let depths = &levels.bytes[y * n..(y + 1) * n];
             let best = &mut self.best[y * n..(y + 1) * n];
             // The widest reach, as [`gather`] finds it, without listing the texels.
             let widest = depths.iter().zip(best.iter()).fold(0.0f64, |w, (&d, &b)| {
-                let t = if d > m0 { b * (d - m0) * n as f64 } else { 0.0 };
+                let t = floors[b as usize] * rise.0[d as usize];
                 if t > w {
                     t
                 } else {
@@ -758,14 +794,16 @@ impl Sweep {
             // With slack for rounding; at most n² + 1 (none nearer than a tile), which
             // keeps the envelope's products in 64 bits.
             let cut = ((widest * widest * (1.0 + 1e-9)).ceil() as i64 + 1).min(nn + 1);
-            self.scratch.fill(&self.fresh[y * n..(y + 1) * n], 1, cut, &mut self.across);
+            self.scratch.build(&self.fresh[y * n..(y + 1) * n], 1, cut, (0, n as i64 - 1));
+            self.scratch.at(0..n as u32, 1, &mut self.across);
             scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
             let out = &mut bound[y * n..(y + 1) * n];
             for x in 0..n {
                 let q = self.across[x].min(self.same_row[x]);
                 out[x] = (if q >= cut { nn } else { q.min(nn) } as f64 * (1.0 - 1e-7)) as f32;
-                if depths[x] > m {
-                    narrow(&mut best[x], q, depths[x], m, (scale, nn));
+                let dp = depth_of(depths[x]);
+                if dp > m {
+                    narrow(&mut best[x], q, dp, m, (scale, nn), floors);
                 }
             }
         }
@@ -790,6 +828,7 @@ impl Sweep {
         let new = &levels.order[levels.runs[run].clone()];
         self.columns(full, new);
         let (scale, nn) = ((n * n) as f64, (n * n) as i64);
+        let (rise, floors) = (Rise::new(m, n), floors());
         let mut next_new = 0;
         let mut positions: Vec<i64> = Vec::new();
         for y in 0..n {
@@ -801,7 +840,7 @@ impl Sweep {
             if !full && !self.dirty[y] && positions.is_empty() {
                 continue;
             }
-            let depths = &levels.d.data[y * n..(y + 1) * n];
+            let depths = &levels.bytes[y * n..(y + 1) * n];
             let best = &mut self.best[y * n..(y + 1) * n];
             // The texels that may narrow, and the farthest a useful mark can be (texels).
             // In a block, a texel once out stays out (its reach only shrinks), so after the
@@ -810,15 +849,14 @@ impl Sweep {
                 let list = &mut self.lists[y * n..(y + 1) * n];
                 let from = (!full).then(|| &list[..self.listed[y] as usize]);
                 let bound = &self.bound[y * n..(y + 1) * n];
-                let (count, widest) =
-                    gather::<true>(depths, best, bound, (m, n as f64), from, &mut self.active);
+                let (count, widest) = gather::<true>(depths, best, bound, &rise, from, &mut self.active);
                 for (l, &x) in list.iter_mut().zip(&self.active[..count]) {
                     *l = x as u16;
                 }
                 self.listed[y] = count as u32;
                 (count, widest)
             } else {
-                gather::<false>(depths, best, &[], (m, n as f64), None, &mut self.active)
+                gather::<false>(depths, best, &[], &rise, None, &mut self.active)
             };
             if count == 0 {
                 continue;
@@ -831,7 +869,7 @@ impl Sweep {
             let span = (active[0] as i64, active[count - 1] as i64);
             self.scratch.build(&self.fresh[y * n..(y + 1) * n], 1, cut, span);
             let across = &mut self.across[..count];
-            self.scratch.at(active, 1, across);
+            self.scratch.at(active.iter().copied(), 1, across);
             if full {
                 scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
                 for (a, &x) in across.iter_mut().zip(active) {
@@ -842,7 +880,7 @@ impl Sweep {
             }
             for (&q, &x) in across.iter().zip(active) {
                 let x = x as usize;
-                narrow(&mut best[x], q, depths[x], m, (scale, nn));
+                narrow(&mut best[x], q, depth_of(depths[x]), m, (scale, nn), floors);
             }
         }
     }
@@ -922,21 +960,40 @@ impl Sweep {
 }
 
 /// A texel at depth `dp` whose nearest mark of level `m` (shallower) lies at squared
-/// distance `q` texels (or FAR): its cone narrowed to that mark's ratio where it is
-/// narrower, the brute force's division (texture units, so N²·q under the root).
+/// distance `q` texels (or FAR): its cone's byte lowered to that mark's ratio's where the
+/// ratio is below the least stored as the texel's byte, the brute force's division
+/// (texture units, so N²·q under the root).
 #[inline(always)]
-fn narrow(best: &mut f64, q: i64, dp: f64, m: f64, (scale, nn): (f64, i64)) {
+fn narrow(best: &mut u8, q: i64, dp: f64, m: f64, (scale, nn): (f64, i64), floors: &[f64; 256]) {
     if q >= FAR {
         return;
     }
     let q = q * nn; // texture units · N², squared: N²·(dx² + dy²)
-    let limit = *best * (dp - m) * scale;
+    let floor = floors[*best as usize];
+    let limit = floor * (dp - m) * scale;
     if q as f64 > limit * limit * (1.0 + 1e-9) {
         return;
     }
     let v = ((q as f64).sqrt() / scale) / (dp - m);
-    if v < *best {
-        *best = v;
+    if v < floor {
+        *best = stored(v);
+    }
+}
+
+/// Per depth byte k, a level m's rise (k / 255 − m) times n, or 0 where k is not deeper:
+/// times a ratio, the reach of a texel's cone at the level, in texels.
+struct Rise([f64; 256]);
+
+impl Rise {
+    fn new(m: f64, n: usize) -> Rise {
+        Rise(std::array::from_fn(|k| {
+            let dp = depth_of(k as u8);
+            if dp > m {
+                (dp - m) * n as f64
+            } else {
+                0.0
+            }
+        }))
     }
 }
 
@@ -950,18 +1007,18 @@ const STRIP: usize = 16;
 /// texels (`n` per unit). Without branches: which texels stay is unpredictable, so each
 /// is written and the count steps on only if it stays.
 fn gather<const BOUNDED: bool>(
-    depths: &[f64],
-    best: &[f64],
+    depths: &[u8],
+    best: &[u8],
     bound: &[f32],
-    (m, n): (f64, f64),
+    rise: &Rise,
     from: Option<&[u16]>,
     active: &mut [u32],
 ) -> (usize, f64) {
     match from {
         Some(from) => {
-            gather_over::<BOUNDED>(from.iter().map(|&x| x as usize), depths, best, bound, (m, n), active)
+            gather_over::<BOUNDED>(from.iter().map(|&x| x as usize), depths, best, bound, rise, active)
         }
-        None => gather_over::<BOUNDED>(0..depths.len(), depths, best, bound, (m, n), active),
+        None => gather_over::<BOUNDED>(0..depths.len(), depths, best, bound, rise, active),
     }
 }
 
@@ -970,17 +1027,18 @@ fn gather<const BOUNDED: bool>(
 #[inline(always)]
 fn gather_over<const BOUNDED: bool>(
     xs: impl Iterator<Item = usize>,
-    depths: &[f64],
-    best: &[f64],
+    depths: &[u8],
+    best: &[u8],
     bound: &[f32],
-    (m, n): (f64, f64),
+    rise: &Rise,
     active: &mut [u32],
 ) -> (usize, f64) {
     let (mut count, mut widest) = (0, 0.0f64);
+    let floors = floors();
     for x in xs {
-        let (d, b) = (depths[x], best[x]);
-        let t = b * (d - m) * n;
-        let stays = (d > m) & (t > 0.0) & (!BOUNDED || bound[x] as f64 <= t * t * (1.0 + 1e-9));
+        // Not deeper than the level, or a cone already closed: a reach of 0.
+        let t = floors[best[x] as usize] * rise.0[depths[x] as usize];
+        let stays = (t > 0.0) & (!BOUNDED || bound[x] as f64 <= t * t * (1.0 + 1e-9));
         active[count] = x as u32;
         count += stays as usize;
         let reach = if stays { t } else { 0.0 };
