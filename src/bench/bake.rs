@@ -163,7 +163,9 @@ fn shapes(quick: bool) -> Result<String> {
         ("cone by search", |h, _| cone_map_brute_force(h), cone_ratios_by_search, 1.0),
         ("relaxed_cone", |h, _| relaxed_cone_brute_force(h), relaxed_cone_ratios, 3.0),
     ];
-    let (small, n) = if quick { (32, 128) } else { (128, 1024) };
+    let (small, n, rounds) = if quick { (32, 128, 1) } else { (128, 1024, 3) };
+    let runs =
+        if rounds == 1 { "one run each".to_string() } else { format!("the least of {rounds} runs each") };
     for (name, field) in shaped_fields(small)? {
         for (baker, brute, fast, _) in bakers {
             let (a, b) = (brute(&field, &Progress::quiet()), fast(&field, &Progress::quiet()));
@@ -175,8 +177,8 @@ fn shapes(quick: bool) -> Result<String> {
     let fields = shaped_fields(n)?;
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); bakers.len()];
     let mut s = format!(
-        "The fast bakers on fields of every shape at {n}² (seconds, wall clock; the same maps as the \
-         brute force on each shape at {small}²):\n\n| field |"
+        "The fast bakers on fields of every shape at {n}² (seconds, wall clock, {runs}; the same maps as \
+         the brute force on each shape at {small}²):\n\n| field |"
     );
     for (baker, ..) in &bakers {
         s += &format!(" {baker} |");
@@ -187,7 +189,10 @@ fn shapes(quick: bool) -> Result<String> {
     for (name, field) in &fields {
         s += &format!("| {name} |");
         for (k, (_, _, fast, _)) in bakers.iter().enumerate() {
-            let (_, t) = time(|| fast(field, &Progress::quiet()));
+            // The least of a few runs: on a shared machine one run's time is the shape's
+            // plus whatever ran beside it, and the worst of eleven such would show the noise.
+            let t =
+                (0..rounds).map(|_| time(|| fast(field, &Progress::quiet())).1).fold(f64::INFINITY, f64::min);
             times[k].push(t);
             s += &format!(" {t:.3} |");
         }

@@ -129,6 +129,7 @@ pub fn decode_ratio(g: u8) -> f64 {
 mod tests {
     use super::*;
     use crate::assets::bakers::cells::samples::{assert_same_bytes, assert_same_map, field, inputs};
+    use std::f64::consts::TAU;
 
     #[test]
     fn the_fast_baker_equals_the_brute_force_one() {
@@ -187,6 +188,30 @@ mod tests {
                     &name,
                 );
             }
+        }
+    }
+
+    #[test]
+    fn one_transform_per_level_equals_the_brute_force_on_smooth_fields_of_many_levels() {
+        // Smooth fields of 256 levels and cones reaching across much of the tile: the
+        // blocks of levels, their bounds and the groups of blocks all take part (the plan
+        // of two workers, as on the CI machine, whatever this one has).
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().expect("a pool of two");
+        let n = 80;
+        let fields = [
+            (
+                "hemisphere",
+                field(n, n, |u, v| (0.16 - (u - 0.5).powi(2) - (v - 0.5).powi(2)).max(0.0).sqrt() / 0.4),
+            ),
+            ("low bumps", field(n, n, |u, v| 0.5 + 0.45 * (u * TAU).sin() * (v * TAU).sin())),
+            ("waves", field(n, n, |u, v| 0.5 + 0.5 * (u * TAU * 3.0).sin() * (v * TAU * 2.0).cos())),
+        ];
+        for (name, f) in fields {
+            let d = DepthField::from_height(&f);
+            let levels = super::super::cone_distance::level_count(&d);
+            assert!(levels > 100, "{name}: {levels} levels");
+            let fast = pool.install(|| cone_ratios_by_level(&f, &Progress::quiet()));
+            assert_same_bytes(&fast, &cone_map_brute_force(&f), name);
         }
     }
 

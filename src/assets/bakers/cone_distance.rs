@@ -479,7 +479,10 @@ fn transpose<T: Copy + Send + Sync>(src: &[T], w: usize, h: usize, dst: &mut [T]
 /// per block; blocks shorter than [`MIN_BOUNDED`] run without). Then in each block a row's
 /// envelope is built and read only at the texels still in — only from the columns within
 /// their reach, read by walking its parabolas, no breakpoint divided out — and the block's
-/// last level, already run, is left out.
+/// last level, already run, is left out. The ends run by groups of [`GROUP`] blocks: the
+/// group's last block's for every texel first, and its distances (a superset of marks,
+/// exact as far as the group's first level reaches) leave out of the group's other end
+/// levels the texels that can narrow nowhere in their block.
 /// Down the columns only the strips that got a mark at the level are swept again. None of
 /// this changes a bit of the result: a texel that sits a level out would have been refused
 /// by the per-texel test (a distance at least its bound), and a column distance left out
@@ -524,12 +527,18 @@ pub fn cone_ratios_square(d: &DepthField, progress: &Progress) -> Vec<f64> {
     let depth: Vec<f64> = runs.iter().map(|r| reach[order[r.start] as usize]).collect();
     drop(reach);
     let levels = Levels { n, bytes: &bytes, depth: &depth, order: &order, runs: &runs };
+    let every: Vec<usize> = (0..blocks.len()).collect();
     let best = if bounded {
-        let bounds: Vec<std::sync::Mutex<Vec<f32>>> = blocks.iter().map(|_| Default::default()).collect();
-        let best = sweep_blocks(&levels, &blocks, Pass::Ends(&bounds), best, progress);
-        sweep_blocks(&levels, &blocks, Pass::Bounded(&bounds), best, progress)
+        let bounds: Vec<Bound> = blocks.iter().map(|_| Default::default()).collect();
+        // The groups' last blocks' end levels for every texel, then the other blocks' for
+        // the texels those leave in, then every block whole.
+        let (lasts, others): (Vec<usize>, Vec<usize>) =
+            every.iter().partition(|&&b| group_last(b, blocks.len()) == b);
+        let best = sweep_blocks(&levels, &blocks, &lasts, Pass::Ends(&bounds, false), best, progress);
+        let best = sweep_blocks(&levels, &blocks, &others, Pass::Ends(&bounds, true), best, progress);
+        sweep_blocks(&levels, &blocks, &every, Pass::Bounded(&bounds), best, progress)
     } else {
-        sweep_blocks(&levels, &blocks, Pass::Plain, best, progress)
+        sweep_blocks(&levels, &blocks, &every, Pass::Plain, best, progress)
     };
     let floors = floors();
     best.iter().map(|&k| floors[k as usize]).collect()
@@ -589,13 +598,22 @@ const BOUNDS_MEMORY: usize = 512 << 20;
 enum Pass<'a> {
     /// Every level of every block for every texel.
     Plain,
-    /// Only each block's last level, run for every texel; the distances it finds are kept
-    /// as the block's bound.
-    Ends(&'a [std::sync::Mutex<Vec<f32>>]),
+    /// Only each block's last level; the distances it finds are kept as the block's
+    /// bound. Run for every texel, or (`true`) only for those that the bound of the last
+    /// block of its group ([`GROUP`], run before) leaves room to narrow in the block.
+    Ends(&'a [Bound], bool),
     /// Each block whole, a texel sitting out a level where the block's bound already gives
     /// it no narrower cone (each bound is freed once its block has run).
-    Bounded(&'a [std::sync::Mutex<Vec<f32>>]),
+    Bounded(&'a [Bound]),
 }
+
+/// A block's bound, written by one worker and then read by several.
+type Bound = std::sync::RwLock<Vec<f32>>;
+
+/// Blocks per group: the last block of each group runs its end level for every texel
+/// first, and its bound (nearer marks than every earlier block's of the group) then
+/// leaves out of the other blocks' end levels the texels that cannot narrow in them.
+const GROUP: usize = 4;
 
 /// Each worker takes blocks of consecutive levels in increasing order with marks, distances
 /// and best ratios of its own (a level's transform needs nothing from another's), so its
@@ -606,6 +624,7 @@ enum Pass<'a> {
 fn sweep_blocks(
     levels: &Levels,
     blocks: &[std::ops::Range<usize>],
+    picked: &[usize],
     pass: Pass,
     best: Vec<u8>,
     progress: &Progress,
@@ -616,21 +635,27 @@ fn sweep_blocks(
     let shared = std::sync::Mutex::new(best);
     (0..workers).into_par_iter().for_each(|_| {
         let mut sweep: Option<Sweep> = None;
-        loop {
-            let b = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            let Some(block) = blocks.get(b) else { break };
+        while let Some(&b) = picked.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+            let block = &blocks[b];
             let s = sweep.get_or_insert_with(|| Sweep::new(n));
             s.take(&shared.lock().unwrap_or_else(|e| e.into_inner()));
-            if let Pass::Ends(bounds) = pass {
+            if let Pass::Ends(bounds, grouped) = pass {
                 let last = block.end - 1;
                 s.catch_up(levels, last);
-                let bound = s.end_level(levels, block.start, last);
-                *bounds[b].lock().unwrap_or_else(|e| e.into_inner()) = bound;
+                let bound = if grouped {
+                    let outer = bounds[group_last(b, blocks.len())].read().unwrap_or_else(|e| e.into_inner());
+                    s.end_level(levels, block.start, last, Some(&outer))
+                } else {
+                    // Its distances bound the group's earlier blocks too, whose cones
+                    // reach farther: exact up to the reach at the group's first level.
+                    s.end_level(levels, blocks[b / GROUP * GROUP].start, last, None)
+                };
+                *bounds[b].write().unwrap_or_else(|e| e.into_inner()) = bound;
                 progress.advance(1);
             } else {
                 s.catch_up(levels, block.start);
                 let bounded = if let Pass::Bounded(bounds) = pass {
-                    s.bound = std::mem::take(&mut *bounds[b].lock().unwrap_or_else(|e| e.into_inner()));
+                    s.bound = std::mem::take(&mut *bounds[b].write().unwrap_or_else(|e| e.into_inner()));
                     s.lists.resize(n * n, 0);
                     true
                 } else {
@@ -651,6 +676,11 @@ fn sweep_blocks(
         }
     });
     shared.into_inner().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The last block of block `b`'s group, of `blocks`.
+fn group_last(b: usize, blocks: usize) -> usize {
+    (b / GROUP * GROUP + GROUP - 1).min(blocks - 1)
 }
 
 /// What every worker of [`cone_ratios_square`] reads: the field, the lattice points in
@@ -762,7 +792,8 @@ impl Sweep {
         self.done = self.done.max(run);
     }
 
-    /// Level `run` (the last of a block whose first level is `first`) for every texel: its
+    /// Level `run` (the last of a block; `first` the level whose reach sets how far the
+    /// distances must be exact: the block's first, or its group's) for every texel: its
     /// marks, the distance from each texel to the nearest other mark, and each deeper
     /// texel's ratio, as [`Sweep::level`] would narrow it. Returns those distances, squared
     /// and rounded down (f32 holds every integer to 2²⁴ and those above to within one part
@@ -770,15 +801,58 @@ impl Sweep {
     /// distances up to the widest cone a texel of the row could have in the block matter
     /// (its reach at the block's first level): the row's envelope takes the parabolas below
     /// it, and a texel whose nearest mark lies beyond it gets n², beyond every reach.
-    fn end_level(&mut self, levels: &Levels, first: usize, run: usize) -> Vec<f32> {
+    ///
+    /// With an `outer` bound (a later block's, whose marks are a superset of this block's),
+    /// only the texels it leaves room to narrow at the block's first level take part; the
+    /// rest can narrow at no level of the block, and their bound is infinite.
+    fn end_level(&mut self, levels: &Levels, first: usize, run: usize, outer: Option<&[f32]>) -> Vec<f32> {
         self.mark(levels, run);
         self.done = run + 1;
         let n = self.n;
         let (m, m0) = (levels.depth[run], levels.depth[first]);
         self.columns(true, &[]);
         let (scale, nn) = ((n * n) as f64, (n * n) as i64);
-        let mut bound = vec![0.0f32; n * n];
         let (rise, floors) = (Rise::new(m0, n), floors());
+        let Some(outer) = outer else {
+            return self.end_level_everywhere(levels, m, &rise);
+        };
+        let mut bound = vec![f32::INFINITY; n * n];
+        for y in 0..n {
+            let depths = &levels.bytes[y * n..(y + 1) * n];
+            let best = &mut self.best[y * n..(y + 1) * n];
+            let within = &outer[y * n..(y + 1) * n];
+            let (count, widest) = gather::<true>(depths, best, within, &rise, None, &mut self.active);
+            if count == 0 {
+                continue;
+            }
+            let active = &self.active[..count];
+            let cut = ((widest * widest * (1.0 + 1e-9)).ceil() as i64 + 1).min(nn + 1);
+            let span = (active[0] as i64, active[count - 1] as i64);
+            self.scratch.build(&self.fresh[y * n..(y + 1) * n], 1, cut, span);
+            let across = &mut self.across[..count];
+            self.scratch.at(active.iter().copied(), 1, across);
+            scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
+            let out = &mut bound[y * n..(y + 1) * n];
+            for (&a, &x) in across.iter().zip(active) {
+                let x = x as usize;
+                let q = a.min(self.same_row[x]);
+                out[x] = (if q >= cut { nn } else { q.min(nn) } as f64 * (1.0 - 1e-7)) as f32;
+                let dp = depth_of(depths[x]);
+                if dp > m {
+                    narrow(&mut best[x], q, dp, m, (scale, nn), floors);
+                }
+            }
+        }
+        bound
+    }
+
+    /// [`Sweep::end_level`] for every texel, the marks and columns in (`rise` of the
+    /// block's first level).
+    fn end_level_everywhere(&mut self, levels: &Levels, m: f64, rise: &Rise) -> Vec<f32> {
+        let n = self.n;
+        let (scale, nn) = ((n * n) as f64, (n * n) as i64);
+        let floors = floors();
+        let mut bound = vec![0.0f32; n * n];
         for y in 0..n {
             let depths = &levels.bytes[y * n..(y + 1) * n];
             let best = &mut self.best[y * n..(y + 1) * n];
