@@ -37,15 +37,10 @@ pub fn stored(c: f64) -> u8 {
 
 /// The least ratio stored as the same byte as `c`: below it the map would change.
 pub fn bucket_floor(c: f64) -> f64 {
-    floor_of(stored(c)).min(c)
+    floors()[stored(c) as usize].min(c)
 }
 
-/// The least ratio stored as byte `k`.
-pub fn floor_of(k: u8) -> f64 {
-    floors()[k as usize]
-}
-
-/// [`floor_of`] for every byte, computed once.
+/// Per byte k, the least ratio stored as k, computed once.
 pub fn floors() -> &'static [f64; 256] {
     static FLOORS: std::sync::OnceLock<[f64; 256]> = std::sync::OnceLock::new();
     FLOORS.get_or_init(|| {

@@ -793,18 +793,19 @@ impl Sweep {
     }
 
     /// Level `run` (the last of a block; `first` the level whose reach sets how far the
-    /// distances must be exact: the block's first, or its group's) for every texel: its
-    /// marks, the distance from each texel to the nearest other mark, and each deeper
-    /// texel's ratio, as [`Sweep::level`] would narrow it. Returns those distances, squared
-    /// and rounded down (f32 holds every integer to 2²⁴ and those above to within one part
-    /// in 2²⁴), as the block's bound; then the columns hold the level's distances. Only
-    /// distances up to the widest cone a texel of the row could have in the block matter
-    /// (its reach at the block's first level): the row's envelope takes the parabolas below
+    /// distances must be exact: the block's first, or its group's) for the texels that may
+    /// narrow in the block: their marks, the distance from each to the nearest other mark,
+    /// and each deeper one's ratio, as [`Sweep::level`] would narrow it. Returns those
+    /// distances, squared and rounded down (f32 holds every integer to 2²⁴ and those above
+    /// to within one part in 2²⁴), as the block's bound; then the columns hold the level's
+    /// distances. Only distances up to the widest cone a texel of the row could have in the
+    /// block matter (its reach at `first`): the row's envelope takes the parabolas below
     /// it, and a texel whose nearest mark lies beyond it gets n², beyond every reach.
     ///
-    /// With an `outer` bound (a later block's, whose marks are a superset of this block's),
-    /// only the texels it leaves room to narrow at the block's first level take part; the
-    /// rest can narrow at no level of the block, and their bound is infinite.
+    /// The texels that take part are those with a reach at `first` — and, with an `outer`
+    /// bound (a later block's, whose marks are a superset of this block's), room left by it
+    /// to narrow there. The rest can narrow at no level of the block (nor of an earlier
+    /// block of the group: their reach there is no greater), and their bound is infinite.
     fn end_level(&mut self, levels: &Levels, first: usize, run: usize, outer: Option<&[f32]>) -> Vec<f32> {
         self.mark(levels, run);
         self.done = run + 1;
@@ -813,19 +814,22 @@ impl Sweep {
         self.columns(true, &[]);
         let (scale, nn) = ((n * n) as f64, (n * n) as i64);
         let (rise, floors) = (Rise::new(m0, n), floors());
-        let Some(outer) = outer else {
-            return self.end_level_everywhere(levels, m, &rise);
-        };
         let mut bound = vec![f32::INFINITY; n * n];
         for y in 0..n {
             let depths = &levels.bytes[y * n..(y + 1) * n];
             let best = &mut self.best[y * n..(y + 1) * n];
-            let within = &outer[y * n..(y + 1) * n];
-            let (count, widest) = gather::<true>(depths, best, within, &rise, None, &mut self.active);
+            let (count, widest) = match outer {
+                Some(outer) => {
+                    gather::<true>(depths, best, &outer[y * n..(y + 1) * n], &rise, None, &mut self.active)
+                }
+                None => gather::<false>(depths, best, &[], &rise, None, &mut self.active),
+            };
             if count == 0 {
                 continue;
             }
             let active = &self.active[..count];
+            // With slack for rounding; at most n² + 1 (none nearer than a tile), which
+            // keeps the envelope's products in 64 bits.
             let cut = ((widest * widest * (1.0 + 1e-9)).ceil() as i64 + 1).min(nn + 1);
             let span = (active[0] as i64, active[count - 1] as i64);
             self.scratch.build(&self.fresh[y * n..(y + 1) * n], 1, cut, span);
@@ -836,44 +840,6 @@ impl Sweep {
             for (&a, &x) in across.iter().zip(active) {
                 let x = x as usize;
                 let q = a.min(self.same_row[x]);
-                out[x] = (if q >= cut { nn } else { q.min(nn) } as f64 * (1.0 - 1e-7)) as f32;
-                let dp = depth_of(depths[x]);
-                if dp > m {
-                    narrow(&mut best[x], q, dp, m, (scale, nn), floors);
-                }
-            }
-        }
-        bound
-    }
-
-    /// [`Sweep::end_level`] for every texel, the marks and columns in (`rise` of the
-    /// block's first level).
-    fn end_level_everywhere(&mut self, levels: &Levels, m: f64, rise: &Rise) -> Vec<f32> {
-        let n = self.n;
-        let (scale, nn) = ((n * n) as f64, (n * n) as i64);
-        let floors = floors();
-        let mut bound = vec![0.0f32; n * n];
-        for y in 0..n {
-            let depths = &levels.bytes[y * n..(y + 1) * n];
-            let best = &mut self.best[y * n..(y + 1) * n];
-            // The widest reach, as [`gather`] finds it, without listing the texels.
-            let widest = depths.iter().zip(best.iter()).fold(0.0f64, |w, (&d, &b)| {
-                let t = floors[b as usize] * rise.0[d as usize];
-                if t > w {
-                    t
-                } else {
-                    w
-                }
-            });
-            // With slack for rounding; at most n² + 1 (none nearer than a tile), which
-            // keeps the envelope's products in 64 bits.
-            let cut = ((widest * widest * (1.0 + 1e-9)).ceil() as i64 + 1).min(nn + 1);
-            self.scratch.build(&self.fresh[y * n..(y + 1) * n], 1, cut, (0, n as i64 - 1));
-            self.scratch.at(0..n as u32, 1, &mut self.across);
-            scan_one_away(&self.marks[y * n..(y + 1) * n], &mut self.same_row);
-            let out = &mut bound[y * n..(y + 1) * n];
-            for x in 0..n {
-                let q = self.across[x].min(self.same_row[x]);
                 out[x] = (if q >= cut { nn } else { q.min(nn) } as f64 * (1.0 - 1e-7)) as f32;
                 let dp = depth_of(depths[x]);
                 if dp > m {
