@@ -95,10 +95,11 @@ pub fn run(material: &str, quick: bool) -> Result<(Vec<BakeRow>, String)> {
 
 /// Height fields of every shape a student may bring, generated at `n`²: the built-in
 /// materials, a hemisphere, low waves, white noise, a single spike, a constant, a ramp,
-/// terraces, and two the issue did not name that measured slower than all of those (README,
-/// "On fields the bench does not hold"): one low bump per quarter of the tile and a
-/// pyramid. A baker's time should depend on the size, not the shape: the worst of these is
-/// what the table shows.
+/// terraces, and six the issue did not name that measured slower than all of those (README,
+/// "On fields the bench does not hold"): one low bump per quarter of the tile, a pyramid,
+/// and, written on 2026-12-24 as fields the bench had not seen, one wave along the
+/// diagonal, rings about the centre, an egg crate and a wide Gaussian blob. A baker's time
+/// should depend on the size, not the shape: the worst of these is what the table shows.
 pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
     let field = |f: &dyn Fn(f32, f32) -> f32| HeightMap {
         width: n,
@@ -148,6 +149,15 @@ pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
             field(&|u, v| 0.5 + 0.45 * (u * std::f32::consts::TAU).sin() * (v * std::f32::consts::TAU).sin()),
         ),
         ("pyramid", field(&|u, v| 1.0 - 2.0 * (u - 0.5).abs().max((v - 0.5).abs()))),
+        ("diagonal wave", field(&|u, v| 0.5 + 0.45 * ((u + v) * std::f32::consts::TAU).sin())),
+        ("rings", field(&|u, v| 0.5 + 0.45 * ((u - 0.5).hypot(v - 0.5) * std::f32::consts::TAU).cos())),
+        (
+            "egg crate",
+            field(&|u, v| {
+                0.5 + 0.225 * ((u * std::f32::consts::TAU).sin() + (v * std::f32::consts::TAU).sin())
+            }),
+        ),
+        ("blob", field(&|u, v| (-((u - 0.5).powi(2) + (v - 0.5).powi(2)) / 0.08).exp())),
     ])
 }
 
