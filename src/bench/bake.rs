@@ -95,12 +95,13 @@ pub fn run(material: &str, quick: bool) -> Result<(Vec<BakeRow>, String)> {
 
 /// Height fields of every shape a student may bring, generated at `n`²: the built-in
 /// materials, a hemisphere, low waves, white noise, a single spike, a constant, a ramp,
-/// terraces, and six the issue did not name that measured slower than all of those (README,
-/// "On fields the bench does not hold"): one low bump per quarter of the tile, a pyramid,
-/// and, written on 2026-12-24 as fields the bench had not seen, one wave along the
-/// diagonal, rings about the centre, an egg crate and a wide Gaussian blob. A baker's time
+/// terraces, and six the issue did not name that measured slower than all of those: one low
+/// bump per quarter of the tile and a pyramid (README, "On fields the bench does not
+/// hold"), and one wave along the diagonal, rings about the centre, an egg crate and a wide
+/// Gaussian blob (README, "Four fields the bench had not seen"). A baker's time
 /// should depend on the size, not the shape: the worst of these is what the table shows.
 pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
+    use std::f32::consts::TAU;
     let field = |f: &dyn Fn(f32, f32) -> f32| HeightMap {
         width: n,
         height: n,
@@ -124,12 +125,7 @@ pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
         ("emblem", resized(&Material::resolve("emblem")?.height, n)),
         ("bricks", resized(&Material::resolve("bricks")?.height, n)),
         ("hemisphere", field(&|u, v| (0.16 - (u - 0.5).powi(2) - (v - 0.5).powi(2)).max(0.0).sqrt() / 0.4)),
-        (
-            "waves",
-            field(&|u, v| {
-                0.5 + 0.25 * (u * std::f32::consts::TAU * 3.0).sin() * (v * std::f32::consts::TAU * 2.0).cos()
-            }),
-        ),
+        ("waves", field(&|u, v| 0.5 + 0.25 * (u * TAU * 3.0).sin() * (v * TAU * 2.0).cos())),
         ("white noise", field(&noise)),
         (
             "spike",
@@ -144,19 +140,11 @@ pub fn shaped_fields(n: u32) -> Result<Vec<(&'static str, HeightMap)>> {
         ("constant", field(&|_, _| 0.5)),
         ("ramp", field(&|u, _| u)),
         ("terraces", field(&|u, v| ((u + v) * 4.0).floor() / 8.0)),
-        (
-            "low bumps",
-            field(&|u, v| 0.5 + 0.45 * (u * std::f32::consts::TAU).sin() * (v * std::f32::consts::TAU).sin()),
-        ),
+        ("low bumps", field(&|u, v| 0.5 + 0.45 * (u * TAU).sin() * (v * TAU).sin())),
         ("pyramid", field(&|u, v| 1.0 - 2.0 * (u - 0.5).abs().max((v - 0.5).abs()))),
-        ("diagonal wave", field(&|u, v| 0.5 + 0.45 * ((u + v) * std::f32::consts::TAU).sin())),
-        ("rings", field(&|u, v| 0.5 + 0.45 * ((u - 0.5).hypot(v - 0.5) * std::f32::consts::TAU).cos())),
-        (
-            "egg crate",
-            field(&|u, v| {
-                0.5 + 0.225 * ((u * std::f32::consts::TAU).sin() + (v * std::f32::consts::TAU).sin())
-            }),
-        ),
+        ("diagonal wave", field(&|u, v| 0.5 + 0.45 * ((u + v) * TAU).sin())),
+        ("rings", field(&|u, v| 0.5 + 0.45 * ((u - 0.5).hypot(v - 0.5) * TAU).cos())),
+        ("egg crate", field(&|u, v| 0.5 + 0.225 * ((u * TAU).sin() + (v * TAU).sin()))),
         ("blob", field(&|u, v| (-((u - 0.5).powi(2) + (v - 0.5).powi(2)) / 0.08).exp())),
     ])
 }
