@@ -54,7 +54,8 @@ impl Baker for Cone {
         TexelFormat::Rgba8
     }
     fn bake(&self, height: &HeightMap, _params: &[f32], progress: &Progress) -> Baked {
-        Baked::Rgba8(encode(&DepthField::from_height(height), &cone_ratios(height, progress)))
+        let d = DepthField::from_height(height);
+        Baked::Rgba8(encode(&d, &cone_ratios_of(&d, progress)))
     }
 }
 
@@ -75,15 +76,19 @@ pub const DISTANCE_LEVELS: usize = 48;
 /// on smooth fields is a quarter of the search's); on other terraced fields (at most
 /// [`DISTANCE_LEVELS`]) a pair of restricted transforms per level; else the pyramid search.
 pub fn cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
-    let d = DepthField::from_height(height);
+    cone_ratios_of(&DepthField::from_height(height), progress)
+}
+
+/// [`cone_ratios`] of a depth field already made (the baker encodes the map from it too).
+pub fn cone_ratios_of(d: &DepthField, progress: &Progress) -> Vec<f64> {
     if d.width == d.height && (3..=super::cone_distance::SQUARE_MAX).contains(&d.width) {
-        return super::cone_distance::cone_ratios_square(&d, progress);
+        return super::cone_distance::cone_ratios_square(d, progress);
     }
-    let cells = Cells::new(&d);
-    if super::cone_distance::level_count(&d) <= DISTANCE_LEVELS {
-        super::cone_distance::cone_ratios_by_distance(&d, &cells, progress)
+    let cells = Cells::new(d);
+    if super::cone_distance::level_count(d) <= DISTANCE_LEVELS {
+        super::cone_distance::cone_ratios_by_distance(d, &cells, progress)
     } else {
-        min_by_search(&d, &cells, &Conservative, progress)
+        min_by_search(d, &cells, &Conservative, progress)
     }
 }
 

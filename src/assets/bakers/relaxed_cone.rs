@@ -60,7 +60,8 @@ impl Baker for RelaxedCone {
         2
     }
     fn bake(&self, height: &HeightMap, _params: &[f32], progress: &Progress) -> Baked {
-        Baked::Rgba8(encode(&DepthField::from_height(height), &relaxed_cone_ratios(height, progress)))
+        let d = DepthField::from_height(height);
+        Baked::Rgba8(encode(&d, &relaxed_cone_ratios_of(&d, progress)))
     }
 }
 
@@ -229,8 +230,13 @@ pub fn relaxed_cone_brute_force(height: &HeightMap) -> Vec<f64> {
 
 /// Relaxed ratios by the pyramid search: the same values as [`relaxed_cone_brute_force`].
 pub fn relaxed_cone_ratios(height: &HeightMap, progress: &Progress) -> Vec<f64> {
-    let d = DepthField::from_height(height);
-    min_by_search(&d, &Cells::new(&d), &Relaxed, progress)
+    relaxed_cone_ratios_of(&DepthField::from_height(height), progress)
+}
+
+/// [`relaxed_cone_ratios`] of a depth field already made (the baker encodes the map from it
+/// too).
+pub fn relaxed_cone_ratios_of(d: &DepthField, progress: &Progress) -> Vec<f64> {
+    min_by_search(d, &Cells::new(d), &Relaxed, progress)
 }
 
 /// GPU Gems 3's relaxed cone preprocessor (ch. 18, Listing 18-1), restated on the CPU for
