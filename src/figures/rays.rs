@@ -384,9 +384,8 @@ pub(super) fn draw(renderer: &mut Renderer, name: &str, size: u32) -> Result<Opt
         i.technique = s.label.clone();
         inspections.push(i);
     }
-    let ratios: Option<Vec<f64>> = (name == "48").then(|| {
-        assets::bakers::cone::cone_ratios(&material.height, &assets::bakers::Progress::new("cone map"))
-    });
+    let ratios: Option<Vec<f64>> = (name == "48")
+        .then(|| assets::bakers::cone::cone_ratios_of(&field, &assets::bakers::Progress::new("cone map")));
     let cone_ratio = |uv: DVec2| -> f64 {
         let Some(r) = &ratios else { return 0.0 };
         let (w, h) = (field.width, field.height);
