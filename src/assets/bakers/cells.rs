@@ -98,6 +98,22 @@ pub struct Cells {
     corners: Vec<[u8; 4]>,
     /// The byte of its shallowest corner, per cell.
     least: Vec<u8>,
+    /// Per cell, the sides of a texel p it may fall away from ([`Cells::may_fall_from`]).
+    falls: Vec<u8>,
+}
+
+/// The bit of [`Cells::may_fall_from`] for a cell on side (sx, sy) of a texel p, each ±1.
+fn fall_bit(sx: bool, sy: bool) -> u8 {
+    1 << (2 * sx as u8 + sy as u8)
+}
+
+/// Whether a cell whose corners have gradients (gx, gy) may fall away from a texel on side
+/// (sx, sy) of it (true: +1): f = ∇D · (y − p) > 0 somewhere on it needs a corner where a
+/// component of the gradient has the sign of the offset along it. The gradient inside the
+/// cell blends the corners', so where no corner has one, f ≤ 0 on the whole cell.
+fn may_fall_toward(gradients: [(i32, i32); 4], sx: bool, sy: bool) -> bool {
+    let toward = |g: i32, s: bool| if s { g > 0 } else { g < 0 };
+    gradients.iter().any(|&(gx, gy)| toward(gx, sx) || toward(gy, sy))
 }
 
 impl Cells {
@@ -114,7 +130,27 @@ impl Cells {
             }
         }
         let least = corners.iter().map(|c| c[0].min(c[1]).min(c[2]).min(c[3])).collect();
-        Cells { width: w, height: h, corners, least }
+        let mut cells = Cells { width: w, height: h, corners, least, falls: Vec::new() };
+        cells.falls = (0..w * h)
+            .map(|k| {
+                let g = std::array::from_fn(|c| cells.gradient_bytes(k, c));
+                [(false, false), (false, true), (true, false), (true, true)]
+                    .into_iter()
+                    .filter(|&(sx, sy)| may_fall_toward(g, sx, sy))
+                    .fold(0u8, |bits, (sx, sy)| bits | fall_bit(sx, sy))
+            })
+            .collect();
+        cells
+    }
+
+    /// Whether the cell at offset (a, b) from a texel p (cell `k`) may fall away from p
+    /// anywhere, by the signs of its corners' gradients alone: false only where
+    /// `f = ∇D · (y − p)` is nowhere positive on it (a cell lies wholly on one side of p
+    /// along each axis, as its corners are texel centres). One byte, before any corner is
+    /// read.
+    #[inline(always)]
+    pub fn may_fall_from(&self, k: usize, a: i64, b: i64) -> bool {
+        self.falls[k] & fall_bit(a >= 0, b >= 0) != 0
     }
 
     /// The corner depths t00, t10, t01, t11 of a cell (by index).
@@ -475,9 +511,6 @@ impl Slopes {
 /// so the block bounds no cone (its rise is never positive).
 const NO_CELL: u8 = u8::MAX;
 
-/// The offsets [a0, a1) × [b0, b1) of a block's cells that a group sees.
-type Extent = ((i64, i64), (i64, i64));
-
 /// A copy of a block waiting in the search: the square of its lower bound on the ratio, its
 /// level and place in the pyramid, and the offset from p of its first cell.
 #[derive(Clone, Copy)]
@@ -820,7 +853,7 @@ impl<R: CellBound> Search<'_, R> {
         for &(y, b) in ys.iter() {
             for &(x, a) in xs.iter() {
                 let node = Pending { key: 0.0, level: level as u32, x, y, a: a as i32, b: b as i32 };
-                if let Some(key) = self.lower(node, all) {
+                if let Some(key) = self.lower_node(node, all) {
                     stack.push(Pending { key, ..node });
                 }
             }
@@ -835,20 +868,59 @@ impl<R: CellBound> Search<'_, R> {
             // another level of blocks).
             if level <= DIRECT {
                 let mut narrowed = false;
-                let block = (&self.levels[level], self.levels[level].index(node.x as usize, node.y as usize));
-                let size = self.size(node);
+                let block = &self.levels[level];
+                let at = block.index(node.x as usize, node.y as usize);
+                // Each texel's test of the block, a group of one: its axes made once per
+                // column and row of the rectangle, its depths once per side.
+                let depths: [f64; 9] = std::array::from_fn(|k| depth_of(block.min[at][self.subset_of[k]]));
+                let (sw, sh) = self.size(node);
+                let (cx, cy) = (node.a as i64, node.b as i64);
+                let cells = &self.levels[0];
+                let span = 1usize << level;
+                let (x0, y0) = (node.x as usize * span, node.y as usize * span);
+                let xs: [Option<Axis>; TILE] = std::array::from_fn(|u| {
+                    (u < rect.w)
+                        .then(|| Self::axis(cx - u as i64, sw, node.level, 0, wx, self.inverse_squares.0))
+                        .flatten()
+                });
+                let ys: [Option<Axis>; TILE] = std::array::from_fn(|v| {
+                    (v < rect.h)
+                        .then(|| Self::axis(cy - v as i64, sh, node.level, 0, wy, self.inverse_squares.1))
+                        .flatten()
+                });
                 for &(k, (u, v), dp) in list {
-                    let copy = (node.a as i64 - u, node.b as i64 - v);
+                    let (Some(x), Some(y)) = (xs[u as usize], ys[v as usize]) else { continue };
+                    let rise = dp - depths[x.side * 3 + y.side];
+                    let dist2 = x.gap2 + y.gap2;
                     let best = &mut best[k];
-                    let Some(extent) = self.extent(copy, size, (0, 0)) else { continue };
-                    let own = Group { extra: (0, 0), depth: dp, bar: best.bar };
-                    if self.lower_within(block, node.level, copy, extent, own).is_none() {
+                    let limit = best.bar * rise;
+                    if rise <= 0.0 || dist2 >= limit * limit * SLACK {
                         continue;
                     }
+                    if self.falls_only
+                        && !block.slopes[at].may_fall((x.centre, x.centre), (y.centre, y.centre))
+                    {
+                        continue;
+                    }
+                    // Then its cells, each by its own lower bound as `lower` would test it
+                    // at level 0 (its subset's depth by the side of the texel it lies on,
+                    // a cell lying wholly on one side along each axis), and only those that
+                    // pass by the rule.
                     let apex = Apex { i: gi + u as usize, j: gj + v as usize, depth: dp };
-                    let ((a0, a1), (b0, b1)) = extent;
-                    for b in b0..b1 {
-                        for a in a0..a1 {
+                    for b in y.lo..y.hi {
+                        let gb = b.max(-b - 1).max(0) as f64;
+                        let row = y0 + (b - (cy - v)) as usize;
+                        for a in x.lo..x.hi {
+                            let cell = cells.index(x0 + (a - (cx - u)) as usize, row);
+                            let m = cells.min[cell]
+                                [self.subset_of[6 * (a >= 0) as usize + 2 * (b >= 0) as usize]];
+                            let rise = dp - depth_of(m);
+                            let ga = a.max(-a - 1).max(0) as f64;
+                            let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
+                            let limit = best.bar * rise;
+                            if rise <= 0.0 || dist2 >= limit * limit * SLACK {
+                                continue;
+                            }
                             narrowed |= best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
                         }
                     }
@@ -859,25 +931,27 @@ impl<R: CellBound> Search<'_, R> {
                 }
                 continue;
             }
-            let (cw, ch) = (&self.levels[level - 1].w, &self.levels[level - 1].h);
-            let half = 1i32 << (level - 1);
-            let base = stack.len();
-            for cy in 0..2 {
-                for cx in 0..2 {
-                    let (x, y) = (node.x * 2 + cx, node.y * 2 + cy);
-                    if x as usize >= *cw || y as usize >= *ch {
-                        continue;
+            // The children's axes, two along x and two along y, each made once.
+            let (cl, child) = (&self.levels[level - 1], level as u32 - 1);
+            let span = 1i64 << child;
+            let axes = |first: u32, offset: i32, blocks: usize, cells: usize, extra: i64, window, scale| {
+                [0, 1].map(|c| {
+                    let k = first as usize * 2 + c;
+                    if k >= blocks {
+                        return None;
                     }
-                    let child = Pending {
-                        key: 0.0,
-                        level: level as u32 - 1,
-                        x,
-                        y,
-                        a: node.a + cx as i32 * half,
-                        b: node.b + cy as i32 * half,
-                    };
-                    if let Some(key) = self.lower(child, all) {
-                        stack.push(Pending { key, ..child });
+                    let size = ((k as i64 + 1) * span).min(cells as i64) - k as i64 * span;
+                    let a = offset as i64 + c as i64 * span;
+                    Self::axis(a, size, child, extra, window, scale).map(|axis| (k as u32, a as i32, axis))
+                })
+            };
+            let xs = axes(node.x, node.a, cl.w, w, all.extra.0, wx, self.inverse_squares.0);
+            let ys = axes(node.y, node.b, cl.h, h, all.extra.1, wy, self.inverse_squares.1);
+            let base = stack.len();
+            for &(y, b, ay) in ys.iter().flatten() {
+                for &(x, a, ax) in xs.iter().flatten() {
+                    if let Some(key) = self.lower((cl, cl.index(x as usize, y as usize)), ax, ay, all) {
+                        stack.push(Pending { key, level: child, x, y, a, b });
                     }
                 }
             }
@@ -896,76 +970,90 @@ impl<R: CellBound> Search<'_, R> {
         )
     }
 
-    /// The offsets from the first texel, [a0, a1) × [b0, b1), of the cells of a block's copy
-    /// (`size` cells from its first at (a, b)) that lie in the window of some texel of a
-    /// group (`extra` as in [`Group`]); None when none does.
+    /// One axis of a block's copy seen from a group of texels: its `size` cells from the
+    /// first at offset `a` from the group's first texel, the group's texels up to `extra`
+    /// further along; None when none of its cells lies in a texel's window.
     #[inline(always)]
-    fn extent(&self, (a, b): (i64, i64), size: (i64, i64), extra: (i64, i64)) -> Option<Extent> {
-        let (wx, wy) = &self.window;
-        let (a0, a1) = (a.max(wx.start), (a + size.0).min(wx.end + extra.0));
-        let (b0, b1) = (b.max(wy.start), (b + size.1).min(wy.end + extra.1));
-        (a0 < a1 && b0 < b1).then_some(((a0, a1), (b0, b1)))
-    }
-
-    /// A block's copy clipped to the group's windows: the square of its lower bound for
-    /// every texel of the group (distance over the rise of its shallowest cell among those
-    /// of the subset that can constrain them from where it lies), None when it cannot
-    /// narrow the cone of any.
-    #[inline(always)]
-    fn lower(&self, node: Pending, group: Group) -> Option<f64> {
-        let copy = (node.a as i64, node.b as i64);
-        let extent = self.extent(copy, self.size(node), group.extra)?;
-        let level = &self.levels[node.level as usize];
-        self.lower_within(
-            (level, level.index(node.x as usize, node.y as usize)),
-            node.level,
-            copy,
-            extent,
-            group,
-        )
-    }
-
-    /// [`Search::lower`] for a block already looked up, its copy at `copy` clipped to
-    /// `extent`.
-    #[inline(always)]
-    fn lower_within(
-        &self,
-        (block, at): (&Level, usize),
+    fn axis(
+        a: i64,
+        size: i64,
         level: u32,
-        (node_a, node_b): (i64, i64),
-        ((a0, a1), (b0, b1)): Extent,
-        group: Group,
-    ) -> Option<f64> {
-        // Texel k sees the block's cells at offsets [a0 − k, a1 − k), k in 0..=extra.
-        let (ex, ey) = group.extra;
-        let side = |lo: i64, hi: i64, e: i64| {
-            if lo - e >= 0 {
-                2
-            } else if hi <= 0 {
-                0
-            } else {
-                1
-            }
+        extra: i64,
+        window: &std::ops::Range<i64>,
+        scale: f64,
+    ) -> Option<Axis> {
+        let (lo, hi) = (a.max(window.start), (a + size).min(window.end + extra));
+        if lo >= hi {
+            return None;
+        }
+        // Texel k sees the block's cells at offsets [lo − k, hi − k), k in 0..=extra.
+        let side = if lo - extra >= 0 {
+            2
+        } else if hi <= 0 {
+            0
+        } else {
+            1
         };
-        let rise =
-            group.depth - depth_of(block.min[at][self.subset_of[side(a0, a1, ex) * 3 + side(b0, b1, ey)]]);
+        // The least gap over the group, in whole texels: max(lo − extra, −hi, 0).
+        let gap = (lo - extra).max(-hi).max(0) as f64;
+        let half = (1i64 << level) as f64 / 2.0;
+        Some(Axis { lo, hi, side, gap2: gap * gap * scale, centre: a as f64 + half, extra: extra as f64 })
+    }
+
+    /// A block's copy in the pyramid (`block` at `at`) seen from a group along its two
+    /// axes: the square of its lower bound for every texel of the group (distance over the
+    /// rise of its shallowest cell among those of the subset that can constrain them from
+    /// where it lies), None when it cannot narrow the cone of any.
+    #[inline(always)]
+    fn lower(&self, (block, at): (&Level, usize), x: Axis, y: Axis, group: Group) -> Option<f64> {
+        let rise = group.depth - depth_of(block.min[at][self.subset_of[x.side * 3 + y.side]]);
         if rise <= 0.0 {
             return None;
         }
-        // The least gap over the group, in whole texels: max(a0 − e, −a1, 0).
-        let (ga, gb) = ((a0 - ex).max(-a1).max(0) as f64, (b0 - ey).max(-b1).max(0) as f64);
-        let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
+        let dist2 = x.gap2 + y.gap2;
         let limit = group.bar * rise;
         if dist2 >= limit * limit * SLACK {
             return None;
         }
-        let half = (1i64 << level) as f64 / 2.0;
-        let (cx, cy) = (node_a as f64 + half, node_b as f64 + half);
-        if self.falls_only && !block.slopes[at].may_fall((cx - ex as f64, cx), (cy - ey as f64, cy)) {
+        if self.falls_only
+            && !block.slopes[at].may_fall((x.centre - x.extra, x.centre), (y.centre - y.extra, y.centre))
+        {
             return None;
         }
         Some(dist2 / (rise * rise))
     }
+
+    /// The axes of a block copy `node` seen from a group.
+    #[inline(always)]
+    fn axes(&self, node: Pending, extra: (i64, i64)) -> Option<(Axis, Axis)> {
+        let (sw, sh) = self.size(node);
+        let (wx, wy) = &self.window;
+        let x = Self::axis(node.a as i64, sw, node.level, extra.0, wx, self.inverse_squares.0)?;
+        let y = Self::axis(node.b as i64, sh, node.level, extra.1, wy, self.inverse_squares.1)?;
+        Some((x, y))
+    }
+
+    /// [`Search::lower`] of a block copy `node`.
+    #[inline(always)]
+    fn lower_node(&self, node: Pending, group: Group) -> Option<f64> {
+        let (x, y) = self.axes(node, group.extra)?;
+        let level = &self.levels[node.level as usize];
+        self.lower((level, level.index(node.x as usize, node.y as usize)), x, y, group)
+    }
+}
+
+/// One axis of a block's copy seen from a group ([`Search::axis`]): the offsets [lo, hi) of
+/// its cells that some texel's window holds, the side of the group it lies on (0, 1
+/// straddling, 2), the square of its least gap from the group in texture units, its
+/// nominal centre and the group's extent along the axis.
+#[derive(Clone, Copy)]
+struct Axis {
+    lo: i64,
+    hi: i64,
+    side: usize,
+    gap2: f64,
+    centre: f64,
+    extra: f64,
 }
 
 /// The conservative bound: a cell reaching shallower than the apex bounds the cone by its
