@@ -98,22 +98,6 @@ pub struct Cells {
     corners: Vec<[u8; 4]>,
     /// The byte of its shallowest corner, per cell.
     least: Vec<u8>,
-    /// Per cell, the sides of a texel p it may fall away from ([`Cells::may_fall_from`]).
-    falls: Vec<u8>,
-}
-
-/// The bit of [`Cells::may_fall_from`] for a cell on side (sx, sy) of a texel p, each ±1.
-fn fall_bit(sx: bool, sy: bool) -> u8 {
-    1 << (2 * sx as u8 + sy as u8)
-}
-
-/// Whether a cell whose corners have gradients (gx, gy) may fall away from a texel on side
-/// (sx, sy) of it (true: +1): f = ∇D · (y − p) > 0 somewhere on it needs a corner where a
-/// component of the gradient has the sign of the offset along it. The gradient inside the
-/// cell blends the corners', so where no corner has one, f ≤ 0 on the whole cell.
-fn may_fall_toward(gradients: [(i32, i32); 4], sx: bool, sy: bool) -> bool {
-    let toward = |g: i32, s: bool| if s { g > 0 } else { g < 0 };
-    gradients.iter().any(|&(gx, gy)| toward(gx, sx) || toward(gy, sy))
 }
 
 impl Cells {
@@ -130,27 +114,7 @@ impl Cells {
             }
         }
         let least = corners.iter().map(|c| c[0].min(c[1]).min(c[2]).min(c[3])).collect();
-        let mut cells = Cells { width: w, height: h, corners, least, falls: Vec::new() };
-        cells.falls = (0..w * h)
-            .map(|k| {
-                let g = std::array::from_fn(|c| cells.gradient_bytes(k, c));
-                [(false, false), (false, true), (true, false), (true, true)]
-                    .into_iter()
-                    .filter(|&(sx, sy)| may_fall_toward(g, sx, sy))
-                    .fold(0u8, |bits, (sx, sy)| bits | fall_bit(sx, sy))
-            })
-            .collect();
-        cells
-    }
-
-    /// Whether the cell at offset (a, b) from a texel p (cell `k`) may fall away from p
-    /// anywhere, by the signs of its corners' gradients alone: false only where
-    /// `f = ∇D · (y − p)` is nowhere positive on it (a cell lies wholly on one side of p
-    /// along each axis, as its corners are texel centres). One byte, before any corner is
-    /// read.
-    #[inline(always)]
-    pub fn may_fall_from(&self, k: usize, a: i64, b: i64) -> bool {
-        self.falls[k] & fall_bit(a >= 0, b >= 0) != 0
+        Cells { width: w, height: h, corners, least }
     }
 
     /// The corner depths t00, t10, t01, t11 of a cell (by index).
@@ -890,16 +854,9 @@ impl<R: CellBound> Search<'_, R> {
                 });
                 for &(k, (u, v), dp) in list {
                     let (Some(x), Some(y)) = (xs[u as usize], ys[v as usize]) else { continue };
-                    let rise = dp - depths[x.side * 3 + y.side];
-                    let dist2 = x.gap2 + y.gap2;
                     let best = &mut best[k];
-                    let limit = best.bar * rise;
-                    if rise <= 0.0 || dist2 >= limit * limit * SLACK {
-                        continue;
-                    }
-                    if self.falls_only
-                        && !block.slopes[at].may_fall((x.centre, x.centre), (y.centre, y.centre))
-                    {
+                    let own = Group { extra: (0, 0), depth: dp, bar: best.bar };
+                    if self.lower_with(depths[x.side * 3 + y.side], (block, at), x, y, own).is_none() {
                         continue;
                     }
                     // Then its cells, each by its own lower bound as `lower` would test it
@@ -914,11 +871,9 @@ impl<R: CellBound> Search<'_, R> {
                             let cell = cells.index(x0 + (a - (cx - u)) as usize, row);
                             let m = cells.min[cell]
                                 [self.subset_of[6 * (a >= 0) as usize + 2 * (b >= 0) as usize]];
-                            let rise = dp - depth_of(m);
                             let ga = a.max(-a - 1).max(0) as f64;
                             let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
-                            let limit = best.bar * rise;
-                            if rise <= 0.0 || dist2 >= limit * limit * SLACK {
+                            if !may_narrow(dist2, dp - depth_of(m), best.bar) {
                                 continue;
                             }
                             narrowed |= best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
@@ -934,19 +889,21 @@ impl<R: CellBound> Search<'_, R> {
             // The children's axes, two along x and two along y, each made once.
             let (cl, child) = (&self.levels[level - 1], level as u32 - 1);
             let span = 1i64 << child;
-            let axes = |first: u32, offset: i32, blocks: usize, cells: usize, extra: i64, window, scale| {
-                [0, 1].map(|c| {
-                    let k = first as usize * 2 + c;
-                    if k >= blocks {
-                        return None;
-                    }
-                    let size = ((k as i64 + 1) * span).min(cells as i64) - k as i64 * span;
-                    let a = offset as i64 + c as i64 * span;
-                    Self::axis(a, size, child, extra, window, scale).map(|axis| (k as u32, a as i32, axis))
-                })
-            };
-            let xs = axes(node.x, node.a, cl.w, w, all.extra.0, wx, self.inverse_squares.0);
-            let ys = axes(node.y, node.b, cl.h, h, all.extra.1, wy, self.inverse_squares.1);
+            let child_axes =
+                |first: u32, offset: i32, blocks: usize, cells: usize, extra: i64, window, scale| {
+                    [0, 1].map(|c| {
+                        let k = first as usize * 2 + c;
+                        if k >= blocks {
+                            return None;
+                        }
+                        let size = ((k as i64 + 1) * span).min(cells as i64) - k as i64 * span;
+                        let a = offset as i64 + c as i64 * span;
+                        Self::axis(a, size, child, extra, window, scale)
+                            .map(|axis| (k as u32, a as i32, axis))
+                    })
+                };
+            let xs = child_axes(node.x, node.a, cl.w, w, all.extra.0, wx, self.inverse_squares.0);
+            let ys = child_axes(node.y, node.b, cl.h, h, all.extra.1, wy, self.inverse_squares.1);
             let base = stack.len();
             for &(y, b, ay) in ys.iter().flatten() {
                 for &(x, a, ax) in xs.iter().flatten() {
@@ -1006,13 +963,23 @@ impl<R: CellBound> Search<'_, R> {
     /// where it lies), None when it cannot narrow the cone of any.
     #[inline(always)]
     fn lower(&self, (block, at): (&Level, usize), x: Axis, y: Axis, group: Group) -> Option<f64> {
-        let rise = group.depth - depth_of(block.min[at][self.subset_of[x.side * 3 + y.side]]);
-        if rise <= 0.0 {
-            return None;
-        }
-        let dist2 = x.gap2 + y.gap2;
-        let limit = group.bar * rise;
-        if dist2 >= limit * limit * SLACK {
+        let shallowest = depth_of(block.min[at][self.subset_of[x.side * 3 + y.side]]);
+        self.lower_with(shallowest, (block, at), x, y, group)
+    }
+
+    /// [`Search::lower`] with the depth of the block's shallowest cell in the subset its
+    /// axes' sides pick already read.
+    #[inline(always)]
+    fn lower_with(
+        &self,
+        shallowest: f64,
+        (block, at): (&Level, usize),
+        x: Axis,
+        y: Axis,
+        group: Group,
+    ) -> Option<f64> {
+        let (rise, dist2) = (group.depth - shallowest, x.gap2 + y.gap2);
+        if !may_narrow(dist2, rise, group.bar) {
             return None;
         }
         if self.falls_only
@@ -1040,6 +1007,15 @@ impl<R: CellBound> Search<'_, R> {
         let level = &self.levels[node.level as usize];
         self.lower((level, level.index(node.x as usize, node.y as usize)), x, y, group)
     }
+}
+
+/// Whether a block or cell whose least squared distance from a group is `dist2` (texture
+/// units) and whose shallowest cell rises `rise` above the deepest texel may narrow a cone
+/// whose bar is `bar`: the search's one pruning test, squares compared with [`SLACK`].
+#[inline(always)]
+fn may_narrow(dist2: f64, rise: f64, bar: f64) -> bool {
+    let limit = bar * rise;
+    rise > 0.0 && dist2 < limit * limit * SLACK
 }
 
 /// One axis of a block's copy seen from a group ([`Search::axis`]): the offsets [lo, hi) of

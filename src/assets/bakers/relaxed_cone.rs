@@ -86,9 +86,6 @@ fn may_fall(cells: &Cells, k: usize, sx: i8, sy: i8) -> bool {
 impl CellBound for Relaxed {
     fn bound(&self, cells: &Cells, p: Apex, a: i64, b: i64, best: f64) -> f64 {
         let k = cells.index(p.i, p.j, a, b);
-        if !cells.may_fall_from(k, a, b) {
-            return MAX_RATIO;
-        }
         let dp = p.depth;
         let cell_min = cells.min(k);
         if cell_min >= dp {
