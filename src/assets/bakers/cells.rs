@@ -20,6 +20,7 @@
 //! which is all a bound that only grows with distance needs.
 
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU8, Ordering};
 
 use super::Progress;
 use crate::assets::DepthField;
@@ -277,6 +278,68 @@ pub trait CellBound: Sync {
     /// where no corner can.
     fn falls_only(&self) -> bool {
         false
+    }
+
+    /// Lower bounds on the part of cell `k` that can bound the cone of a texel from whose
+    /// row or column the cell lies as `strip` says: its depth (1 where no part can) and how
+    /// far beyond the cell's near edge along the strip it begins (texels, at most 1), by
+    /// which the search refutes such cells before calling [`CellBound::bound`]. The cell's
+    /// shallowest corner and 0 by default.
+    fn strip_depth(&self, cells: &Cells, k: usize, _strip: Strip) -> (f64, f64) {
+        (cells.min(k), 0.0)
+    }
+}
+
+/// Where a cell lies beside a texel's row or column: for a row, a cell whose edges lie
+/// `across` and `across + 1` texels from the texel's row (`across` = b ∈ −2..=1: the two
+/// rows of cells on the texel's row and one beyond each) and whose corners lie at least
+/// [`Strip::REACH`] texels from the texel's column, on the side `ahead` (a ≥ REACH) or
+/// behind it (a ≤ −REACH − 1); `rows` false for the same along a column. On smooth fields
+/// these cells are the search's near ties: along a straight line on a slope the distance
+/// over the rise is nearly the same from cell to cell, while few of the cells fall away
+/// from the texel (see [`CellBound::strip_depth`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Strip {
+    pub rows: bool,
+    pub across: i64,
+    pub ahead: bool,
+}
+
+impl Strip {
+    /// The least distance along the strip, in texels, of a strip's cells from the texel.
+    pub const REACH: i64 = 4;
+
+    /// The sixteen strips, in the order of [`Strip::of`].
+    pub const ALL: [Strip; 16] = {
+        let mut all = [Strip { rows: true, across: -2, ahead: false }; 16];
+        let mut k = 0;
+        while k < 16 {
+            all[k] = Strip { rows: k < 8, across: (k % 8 / 2) as i64 - 2, ahead: k % 2 == 1 };
+            k += 1;
+        }
+        all
+    };
+
+    /// The strip (as its index in [`Strip::ALL`]) of the cell at offset (a, b) from a
+    /// texel, if any.
+    #[inline(always)]
+    pub fn of(a: i64, b: i64) -> Option<usize> {
+        let along = |t: i64| {
+            if t >= Self::REACH {
+                Some(1)
+            } else if t < -Self::REACH {
+                Some(0)
+            } else {
+                None
+            }
+        };
+        if (-2..=1).contains(&b) {
+            along(a).map(|ahead| (b + 2) as usize * 2 + ahead)
+        } else if (-2..=1).contains(&a) {
+            along(b).map(|ahead| 8 + (a + 2) as usize * 2 + ahead)
+        } else {
+            None
+        }
     }
 }
 
@@ -539,6 +602,7 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
             }
         }),
         falls_only: rule.falls_only(),
+        strips: if rule.falls_only() { (0..w * h).map(|_| Default::default()).collect() } else { Vec::new() },
         window: (rule.window(w), rule.window(h)),
         widest_bar: bucket_floor(MAX_RATIO),
     };
@@ -591,10 +655,30 @@ struct Search<'a, R: CellBound> {
     subset_of: [usize; 9],
     /// Whether blocks whose cells cannot fall away from p are skipped ([`Slopes`]).
     falls_only: bool,
+    /// Per cell (by rows), its depths by strip ([`CellBound::strip_depth`]), each computed
+    /// when first asked for; empty for a rule that does not [fall only](CellBound::falls_only).
+    strips: Vec<[AtomicU8; 16]>,
     window: (std::ops::Range<i64>, std::ops::Range<i64>),
     /// The bar of a texel with no bound yet.
     widest_bar: f64,
 }
+
+/// A [`CellBound::strip_depth`] of a cell whose shallowest corner is at `least`, as
+/// [`Search::strips`] holds it in a byte: 1 + 8 · (how far the depth lies below `least`,
+/// in eighths of a byte's step, rounded down, at most 15) + (the eighths of a texel beyond
+/// the near edge, rounded down, at most 7) — never more than the part holds; [`NO_PART`]
+/// where no part can bound a cone, 0 while not computed.
+fn encode_strip_part((depth, beyond): (f64, f64), least: f64) -> u8 {
+    if depth >= 1.0 {
+        return NO_PART;
+    }
+    // Below by more than the rounding of the bound's own depths.
+    let below = ((depth - least - 1e-9) * 255.0 * 8.0).floor().clamp(0.0, 15.0) as u8;
+    1 + below * 8 + (beyond * 8.0).floor().clamp(0.0, 7.0) as u8
+}
+
+/// A strip's part that bounds no cone ([`encode_strip_part`]).
+const NO_PART: u8 = u8::MAX;
 
 /// One worker's reusable buffers.
 struct Scratch {
@@ -868,13 +952,19 @@ impl<R: CellBound> Search<'_, R> {
                         let gb = b.max(-b - 1).max(0) as f64;
                         let row = y0 + (b - (cy - v)) as usize;
                         for a in x.lo..x.hi {
-                            let cell = cells.index(x0 + (a - (cx - u)) as usize, row);
+                            let column = x0 + (a - (cx - u)) as usize;
+                            let cell = cells.index(column, row);
                             let m = cells.min[cell]
                                 [self.subset_of[6 * (a >= 0) as usize + 2 * (b >= 0) as usize]];
                             let ga = a.max(-a - 1).max(0) as f64;
                             let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
                             if !may_narrow(dist2, dp - depth_of(m), best.bar) {
                                 continue;
+                            }
+                            if let Some(strip) = Strip::of(a, b).filter(|_| self.falls_only) {
+                                if self.off_strip(strip, (a, b), row * w + column, dp, best.bar) {
+                                    continue;
+                                }
                             }
                             narrowed |= best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
                         }
@@ -914,6 +1004,41 @@ impl<R: CellBound> Search<'_, R> {
             }
             stack[base..].sort_unstable_by(|a, b| b.key.total_cmp(&a.key));
         }
+    }
+
+    /// Whether cell `k` (by rows), at offset (a, b) on `strip` from a texel at depth `dp`,
+    /// cannot narrow its cone below `bar` by the part of it that may fall away from the
+    /// texel ([`CellBound::strip_depth`]). Kept out of line: inlined, it slowed the loop it
+    /// is asked in more than it saved.
+    #[inline(never)]
+    fn off_strip(&self, strip: usize, (a, b): (i64, i64), k: usize, dp: f64, bar: f64) -> bool {
+        let (depth, beyond) = self.strip_depth(k, strip);
+        // The gap along the strip (the other is 0), and its scale.
+        let (gap, scale) = if strip < 8 {
+            (a.max(-a - 1) as f64, self.inverse_squares.0)
+        } else {
+            (b.max(-b - 1) as f64, self.inverse_squares.1)
+        };
+        let along = gap + beyond;
+        !may_narrow(along * along * scale, dp - depth, bar)
+    }
+
+    /// The [`CellBound::strip_depth`] of cell `k` (by rows) on strip `strip`, computed the
+    /// first time it is asked for (by whichever worker asks: they compute the same).
+    #[inline]
+    fn strip_depth(&self, k: usize, strip: usize) -> (f64, f64) {
+        let slot = &self.strips[k][strip];
+        let least = self.cells.min(k);
+        let mut held = slot.load(Ordering::Relaxed);
+        if held == 0 {
+            held = encode_strip_part(self.rule.strip_depth(self.cells, k, Strip::ALL[strip]), least);
+            slot.store(held, Ordering::Relaxed);
+        }
+        if held == NO_PART {
+            return (2.0, 0.0); // deeper than any texel
+        }
+        let held = held - 1;
+        (least + (held >> 3) as f64 * (1.0 / (255.0 * 8.0)), (held & 7) as f64 / 8.0)
     }
 
     /// The cells a block has along x and y (the last of a row or column may be narrower).

@@ -31,7 +31,9 @@
 //! ones allow a ratio above 1): unlike the conservative bound, the falling test depends on
 //! which side of p a copy lies.
 
-use super::cells::{gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells, Member, MAX_RATIO};
+use super::cells::{
+    gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells, Member, Strip, MAX_RATIO,
+};
 use super::cone::encode;
 use super::{Baked, Baker, ParamSpec, Progress, TexelFormat};
 use crate::assets::{DepthField, HeightMap};
@@ -214,6 +216,81 @@ impl CellBound for Relaxed {
         true
     }
 
+    /// The shallowest corner of the sub-squares that have a corner where the surface may
+    /// fall away from some texel for which the cell lies on `strip`, and how far into the
+    /// cell the nearest of them begins: there f is linear in
+    /// the cell's offset along the strip, which runs over a half-line, so a corner may fall
+    /// where the gradient along the strip points away from the texel, or is zero and the
+    /// term across it is positive, or points toward it and loses to that term at the
+    /// nearest offset. Every texel's falling sub-squares are among these, so their
+    /// distance over the rise of this depth never exceeds the bound.
+    fn strip_depth(&self, cells: &Cells, k: usize, strip: Strip) -> (f64, f64) {
+        let (ia, ib, ic) = cells.patch_bytes(k);
+        let (ia, ib, ic) = (ia as f64, ib as f64, ic as f64);
+        let [t00, t10, t01, t11] = cells.corners(k);
+        let (ca, cb, cc) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
+        // In the strip's axes, u along it and v across (x and y for a row), the gradient
+        // along is g(v) = ga + C·v and the term across e(u, v) = (gc + C·u)(v + across).
+        let (ga, gc) = if strip.rows { (ia, ib) } else { (ib, ia) };
+        let depth = |u: f64, v: f64| if strip.rows { (u, v) } else { (v, u) };
+        let depth = |u: f64, v: f64| {
+            let (x, y) = depth(u, v);
+            t00 + ca * x + cb * y + cc * x * y
+        };
+        let across = strip.across as f64;
+        // The offset along runs over u + REACH.. (ahead) or ..= u − REACH − 1 (behind).
+        let reach = Strip::REACH as f64;
+        let (sign, reach) = if strip.ahead { (1.0, reach) } else { (-1.0, -reach - 1.0) };
+        let step = 1.0 / SPLIT as f64;
+        // The grid points of a line across v that may fall, as bits.
+        let line = |v: f64| -> u16 {
+            let g = ga + ic * v;
+            if sign * g > 0.0 {
+                return (1 << (SPLIT + 1)) - 1; // along the strip, away from the texel
+            }
+            // g (u + reach) + (gc + C u)(v + across), linear in u; exact, as the bound's f
+            // (whole numbers times 64ths).
+            let (c0, c1) = (g * reach + gc * (v + across), g + ic * (v + across));
+            let mut bits = 0;
+            for i in 0..=SPLIT {
+                bits |= ((c0 + c1 * (i as f64 * step) > 0.0) as u16) << i;
+            }
+            bits
+        };
+        let (first, last) = (line(0.0), line(1.0));
+        if (first | last) & (1 | 1 << SPLIT) == 0 {
+            // f ≤ 0 at the cell's corners for every such texel, so on the whole cell.
+            return (1.0, 0.0);
+        }
+        // Each row of sub-squares between lines j and j + 1: the sub-squares with a corner
+        // that may fall, their corners, and the least depth there — depth is linear along
+        // a line, so at the first or the last of them.
+        let mut lines = [0u16; SPLIT + 1];
+        lines[0] = first;
+        lines[SPLIT] = last;
+        for (j, bits) in lines.iter_mut().enumerate().take(SPLIT).skip(1) {
+            *bits = line(j as f64 * step);
+        }
+        let (mut shallowest, mut nearest) = (1.0f64, SPLIT as u32);
+        for j in 0..SPLIT {
+            let either = lines[j] | lines[j + 1];
+            if either == 0 {
+                continue;
+            }
+            let squares = (either | either >> 1) & ((1 << SPLIT) - 1);
+            let points = squares | squares << 1;
+            let (first, last) = (points.trailing_zeros(), 15 - points.leading_zeros());
+            // Sub-squares the offset along lies beyond: those before the first (ahead) or
+            // after the last (behind).
+            nearest = nearest.min(if strip.ahead { first } else { SPLIT as u32 - last });
+            let (lo, hi) = (first as f64 * step, last as f64 * step);
+            let (v0, v1) = (j as f64 * step, (j + 1) as f64 * step);
+            shallowest =
+                shallowest.min(depth(lo, v0)).min(depth(hi, v0)).min(depth(lo, v1)).min(depth(hi, v1));
+        }
+        (shallowest, nearest as f64 * step)
+    }
+
     fn subsets(&self) -> Vec<Member<'_>> {
         QUADRANTS
             .iter()
@@ -336,6 +413,47 @@ mod tests {
                 &relaxed_cone_brute_force(&h),
                 name,
             );
+        }
+    }
+
+    #[test]
+    fn a_strip_cell_never_bounds_a_cone_below_its_strip_part() {
+        // What the search refutes strip cells by: for every texel and every cell lying on
+        // one of its strips, the cell's bound is at least the distance along the strip
+        // (to where its part that may fall begins) over the rise of that part's depth.
+        let tau = std::f64::consts::TAU;
+        let diagonal = field(24, 24, |u, v| 0.5 + 0.45 * (tau * (u + v)).sin());
+        for (name, h) in [("random 16²", random(16, 16, 5)), ("diagonal wave 24²", diagonal)] {
+            let d = DepthField::from_height(&h);
+            let cells = Cells::new(&d);
+            let (w, n) = (d.width as f64, d.width as i64);
+            let mut tested = 0;
+            for j in 0..d.height {
+                for i in 0..d.width {
+                    let apex = Apex { i, j, depth: d.data[j * d.width + i] };
+                    for b in -n..n {
+                        for a in -n..n {
+                            let Some(strip) = Strip::of(a, b) else { continue };
+                            let k = cells.index(i, j, a, b);
+                            let (depth, beyond) = Relaxed.strip_depth(&cells, k, Strip::ALL[strip]);
+                            let gap = if strip < 8 { a.max(-a - 1) } else { b.max(-b - 1) } as f64;
+                            let rise = apex.depth - depth;
+                            let least = if rise > 0.0 {
+                                ((gap + beyond) / w / rise).min(MAX_RATIO)
+                            } else {
+                                MAX_RATIO
+                            };
+                            let bound = Relaxed.bound(&cells, apex, a, b, MAX_RATIO);
+                            assert!(
+                                bound >= least * (1.0 - 1e-12),
+                                "{name}: texel ({i}, {j}), cell ({a}, {b}): {bound} below {least}"
+                            );
+                            tested += (bound < MAX_RATIO) as usize;
+                        }
+                    }
+                }
+            }
+            assert!(tested > 100, "{name}: only {tested} strip cells bound a cone");
         }
     }
 
