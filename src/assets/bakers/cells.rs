@@ -20,7 +20,7 @@
 //! which is all a bound that only grows with distance needs.
 
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicU16, Ordering};
 
 use super::Progress;
 use crate::assets::DepthField;
@@ -657,28 +657,33 @@ struct Search<'a, R: CellBound> {
     falls_only: bool,
     /// Per cell (by rows), its depths by strip ([`CellBound::strip_depth`]), each computed
     /// when first asked for; empty for a rule that does not [fall only](CellBound::falls_only).
-    strips: Vec<[AtomicU8; 16]>,
+    strips: Vec<[AtomicU16; 16]>,
     window: (std::ops::Range<i64>, std::ops::Range<i64>),
     /// The bar of a texel with no bound yet.
     widest_bar: f64,
 }
 
-/// A [`CellBound::strip_depth`] of a cell whose shallowest corner is at `least`, as
-/// [`Search::strips`] holds it in a byte: 1 + 8 · (how far the depth lies below `least`,
-/// in eighths of a byte's step, rounded down, at most 15) + (the eighths of a texel beyond
-/// the near edge, rounded down, at most 7) — never more than the part holds; [`NO_PART`]
-/// where no part can bound a cone, 0 while not computed.
-fn encode_strip_part((depth, beyond): (f64, f64), least: f64) -> u8 {
+/// A [`CellBound::strip_depth`] as [`Search::strips`] holds it: 1 + the depth in
+/// [`STRIP_UNIT`]s rounded down (never above the depth it holds) times 8 + the eighths of
+/// a texel beyond the near edge rounded down (at most 7); [`NO_PART`] where no part can
+/// bound a cone, 0 while not computed. (A byte, in eighths of a step below the cell's least
+/// corner, refuted fewer cells: 86.4 G instructions where this took 83.9 G on the 1024²
+/// diagonal wave.)
+fn encode_strip_part((depth, beyond): (f64, f64)) -> u16 {
     if depth >= 1.0 {
         return NO_PART;
     }
     // Below by more than the rounding of the bound's own depths.
-    let below = ((depth - least - 1e-9) * 255.0 * 8.0).floor().clamp(0.0, 15.0) as u8;
-    1 + below * 8 + (beyond * 8.0).floor().clamp(0.0, 7.0) as u8
+    let units = ((depth - 1e-9).max(0.0) / STRIP_UNIT).floor() as u16;
+    1 + units * 8 + ((beyond * 8.0).floor().clamp(0.0, 7.0) as u16)
 }
 
-/// A strip's part that bounds no cone ([`encode_strip_part`]).
-const NO_PART: u8 = u8::MAX;
+/// The unit of the strip depths held: 8190 of them span the depths 0 to 1 (32 to a byte's
+/// step), so that with the eighths beside them 0 and [`NO_PART`] stay free.
+const STRIP_UNIT: f64 = 1.0 / 8190.0;
+
+/// A strip's part that bounds no cone ([`encode_strip_part`]): decoded, deeper than 1.
+const NO_PART: u16 = u16::MAX;
 
 /// One worker's reusable buffers.
 struct Scratch {
@@ -1028,17 +1033,13 @@ impl<R: CellBound> Search<'_, R> {
     #[inline]
     fn strip_depth(&self, k: usize, strip: usize) -> (f64, f64) {
         let slot = &self.strips[k][strip];
-        let least = self.cells.min(k);
         let mut held = slot.load(Ordering::Relaxed);
         if held == 0 {
-            held = encode_strip_part(self.rule.strip_depth(self.cells, k, Strip::ALL[strip]), least);
+            held = encode_strip_part(self.rule.strip_depth(self.cells, k, Strip::ALL[strip]));
             slot.store(held, Ordering::Relaxed);
         }
-        if held == NO_PART {
-            return (2.0, 0.0); // deeper than any texel
-        }
         let held = held - 1;
-        (least + (held >> 3) as f64 * (1.0 / (255.0 * 8.0)), (held & 7) as f64 / 8.0)
+        ((held >> 3) as f64 * STRIP_UNIT, (held & 7) as f64 / 8.0)
     }
 
     /// The cells a block has along x and y (the last of a row or column may be narrower).
