@@ -218,12 +218,12 @@ impl CellBound for Relaxed {
 
     /// The shallowest corner of the sub-squares that have a corner where the surface may
     /// fall away from some texel for which the cell lies on `strip`, and how far into the
-    /// cell the nearest of them begins: there f is linear in
-    /// the cell's offset along the strip, which runs over a half-line, so a corner may fall
-    /// where the gradient along the strip points away from the texel, or is zero and the
-    /// term across it is positive, or points toward it and loses to that term at the
-    /// nearest offset. Every texel's falling sub-squares are among these, so their
-    /// distance over the rise of this depth never exceeds the bound.
+    /// cell the nearest of them begins. On a strip f is linear in the cell's offset along
+    /// it, which runs over a half-line, so a corner may fall where the gradient along the
+    /// strip points away from the texel, or is zero and the term across it is positive, or
+    /// points toward it and loses to that term at the nearest offset. Every texel's falling
+    /// sub-squares are among these, so their distance over the rise of this depth never
+    /// exceeds the bound.
     fn strip_depth(&self, cells: &Cells, k: usize, strip: Strip) -> (f64, f64) {
         let (ia, ib, ic) = cells.patch_bytes(k);
         let (ia, ib, ic) = (ia as f64, ib as f64, ic as f64);
