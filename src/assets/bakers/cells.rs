@@ -967,7 +967,7 @@ impl<R: CellBound> Search<'_, R> {
                                 continue;
                             }
                             if let Some(strip) = Strip::of(a, b).filter(|_| self.falls_only) {
-                                if self.off_strip(strip, (a, b), row * w + column, dp, best.bar) {
+                                if self.off_strip(strip, (ga, gb), row * w + column, dp, best.bar) {
                                     continue;
                                 }
                             }
@@ -1011,21 +1011,17 @@ impl<R: CellBound> Search<'_, R> {
         }
     }
 
-    /// Whether cell `k` (by rows), at offset (a, b) on `strip` from a texel at depth `dp`,
-    /// cannot narrow its cone below `bar` by the part of it that may fall away from the
-    /// texel ([`CellBound::strip_depth`]). Kept out of line: inlined, it slowed the loop it
-    /// is asked in more than it saved.
+    /// Whether cell `k` (by rows), on `strip` from a texel at depth `dp` and `gaps` whole
+    /// texels from it along x and y, cannot narrow its cone below `bar` by the part of it
+    /// that may fall away from the texel ([`CellBound::strip_depth`]): that part begins
+    /// further along the strip. Kept out of line: inlined, it slowed the loop it is asked in
+    /// more than it saved.
     #[inline(never)]
-    fn off_strip(&self, strip: usize, (a, b): (i64, i64), k: usize, dp: f64, bar: f64) -> bool {
+    fn off_strip(&self, strip: usize, (ga, gb): (f64, f64), k: usize, dp: f64, bar: f64) -> bool {
         let (depth, beyond) = self.strip_depth(k, strip);
-        // The gap along the strip (the other is 0), and its scale.
-        let (gap, scale) = if strip < 8 {
-            (a.max(-a - 1) as f64, self.inverse_squares.0)
-        } else {
-            (b.max(-b - 1) as f64, self.inverse_squares.1)
-        };
-        let along = gap + beyond;
-        !may_narrow(along * along * scale, dp - depth, bar)
+        let (ga, gb) = if Strip::ALL[strip].rows { (ga + beyond, gb) } else { (ga, gb + beyond) };
+        let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
+        !may_narrow(dist2, dp - depth, bar)
     }
 
     /// The [`CellBound::strip_depth`] of cell `k` (by rows) on strip `strip`, computed the

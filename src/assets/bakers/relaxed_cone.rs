@@ -232,9 +232,9 @@ impl CellBound for Relaxed {
         // In the strip's axes, u along it and v across (x and y for a row), the gradient
         // along is g(v) = ga + C·v and the term across e(u, v) = (gc + C·u)(v + across).
         let (ga, gc) = if strip.rows { (ia, ib) } else { (ib, ia) };
-        let depth = |u: f64, v: f64| if strip.rows { (u, v) } else { (v, u) };
+        let xy = |u: f64, v: f64| if strip.rows { (u, v) } else { (v, u) };
         let depth = |u: f64, v: f64| {
-            let (x, y) = depth(u, v);
+            let (x, y) = xy(u, v);
             t00 + ca * x + cb * y + cc * x * y
         };
         let across = strip.across as f64;
@@ -419,8 +419,9 @@ mod tests {
     #[test]
     fn a_strip_cell_never_bounds_a_cone_below_its_strip_part() {
         // What the search refutes strip cells by: for every texel and every cell lying on
-        // one of its strips, the cell's bound is at least the distance along the strip
-        // (to where its part that may fall begins) over the rise of that part's depth.
+        // one of its strips, the cell's bound is at least the distance to where its part
+        // that may fall begins along the strip (and to the cell across it) over the rise of
+        // that part's depth.
         let tau = std::f64::consts::TAU;
         let diagonal = field(24, 24, |u, v| 0.5 + 0.45 * (tau * (u + v)).sin());
         for (name, h) in [("random 16²", random(16, 16, 5)), ("diagonal wave 24²", diagonal)] {
@@ -436,10 +437,11 @@ mod tests {
                             let Some(strip) = Strip::of(a, b) else { continue };
                             let k = cells.index(i, j, a, b);
                             let (depth, beyond) = Relaxed.strip_depth(&cells, k, Strip::ALL[strip]);
-                            let gap = if strip < 8 { a.max(-a - 1) } else { b.max(-b - 1) } as f64;
+                            let (ga, gb) = (a.max(-a - 1).max(0) as f64, b.max(-b - 1).max(0) as f64);
+                            let (ga, gb) = if strip < 8 { (ga + beyond, gb) } else { (ga, gb + beyond) };
                             let rise = apex.depth - depth;
                             let least = if rise > 0.0 {
-                                ((gap + beyond) / w / rise).min(MAX_RATIO)
+                                ((ga * ga + gb * gb).sqrt() / w / rise).min(MAX_RATIO)
                             } else {
                                 MAX_RATIO
                             };
