@@ -830,8 +830,10 @@ impl<R: CellBound> Search<'_, R> {
                     u.checked_sub(1).and_then(bl),
                     bl(u + 1),
                 ];
-                for (a, b) in hints.into_iter().flatten() {
-                    if wx.contains(&a) && wy.contains(&b) {
+                for (n, hint) in hints.iter().enumerate() {
+                    // Neighbours' cells are often the same cell: each tried once.
+                    let Some((a, b)) = *hint else { continue };
+                    if wx.contains(&a) && wy.contains(&b) && !hints[..n].contains(hint) {
                         best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
                     }
                 }
@@ -920,63 +922,8 @@ impl<R: CellBound> Search<'_, R> {
             // Small blocks: every texel on its own, every cell directly (cheaper than
             // another level of blocks).
             if level <= DIRECT {
-                let mut narrowed = false;
-                let block = &self.levels[level];
-                let at = block.index(node.x as usize, node.y as usize);
-                // Each texel's test of the block, a group of one: its axes made once per
-                // column and row of the rectangle, its depths once per side.
-                let depths: [f64; 9] = std::array::from_fn(|k| depth_of(block.min[at][self.subset_of[k]]));
-                let (sw, sh) = self.size(node);
-                let (cx, cy) = (node.a as i64, node.b as i64);
-                let cells = &self.levels[0];
-                let span = 1usize << level;
-                let (x0, y0) = (node.x as usize * span, node.y as usize * span);
-                let xs: [Option<Axis>; TILE] = std::array::from_fn(|u| {
-                    (u < rect.w)
-                        .then(|| Self::axis(cx - u as i64, sw, node.level, 0, wx, self.inverse_squares.0))
-                        .flatten()
-                });
-                let ys: [Option<Axis>; TILE] = std::array::from_fn(|v| {
-                    (v < rect.h)
-                        .then(|| Self::axis(cy - v as i64, sh, node.level, 0, wy, self.inverse_squares.1))
-                        .flatten()
-                });
-                for &(k, (u, v), dp) in list {
-                    let (Some(x), Some(y)) = (xs[u as usize], ys[v as usize]) else { continue };
-                    let best = &mut best[k];
-                    let own = Group { extra: (0, 0), depth: dp, bar: best.bar };
-                    if self.lower_with(depths[x.side * 3 + y.side], (block, at), x, y, own).is_none() {
-                        continue;
-                    }
-                    // Then its cells, each by its own lower bound as `lower` would test it
-                    // at level 0 (its subset's depth by the side of the texel it lies on,
-                    // a cell lying wholly on one side along each axis), and only those that
-                    // pass by the rule.
-                    let apex = Apex { i: gi + u as usize, j: gj + v as usize, depth: dp };
-                    for b in y.lo..y.hi {
-                        let gb = b.max(-b - 1).max(0) as f64;
-                        let row = y0 + (b - (cy - v)) as usize;
-                        for a in x.lo..x.hi {
-                            let column = x0 + (a - (cx - u)) as usize;
-                            let cell = cells.index(column, row);
-                            let m = cells.min[cell]
-                                [self.subset_of[6 * (a >= 0) as usize + 2 * (b >= 0) as usize]];
-                            let ga = a.max(-a - 1).max(0) as f64;
-                            let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
-                            if !may_narrow(dist2, dp - depth_of(m), best.bar) {
-                                continue;
-                            }
-                            if let Some(strip) = Strip::of(a, b).filter(|_| self.falls_only) {
-                                if self.off_strip(strip, (ga, gb), row * w + column, dp, best.bar) {
-                                    continue;
-                                }
-                            }
-                            narrowed |= best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
-                        }
-                    }
-                }
                 // The shared bound depends only on the bars.
-                if narrowed {
+                if self.small_block(node, rect, (gi, gj), list, best) {
                     all = group(best);
                 }
                 continue;
@@ -984,9 +931,11 @@ impl<R: CellBound> Search<'_, R> {
             // The children's axes, two along x and two along y, each made once.
             let (cl, child) = (&self.levels[level - 1], level as u32 - 1);
             let span = 1i64 << child;
+            // (Two calls rather than `[0, 1].map`, which the compiler left out of line in
+            // some builds: 11.76 G instructions on the 512² egg crate where this takes 11.06.)
             let child_axes =
                 |first: u32, offset: i32, blocks: usize, cells: usize, extra: i64, window, scale| {
-                    [0, 1].map(|c| {
+                    let one = |c: usize| {
                         let k = first as usize * 2 + c;
                         if k >= blocks {
                             return None;
@@ -995,7 +944,8 @@ impl<R: CellBound> Search<'_, R> {
                         let a = offset as i64 + c as i64 * span;
                         Self::axis(a, size, child, extra, window, scale)
                             .map(|axis| (k as u32, a as i32, axis))
-                    })
+                    };
+                    [one(0), one(1)]
                 };
             let xs = child_axes(node.x, node.a, cl.w, w, all.extra.0, wx, self.inverse_squares.0);
             let ys = child_axes(node.y, node.b, cl.h, h, all.extra.1, wy, self.inverse_squares.1);
@@ -1009,6 +959,82 @@ impl<R: CellBound> Search<'_, R> {
             }
             stack[base..].sort_unstable_by(|a, b| b.key.total_cmp(&a.key));
         }
+    }
+
+    /// A small block copy `node` (level ≤ [`DIRECT`]) for each live texel of `rect` in
+    /// `list` (its index in the tile, its place in the rectangle, its depth; offsets from
+    /// (gi, gj)): the block tested for each texel on its own, and the cells of those it
+    /// passes for. Whether a bar narrowed. Kept out of line: the walk above it runs
+    /// tighter without it (8.62 → 8.48 G instructions on the 512² diagonal wave, 11.57 →
+    /// 11.39 G on the egg crate).
+    #[inline(never)]
+    fn small_block(
+        &self,
+        node: Pending,
+        rect: Rect,
+        (gi, gj): (usize, usize),
+        list: &[(usize, (i64, i64), f64)],
+        best: &mut [Best; TILE * TILE],
+    ) -> bool {
+        let (wx, wy) = &self.window;
+        let w = self.d.width;
+        let level = node.level as usize;
+        let mut narrowed = false;
+        let block = &self.levels[level];
+        let at = block.index(node.x as usize, node.y as usize);
+        // Each texel's test of the block, a group of one: its axes made once per
+        // column and row of the rectangle, its depths once per side.
+        let depths: [f64; 9] = std::array::from_fn(|k| depth_of(block.min[at][self.subset_of[k]]));
+        let (sw, sh) = self.size(node);
+        let (cx, cy) = (node.a as i64, node.b as i64);
+        let cells = &self.levels[0];
+        let span = 1usize << level;
+        let (x0, y0) = (node.x as usize * span, node.y as usize * span);
+        let xs: [Option<Axis>; TILE] = std::array::from_fn(|u| {
+            (u < rect.w)
+                .then(|| Self::axis(cx - u as i64, sw, node.level, 0, wx, self.inverse_squares.0))
+                .flatten()
+        });
+        let ys: [Option<Axis>; TILE] = std::array::from_fn(|v| {
+            (v < rect.h)
+                .then(|| Self::axis(cy - v as i64, sh, node.level, 0, wy, self.inverse_squares.1))
+                .flatten()
+        });
+        for &(k, (u, v), dp) in list {
+            let (Some(x), Some(y)) = (xs[u as usize], ys[v as usize]) else { continue };
+            let best = &mut best[k];
+            let own = Group { extra: (0, 0), depth: dp, bar: best.bar };
+            if self.lower_with(depths[x.side * 3 + y.side], (block, at), x, y, own).is_none() {
+                continue;
+            }
+            // Then its cells, each by its own lower bound as `lower` would test it
+            // at level 0 (its subset's depth by the side of the texel it lies on,
+            // a cell lying wholly on one side along each axis), and only those that
+            // pass by the rule.
+            let apex = Apex { i: gi + u as usize, j: gj + v as usize, depth: dp };
+            for b in y.lo..y.hi {
+                // Whole texels between the texel and the cell: b or −b − 1.
+                let gb = (b ^ (b >> 63)) as f64;
+                let row = y0 + (b - (cy - v)) as usize;
+                for a in x.lo..x.hi {
+                    let column = x0 + (a - (cx - u)) as usize;
+                    let cell = cells.index(column, row);
+                    let m = cells.min[cell][self.subset_of[6 * (a >= 0) as usize + 2 * (b >= 0) as usize]];
+                    let ga = (a ^ (a >> 63)) as f64;
+                    let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
+                    if !may_narrow(dist2, dp - depth_of(m), best.bar) {
+                        continue;
+                    }
+                    if let Some(strip) = Strip::of(a, b).filter(|_| self.falls_only) {
+                        if self.off_strip(strip, (ga, gb), row * w + column, dp, best.bar) {
+                            continue;
+                        }
+                    }
+                    narrowed |= best.offer(self.rule.bound(self.cells, apex, a, b, best.bar), (a, b));
+                }
+            }
+        }
+        narrowed
     }
 
     /// Whether cell `k` (by rows), on `strip` from a texel at depth `dp` and `gaps` whole

@@ -70,6 +70,18 @@ impl Baker for RelaxedCone {
 /// Sub-squares per cell side for the falling test.
 const SPLIT: usize = 8;
 
+/// The sub-squares' grid lines, k / SPLIT (exact: SPLIT is a power of two), looked up rather
+/// than converted in the search below (11.06 → 10.86 G instructions on the 512² egg crate).
+const GRID: [f64; SPLIT + 1] = {
+    let mut grid = [0.0; SPLIT + 1];
+    let mut k = 0;
+    while k <= SPLIT {
+        grid[k] = k as f64 / SPLIT as f64;
+        k += 1;
+    }
+    grid
+};
+
 /// The relaxed bound of [the module](self).
 pub struct Relaxed;
 
@@ -153,16 +165,18 @@ impl CellBound for Relaxed {
         // sub-squares below `best` matter (above it this returns MAX_RATIO).
         let step = 1.0 / SPLIT as f64;
         let mut least = bar;
-        // Squares as (x, y, side) in units of `step`.
-        let mut stack = [(0usize, 0usize, 0usize); 4 * SPLIT.ilog2() as usize + 1];
+        // Squares as (x, y, side) in units of `step`, in bytes (so that the stack is set up
+        // without a call to memset).
+        let mut stack = [(0u8, 0u8, 0u8); 4 * SPLIT.ilog2() as usize + 1];
         let mut len = 1;
-        stack[0] = (0, 0, SPLIT);
+        stack[0] = (0, 0, SPLIT as u8);
         while len > 0 {
             len -= 1;
             let (x0, y0, side) = stack[len];
+            let (x0, y0, side) = (x0 as usize, y0 as usize, side as usize);
             let (x1, y1) = (x0 + side, y0 + side);
-            let corners =
-                [(x0, y0), (x1, y0), (x0, y1), (x1, y1)].map(|(x, y)| (x as f64 * step, y as f64 * step));
+            let (gx0, gx1, gy0, gy1) = (GRID[x0], GRID[x1], GRID[y0], GRID[y1]);
+            let corners = [(gx0, gy0), (gx1, gy0), (gx0, gy1), (gx1, gy1)];
             let shallowest = corners.iter().map(|&(x, y)| depth(x, y)).fold(f64::INFINITY, f64::min);
             if shallowest >= dp {
                 continue;
@@ -188,7 +202,7 @@ impl CellBound for Relaxed {
                 let (nx, ny) = (near(x0, px), near(y0, py));
                 let (fx, fy) = (half - nx, half - ny);
                 for (dx, dy) in [(fx, fy), (fx, ny), (nx, fy), (nx, ny)] {
-                    stack[len] = (x0 + dx, y0 + dy, half);
+                    stack[len] = ((x0 + dx) as u8, (y0 + dy) as u8, half as u8);
                     len += 1;
                 }
             } else if corners.iter().any(|&(x, y)| f(x, y) > 0.0) {
