@@ -178,11 +178,38 @@ pub fn shallowest(c: [f64; 4]) -> f64 {
     c[0].min(c[1]).min(c[2]).min(c[3])
 }
 
-/// [`Cells::gradient`] of a cell given by its corners.
-fn gradient([t00, t10, t01, t11]: [f64; 4], k: usize) -> (f64, f64) {
-    let (a, b, c) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
-    let (x, y) = ((k & 1) as f64, (k >> 1) as f64);
-    (a + c * y, b + c * x)
+/// A cell's bilinear patch from its corners t00, t10, t01, t11: D(x, y) = t00 + A·x + B·y +
+/// C·x·y, x and y in texels from its first corner (what [`Cells::patch_bytes`] gives in 255ths).
+#[derive(Clone, Copy)]
+pub struct Patch {
+    pub t00: f64,
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+}
+
+impl Patch {
+    #[inline(always)]
+    pub fn of([t00, t10, t01, t11]: [f64; 4]) -> Patch {
+        Patch { t00, a: t10 - t00, b: t01 - t00, c: t00 - t10 - t01 + t11 }
+    }
+
+    /// D(x, y).
+    #[inline(always)]
+    pub fn depth(&self, x: f64, y: f64) -> f64 {
+        self.t00 + self.a * x + self.b * y + self.c * x * y
+    }
+
+    /// (∂D/∂x, ∂D/∂y) at (x, y).
+    #[inline(always)]
+    pub fn gradient(&self, x: f64, y: f64) -> (f64, f64) {
+        (self.a + self.c * y, self.b + self.c * x)
+    }
+}
+
+/// The gradient of a cell given by its corners at its corner k (as [`Cells::gradient_bytes`]).
+fn gradient(corners: [f64; 4], k: usize) -> (f64, f64) {
+    Patch::of(corners).gradient((k & 1) as f64, (k >> 1) as f64)
 }
 
 /// [`Cells::slope`] on a field of `w` × `h` texels.

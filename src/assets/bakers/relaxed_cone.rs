@@ -32,7 +32,7 @@
 //! which side of p a copy lies.
 
 use super::cells::{
-    gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells, Member, Strip, MAX_RATIO,
+    gap, min_by_search, min_over_all_cells, Apex, CellBound, Cells, Member, Patch, Strip, MAX_RATIO,
 };
 use super::cone::encode;
 use super::{Baked, Baker, ParamSpec, Progress, TexelFormat};
@@ -115,8 +115,8 @@ impl CellBound for Relaxed {
         if !apex_cell && cells.scaled_distance_squared(gx, gy) >= limit * limit * (1.0 + 1e-9) {
             return MAX_RATIO;
         }
-        let [t00, t10, t01, t11] = cells.corners(k);
-        let (ca, cb, cc) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
+        let corner_depths = cells.corners(k);
+        let patch = Patch::of(corner_depths);
         // p in the cell's local coordinates (texels): the cell is [0, 1]², p at (px, py).
         let (px, py) = (-a as f64, -b as f64);
         // f in 255ths of depth, from the corners' bytes: exact on the sub-squares' grid of
@@ -130,14 +130,14 @@ impl CellBound for Relaxed {
         }
         if apex_cell {
             // p is the corner (px, py) of this cell.
-            let g = cells.slope((ca + cc * py, cb + cc * px));
+            let g = cells.slope(patch.gradient(px, py));
             return if g > 0.0 { (2.0 / g).min(MAX_RATIO) } else { MAX_RATIO };
         }
         let coarse = (cells.distance(gx, gy) / (dp - cell_min)).min(MAX_RATIO);
         if coarse >= best {
             return MAX_RATIO; // cannot narrow the cone below `best`
         }
-        let depth = |x: f64, y: f64| t00 + ca * x + cb * y + cc * x * y;
+        let depth = |x: f64, y: f64| patch.depth(x, y);
         // Before the sub-squares, a bound that takes distance and depth together. A
         // sub-square S narrows the cone only if dist(S) < bar · (dp − D(z)), z its shallowest
         // corner. Along the unit vector u from p to the cell's centre (texture units),
@@ -153,7 +153,7 @@ impl CellBound for Relaxed {
         let delta = (ux.abs() / w + uy.abs() / h) / SPLIT as f64;
         let lowest = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
             .iter()
-            .zip([t00, t10, t01, t11])
+            .zip(corner_depths)
             .map(|(&(x, y), t)| ux * (x - px) / w + uy * (y - py) / h + bar * t)
             .fold(f64::INFINITY, f64::min);
         if lowest - bar * dp - delta > 1e-12 {
@@ -241,15 +241,14 @@ impl CellBound for Relaxed {
     fn strip_depth(&self, cells: &Cells, k: usize, strip: Strip) -> (f64, f64) {
         let (ia, ib, ic) = cells.patch_bytes(k);
         let (ia, ib, ic) = (ia as f64, ib as f64, ic as f64);
-        let [t00, t10, t01, t11] = cells.corners(k);
-        let (ca, cb, cc) = (t10 - t00, t01 - t00, t00 - t10 - t01 + t11);
+        let patch = Patch::of(cells.corners(k));
         // In the strip's axes, u along it and v across (x and y for a row), the gradient
         // along is g(v) = ga + C·v and the term across e(u, v) = (gc + C·u)(v + across).
         let (ga, gc) = if strip.rows { (ia, ib) } else { (ib, ia) };
         let xy = |u: f64, v: f64| if strip.rows { (u, v) } else { (v, u) };
         let depth = |u: f64, v: f64| {
             let (x, y) = xy(u, v);
-            t00 + ca * x + cb * y + cc * x * y
+            patch.depth(x, y)
         };
         let across = strip.across as f64;
         // The offset along runs over u + REACH.. (ahead) or ..= u − REACH − 1 (behind).
