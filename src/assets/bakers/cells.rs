@@ -607,32 +607,7 @@ const COHERENT: f64 = 4.0;
 pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, progress: &Progress) -> Vec<f64> {
     let (w, h) = (d.width, d.height);
     let pyramid = Pyramid::new(cells, &rule.subsets(), rule.falls_only());
-    let top = pyramid.levels.len() - 1;
-    let shallowest_cell = depth_of(cells.least.iter().copied().min().unwrap_or(NO_CELL));
-    let search = Search {
-        d,
-        cells,
-        rule,
-        levels: &pyramid.levels,
-        top,
-        // A texel at the shallowest depth has nothing to search.
-        shallowest_cell,
-        floor: shallowest_cell,
-        inverse_squares: (1.0 / (w * w) as f64, 1.0 / (h * h) as f64),
-        // The subset for a block by the side of p it lies on along x and y (−1, 0, +1).
-        subset_of: std::array::from_fn(|k| {
-            let (qx, qy) = ((k / 3) as i8 - 1, (k % 3) as i8 - 1);
-            if qx != 0 && qy != 0 {
-                rule.subset(qx, qy)
-            } else {
-                0
-            }
-        }),
-        falls_only: rule.falls_only(),
-        strips: if rule.falls_only() { (0..w * h).map(|_| Default::default()).collect() } else { Vec::new() },
-        window: (rule.window(w), rule.window(h)),
-        widest_bar: bucket_floor(MAX_RATIO),
-    };
+    let search = Search::new(d, cells, rule, &pyramid);
     let mut out = vec![0.0; w * h];
     progress.start(h as u64);
     // Bands of rows, each searched in order so texels can start from their neighbours'.
@@ -685,9 +660,55 @@ struct Search<'a, R: CellBound> {
     /// Per cell (by rows), its depths by strip ([`CellBound::strip_depth`]), each computed
     /// when first asked for; empty for a rule that does not [fall only](CellBound::falls_only).
     strips: Vec<[AtomicU16; 16]>,
+    /// Per block of 2 × 2 cells (level 1, by rows), the least of its cells' strip parts for
+    /// each way it can lie wholly on a texel's strips ([`Search::block_off_strip`]), held as
+    /// [`Search::strips`] holds a cell's and computed likewise when first asked for.
+    block_strips: Vec<[AtomicU16; 12]>,
     window: (std::ops::Range<i64>, std::ops::Range<i64>),
     /// The bar of a texel with no bound yet.
     widest_bar: f64,
+}
+
+impl<'a, R: CellBound> Search<'a, R> {
+    fn new(d: &'a DepthField, cells: &'a Cells, rule: &'a R, pyramid: &'a Pyramid) -> Search<'a, R> {
+        let (w, h) = (d.width, d.height);
+        let top = pyramid.levels.len() - 1;
+        let shallowest_cell = depth_of(cells.least.iter().copied().min().unwrap_or(NO_CELL));
+        Search {
+            d,
+            cells,
+            rule,
+            levels: &pyramid.levels,
+            top,
+            // A texel at the shallowest depth has nothing to search.
+            shallowest_cell,
+            floor: shallowest_cell,
+            inverse_squares: (1.0 / (w * w) as f64, 1.0 / (h * h) as f64),
+            // The subset for a block by the side of p it lies on along x and y (−1, 0, +1).
+            subset_of: std::array::from_fn(|k| {
+                let (qx, qy) = ((k / 3) as i8 - 1, (k % 3) as i8 - 1);
+                if qx != 0 && qy != 0 {
+                    rule.subset(qx, qy)
+                } else {
+                    0
+                }
+            }),
+            falls_only: rule.falls_only(),
+            strips: if rule.falls_only() {
+                (0..w * h).map(|_| Default::default()).collect()
+            } else {
+                Vec::new()
+            },
+            block_strips: if rule.falls_only() && pyramid.levels.len() > 1 {
+                let pairs = &pyramid.levels[1];
+                (0..pairs.w * pairs.h).map(|_| Default::default()).collect()
+            } else {
+                Vec::new()
+            },
+            window: (rule.window(w), rule.window(h)),
+            widest_bar: bucket_floor(MAX_RATIO),
+        }
+    }
 }
 
 /// A [`CellBound::strip_depth`] as [`Search::strips`] holds it: 1 + the depth in
@@ -703,6 +724,14 @@ fn encode_strip_part((depth, beyond): (f64, f64)) -> u16 {
     // Below by more than the rounding of the bound's own depths.
     let units = ((depth - 1e-9).max(0.0) / STRIP_UNIT).floor() as u16;
     1 + units * 8 + ((beyond * 8.0).floor().clamp(0.0, 7.0) as u16)
+}
+
+/// A strip part as [`encode_strip_part`] holds it: its depth and start (never above those
+/// encoded; [`NO_PART`] decodes deeper than 1).
+#[inline(always)]
+fn decode_strip_part(held: u16) -> (f64, f64) {
+    let held = held - 1;
+    ((held >> 3) as f64 * STRIP_UNIT, (held & 7) as f64 / 8.0)
 }
 
 /// The unit of the strip depths held: 8190 of them span the depths 0 to 1 (32 to a byte's
@@ -1004,7 +1033,6 @@ impl<R: CellBound> Search<'_, R> {
         best: &mut [Best; TILE * TILE],
     ) -> bool {
         let (wx, wy) = &self.window;
-        let w = self.d.width;
         let level = node.level as usize;
         let mut narrowed = false;
         let block = &self.levels[level];
@@ -1038,6 +1066,11 @@ impl<R: CellBound> Search<'_, R> {
             // at level 0 (its subset's depth by the side of the texel it lies on,
             // a cell lying wholly on one side along each axis), and only those that
             // pass by the rule.
+            // A block lying wholly on the texel's strips is refuted first by its cells' strip
+            // parts taken together: the cells of most blocks that reach here on smooth fields.
+            if level == 1 && self.falls_only && self.block_off_strip(node, x, y, dp, best.bar) {
+                continue;
+            }
             let apex = Apex { i: gi + u as usize, j: gj + v as usize, depth: dp };
             for b in y.lo..y.hi {
                 // Whole texels between the texel and the cell: b or −b − 1.
@@ -1053,7 +1086,7 @@ impl<R: CellBound> Search<'_, R> {
                         continue;
                     }
                     if let Some(strip) = Strip::of(a, b).filter(|_| self.falls_only) {
-                        if self.off_strip(strip, (ga, gb), row * w + column, dp, best.bar) {
+                        if self.off_strip(strip, (ga, gb), (column, row), dp, best.bar) {
                             continue;
                         }
                     }
@@ -1070,25 +1103,108 @@ impl<R: CellBound> Search<'_, R> {
     /// further along the strip. Kept out of line: inlined, it slowed the loop it is asked in
     /// more than it saved.
     #[inline(never)]
-    fn off_strip(&self, strip: usize, (ga, gb): (f64, f64), k: usize, dp: f64, bar: f64) -> bool {
-        let (depth, beyond) = self.strip_depth(k, strip);
+    fn off_strip(&self, strip: usize, (ga, gb): (f64, f64), cell: (usize, usize), dp: f64, bar: f64) -> bool {
+        let (depth, beyond) = self.strip_depth(cell, strip);
         let (ga, gb) = if Strip::ALL[strip].rows { (ga + beyond, gb) } else { (ga, gb + beyond) };
         let dist2 = ga * ga * self.inverse_squares.0 + gb * gb * self.inverse_squares.1;
         !may_narrow(dist2, dp - depth, bar)
     }
 
+    /// Whether the 2 × 2 cells of block `node` (level 1), whose offsets from a texel at depth
+    /// `dp` are `x` and `y`, all lie on the texel's strips along one side of its row or
+    /// column, and cannot narrow its cone below `bar` by any of their strip parts: the least
+    /// of the parts' depths, and the least of where they begin along the strip from the
+    /// block's near edge (its cells' own [`Search::off_strip`] tests, each weakened to the
+    /// block's least). Across the strip the gap is 0: a block's two rows or columns on a
+    /// strip include one of the two on the texel's row or column.
+    #[inline(always)]
+    fn block_off_strip(&self, node: Pending, x: Axis, y: Axis, dp: f64, bar: f64) -> bool {
+        if x.hi - x.lo != 2 || y.hi - y.lo != 2 {
+            return false;
+        }
+        // Along the strip and across it: offsets of the block's first cell, and whether rows.
+        let (along, across, rows) = if (-2..=0).contains(&y.lo) {
+            (x.lo, y.lo, true)
+        } else if (-2..=0).contains(&x.lo) {
+            (y.lo, x.lo, false)
+        } else {
+            return false;
+        };
+        let ahead = if along >= Strip::REACH {
+            true
+        } else if along + 1 < -Strip::REACH {
+            false
+        } else {
+            return false;
+        };
+        let place = (!rows as usize) * 6 + (ahead as usize) * 3 + (across + 2) as usize;
+        let (depth, start) = self.block_strip_part(node, place);
+        // Whole texels from the texel to the block's near edge along the strip.
+        let near = if ahead { along } else { -along - 2 } as f64 + start;
+        let dist2 = near * near * if rows { self.inverse_squares.0 } else { self.inverse_squares.1 };
+        !may_narrow(dist2, dp - depth, bar)
+    }
+
+    /// Block `node`'s (level 1) least strip part at placement `place` (rows or columns,
+    /// ahead or behind, the across offset of its first row or column: −2, −1 or 0), computed
+    /// from its four cells' parts the first time it is asked for: the least depth and the
+    /// least start measured from the block's near edge.
+    #[inline(always)]
+    fn block_strip_part(&self, node: Pending, place: usize) -> (f64, f64) {
+        let pairs_w = self.d.width.div_ceil(2);
+        let slot = &self.block_strips[node.y as usize * pairs_w + node.x as usize][place];
+        let mut held = slot.load(Ordering::Relaxed);
+        if held == 0 {
+            held = self.block_strip_held(node, place);
+            slot.store(held, Ordering::Relaxed);
+        }
+        decode_strip_part(held)
+    }
+
+    /// [`Search::block_strip_part`] as held ([`encode_strip_part`]), from the cells' parts.
+    #[inline(never)]
+    fn block_strip_held(&self, node: Pending, place: usize) -> u16 {
+        let (rows, ahead, across) = (place < 6, place % 6 >= 3, (place % 3) as i64 - 2);
+        let (mut units, mut start) = (u16::MAX, u16::MAX);
+        for r in 0..2 {
+            for c in 0..2 {
+                // The cell's place across the strip and along it from the near edge.
+                let (at, off) = if rows { (r, c) } else { (c, r) };
+                let off = if ahead { off } else { 1 - off };
+                let strip = (!rows as usize) * 8 + (across + at as i64 + 2) as usize * 2 + ahead as usize;
+                let part = self.strip_held((node.x as usize * 2 + c, node.y as usize * 2 + r), strip);
+                if part != NO_PART {
+                    let part = part - 1;
+                    units = units.min(part >> 3);
+                    start = start.min(off as u16 * 8 + (part & 7));
+                }
+            }
+        }
+        if units == u16::MAX {
+            NO_PART
+        } else {
+            1 + units * 8 + start.min(7)
+        }
+    }
+
     /// The [`CellBound::strip_depth`] of cell `k` (by rows) on strip `strip`, computed the
     /// first time it is asked for (by whichever worker asks: they compute the same).
     #[inline]
-    fn strip_depth(&self, k: usize, strip: usize) -> (f64, f64) {
+    fn strip_depth(&self, cell: (usize, usize), strip: usize) -> (f64, f64) {
+        decode_strip_part(self.strip_held(cell, strip))
+    }
+
+    /// [`Search::strip_depth`] as held ([`encode_strip_part`]).
+    #[inline]
+    fn strip_held(&self, (column, row): (usize, usize), strip: usize) -> u16 {
+        let k = row * self.d.width + column;
         let slot = &self.strips[k][strip];
         let mut held = slot.load(Ordering::Relaxed);
         if held == 0 {
             held = encode_strip_part(self.rule.strip_depth(self.cells, k, Strip::ALL[strip]));
             slot.store(held, Ordering::Relaxed);
         }
-        let held = held - 1;
-        ((held >> 3) as f64 * STRIP_UNIT, (held & 7) as f64 / 8.0)
+        held
     }
 
     /// The cells a block has along x and y (the last of a row or column may be narrower).
@@ -1299,7 +1415,8 @@ pub mod samples {
 
 #[cfg(test)]
 mod tests {
-    use super::{byte_of, depth_of};
+    use super::samples::{field, random};
+    use super::{byte_of, depth_of, Apex, CellBound, Cells, Pending, Pyramid, Search, Strip, MAX_RATIO};
     use crate::assets::{DepthField, HeightMap};
 
     #[test]
@@ -1318,6 +1435,61 @@ mod tests {
             let expect = [d.texel(i, j), d.texel(i + 1, j), d.texel(i, j + 1), d.texel(i + 1, j + 1)];
             assert_eq!(cells.corners(k as usize), expect, "cell {k}");
             assert_eq!(cells.min(k as usize), expect.iter().copied().fold(1.0, f64::min));
+        }
+    }
+
+    #[test]
+    fn a_block_on_a_strip_is_refuted_only_where_none_of_its_cells_bounds_the_cone() {
+        // The search skips a 2 × 2 block lying wholly on a texel's strips by the least of its
+        // cells' strip parts: for every texel and every such copy of a block, at the bar of
+        // the least bound its cells put on the texel's cone (just above it), the block must not
+        // be skipped; below that bar it may be, and on these fields often is.
+        use crate::assets::bakers::relaxed_cone::Relaxed;
+        let tau = std::f64::consts::TAU;
+        let diagonal = field(24, 24, |u, v| 0.5 + 0.45 * (tau * (u + v)).sin());
+        for (name, h) in [("random 16²", random(16, 16, 5)), ("diagonal wave 24²", diagonal)] {
+            let d = DepthField::from_height(&h);
+            let cells = Cells::new(&d);
+            let pyramid = Pyramid::new(&cells, &Relaxed.subsets(), true);
+            let search = Search::new(&d, &cells, &Relaxed, &pyramid);
+            let (n, (wx, wy)) = (d.width as i64, &search.window);
+            let (mut on_strips, mut skipped) = (0, 0);
+            for j in 0..d.height {
+                for i in 0..d.width {
+                    let apex = Apex { i, j, depth: d.data[j * d.width + i] };
+                    // Every copy of every block: its first cell's offset a, b from the texel.
+                    for b in wy.clone().filter(|b| (j as i64 + b).rem_euclid(n) % 2 == 0) {
+                        for a in wx.clone().filter(|a| (i as i64 + a).rem_euclid(n) % 2 == 0) {
+                            let (x, y) = ((i as i64 + a).rem_euclid(n) / 2, (j as i64 + b).rem_euclid(n) / 2);
+                            let node = Pending {
+                                key: 0.0,
+                                level: 1,
+                                x: x as u32,
+                                y: y as u32,
+                                a: a as i32,
+                                b: b as i32,
+                            };
+                            let Some((ax, ay)) = search.axes(node, (0, 0)) else { continue };
+                            if Strip::of(a, b).is_none() || Strip::of(a + 1, b + 1).is_none() {
+                                continue;
+                            }
+                            let least = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                                .map(|(c, r)| Relaxed.bound(&cells, apex, a + c, b + r, MAX_RATIO))
+                                .into_iter()
+                                .fold(MAX_RATIO, f64::min);
+                            if least < MAX_RATIO {
+                                assert!(
+                                    !search.block_off_strip(node, ax, ay, apex.depth, least * (1.0 + 1e-6)),
+                                    "{name}: texel ({i}, {j}), block at ({a}, {b}) skipped, a cell bounds it at {least}"
+                                );
+                            }
+                            on_strips += 1;
+                            skipped += search.block_off_strip(node, ax, ay, apex.depth, least) as usize;
+                        }
+                    }
+                }
+            }
+            assert!(skipped * 4 > on_strips, "{name}: {skipped} of {on_strips} blocks on strips skipped");
         }
     }
 
