@@ -1393,6 +1393,14 @@ pub mod samples {
         }
     }
 
+    /// Fields with many cells on the texels' strips ([`super::Strip`]): a random one and a
+    /// wave along the diagonal, whose near ties lie along them.
+    pub fn strip_fields() -> Vec<(&'static str, HeightMap)> {
+        let tau = std::f64::consts::TAU;
+        let diagonal = field(24, 24, |u, v| 0.5 + 0.45 * (tau * (u + v)).sin());
+        vec![("random 16²", random(16, 16, 5)), ("diagonal wave 24²", diagonal)]
+    }
+
     pub fn inputs() -> Vec<(&'static str, HeightMap)> {
         vec![
             ("random 16²", random(16, 16, 7)),
@@ -1415,7 +1423,7 @@ pub mod samples {
 
 #[cfg(test)]
 mod tests {
-    use super::samples::{field, random};
+    use super::samples::strip_fields;
     use super::{byte_of, depth_of, Apex, CellBound, Cells, Pending, Pyramid, Search, Strip, MAX_RATIO};
     use crate::assets::{DepthField, HeightMap};
 
@@ -1445,9 +1453,7 @@ mod tests {
         // the least bound its cells put on the texel's cone (just above it), the block must not
         // be skipped; below that bar it may be, and on these fields often is.
         use crate::assets::bakers::relaxed_cone::Relaxed;
-        let tau = std::f64::consts::TAU;
-        let diagonal = field(24, 24, |u, v| 0.5 + 0.45 * (tau * (u + v)).sin());
-        for (name, h) in [("random 16²", random(16, 16, 5)), ("diagonal wave 24²", diagonal)] {
+        for (name, h) in strip_fields() {
             let d = DepthField::from_height(&h);
             let cells = Cells::new(&d);
             let pyramid = Pyramid::new(&cells, &Relaxed.subsets(), true);

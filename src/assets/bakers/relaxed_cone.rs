@@ -379,7 +379,7 @@ pub fn relaxed_cone_original(height: &HeightMap, steps: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assets::bakers::cells::samples::{assert_same_map, field, inputs, random};
+    use crate::assets::bakers::cells::samples::{assert_same_map, field, inputs, random, strip_fields};
     use crate::assets::bakers::cells::stored;
     use crate::assets::bakers::cone::{cone_ratios, decode_ratio};
     use glam::DVec2;
@@ -435,9 +435,7 @@ mod tests {
         // one of its strips, the cell's bound is at least the distance to where its part
         // that may fall begins along the strip (and to the cell across it) over the rise of
         // that part's depth.
-        let tau = std::f64::consts::TAU;
-        let diagonal = field(24, 24, |u, v| 0.5 + 0.45 * (tau * (u + v)).sin());
-        for (name, h) in [("random 16²", random(16, 16, 5)), ("diagonal wave 24²", diagonal)] {
+        for (name, h) in strip_fields() {
             let d = DepthField::from_height(&h);
             let cells = Cells::new(&d);
             let (w, n) = (d.width as f64, d.width as i64);
