@@ -723,15 +723,29 @@ fn encode_strip_part((depth, beyond): (f64, f64)) -> u16 {
     }
     // Below by more than the rounding of the bound's own depths.
     let units = ((depth - 1e-9).max(0.0) / STRIP_UNIT).floor() as u16;
-    1 + units * 8 + ((beyond * 8.0).floor().clamp(0.0, 7.0) as u16)
+    pack_strip_part(units, (beyond * 8.0).floor().clamp(0.0, 7.0) as u16)
+}
+
+/// The held form of a strip part of `units` [`STRIP_UNIT`]s deep beginning `eighths` of a
+/// texel beyond the near edge (at most 7).
+#[inline(always)]
+fn pack_strip_part(units: u16, eighths: u16) -> u16 {
+    1 + units * 8 + eighths
+}
+
+/// [`pack_strip_part`] undone: the units and the eighths.
+#[inline(always)]
+fn unpack_strip_part(held: u16) -> (u16, u16) {
+    let held = held - 1;
+    (held >> 3, held & 7)
 }
 
 /// A strip part as [`encode_strip_part`] holds it: its depth and start (never above those
 /// encoded; [`NO_PART`] decodes deeper than 1).
 #[inline(always)]
 fn decode_strip_part(held: u16) -> (f64, f64) {
-    let held = held - 1;
-    ((held >> 3) as f64 * STRIP_UNIT, (held & 7) as f64 / 8.0)
+    let (units, eighths) = unpack_strip_part(held);
+    (units as f64 * STRIP_UNIT, eighths as f64 / 8.0)
 }
 
 /// The unit of the strip depths held: 8190 of them span the depths 0 to 1 (32 to a byte's
@@ -1062,15 +1076,15 @@ impl<R: CellBound> Search<'_, R> {
             if self.lower_with(depths[x.side * 3 + y.side], (block, at), x, y, own).is_none() {
                 continue;
             }
-            // Then its cells, each by its own lower bound as `lower` would test it
-            // at level 0 (its subset's depth by the side of the texel it lies on,
-            // a cell lying wholly on one side along each axis), and only those that
-            // pass by the rule.
             // A block lying wholly on the texel's strips is refuted first by its cells' strip
             // parts taken together: the cells of most blocks that reach here on smooth fields.
             if level == 1 && self.falls_only && self.block_off_strip(node, x, y, dp, best.bar) {
                 continue;
             }
+            // Then its cells, each by its own lower bound as `lower` would test it
+            // at level 0 (its subset's depth by the side of the texel it lies on,
+            // a cell lying wholly on one side along each axis), and only those that
+            // pass by the rule.
             let apex = Apex { i: gi + u as usize, j: gj + v as usize, depth: dp };
             for b in y.lo..y.hi {
                 // Whole texels between the texel and the cell: b or −b − 1.
@@ -1151,8 +1165,7 @@ impl<R: CellBound> Search<'_, R> {
     /// least start measured from the block's near edge.
     #[inline(always)]
     fn block_strip_part(&self, node: Pending, place: usize) -> (f64, f64) {
-        let pairs_w = self.d.width.div_ceil(2);
-        let slot = &self.block_strips[node.y as usize * pairs_w + node.x as usize][place];
+        let slot = &self.block_strips[node.y as usize * self.levels[1].w + node.x as usize][place];
         let mut held = slot.load(Ordering::Relaxed);
         if held == 0 {
             held = self.block_strip_held(node, place);
@@ -1165,25 +1178,30 @@ impl<R: CellBound> Search<'_, R> {
     #[inline(never)]
     fn block_strip_held(&self, node: Pending, place: usize) -> u16 {
         let (rows, ahead, across) = (place < 6, place % 6 >= 3, (place % 3) as i64 - 2);
+        // The offset from a texel of the block's first cell in this placement, the nearest
+        // along the strip: every cell's strip is then the one `Strip::of` gives it.
+        let along = if ahead { Strip::REACH } else { -Strip::REACH - 2 };
+        let (a0, b0) = if rows { (along, across) } else { (across, along) };
         let (mut units, mut start) = (u16::MAX, u16::MAX);
         for r in 0..2 {
             for c in 0..2 {
-                // The cell's place across the strip and along it from the near edge.
-                let (at, off) = if rows { (r, c) } else { (c, r) };
+                let strip = Strip::of(a0 + c, b0 + r).expect("a placement lies on the strips");
+                // Whole texels from the block's near edge along the strip.
+                let off = if rows { c } else { r };
                 let off = if ahead { off } else { 1 - off };
-                let strip = (!rows as usize) * 8 + (across + at as i64 + 2) as usize * 2 + ahead as usize;
-                let part = self.strip_held((node.x as usize * 2 + c, node.y as usize * 2 + r), strip);
+                let part = self
+                    .strip_held((node.x as usize * 2 + c as usize, node.y as usize * 2 + r as usize), strip);
                 if part != NO_PART {
-                    let part = part - 1;
-                    units = units.min(part >> 3);
-                    start = start.min(off as u16 * 8 + (part & 7));
+                    let (u, eighths) = unpack_strip_part(part);
+                    units = units.min(u);
+                    start = start.min(off as u16 * 8 + eighths);
                 }
             }
         }
         if units == u16::MAX {
             NO_PART
         } else {
-            1 + units * 8 + start.min(7)
+            pack_strip_part(units, start.min(7))
         }
     }
 
