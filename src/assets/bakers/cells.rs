@@ -796,6 +796,15 @@ struct Group {
     bar: f64,
 }
 
+/// The texels of a rectangle still searching: as bits by index in the tile, and per index
+/// the texel's place (u, v) in the rectangle and its depth.
+struct Live {
+    bits: u16,
+    at: [((usize, usize), f64); TILE * TILE],
+}
+
+const _: () = assert!(TILE * TILE <= u16::BITS as usize, "a tile's texels are bits of a u16");
+
 /// A rectangle of a tile's texels: its first texel (u0, v0) in the tile and its size.
 #[derive(Clone, Copy)]
 struct Rect {
@@ -957,15 +966,11 @@ impl<R: CellBound> Search<'_, R> {
         }
         // Offsets are measured from the rectangle's first texel.
         let (gi, gj) = (i0 + rect.u0, j0 + rect.v0);
-        // The live texels, listed once for the cell-by-cell tests at the bottom: each as its
-        // index in the tile, its place (u, v) in the rectangle and its depth.
-        let mut list = [(0usize, (0i64, 0i64), 0.0f64); TILE * TILE];
-        let mut count = 0;
+        let mut texels = Live { bits: 0, at: [((0, 0), 0.0); TILE * TILE] };
         for (k, dp) in members() {
-            list[count] = (k, ((k % TILE - rect.u0) as i64, (k / TILE - rect.v0) as i64), dp);
-            count += 1;
+            texels.at[k] = ((k % TILE - rect.u0, k / TILE - rect.v0), dp);
+            texels.bits |= 1 << k;
         }
-        let list = &list[..count];
         // Start from the blocks of the level whose blocks are about half the reach, rather
         // than from the top of the pyramid.
         let (rx, ry) = ((reach * w as f64).ceil() as i64 + 1, (reach * h as f64).ceil() as i64 + 1);
@@ -993,7 +998,7 @@ impl<R: CellBound> Search<'_, R> {
             // another level of blocks).
             if level <= DIRECT {
                 // The shared bound depends only on the bars.
-                if self.small_block(node, rect, (gi, gj), list, best) {
+                if self.small_block(node, rect, (gi, gj), &texels, best) {
                     all = group(best);
                 }
                 continue;
@@ -1031,10 +1036,74 @@ impl<R: CellBound> Search<'_, R> {
         }
     }
 
-    /// A small block copy `node` (level ≤ [`DIRECT`]) for each live texel of `rect` in
-    /// `list` (its index in the tile, its place in the rectangle, its depth; offsets from
-    /// (gi, gj)): the block tested for each texel on its own, and the cells of those it
-    /// passes for. Whether a bar narrowed. Kept out of line: the walk above it runs
+    /// Each of the `live` texels tested on its own against block
+    /// copy `node`, as [`Search::lower`] tests a group of one, from the block's [`Lines`]
+    /// seen from the rectangle's columns and rows: the texels it passes for. What depends
+    /// only on a texel's column or row is made once per column and row; the texel's own
+    /// test adds two terms, one each, and compares.
+    #[inline(always)]
+    fn own_tests(
+        &self,
+        node: Pending,
+        (xs, ys): (&Lines, &Lines),
+        live: &Live,
+        best: &[Best; TILE * TILE],
+    ) -> u16 {
+        let block = &self.levels[node.level as usize];
+        let at = block.index(node.x as usize, node.y as usize);
+        let m = if self.falls_only {
+            let m = block.slopes[at].m;
+            if m == i32::MIN {
+                return 0; // no corner with a nonzero gradient: none falls
+            }
+            m as f64
+        } else {
+            0.0
+        };
+        let depths: [f64; 9] = std::array::from_fn(|k| depth_of(block.min[at][self.subset_of[k]]));
+        let mut passed = 0u16;
+        let mut left = live.bits;
+        while left != 0 {
+            let k = left.trailing_zeros() as usize;
+            left &= left - 1;
+            let ((u, v), dp) = live.at[k];
+            let rise = dp - depths[xs.side[u] + ys.side[v]];
+            if !may_narrow(xs.gap2[u] + ys.gap2[v], rise, best[k].bar) {
+                continue;
+            }
+            // [`Slopes::may_fall`] at the texel's own centres.
+            if self.falls_only {
+                let (tx, ty) = (xs.fall[u], ys.fall[v]);
+                if m + tx + ty <= -1e-9 * (m.abs() + tx.abs() + ty.abs()) {
+                    continue;
+                }
+            }
+            passed |= 1 << k;
+        }
+        passed
+    }
+
+    /// Block copy `node`'s [`Lines`] seen from the columns and the rows of `rect`.
+    #[inline(always)]
+    fn lines(&self, node: Pending, rect: Rect) -> (Lines, Lines) {
+        let (wx, wy) = &self.window;
+        let block = &self.levels[node.level as usize];
+        // Slopes are held only for a rule that falls only (and asked only then).
+        let (gx, gy) = match block.slopes.get(block.index(node.x as usize, node.y as usize)) {
+            Some(slopes) => (slopes.gx, slopes.gy),
+            None => ([0; 2], [0; 2]),
+        };
+        let (sw, sh) = self.size(node);
+        (
+            Lines::new(node.a as i64, sw, node.level, rect.w, wx, self.inverse_squares.0, gx, 3),
+            Lines::new(node.b as i64, sh, node.level, rect.h, wy, self.inverse_squares.1, gy, 1),
+        )
+    }
+
+    /// A small block copy `node` (level ≤ [`DIRECT`]) for each of the `live` texels
+    /// (offsets from (gi, gj)): the
+    /// block tested for each texel on its own ([`Search::own_tests`]), and the cells of
+    /// those it passes for. Whether a bar narrowed. Kept out of line: the walk above it runs
     /// tighter without it (8.62 → 8.48 G instructions on the 512² diagonal wave, 11.57 →
     /// 11.39 G on the egg crate).
     #[inline(never)]
@@ -1043,39 +1112,27 @@ impl<R: CellBound> Search<'_, R> {
         node: Pending,
         rect: Rect,
         (gi, gj): (usize, usize),
-        list: &[(usize, (i64, i64), f64)],
+        live: &Live,
         best: &mut [Best; TILE * TILE],
     ) -> bool {
-        let (wx, wy) = &self.window;
         let level = node.level as usize;
         let mut narrowed = false;
-        let block = &self.levels[level];
-        let at = block.index(node.x as usize, node.y as usize);
-        // Each texel's test of the block, a group of one: its axes made once per
-        // column and row of the rectangle, its depths once per side.
-        let depths: [f64; 9] = std::array::from_fn(|k| depth_of(block.min[at][self.subset_of[k]]));
-        let (sw, sh) = self.size(node);
+        let (xs, ys) = self.lines(node, rect);
+        let passed = self.own_tests(node, (&xs, &ys), live, best);
+        if passed == 0 {
+            return false;
+        }
         let (cx, cy) = (node.a as i64, node.b as i64);
         let cells = &self.levels[0];
         let span = 1usize << level;
         let (x0, y0) = (node.x as usize * span, node.y as usize * span);
-        let xs: [Option<Axis>; TILE] = std::array::from_fn(|u| {
-            (u < rect.w)
-                .then(|| Self::axis(cx - u as i64, sw, node.level, 0, wx, self.inverse_squares.0))
-                .flatten()
-        });
-        let ys: [Option<Axis>; TILE] = std::array::from_fn(|v| {
-            (v < rect.h)
-                .then(|| Self::axis(cy - v as i64, sh, node.level, 0, wy, self.inverse_squares.1))
-                .flatten()
-        });
-        for &(k, (u, v), dp) in list {
-            let (Some(x), Some(y)) = (xs[u as usize], ys[v as usize]) else { continue };
+        let mut left = passed;
+        while left != 0 {
+            let k = left.trailing_zeros() as usize;
+            left &= left - 1;
+            let ((u, v), dp) = live.at[k];
+            let (x, y) = ((xs.lo[u], xs.hi[u]), (ys.lo[v], ys.hi[v]));
             let best = &mut best[k];
-            let own = Group { extra: (0, 0), depth: dp, bar: best.bar };
-            if self.lower_with(depths[x.side * 3 + y.side], (block, at), x, y, own).is_none() {
-                continue;
-            }
             // A block lying wholly on the texel's strips is refuted first by its cells' strip
             // parts taken together: the cells of most blocks that reach here on smooth fields.
             if level == 1 && self.falls_only && self.block_off_strip(node, x, y, dp, best.bar) {
@@ -1085,12 +1142,13 @@ impl<R: CellBound> Search<'_, R> {
             // at level 0 (its subset's depth by the side of the texel it lies on,
             // a cell lying wholly on one side along each axis), and only those that
             // pass by the rule.
+            let (u, v) = (u as i64, v as i64);
             let apex = Apex { i: gi + u as usize, j: gj + v as usize, depth: dp };
-            for b in y.lo..y.hi {
+            for b in y.0..y.1 {
                 // Whole texels between the texel and the cell: b or −b − 1.
                 let gb = (b ^ (b >> 63)) as f64;
                 let row = y0 + (b - (cy - v)) as usize;
-                for a in x.lo..x.hi {
+                for a in x.0..x.1 {
                     let column = x0 + (a - (cx - u)) as usize;
                     let cell = cells.index(column, row);
                     let m = cells.min[cell][self.subset_of[6 * (a >= 0) as usize + 2 * (b >= 0) as usize]];
@@ -1132,15 +1190,15 @@ impl<R: CellBound> Search<'_, R> {
     /// block's least). Across the strip the gap is 0: a block's two rows or columns on a
     /// strip include one of the two on the texel's row or column.
     #[inline(always)]
-    fn block_off_strip(&self, node: Pending, x: Axis, y: Axis, dp: f64, bar: f64) -> bool {
-        if x.hi - x.lo != 2 || y.hi - y.lo != 2 {
+    fn block_off_strip(&self, node: Pending, x: (i64, i64), y: (i64, i64), dp: f64, bar: f64) -> bool {
+        if x.1 - x.0 != 2 || y.1 - y.0 != 2 {
             return false;
         }
         // Along the strip and across it: offsets of the block's first cell, and whether rows.
-        let (along, across, rows) = if (-2..=0).contains(&y.lo) {
-            (x.lo, y.lo, true)
-        } else if (-2..=0).contains(&x.lo) {
-            (y.lo, x.lo, false)
+        let (along, across, rows) = if (-2..=0).contains(&y.0) {
+            (x.0, y.0, true)
+        } else if (-2..=0).contains(&x.0) {
+            (y.0, x.0, false)
         } else {
             return false;
         };
@@ -1263,7 +1321,7 @@ impl<R: CellBound> Search<'_, R> {
         // The least gap over the group, in whole texels: max(lo − extra, −hi, 0).
         let gap = (lo - extra).max(-hi).max(0) as f64;
         let half = (1i64 << level) as f64 / 2.0;
-        Some(Axis { lo, hi, side, gap2: gap * gap * scale, centre: a as f64 + half, extra: extra as f64 })
+        Some(Axis { side, gap2: gap * gap * scale, centre: a as f64 + half, extra: extra as f64 })
     }
 
     /// A block's copy in the pyramid (`block` at `at`) seen from a group along its two
@@ -1327,18 +1385,72 @@ fn may_narrow(dist2: f64, rise: f64, bar: f64) -> bool {
     rise > 0.0 && dist2 < limit * limit * SLACK
 }
 
-/// One axis of a block's copy seen from a group ([`Search::axis`]): the offsets [lo, hi) of
-/// its cells that some texel's window holds, the side of the group it lies on (0, 1
-/// straddling, 2), the square of its least gap from the group in texture units, its
-/// nominal centre and the group's extent along the axis.
+/// One axis of a block's copy seen from a group ([`Search::axis`]): the side of the group
+/// it lies on (0, 1 straddling, 2), the square of its least gap from the group in texture
+/// units, its nominal centre and the group's extent along the axis.
 #[derive(Clone, Copy)]
 struct Axis {
-    lo: i64,
-    hi: i64,
     side: usize,
     gap2: f64,
     centre: f64,
     extra: f64,
+}
+
+/// One axis of a block's copy seen from each column (or row) of a rectangle on its own
+/// ([`Search::own_tests`]): per column, what [`Search::axis`] gives a group of one — the
+/// offsets [lo, hi) of the block's cells, the side it lies on (times `weight`, so that
+/// the x and y sides add to the index of [`Search::subset_of`]), the square of its gap,
+/// infinite where the window holds none of its cells — and the most the block's slopes
+/// along this axis take toward the column ([`Slopes::may_fall`]'s term for it).
+#[derive(Clone, Copy)]
+struct Lines {
+    lo: [i64; TILE],
+    hi: [i64; TILE],
+    side: [usize; TILE],
+    gap2: [f64; TILE],
+    fall: [f64; TILE],
+}
+
+impl Lines {
+    /// The `size` cells of a block of `level` from offset `a` of the rectangle's first
+    /// column, seen from its first `count` columns; `g`: the block's least and most slope
+    /// along the axis.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn new(
+        a: i64,
+        size: i64,
+        level: u32,
+        count: usize,
+        window: &std::ops::Range<i64>,
+        scale: f64,
+        g: [i16; 2],
+        weight: usize,
+    ) -> Lines {
+        let mut lines =
+            Lines { lo: [0; TILE], hi: [0; TILE], side: [0; TILE], gap2: [0.0; TILE], fall: [0.0; TILE] };
+        let half = (1i64 << level) as f64 / 2.0;
+        let (g0, g1) = (2.0 * g[0] as f64, 2.0 * g[1] as f64);
+        for u in 0..count.min(TILE) {
+            let a = a - u as i64;
+            let (lo, hi) = (a.max(window.start), (a + size).min(window.end));
+            let side = if lo >= 0 {
+                2
+            } else if hi <= 0 {
+                0
+            } else {
+                1
+            };
+            let gap = lo.max(-hi).max(0) as f64;
+            let c = a as f64 + half;
+            lines.lo[u] = lo;
+            lines.hi[u] = hi;
+            lines.side[u] = side * weight;
+            lines.gap2[u] = if lo < hi { gap * gap * scale } else { f64::INFINITY };
+            lines.fall[u] = (g0 * c).max(g1 * c);
+        }
+        lines
+    }
 }
 
 /// The conservative bound: a cell reaching shallower than the apex bounds the cone by its
@@ -1493,7 +1605,10 @@ mod tests {
                                 a: a as i32,
                                 b: b as i32,
                             };
-                            let Some((ax, ay)) = search.axes(node, (0, 0)) else { continue };
+                            if search.axes(node, (0, 0)).is_none() {
+                                continue;
+                            }
+                            let (x, y) = ((a, (a + 2).min(wx.end)), (b, (b + 2).min(wy.end)));
                             if Strip::of(a, b).is_none() || Strip::of(a + 1, b + 1).is_none() {
                                 continue;
                             }
@@ -1503,12 +1618,12 @@ mod tests {
                                 .fold(MAX_RATIO, f64::min);
                             if least < MAX_RATIO {
                                 assert!(
-                                    !search.block_off_strip(node, ax, ay, apex.depth, least * (1.0 + 1e-6)),
+                                    !search.block_off_strip(node, x, y, apex.depth, least * (1.0 + 1e-6)),
                                     "{name}: texel ({i}, {j}), block at ({a}, {b}) skipped, a cell bounds it at {least}"
                                 );
                             }
                             on_strips += 1;
-                            skipped += search.block_off_strip(node, ax, ay, apex.depth, least) as usize;
+                            skipped += search.block_off_strip(node, x, y, apex.depth, least) as usize;
                         }
                     }
                 }
