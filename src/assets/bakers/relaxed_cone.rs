@@ -138,25 +138,47 @@ impl CellBound for Relaxed {
             return MAX_RATIO; // cannot narrow the cone below `best`
         }
         let depth = |x: f64, y: f64| patch.depth(x, y);
-        // Before the sub-squares, a bound that takes distance and depth together. A
-        // sub-square S narrows the cone only if dist(S) < bar · (dp − D(z)), z its shallowest
-        // corner. Along the unit vector u from p to the cell's centre (texture units),
-        // dist(S) ≥ u · (z − p) − δ, δ the most u · y varies over a sub-square; so no S
-        // does where u · (y − p) + bar · D(y) − bar · dp − δ ≥ 0 at every grid point y of
-        // the cell — and that function is bilinear in y, least at one of the cell's four
-        // corners. Far from p, where the search spends its time refuting cells within a
-        // stored step of the answer, u · (y − p) is within a hair of the distance, and
-        // this refutes most of them with four corners in place of the search below.
+        // Before the sub-squares, a bound that takes distance, depth and the falling test
+        // together. A sub-square S narrows the cone only if dist(S) < bar · (dp − D(z)), z its
+        // shallowest corner. Along the unit vector u from p to the cell's centre (texture
+        // units), dist(S) ≥ u · (z − p) − δ, δ the most u · y varies over a sub-square; so S
+        // does not where g(z) = u · (z − p) + bar · (D(z) − dp) ≥ δ. And S counts only if one
+        // of its corners falls (f > 0), so f(z) > −V, V the most f varies across a
+        // sub-square. Both g and F = f + V are bilinear in y, and so is g − δ − λ · F for any
+        // λ: where that is not negative at the cell's four corners it is nowhere negative on
+        // the cell, and then wherever F > 0, g ≥ δ + λ · F > δ — no sub-square narrows the
+        // cone. Such a λ ≥ 0 exists where the four corners' constraints g_k − δ ≥ λ · F_k
+        // leave one (λ = 0: g ≥ δ on the whole cell, the test alone as it was before the
+        // falling part was taken in). Far from p, where the search spends its time refuting
+        // cells within a stored step of the answer, u · (z − p) is within a hair of the
+        // distance, and this refutes most of them with four corners in place of the search
+        // below: the cells whose shallow part does not fall (at a crest) as well as those
+        // too far or too deep (on the 1024² diagonal wave, two thirds of the searches that
+        // found nothing).
         let (ux, uy) = ((0.5 - px) / w, (0.5 - py) / h);
         let length = (ux * ux + uy * uy).sqrt();
         let (ux, uy) = (ux / length, uy / length);
         let delta = (ux.abs() / w + uy.abs() / h) / SPLIT as f64;
-        let lowest = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
-            .iter()
-            .zip(corner_depths)
-            .map(|(&(x, y), t)| ux * (x - px) / w + uy * (y - py) / h + bar * t)
-            .fold(f64::INFINITY, f64::min);
-        if lowest - bar * dp - delta > 1e-12 {
+        // f = k1·x + k2·y + k3·xy + const; across a sub-square (sides 1/SPLIT) it varies by at
+        // most V (exact: whole numbers times 64ths, as f).
+        let (k1, k2, k3) = (ia - ic * py, ib - ic * px, 2.0 * ic);
+        let step = 1.0 / SPLIT as f64;
+        let most = |k: f64| k.abs().max((k + k3).abs());
+        let v = step * (most(k1) + most(k2)) + k3.abs() * step * step;
+        let (mut lo, mut hi, mut held) = (0.0f64, f64::INFINITY, true);
+        for (&(x, y), t) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().zip(corner_depths) {
+            // g − δ with a margin far above its rounding, and F.
+            let e = ux * (x - px) / w + uy * (y - py) / h + bar * (t - dp) - delta - 1e-12;
+            let big_f = f(x, y) + v;
+            if big_f > 0.0 {
+                hi = hi.min(e / big_f);
+            } else if big_f < 0.0 {
+                lo = lo.max(e / big_f);
+            } else {
+                held &= e >= 0.0;
+            }
+        }
+        if held && lo <= hi {
             return MAX_RATIO;
         }
         // The SPLIT × SPLIT sub-squares, coarse to fine: a square whose distance over the rise
