@@ -1068,17 +1068,13 @@ impl<R: CellBound> Search<'_, R> {
             left &= left - 1;
             let ((u, v), dp) = live.at[k];
             let rise = dp - depths[xs.side[u] + ys.side[v]];
-            if !may_narrow(xs.gap2[u] + ys.gap2[v], rise, best[k].bar) {
-                continue;
-            }
+            // Without branches: which way a texel goes is not to be predicted.
+            let limit = best[k].bar * rise;
+            let near = (rise > 0.0) & (xs.gap2[u] + ys.gap2[v] < limit * limit * SLACK);
             // [`Slopes::may_fall`] at the texel's own centres.
-            if self.falls_only {
-                let (tx, ty) = (xs.fall[u], ys.fall[v]);
-                if m + tx + ty <= -1e-9 * (m.abs() + tx.abs() + ty.abs()) {
-                    continue;
-                }
-            }
-            passed |= 1 << k;
+            let (tx, ty) = (xs.fall[u], ys.fall[v]);
+            let falls = !self.falls_only || m + tx + ty > -1e-9 * (m.abs() + tx.abs() + ty.abs());
+            passed |= ((near & falls) as u16) << k;
         }
         passed
     }
