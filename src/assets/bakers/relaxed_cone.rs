@@ -146,7 +146,7 @@ impl CellBound for Relaxed {
         // of its corners falls (f > 0), so f(z) > −V, V the most f varies across a
         // sub-square. Both g and F = f + V are bilinear in y, and so is g − δ − λ · F for any
         // λ: where that is not negative at the cell's four corners it is nowhere negative on
-        // the cell, and then wherever F > 0, g ≥ δ + λ · F > δ — no sub-square narrows the
+        // the cell, and then wherever F > 0, g ≥ δ + λ · F ≥ δ — no sub-square narrows the
         // cone. Such a λ ≥ 0 exists where the four corners' constraints g_k − δ ≥ λ · F_k
         // leave one (λ = 0: g ≥ δ on the whole cell, the test alone as it was before the
         // falling part was taken in). Far from p, where the search spends its time refuting
@@ -489,6 +489,95 @@ mod tests {
                 }
             }
             assert!(tested > 100, "{name}: only {tested} strip cells bound a cone");
+        }
+    }
+
+    /// [`Relaxed::bound`] by its definition, every sub-square tried and nothing refuted
+    /// early: over the sub-squares shallower than the apex with a corner that falls away from
+    /// it, the least distance over the rise of the shallowest corner, never below the cell's
+    /// own bound; `MAX_RATIO` where there is none. (Not for the cells around the apex.)
+    fn bound_by_definition(cells: &Cells, p: Apex, a: i64, b: i64) -> f64 {
+        let k = cells.index(p.i, p.j, a, b);
+        let (dp, cell_min) = (p.depth, cells.min(k));
+        if cell_min >= dp {
+            return MAX_RATIO;
+        }
+        let patch = Patch::of(cells.corners(k));
+        let (ia, ib, ic) = cells.patch_bytes(k);
+        let (ia, ib, ic) = (ia as f64, ib as f64, ic as f64);
+        let (px, py) = (-a as f64, -b as f64);
+        let f = |x: f64, y: f64| (ia + ic * y) * (x - px) + (ib + ic * x) * (y - py);
+        let coarse =
+            cells.distance(gap(a as f64, a as f64 + 1.0), gap(b as f64, b as f64 + 1.0)) / (dp - cell_min);
+        let mut least = f64::INFINITY;
+        for j in 0..SPLIT {
+            for i in 0..SPLIT {
+                let (x0, x1, y0, y1) = (GRID[i], GRID[i + 1], GRID[j], GRID[j + 1]);
+                let corners = [(x0, y0), (x1, y0), (x0, y1), (x1, y1)];
+                let shallowest =
+                    corners.iter().map(|&(x, y)| patch.depth(x, y)).fold(f64::INFINITY, f64::min);
+                if shallowest < dp && corners.iter().any(|&(x, y)| f(x, y) > 0.0) {
+                    let distance = cells.distance(gap(x0 - px, x1 - px), gap(y0 - py, y1 - py));
+                    least = least.min(distance / (dp - shallowest));
+                }
+            }
+        }
+        if least.is_finite() {
+            least.max(coarse).min(MAX_RATIO)
+        } else {
+            MAX_RATIO
+        }
+    }
+
+    #[test]
+    fn a_cell_is_refuted_only_where_none_of_its_sub_squares_bounds_the_cone() {
+        // The bound's early tests (the cell's own distance and depth, its falling corners,
+        // the distance-and-depth test over its part that may fall) must never drop a cell
+        // whose sub-squares bound the cone below `best`: for every texel and every copy of
+        // every cell (but those around the texel), asked with no bar, and just above and
+        // just below its bound, it gives its definition's value where that is below `best`
+        // and MAX_RATIO where not. (The brute force asks the same bound, so it cannot catch
+        // this.)
+        let tau = std::f64::consts::TAU;
+        let mut fields = strip_fields();
+        fields.push(("diagonal wave 32²", field(32, 32, |u, v| 0.5 + 0.45 * (tau * (u + v)).sin())));
+        fields.push((
+            "crossed waves 28²",
+            field(28, 28, |u, v| 0.5 + 0.25 * ((tau * u).sin() + (2.0 * tau * v).cos())),
+        ));
+        for (name, h) in fields {
+            let d = DepthField::from_height(&h);
+            let cells = Cells::new(&d);
+            let (n, m) = (d.width as i64, d.height as i64);
+            let mut bounding = 0;
+            for j in 0..d.height {
+                for i in 0..d.width {
+                    let apex = Apex { i, j, depth: d.data[j * d.width + i] };
+                    for b in -m..m {
+                        for a in -n..n {
+                            if (-1..=0).contains(&a) && (-1..=0).contains(&b) {
+                                continue;
+                            }
+                            let exact = bound_by_definition(&cells, apex, a, b);
+                            let bars: &[f64] = if exact < MAX_RATIO {
+                                &[MAX_RATIO, exact * (1.0 + 1e-6), exact * (1.0 - 1e-6)]
+                            } else {
+                                &[MAX_RATIO]
+                            };
+                            for &best in bars {
+                                let got = Relaxed.bound(&cells, apex, a, b, best);
+                                let want = if exact < best { exact } else { MAX_RATIO };
+                                assert!(
+                                    (got - want).abs() <= 1e-12 * want,
+                                    "{name}: texel ({i}, {j}), cell ({a}, {b}), best {best}: {got}, by definition {want}"
+                                );
+                            }
+                            bounding += (exact < MAX_RATIO) as usize;
+                        }
+                    }
+                }
+            }
+            assert!(bounding > 1000, "{name}: only {bounding} cells bound a cone");
         }
     }
 
