@@ -460,35 +460,45 @@ mod tests {
         for (name, h) in strip_fields() {
             let d = DepthField::from_height(&h);
             let cells = Cells::new(&d);
-            let (w, n) = (d.width as f64, d.width as i64);
+            let w = d.width as f64;
             let mut tested = 0;
-            for j in 0..d.height {
-                for i in 0..d.width {
-                    let apex = Apex { i, j, depth: d.data[j * d.width + i] };
-                    for b in -n..n {
-                        for a in -n..n {
-                            let Some(strip) = Strip::of(a, b) else { continue };
-                            let k = cells.index(i, j, a, b);
-                            let (depth, beyond) = Relaxed.strip_depth(&cells, k, Strip::ALL[strip]);
-                            let (ga, gb) = (a.max(-a - 1).max(0) as f64, b.max(-b - 1).max(0) as f64);
-                            let (ga, gb) = if strip < 8 { (ga + beyond, gb) } else { (ga, gb + beyond) };
-                            let rise = apex.depth - depth;
-                            let least = if rise > 0.0 {
-                                ((ga * ga + gb * gb).sqrt() / w / rise).min(MAX_RATIO)
-                            } else {
-                                MAX_RATIO
-                            };
-                            let bound = Relaxed.bound(&cells, apex, a, b, MAX_RATIO);
-                            assert!(
-                                bound >= least * (1.0 - 1e-12),
-                                "{name}: texel ({i}, {j}), cell ({a}, {b}): {bound} below {least}"
-                            );
-                            tested += (bound < MAX_RATIO) as usize;
-                        }
+            each_texel_and_cell(&d, |apex, a, b| {
+                let Some(strip) = Strip::of(a, b) else { return };
+                let k = cells.index(apex.i, apex.j, a, b);
+                let (depth, beyond) = Relaxed.strip_depth(&cells, k, Strip::ALL[strip]);
+                let (ga, gb) = (a.max(-a - 1).max(0) as f64, b.max(-b - 1).max(0) as f64);
+                let (ga, gb) = if strip < 8 { (ga + beyond, gb) } else { (ga, gb + beyond) };
+                let rise = apex.depth - depth;
+                let least = if rise > 0.0 {
+                    ((ga * ga + gb * gb).sqrt() / w / rise).min(MAX_RATIO)
+                } else {
+                    MAX_RATIO
+                };
+                let bound = Relaxed.bound(&cells, apex, a, b, MAX_RATIO);
+                let (i, j) = (apex.i, apex.j);
+                assert!(
+                    bound >= least * (1.0 - 1e-12),
+                    "{name}: texel ({i}, {j}), cell ({a}, {b}): {bound} below {least}"
+                );
+                tested += (bound < MAX_RATIO) as usize;
+            });
+            assert!(tested > 100, "{name}: only {tested} strip cells bound a cone");
+        }
+    }
+
+    /// Every texel of `d` with every offset (a, b) of a cell copy its search sees (the
+    /// relaxed window: a texture unit each way).
+    fn each_texel_and_cell(d: &DepthField, mut visit: impl FnMut(Apex, i64, i64)) {
+        let (n, m) = (d.width as i64, d.height as i64);
+        for j in 0..d.height {
+            for i in 0..d.width {
+                let apex = Apex { i, j, depth: d.data[j * d.width + i] };
+                for b in -m..m {
+                    for a in -n..n {
+                        visit(apex, a, b);
                     }
                 }
             }
-            assert!(tested > 100, "{name}: only {tested} strip cells bound a cone");
         }
     }
 
@@ -548,35 +558,28 @@ mod tests {
         for (name, h) in fields {
             let d = DepthField::from_height(&h);
             let cells = Cells::new(&d);
-            let (n, m) = (d.width as i64, d.height as i64);
             let mut bounding = 0;
-            for j in 0..d.height {
-                for i in 0..d.width {
-                    let apex = Apex { i, j, depth: d.data[j * d.width + i] };
-                    for b in -m..m {
-                        for a in -n..n {
-                            if (-1..=0).contains(&a) && (-1..=0).contains(&b) {
-                                continue;
-                            }
-                            let exact = bound_by_definition(&cells, apex, a, b);
-                            let bars: &[f64] = if exact < MAX_RATIO {
-                                &[MAX_RATIO, exact * (1.0 + 1e-6), exact * (1.0 - 1e-6)]
-                            } else {
-                                &[MAX_RATIO]
-                            };
-                            for &best in bars {
-                                let got = Relaxed.bound(&cells, apex, a, b, best);
-                                let want = if exact < best { exact } else { MAX_RATIO };
-                                assert!(
-                                    (got - want).abs() <= 1e-12 * want,
-                                    "{name}: texel ({i}, {j}), cell ({a}, {b}), best {best}: {got}, by definition {want}"
-                                );
-                            }
-                            bounding += (exact < MAX_RATIO) as usize;
-                        }
-                    }
+            each_texel_and_cell(&d, |apex, a, b| {
+                if (-1..=0).contains(&a) && (-1..=0).contains(&b) {
+                    return;
                 }
-            }
+                let exact = bound_by_definition(&cells, apex, a, b);
+                let bars: &[f64] = if exact < MAX_RATIO {
+                    &[MAX_RATIO, exact * (1.0 + 1e-6), exact * (1.0 - 1e-6)]
+                } else {
+                    &[MAX_RATIO]
+                };
+                for &best in bars {
+                    let got = Relaxed.bound(&cells, apex, a, b, best);
+                    let want = if exact < best { exact } else { MAX_RATIO };
+                    let (i, j) = (apex.i, apex.j);
+                    assert!(
+                        (got - want).abs() <= 1e-12 * want,
+                        "{name}: texel ({i}, {j}), cell ({a}, {b}), best {best}: {got}, by definition {want}"
+                    );
+                }
+                bounding += (exact < MAX_RATIO) as usize;
+            });
             assert!(bounding > 1000, "{name}: only {bounding} cells bound a cone");
         }
     }
