@@ -550,15 +550,36 @@ impl Slopes {
         if self.m == i32::MIN {
             return false; // no corner with a nonzero gradient
         }
-        let most = |g: [i16; 2], c: (f64, f64)| {
-            let (g0, g1) = (2.0 * g[0] as f64, 2.0 * g[1] as f64);
-            (g0 * c.0).max(g0 * c.1).max(g1 * c.0).max(g1 * c.1)
-        };
-        let (tx, ty) = (most(self.gx, cx), most(self.gy, cy));
-        let (m, t) = (self.m as f64, tx + ty);
-        // The slack covers the bound's own rounding of f.
-        m + t > -1e-9 * (m.abs() + tx.abs() + ty.abs())
+        Slopes::admits(self.m as f64, Slopes::most(self.gx, cx), Slopes::most(self.gy, cy))
     }
+
+    /// The largest g · c along one axis over the slopes `g` (least, most) and the centre's
+    /// offsets `c` (from, to), in 510ths of depth.
+    #[inline(always)]
+    fn most(g: [i16; 2], c: (f64, f64)) -> f64 {
+        let (g0, g1) = (2.0 * g[0] as f64, 2.0 * g[1] as f64);
+        (g0 * c.0).max(g0 * c.1).max(g1 * c.0).max(g1 * c.1)
+    }
+
+    /// Whether a block whose largest g · (corner − centre) is `m` may fall away from p, the
+    /// largest g · (c − p) being `tx` along x and `ty` along y ([`Slopes::most`]).
+    #[inline(always)]
+    fn admits(m: f64, tx: f64, ty: f64) -> bool {
+        // The slack covers the bound's own rounding of f.
+        m + (tx + ty) > -1e-9 * (m.abs() + tx.abs() + ty.abs())
+    }
+}
+
+/// The texels of `bits` (indices in a tile), in increasing order.
+#[inline(always)]
+fn each_bit(mut bits: u16) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (bits != 0).then(|| {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            k
+        })
+    })
 }
 
 /// A subset of a block that holds no cell: depth 1, the deepest, which no texel lies below,
@@ -1036,11 +1057,11 @@ impl<R: CellBound> Search<'_, R> {
         }
     }
 
-    /// Each of the `live` texels tested on its own against block
-    /// copy `node`, as [`Search::lower`] tests a group of one, from the block's [`Lines`]
-    /// seen from the rectangle's columns and rows: the texels it passes for. What depends
-    /// only on a texel's column or row is made once per column and row; the texel's own
-    /// test adds two terms, one each, and compares.
+    /// Each of the `live` texels tested on its own against block copy `node`, as
+    /// [`Search::lower`] tests a group of one, from the block's [`Lines`] seen from the
+    /// rectangle's columns and rows: the texels it passes for. What depends only on a
+    /// texel's column or row is made once per column and row; the texel's own test adds two
+    /// terms, one each, and compares.
     #[inline(always)]
     fn own_tests(
         &self,
@@ -1062,18 +1083,14 @@ impl<R: CellBound> Search<'_, R> {
         };
         let depths: [f64; 9] = std::array::from_fn(|k| depth_of(block.min[at][self.subset_of[k]]));
         let mut passed = 0u16;
-        let mut left = live.bits;
-        while left != 0 {
-            let k = left.trailing_zeros() as usize;
-            left &= left - 1;
+        for k in each_bit(live.bits) {
             let ((u, v), dp) = live.at[k];
             let rise = dp - depths[xs.side[u] + ys.side[v]];
             // Without branches: which way a texel goes is not to be predicted.
             let limit = best[k].bar * rise;
             let near = (rise > 0.0) & (xs.gap2[u] + ys.gap2[v] < limit * limit * SLACK);
             // [`Slopes::may_fall`] at the texel's own centres.
-            let (tx, ty) = (xs.fall[u], ys.fall[v]);
-            let falls = !self.falls_only || m + tx + ty > -1e-9 * (m.abs() + tx.abs() + ty.abs());
+            let falls = !self.falls_only || Slopes::admits(m, xs.fall[u], ys.fall[v]);
             passed |= ((near & falls) as u16) << k;
         }
         passed
@@ -1084,10 +1101,12 @@ impl<R: CellBound> Search<'_, R> {
     fn lines(&self, node: Pending, rect: Rect) -> (Lines, Lines) {
         let (wx, wy) = &self.window;
         let block = &self.levels[node.level as usize];
-        // Slopes are held only for a rule that falls only (and asked only then).
-        let (gx, gy) = match block.slopes.get(block.index(node.x as usize, node.y as usize)) {
-            Some(slopes) => (slopes.gx, slopes.gy),
-            None => ([0; 2], [0; 2]),
+        // Slopes are held (and asked) only for a rule that falls only.
+        let (gx, gy) = if self.falls_only {
+            let slopes = &block.slopes[block.index(node.x as usize, node.y as usize)];
+            (slopes.gx, slopes.gy)
+        } else {
+            ([0; 2], [0; 2])
         };
         let (sw, sh) = self.size(node);
         (
@@ -1096,12 +1115,11 @@ impl<R: CellBound> Search<'_, R> {
         )
     }
 
-    /// A small block copy `node` (level ≤ [`DIRECT`]) for each of the `live` texels
-    /// (offsets from (gi, gj)): the
-    /// block tested for each texel on its own ([`Search::own_tests`]), and the cells of
-    /// those it passes for. Whether a bar narrowed. Kept out of line: the walk above it runs
-    /// tighter without it (8.62 → 8.48 G instructions on the 512² diagonal wave, 11.57 →
-    /// 11.39 G on the egg crate).
+    /// A small block copy `node` (level ≤ [`DIRECT`]) for each of the `live` texels (offsets
+    /// from (gi, gj)): the block tested for each texel on its own ([`Search::own_tests`]),
+    /// and the cells of those it passes for. Whether a bar narrowed. Kept out of line: the
+    /// walk above it runs tighter without it (8.62 → 8.48 G instructions on the 512²
+    /// diagonal wave, 11.57 → 11.39 G on the egg crate).
     #[inline(never)]
     fn small_block(
         &self,
@@ -1122,10 +1140,7 @@ impl<R: CellBound> Search<'_, R> {
         let cells = &self.levels[0];
         let span = 1usize << level;
         let (x0, y0) = (node.x as usize * span, node.y as usize * span);
-        let mut left = passed;
-        while left != 0 {
-            let k = left.trailing_zeros() as usize;
-            left &= left - 1;
+        for k in each_bit(passed) {
             let ((u, v), dp) = live.at[k];
             let (x, y) = ((xs.lo[u], xs.hi[u]), (ys.lo[v], ys.hi[v]));
             let best = &mut best[k];
@@ -1426,9 +1441,10 @@ impl Lines {
         let mut lines =
             Lines { lo: [0; TILE], hi: [0; TILE], side: [0; TILE], gap2: [0.0; TILE], fall: [0.0; TILE] };
         let half = (1i64 << level) as f64 / 2.0;
-        let (g0, g1) = (2.0 * g[0] as f64, 2.0 * g[1] as f64);
         for u in 0..count.min(TILE) {
             let a = a - u as i64;
+            // [`Search::axis`] for a group of one, written out with the offsets it leaves out
+            // (through it, with its Option, the 512² egg crate took 1 % more instructions).
             let (lo, hi) = (a.max(window.start), (a + size).min(window.end));
             let side = if lo >= 0 {
                 2
@@ -1443,7 +1459,7 @@ impl Lines {
             lines.hi[u] = hi;
             lines.side[u] = side * weight;
             lines.gap2[u] = if lo < hi { gap * gap * scale } else { f64::INFINITY };
-            lines.fall[u] = (g0 * c).max(g1 * c);
+            lines.fall[u] = Slopes::most(g, (c, c));
         }
         lines
     }

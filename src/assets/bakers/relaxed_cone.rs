@@ -125,7 +125,9 @@ impl CellBound for Relaxed {
         let (ia, ib, ic) = cells.patch_bytes(k);
         let (ia, ib, ic) = (ia as f64, ib as f64, ic as f64);
         let f = |x: f64, y: f64| (ia + ic * y) * (x - px) + (ib + ic * x) * (y - py);
-        if [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().all(|&(x, y)| f(x, y) <= 0.0) {
+        const CORNERS: [(f64, f64); 4] = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
+        let corner_f = CORNERS.map(|(x, y)| f(x, y));
+        if corner_f.iter().all(|&f| f <= 0.0) {
             return MAX_RATIO;
         }
         if apex_cell {
@@ -166,10 +168,10 @@ impl CellBound for Relaxed {
         let most = |k: f64| k.abs().max((k + k3).abs());
         let v = step * (most(k1) + most(k2)) + k3.abs() * step * step;
         let (mut lo, mut hi, mut held) = (0.0f64, f64::INFINITY, true);
-        for (&(x, y), t) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().zip(corner_depths) {
+        for ((&(x, y), t), f) in CORNERS.iter().zip(corner_depths).zip(corner_f) {
             // g − δ with a margin far above its rounding, and F.
             let e = ux * (x - px) / w + uy * (y - py) / h + bar * (t - dp) - delta - 1e-12;
-            let big_f = f(x, y) + v;
+            let big_f = f + v;
             if big_f > 0.0 {
                 hi = hi.min(e / big_f);
             } else if big_f < 0.0 {
