@@ -562,11 +562,16 @@ impl Slopes {
     }
 
     /// Whether a block whose largest g · (corner − centre) is `m` may fall away from p, the
-    /// largest g · (c − p) being `tx` along x and `ty` along y ([`Slopes::most`]).
+    /// largest g · (c − p) being `tx` along x and `ty` along y ([`Slopes::most`]). Exact, with
+    /// no slack: all three are whole numbers of 510ths (gradients in whole 255ths, centres on
+    /// whole or half texels from p), so their sum is the bound on f itself, and where it is 0
+    /// no corner has f > 0, which the relaxed bound's own test asks, in exact 255ths too.
+    /// (The relative slack this had, from when f was rounded, took three magnitudes and a
+    /// product in the search's most frequent test: 7.91 → 7.45 G instructions on the 512²
+    /// diagonal wave, the same blocks passed, the same maps.)
     #[inline(always)]
     fn admits(m: f64, tx: f64, ty: f64) -> bool {
-        // The slack covers the bound's own rounding of f.
-        m + (tx + ty) > -1e-9 * (m.abs() + tx.abs() + ty.abs())
+        m + (tx + ty) > 0.0
     }
 }
 
