@@ -187,7 +187,6 @@ impl CellBound for Relaxed {
         // of its shallowest corner is not below `least` holds no sub-square that is (the
         // patch's extremes on a square lie at its corners), so it is skipped whole. Only
         // sub-squares below `best` matter (above it this returns MAX_RATIO).
-        let step = 1.0 / SPLIT as f64;
         let mut least = bar;
         // Squares as (x, y, side) in units of `step`, in bytes (so that the stack is set up
         // without a call to memset).
