@@ -315,6 +315,15 @@ pub trait CellBound: Sync {
     fn strip_depth(&self, cells: &Cells, k: usize, _strip: Strip) -> (f64, f64) {
         (cells.min(k), 0.0)
     }
+
+    /// The side (texels) of the squares the bound takes apart, where away from p it is
+    /// never below the least over the squares S of `distance(S) / (p.depth − depth of S's
+    /// shallowest corner)` (MAX_RATIO where none is below `best`): then a block that lies
+    /// wholly above a plane tilted toward p cannot narrow the cone ([`Slants`]). None: no
+    /// such squares (the search does not try that test).
+    fn square_side(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Where a cell lies beside a texel's row or column: for a row, a cell whose edges lie
@@ -607,6 +616,18 @@ struct Pending {
 /// exact bound is below the best ratio (keeping a few more costs nothing but time).
 const SLACK: f64 = 1.0 + 1e-9;
 
+/// Blocks of this level (4 × 4 cells) taken from the stack are first tried by their
+/// [`Slants`]. (Levels 2 and 3 both, 8 bars held: 6.21 G instructions on the 512² low
+/// bumps where level 2 alone took 6.33 G, but 7.40 G on the diagonal wave, the slowest
+/// field, where it took 7.32 G.)
+const SLANTED: usize = 2;
+
+/// The bars at which [`Slants`] are held: k / SLANT_STEPS for k = 0 ..= SLANT_STEPS. (With
+/// 32, as many blocks were refuted as with 8 — 33.1 against 33.0 % of those tried on the
+/// 512² diagonal wave — at more cost to build; 4 took 7.27 G instructions there, 8 7.32 G,
+/// 2 7.29 G.)
+const SLANT_STEPS: usize = 4;
+
 /// Blocks at this level or below (2 × 2 cells) are searched cell by cell.
 const DIRECT: usize = 1;
 
@@ -693,6 +714,8 @@ struct Search<'a, R: CellBound> {
     window: (std::ops::Range<i64>, std::ops::Range<i64>),
     /// The bar of a texel with no bound yet.
     widest_bar: f64,
+    /// Per block of level [`SLANTED`], for a rule with [squares](CellBound::square_side).
+    slants: Option<Slants>,
 }
 
 impl<'a, R: CellBound> Search<'a, R> {
@@ -733,7 +756,114 @@ impl<'a, R: CellBound> Search<'a, R> {
             },
             window: (rule.window(w), rule.window(h)),
             widest_bar: bucket_floor(MAX_RATIO),
+            slants: rule
+                .square_side()
+                .filter(|_| pyramid.levels.len() > SLANTED)
+                .map(|side| Slants::new(d, &pyramid.levels[SLANTED], side)),
         }
+    }
+}
+
+/// Per block of the pyramid's level [`SLANTED`], what a plane tilted toward a texel p
+/// along an axis asks of it. For any unit vector n, |y − p| ≥ n · (y − p), so a square S of
+/// the rule's ([`CellBound::square_side`], side σ) whose shallowest corner is z lies at
+/// least n · (z − p) − δ from p, δ = σ·|n| the most n · y varies across S (in texture
+/// units), and narrows p's cone below `bar` only where β · D(z) + n · (z − p) < β · d_p + δ
+/// (β = bar). Over a cell the left side is bilinear, least at a corner: a block none of
+/// whose texel points satisfies it holds no such square. With n along +x from p and the
+/// block's first column a texels from it, n · (y − p) = (a + c) / W at the point's column
+/// c, so the block is refuted where ψ(β) + a / W ≥ β · d_p + δ, ψ(β) = min over its points
+/// of β · D + c / W; likewise along −x (c counted from the far side), +y and −y. ψ is the
+/// least of lines in β, so concave: it is held at β = k / [`SLANT_STEPS`], rounded down,
+/// and read between by its chord, which lies below it. On smooth fields the blocks the
+/// search spends its time on lie along the texel's row or column, on the way to cells
+/// whose bound nearly ties the cone (the nearest corner and the shallowest, taken apart,
+/// refute such a block only when it is small), and there n along the axis is nearly the
+/// direction to every point of the block.
+struct Slants {
+    /// Per block (by rows of the level), ψ at the held bars along +x, −x, +y and −y.
+    psi: Vec<[[f32; SLANT_STEPS + 1]; 4]>,
+    /// Blocks per row of the level.
+    w: usize,
+    /// δ along x and along y (σ / W, σ / H).
+    delta: (f64, f64),
+    /// 1 / W and 1 / H: texels to texture units.
+    inverse: (f64, f64),
+}
+
+impl Slants {
+    /// The slants of `level` ([`SLANTED`]) over field `d`, for squares of `side` texels.
+    fn new(d: &DepthField, level: &Level, side: f64) -> Slants {
+        let (w, h) = (d.width, d.height);
+        let span = 1usize << SLANTED;
+        let (iw, ih) = (1.0 / w as f64, 1.0 / h as f64);
+        let psi = (0..level.w * level.h)
+            .into_par_iter()
+            .map(|k| {
+                let (x0, y0) = (k % level.w * span, k / level.w * span);
+                let (sw, sh) = ((x0 + span).min(w) - x0, (y0 + span).min(h) - y0);
+                let mut psi = [[f64::INFINITY; SLANT_STEPS + 1]; 4];
+                for r in 0..=sh {
+                    let row = (y0 + r) % h * w;
+                    for c in 0..=sw {
+                        let depth = d.data[row + (x0 + c) % w];
+                        let along =
+                            [c as f64 * iw, (sw - c) as f64 * iw, r as f64 * ih, (sh - r) as f64 * ih];
+                        for (psi, e) in psi.iter_mut().zip(along) {
+                            for (step, slot) in psi.iter_mut().enumerate() {
+                                *slot = slot.min(step as f64 / SLANT_STEPS as f64 * depth + e);
+                            }
+                        }
+                    }
+                }
+                // Rounded down by far more than f32's rounding.
+                psi.map(|line| line.map(|v| (v - 1e-6) as f32))
+            })
+            .collect();
+        Slants { psi, w: level.w, delta: (side * iw, side * ih), inverse: (iw, ih) }
+    }
+
+    /// Whether block copy `node` (level [`SLANTED`], `size` cells) holds no square that
+    /// could narrow the cone of any of the `live` texels of `rect` (offsets from its first
+    /// texel): the plane along the axis on which the block lies farthest from the
+    /// rectangle's centre. Blocks within a texel of one of the texels are not tried (the
+    /// cells around an apex are bounded by their slope, not their squares).
+    fn refute(
+        &self,
+        node: Pending,
+        (sw, sh): (i64, i64),
+        rect: Rect,
+        live: &Live,
+        best: &[Best; TILE * TILE],
+    ) -> bool {
+        let inverse = self.inverse;
+        let (a, b) = (node.a as i64, node.b as i64);
+        let (ex, ey) = (rect.w as i64 - 1, rect.h as i64 - 1);
+        if a <= ex && a + sw >= 0 && b <= ey && b + sh >= 0 {
+            return false;
+        }
+        let cx = (2 * a + sw - ex) as f64 * inverse.0;
+        let cy = (2 * b + sh - ey) as f64 * inverse.1;
+        let dir = if cx.abs() >= cy.abs() { (cx < 0.0) as usize } else { 2 + (cy < 0.0) as usize };
+        let psi = &self.psi[node.y as usize * self.w + node.x as usize][dir];
+        let delta = if dir < 2 { self.delta.0 } else { self.delta.1 };
+        each_bit(live.bits).all(|k| {
+            let ((u, v), dp) = live.at[k];
+            let (u, v) = (u as i64, v as i64);
+            // n · (y − p) at the block's near side, texture units.
+            let near = match dir {
+                0 => (a - u) as f64 * inverse.0,
+                1 => (u - a - sw) as f64 * inverse.0,
+                2 => (b - v) as f64 * inverse.1,
+                _ => (v - b - sh) as f64 * inverse.1,
+            };
+            let beta = best[k].bar * SLACK;
+            let t = beta * SLANT_STEPS as f64;
+            let step = (t as usize).min(SLANT_STEPS - 1);
+            let f = t - step as f64;
+            let chord = psi[step] as f64 * (1.0 - f) + psi[step + 1] as f64 * f;
+            chord + near >= beta * dp + delta + 1e-9
+        })
     }
 }
 
@@ -1028,6 +1158,13 @@ impl<R: CellBound> Search<'_, R> {
                     all = group(best);
                 }
                 continue;
+            }
+            if level == SLANTED {
+                if let Some(slants) = &self.slants {
+                    if slants.refute(node, self.size(node), rect, &texels, best) {
+                        continue;
+                    }
+                }
             }
             // The children's axes, two along x and two along y, each made once.
             let (cl, child) = (&self.levels[level - 1], level as u32 - 1);
@@ -1646,6 +1783,66 @@ mod tests {
                 }
             }
             assert!(skipped * 4 > on_strips, "{name}: {skipped} of {on_strips} blocks on strips skipped");
+        }
+    }
+
+    #[test]
+    fn a_block_is_refuted_by_its_slants_only_where_none_of_its_cells_bounds_the_cone() {
+        // For every texel alone and every copy of every 4 × 4 block in its window, at a bar
+        // just above the least bound the block's cells put on its cone, the slants must not
+        // refute the block; at that least itself they may, and on these fields often do.
+        use super::{Best, Live, Rect, SLANTED, TILE};
+        use crate::assets::bakers::relaxed_cone::Relaxed;
+        for (name, h) in strip_fields() {
+            let d = DepthField::from_height(&h);
+            let cells = Cells::new(&d);
+            let pyramid = Pyramid::new(&cells, &Relaxed.subsets(), true);
+            let search = Search::new(&d, &cells, &Relaxed, &pyramid);
+            let slants = search.slants.as_ref().expect("the relaxed rule has squares");
+            let (n, (wx, wy)) = (d.width as i64, &search.window);
+            let span = 1i64 << SLANTED;
+            let (mut tried, mut refuted) = (0, 0);
+            for j in 0..d.height {
+                for i in 0..d.width {
+                    let dp = d.data[j * d.width + i];
+                    let apex = Apex { i, j, depth: dp };
+                    let live = Live { bits: 1, at: [((0, 0), dp); TILE * TILE] };
+                    let rect = Rect { u0: 0, v0: 0, w: 1, h: 1 };
+                    for b in wy.clone().filter(|b| (j as i64 + b).rem_euclid(n) % span == 0) {
+                        for a in wx.clone().filter(|a| (i as i64 + a).rem_euclid(n) % span == 0) {
+                            let (x, y) =
+                                ((i as i64 + a).rem_euclid(n) / span, (j as i64 + b).rem_euclid(n) / span);
+                            let node = Pending {
+                                key: 0.0,
+                                level: SLANTED as u32,
+                                x: x as u32,
+                                y: y as u32,
+                                a: a as i32,
+                                b: b as i32,
+                            };
+                            let (sw, sh) = search.size(node);
+                            let least = (0..sh)
+                                .flat_map(|r| (0..sw).map(move |c| (c, r)))
+                                .map(|(c, r)| Relaxed.bound(&cells, apex, a + c, b + r, MAX_RATIO))
+                                .fold(MAX_RATIO, f64::min);
+                            let at = |bar: f64| {
+                                let mut best = [Best { ratio: bar, bar, by: None }; TILE * TILE];
+                                best[0].bar = bar;
+                                slants.refute(node, (sw, sh), rect, &live, &best)
+                            };
+                            if least < MAX_RATIO {
+                                assert!(
+                                    !at(least * (1.0 + 1e-6)),
+                                    "{name}: texel ({i}, {j}), block at ({a}, {b}) refuted, a cell bounds it at {least}"
+                                );
+                            }
+                            tried += 1;
+                            refuted += at(least) as usize;
+                        }
+                    }
+                }
+            }
+            assert!(refuted * 4 > tried, "{name}: {refuted} of {tried} blocks refuted");
         }
     }
 

@@ -253,6 +253,12 @@ impl CellBound for Relaxed {
         true
     }
 
+    /// The sub-squares: away from the apex the bound is the least over the falling ones
+    /// (or the cell's own bound, above that least).
+    fn square_side(&self) -> Option<f64> {
+        Some(1.0 / SPLIT as f64)
+    }
+
     /// The shallowest corner of the sub-squares that have a corner where the surface may
     /// fall away from some texel for which the cell lies on `strip`, and how far into the
     /// cell the nearest of them begins. On a strip f is linear in the cell's offset along
