@@ -13,7 +13,10 @@
 //!   ratio of one of the cells, never below the exact minimum and stored as the same byte —
 //!   the same map — in parallel over bands of rows (rayon). For the relaxed bound, which
 //!   only cells whose surface falls away from p obey, each block also carries the range of
-//!   its slopes ([`Slopes`]), so whole blocks that cannot fall away from p are skipped.
+//!   its slopes ([`Slopes`]), so whole blocks that cannot fall away from p are skipped; and
+//!   for a rule that bounds by squares ([`CellBound::square_side`]) each 4 × 4 block holds
+//!   what a plane tilted along each axis asks of it ([`Slants`]), which refutes blocks whose
+//!   cells nearly tie the cone where distance and rise taken apart do not.
 //!
 //! Distances wrap, as the materials tile: the cells a texel p sees are a window of offsets
 //! from it, by default each cell once at its nearest copy (a ∈ [−W/2, W/2), b ∈ [−H/2, H/2)),
