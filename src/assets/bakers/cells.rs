@@ -1733,6 +1733,45 @@ mod tests {
         }
     }
 
+    /// The relaxed rule's search over each of the strip fields, for `check` (the field's
+    /// name, its cells and the search).
+    fn on_strip_fields(
+        mut check: impl FnMut(&str, &Cells, &Search<'_, crate::assets::bakers::relaxed_cone::Relaxed>),
+    ) {
+        use crate::assets::bakers::relaxed_cone::Relaxed;
+        for (name, h) in strip_fields() {
+            let d = DepthField::from_height(&h);
+            let cells = Cells::new(&d);
+            let pyramid = Pyramid::new(&cells, &Relaxed.subsets(), true);
+            check(name, &cells, &Search::new(&d, &cells, &Relaxed, &pyramid));
+        }
+    }
+
+    /// Every texel of the square field `d` and every copy in its `window` of every block of
+    /// `level`: the texel as an apex and the block copy, by its first cell's offset from it.
+    fn each_block_copy(
+        d: &DepthField,
+        (wx, wy): &(std::ops::Range<i64>, std::ops::Range<i64>),
+        level: u32,
+        mut visit: impl FnMut(Apex, Pending),
+    ) {
+        let (n, span) = (d.width as i64, 1i64 << level);
+        for j in 0..d.height {
+            for i in 0..d.width {
+                let apex = Apex { i, j, depth: d.data[j * d.width + i] };
+                for b in wy.clone().filter(|b| (j as i64 + b).rem_euclid(n) % span == 0) {
+                    for a in wx.clone().filter(|a| (i as i64 + a).rem_euclid(n) % span == 0) {
+                        let (x, y) =
+                            ((i as i64 + a).rem_euclid(n) / span, (j as i64 + b).rem_euclid(n) / span);
+                        let node =
+                            Pending { key: 0.0, level, x: x as u32, y: y as u32, a: a as i32, b: b as i32 };
+                        visit(apex, node);
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_block_on_a_strip_is_refuted_only_where_none_of_its_cells_bounds_the_cone() {
         // The search skips a 2 × 2 block lying wholly on a texel's strips by the least of its
@@ -1740,53 +1779,34 @@ mod tests {
         // the least bound its cells put on the texel's cone (just above it), the block must not
         // be skipped; below that bar it may be, and on these fields often is.
         use crate::assets::bakers::relaxed_cone::Relaxed;
-        for (name, h) in strip_fields() {
-            let d = DepthField::from_height(&h);
-            let cells = Cells::new(&d);
-            let pyramid = Pyramid::new(&cells, &Relaxed.subsets(), true);
-            let search = Search::new(&d, &cells, &Relaxed, &pyramid);
-            let (n, (wx, wy)) = (d.width as i64, &search.window);
+        on_strip_fields(|name, cells, search| {
             let (mut on_strips, mut skipped) = (0, 0);
-            for j in 0..d.height {
-                for i in 0..d.width {
-                    let apex = Apex { i, j, depth: d.data[j * d.width + i] };
-                    // Every copy of every block: its first cell's offset a, b from the texel.
-                    for b in wy.clone().filter(|b| (j as i64 + b).rem_euclid(n) % 2 == 0) {
-                        for a in wx.clone().filter(|a| (i as i64 + a).rem_euclid(n) % 2 == 0) {
-                            let (x, y) = ((i as i64 + a).rem_euclid(n) / 2, (j as i64 + b).rem_euclid(n) / 2);
-                            let node = Pending {
-                                key: 0.0,
-                                level: 1,
-                                x: x as u32,
-                                y: y as u32,
-                                a: a as i32,
-                                b: b as i32,
-                            };
-                            if search.axes(node, (0, 0)).is_none() {
-                                continue;
-                            }
-                            let (x, y) = ((a, (a + 2).min(wx.end)), (b, (b + 2).min(wy.end)));
-                            if Strip::of(a, b).is_none() || Strip::of(a + 1, b + 1).is_none() {
-                                continue;
-                            }
-                            let least = [(0, 0), (1, 0), (0, 1), (1, 1)]
-                                .map(|(c, r)| Relaxed.bound(&cells, apex, a + c, b + r, MAX_RATIO))
-                                .into_iter()
-                                .fold(MAX_RATIO, f64::min);
-                            if least < MAX_RATIO {
-                                assert!(
-                                    !search.block_off_strip(node, x, y, apex.depth, least * (1.0 + 1e-6)),
-                                    "{name}: texel ({i}, {j}), block at ({a}, {b}) skipped, a cell bounds it at {least}"
-                                );
-                            }
-                            on_strips += 1;
-                            skipped += search.block_off_strip(node, x, y, apex.depth, least) as usize;
-                        }
-                    }
+            let wx = &search.window.0;
+            each_block_copy(search.d, &search.window, 1, |apex, node| {
+                let (a, b) = (node.a as i64, node.b as i64);
+                let (wy, (i, j)) = (&search.window.1, (apex.i, apex.j));
+                if search.axes(node, (0, 0)).is_none() {
+                    return;
                 }
-            }
+                let (x, y) = ((a, (a + 2).min(wx.end)), (b, (b + 2).min(wy.end)));
+                if Strip::of(a, b).is_none() || Strip::of(a + 1, b + 1).is_none() {
+                    return;
+                }
+                let least = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                    .map(|(c, r)| Relaxed.bound(cells, apex, a + c, b + r, MAX_RATIO))
+                    .into_iter()
+                    .fold(MAX_RATIO, f64::min);
+                if least < MAX_RATIO {
+                    assert!(
+                        !search.block_off_strip(node, x, y, apex.depth, least * (1.0 + 1e-6)),
+                        "{name}: texel ({i}, {j}), block at ({a}, {b}) skipped, a cell bounds it at {least}"
+                    );
+                }
+                on_strips += 1;
+                skipped += search.block_off_strip(node, x, y, apex.depth, least) as usize;
+            });
             assert!(skipped * 4 > on_strips, "{name}: {skipped} of {on_strips} blocks on strips skipped");
-        }
+        });
     }
 
     #[test]
@@ -1796,57 +1816,33 @@ mod tests {
         // refute the block; at that least itself they may, and on these fields often do.
         use super::{Best, Live, Rect, SLANTED, TILE};
         use crate::assets::bakers::relaxed_cone::Relaxed;
-        for (name, h) in strip_fields() {
-            let d = DepthField::from_height(&h);
-            let cells = Cells::new(&d);
-            let pyramid = Pyramid::new(&cells, &Relaxed.subsets(), true);
-            let search = Search::new(&d, &cells, &Relaxed, &pyramid);
+        on_strip_fields(|name, cells, search| {
             let slants = search.slants.as_ref().expect("the relaxed rule has squares");
-            let (n, (wx, wy)) = (d.width as i64, &search.window);
-            let span = 1i64 << SLANTED;
             let (mut tried, mut refuted) = (0, 0);
-            for j in 0..d.height {
-                for i in 0..d.width {
-                    let dp = d.data[j * d.width + i];
-                    let apex = Apex { i, j, depth: dp };
-                    let live = Live { bits: 1, at: [((0, 0), dp); TILE * TILE] };
-                    let rect = Rect { u0: 0, v0: 0, w: 1, h: 1 };
-                    for b in wy.clone().filter(|b| (j as i64 + b).rem_euclid(n) % span == 0) {
-                        for a in wx.clone().filter(|a| (i as i64 + a).rem_euclid(n) % span == 0) {
-                            let (x, y) =
-                                ((i as i64 + a).rem_euclid(n) / span, (j as i64 + b).rem_euclid(n) / span);
-                            let node = Pending {
-                                key: 0.0,
-                                level: SLANTED as u32,
-                                x: x as u32,
-                                y: y as u32,
-                                a: a as i32,
-                                b: b as i32,
-                            };
-                            let (sw, sh) = search.size(node);
-                            let least = (0..sh)
-                                .flat_map(|r| (0..sw).map(move |c| (c, r)))
-                                .map(|(c, r)| Relaxed.bound(&cells, apex, a + c, b + r, MAX_RATIO))
-                                .fold(MAX_RATIO, f64::min);
-                            let at = |bar: f64| {
-                                let mut best = [Best { ratio: bar, bar, by: None }; TILE * TILE];
-                                best[0].bar = bar;
-                                slants.refute(node, (sw, sh), rect, &live, &best)
-                            };
-                            if least < MAX_RATIO {
-                                assert!(
-                                    !at(least * (1.0 + 1e-6)),
-                                    "{name}: texel ({i}, {j}), block at ({a}, {b}) refuted, a cell bounds it at {least}"
-                                );
-                            }
-                            tried += 1;
-                            refuted += at(least) as usize;
-                        }
-                    }
+            let rect = Rect { u0: 0, v0: 0, w: 1, h: 1 };
+            each_block_copy(search.d, &search.window, SLANTED as u32, |apex, node| {
+                let (a, b, (i, j)) = (node.a as i64, node.b as i64, (apex.i, apex.j));
+                let live = Live { bits: 1, at: [((0, 0), apex.depth); TILE * TILE] };
+                let (sw, sh) = search.size(node);
+                let least = (0..sh)
+                    .flat_map(|r| (0..sw).map(move |c| (c, r)))
+                    .map(|(c, r)| Relaxed.bound(cells, apex, a + c, b + r, MAX_RATIO))
+                    .fold(MAX_RATIO, f64::min);
+                let at = |bar: f64| {
+                    let best = [Best { ratio: bar, bar, by: None }; TILE * TILE];
+                    slants.refute(node, (sw, sh), rect, &live, &best)
+                };
+                if least < MAX_RATIO {
+                    assert!(
+                        !at(least * (1.0 + 1e-6)),
+                        "{name}: texel ({i}, {j}), block at ({a}, {b}) refuted, a cell bounds it at {least}"
+                    );
                 }
-            }
+                tried += 1;
+                refuted += at(least) as usize;
+            });
             assert!(refuted * 4 > tried, "{name}: {refuted} of {tried} blocks refuted");
-        }
+        });
     }
 
     #[test]
