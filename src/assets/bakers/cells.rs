@@ -1781,10 +1781,9 @@ mod tests {
         use crate::assets::bakers::relaxed_cone::Relaxed;
         on_strip_fields(|name, cells, search| {
             let (mut on_strips, mut skipped) = (0, 0);
-            let wx = &search.window.0;
+            let (wx, wy) = &search.window;
             each_block_copy(search.d, &search.window, 1, |apex, node| {
-                let (a, b) = (node.a as i64, node.b as i64);
-                let (wy, (i, j)) = (&search.window.1, (apex.i, apex.j));
+                let (a, b, (i, j)) = (node.a as i64, node.b as i64, (apex.i, apex.j));
                 if search.axes(node, (0, 0)).is_none() {
                     return;
                 }
