@@ -456,34 +456,52 @@ impl Pyramid {
             }
             (lw, lh) = (lw.div_ceil(2), lh.div_ceil(2));
         }
-        {
-            let base = &mut levels[0];
-            for k in 0..w * h {
-                let i = base.index(k % w, k / w);
-                let min = &mut base.min[i];
-                min[0] = cells.least[k];
-                for (s, member) in subsets.iter().enumerate() {
-                    if member(cells, k) {
-                        min[s + 1] = min[0];
+        // Each level a pair of rows at a time (the pairs lie apart in memory), in parallel.
+        let base = &mut levels[0];
+        base.min.par_chunks_mut(2 * w).enumerate().for_each(|(pair, out)| {
+            for (dy, j) in (2 * pair..(2 * pair + 2).min(h)).enumerate() {
+                for i in 0..w {
+                    let k = j * w + i;
+                    let min = &mut out[2 * i + dy];
+                    min[0] = cells.least[k];
+                    for (s, member) in subsets.iter().enumerate() {
+                        if member(cells, k) {
+                            min[s + 1] = min[0];
+                        }
                     }
                 }
             }
-        }
+        });
         for l in 1..levels.len() {
             let (done, rest) = levels.split_at_mut(l);
             let (prev, next) = (&done[l - 1], &mut rest[0]);
-            for y in 0..prev.h {
-                for x in 0..prev.w {
-                    let (child, k) = (prev.min[prev.index(x, y)], next.index(x / 2, y / 2));
-                    let min = &mut next.min[k];
-                    for s in 0..SUBSETS {
-                        min[s] = min[s].min(child[s]);
+            let (nw, nh) = (next.w, next.h);
+            next.min.par_chunks_mut(2 * nw).enumerate().for_each(|(pair, out)| {
+                for (dy, y) in (2 * pair..(2 * pair + 2).min(nh)).enumerate() {
+                    for x in 0..nw {
+                        let min = &mut out[2 * x + dy];
+                        for cy in 2 * y..(2 * y + 2).min(prev.h) {
+                            for cx in 2 * x..(2 * x + 2).min(prev.w) {
+                                let child = prev.min[prev.index(cx, cy)];
+                                for s in 0..SUBSETS {
+                                    min[s] = min[s].min(child[s]);
+                                }
+                            }
+                        }
                     }
                 }
-            }
+            });
         }
         if slopes {
-            levels.par_iter_mut().enumerate().for_each(|(level, out)| Slopes::fill(cells, level, out));
+            let exact = levels.len().min(Slopes::EXACT + 1);
+            levels[..exact]
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(level, out)| Slopes::fill(cells, level, out));
+            for l in exact..levels.len() {
+                let (done, rest) = levels.split_at_mut(l);
+                Slopes::merge(&done[l - 1], l, &mut rest[0]);
+            }
         }
         Pyramid { levels }
     }
@@ -517,6 +535,46 @@ struct Slopes {
 
 impl Slopes {
     const NONE: Slopes = Slopes { gx: [i16::MAX, i16::MIN], gy: [i16::MAX, i16::MIN], m: i32::MIN };
+
+    /// Levels up to this one are filled from the cells' corners, exactly; those above from
+    /// their children ([`Slopes::merge`]).
+    const EXACT: usize = 1;
+
+    /// The slopes of every block of `level` from those of its children (level − 1): the
+    /// ranges their union, exactly, and `m` at most the most over the children of their
+    /// own `m` plus the most of g · (child's centre − block's centre) over their ranges —
+    /// never below the exact `m`, so a block is never refuted that [`Slopes::fill`] would
+    /// let through. (Each exact level is a pass over every corner of the field.)
+    fn merge(prev: &Level, level: usize, out: &mut Level) {
+        // The children's centres lie half a child's span (in texels: that many half texels)
+        // either way of the block's along each axis.
+        let half = 1i32 << (level - 1);
+        let (ow, oh) = (out.w, out.h);
+        out.slopes.par_chunks_mut(2 * ow).enumerate().for_each(|(pair, slopes)| {
+            for (dy, y) in (2 * pair..(2 * pair + 2).min(oh)).enumerate() {
+                for x in 0..ow {
+                    let mut s = Slopes::NONE;
+                    for cy in 2 * y..(2 * y + 2).min(prev.h) {
+                        for cx in 2 * x..(2 * x + 2).min(prev.w) {
+                            let child = prev.slopes[prev.index(cx, cy)];
+                            if child.m == i32::MIN {
+                                continue;
+                            }
+                            let (ox, oy) = (
+                                if cx % 2 == 0 { -half } else { half },
+                                if cy % 2 == 0 { -half } else { half },
+                            );
+                            let most = |g: [i16; 2], o: i32| (g[0] as i32 * o).max(g[1] as i32 * o);
+                            s.gx = [s.gx[0].min(child.gx[0]), s.gx[1].max(child.gx[1])];
+                            s.gy = [s.gy[0].min(child.gy[0]), s.gy[1].max(child.gy[1])];
+                            s.m = s.m.max(child.m + most(child.gx, ox) + most(child.gy, oy));
+                        }
+                    }
+                    slopes[2 * x + dy] = s;
+                }
+            }
+        });
+    }
 
     /// The slopes of every block of one level, from every corner of its cells (gathered a
     /// row of blocks at a time).
@@ -660,37 +718,44 @@ pub fn min_by_search<R: CellBound>(d: &DepthField, cells: &Cells, rule: &R, prog
     let search = Search::new(d, cells, rule, &pyramid);
     let mut out = vec![0.0; w * h];
     progress.start(h as u64);
-    // Bands of rows, each searched in order so texels can start from their neighbours'.
-    const BAND: usize = 8 * TILE;
-    out.par_chunks_mut(w * BAND).enumerate().for_each(|(band, rows)| {
-        let mut scratch = Scratch { stack: Vec::with_capacity(256), xs: Vec::new(), ys: Vec::new() };
-        // Per column, the cell that bounded the cone of the last texel searched in it, as an
-        // offset from that texel.
-        let mut below: Vec<Option<(i64, i64)>> = vec![None; w];
-        let band_rows = rows.len() / w;
-        for r0 in (0..band_rows).step_by(TILE) {
-            let th = TILE.min(band_rows - r0);
-            progress.advance(th as u64);
-            // Per row of the tile, the cell that bounded the cone of the texel to its left.
-            let mut left = [None; TILE];
-            for i0 in (0..w).step_by(TILE) {
-                let tw = TILE.min(w - i0);
-                let found =
-                    search.tile((i0, band * BAND + r0), (tw, th), &left, &below[i0..i0 + tw], &mut scratch);
-                for v in 0..th {
-                    for u in 0..tw {
-                        rows[(r0 + v) * w + i0 + u] = found[v * TILE + u].0;
-                    }
-                    left[v] = found[v * TILE + tw - 1].1;
+    // Bands of rows, each searched in order so texels can start from their neighbours',
+    // taken by the workers one at a time as they come free, narrower toward the end so that
+    // none waits long for the last ([`band_rows`]).
+    let workers = rayon::current_num_threads().max(1);
+    let mut bands = Vec::new();
+    let (mut rest, mut j0) = (&mut out[..], 0);
+    while !rest.is_empty() {
+        let rows = band_rows(rest.len() / w, workers);
+        let (band, tail) = rest.split_at_mut(rows * w);
+        bands.push((j0, band));
+        (rest, j0) = (tail, j0 + rows);
+    }
+    let queue = std::sync::Mutex::new(bands.into_iter());
+    let next = || queue.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).next();
+    rayon::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|_| {
+                while let Some((j0, rows)) = next() {
+                    search.band(j0, rows, progress);
                 }
-                for u in 0..tw {
-                    below[i0 + u] = found[(th - 1) * TILE + u].1;
-                }
-            }
+            });
         }
     });
     out
 }
+
+/// The rows of the next band when `left` rows remain for `workers`: [`BAND`] while many
+/// remain, then about a (2 · workers)th of what remains, in whole tiles (at least one), so
+/// the last bands are short and the workers finish together. (Bands of 32 rows throughout
+/// left one of two workers idle for the last 0.23 s of 4.6 on the 1024² diagonal wave.)
+fn band_rows(left: usize, workers: usize) -> usize {
+    let share = left.div_ceil(2 * workers).div_ceil(TILE) * TILE;
+    share.clamp(TILE, BAND).min(left)
+}
+
+/// Rows searched in order by one worker, each tile starting from its neighbours' cells:
+/// the first row of a band has no neighbour below to start from.
+const BAND: usize = 8 * TILE;
 
 /// What every texel's search shares: the field, its cells and their pyramids.
 struct Search<'a, R: CellBound> {
@@ -1027,6 +1092,36 @@ fn blocks_along(p: usize, n: usize, span: usize, (lo, hi): (i64, i64), out: &mut
 }
 
 impl<R: CellBound> Search<'_, R> {
+    /// The texels of the rows from `j0` that `rows` holds, searched a row of tiles at a time
+    /// from the bottom, each tile starting from the cells that bounded its neighbours' cones.
+    fn band(&self, j0: usize, rows: &mut [f64], progress: &Progress) {
+        let w = self.d.width;
+        let mut scratch = Scratch { stack: Vec::with_capacity(256), xs: Vec::new(), ys: Vec::new() };
+        // Per column, the cell that bounded the cone of the last texel searched in it, as an
+        // offset from that texel.
+        let mut below: Vec<Option<(i64, i64)>> = vec![None; w];
+        let band_rows = rows.len() / w;
+        for r0 in (0..band_rows).step_by(TILE) {
+            let th = TILE.min(band_rows - r0);
+            progress.advance(th as u64);
+            // Per row of the tile, the cell that bounded the cone of the texel to its left.
+            let mut left = [None; TILE];
+            for i0 in (0..w).step_by(TILE) {
+                let tw = TILE.min(w - i0);
+                let found = self.tile((i0, j0 + r0), (tw, th), &left, &below[i0..i0 + tw], &mut scratch);
+                for v in 0..th {
+                    for u in 0..tw {
+                        rows[(r0 + v) * w + i0 + u] = found[v * TILE + u].0;
+                    }
+                    left[v] = found[v * TILE + tw - 1].1;
+                }
+                for u in 0..tw {
+                    below[i0 + u] = found[(th - 1) * TILE + u].1;
+                }
+            }
+        }
+    }
+
     /// The cone ratios of the tw × th texels from (i0, j0), at [v · TILE + u], and the cells
     /// that bound them. `left[v]` bounded the cone of the texel left of row v, `below[u]` that
     /// of the texel below column u (as offsets from those texels): mostly the same cell
@@ -1842,6 +1937,63 @@ mod tests {
             });
             assert!(refuted * 4 > tried, "{name}: {refuted} of {tried} blocks refuted");
         });
+    }
+
+    #[test]
+    fn the_bands_cover_every_row_once_in_whole_tiles_and_narrow_toward_the_end() {
+        use super::{band_rows, BAND, TILE};
+        for workers in 1..=4 {
+            for h in [1, 3, 4, 7, 32, 33, 100, 512, 1024, 4099] {
+                let (mut rows, mut widths) = (0, Vec::new());
+                while rows < h {
+                    let band = band_rows(h - rows, workers);
+                    assert!((1..=BAND).contains(&band), "{h} rows, {workers} workers: a band of {band}");
+                    rows += band;
+                    assert!(band % TILE == 0 || rows == h, "{h} rows: a band of {band} in the middle");
+                    widths.push(band);
+                }
+                assert_eq!(rows, h, "{h} rows, {workers} workers");
+                assert!(widths.windows(2).all(|p| p[1] <= p[0]), "{h} rows: {widths:?} widen");
+                if h >= 2 * workers * BAND {
+                    assert_eq!(widths[0], BAND, "{h} rows: {widths:?}");
+                    assert!(*widths.last().unwrap() <= TILE, "{h} rows: {widths:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn slopes_merged_from_the_children_hold_their_ranges_and_never_fall_below_the_corners() {
+        use super::{Level, Slopes};
+        use crate::assets::bakers::relaxed_cone::Relaxed;
+        let mut merged_levels = 0;
+        for (name, h) in super::samples::inputs().into_iter().chain(strip_fields()) {
+            let d = DepthField::from_height(&h);
+            let cells = Cells::new(&d);
+            let pyramid = Pyramid::new(&cells, &Relaxed.subsets(), true);
+            for (level, merged) in pyramid.levels.iter().enumerate().skip(Slopes::EXACT + 1) {
+                // The same level filled from every corner, as the levels below are.
+                let mut exact = Level {
+                    w: merged.w,
+                    h: merged.h,
+                    min: merged.min.clone(),
+                    slopes: merged.slopes.clone(),
+                };
+                exact.slopes.fill(Slopes::NONE);
+                Slopes::fill(&cells, level, &mut exact);
+                for y in 0..merged.h {
+                    for x in 0..merged.w {
+                        let (m, e) = (merged.slopes[merged.index(x, y)], exact.slopes[exact.index(x, y)]);
+                        let at = format!("{name}: level {level} block ({x}, {y})");
+                        assert_eq!((m.gx, m.gy), (e.gx, e.gy), "{at}: ranges");
+                        assert!(m.m >= e.m, "{at}: merged {} below the corners' {}", m.m, e.m);
+                        assert_eq!(m.m == i32::MIN, e.m == i32::MIN, "{at}: a block without slopes");
+                    }
+                }
+                merged_levels += 1;
+            }
+        }
+        assert!(merged_levels >= 10, "only {merged_levels} levels merged");
     }
 
     #[test]
