@@ -812,13 +812,13 @@ impl<'a, R: CellBound> Search<'a, R> {
             }),
             falls_only: rule.falls_only(),
             strips: if rule.falls_only() {
-                (0..w * h).map(|_| Default::default()).collect()
+                (0..w * h).into_par_iter().map(|_| Default::default()).collect()
             } else {
                 Vec::new()
             },
             block_strips: if rule.falls_only() && pyramid.levels.len() > 1 {
                 let pairs = &pyramid.levels[1];
-                (0..pairs.w * pairs.h).map(|_| Default::default()).collect()
+                (0..pairs.w * pairs.h).into_par_iter().map(|_| Default::default()).collect()
             } else {
                 Vec::new()
             },
