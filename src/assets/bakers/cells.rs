@@ -513,10 +513,11 @@ impl Pyramid {
 /// being the block's nominal centre. At a corner y with gradient g,
 /// `f = g · (y − p) = g · (y − c) + g · (c − p)`, at most `m + max over the range of g · (c − p)`:
 /// where that is not positive, no corner falls away from p and the block cannot bound its cone.
-/// Held exactly, in integers: the depths are bytes k / 255, so a corner's gradient is a
-/// whole number of 255ths per texel (`g`, within ±255) and, the corners lying on whole or
-/// half texels from the centre, `m` a whole number of 510ths (12 bytes a block, where f32s
-/// took 20).
+/// Held in integers: the depths are bytes k / 255, so a corner's gradient is a whole number
+/// of 255ths per texel (`g`, within ±255) and, the corners lying on whole or half texels from
+/// the centre, `m` a whole number of 510ths (12 bytes a block, where f32s took 20). Up to
+/// level [`Slopes::EXACT`] `m` is that largest value exactly; above, a whole number at least
+/// as large, merged from the children ([`Slopes::merge`]).
 ///
 /// Corners where the gradient is zero are left out: f = 0 there, which is not falling. On
 /// the terraces of an 8-bit field most cells are flat, and ranges that took in their zero
