@@ -430,6 +430,25 @@ impl Level {
     fn index(&self, x: usize, y: usize) -> usize {
         (y >> 1) * 2 * self.w + (x << 1) + (y & 1)
     }
+
+    /// The blocks of this level that make block (x, y) of the level above (one to four).
+    fn under(&self, x: usize, y: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (2 * y..(2 * y + 2).min(self.h))
+            .flat_map(move |cy| (2 * x..(2 * x + 2).min(self.w)).map(move |cx| (cx, cy)))
+    }
+}
+
+/// Every block of a level of `w` × `h` blocks set to `value(x, y)`, in `out` held as
+/// [`Level::index`] holds them: a pair of rows at a time (a pair lies together in memory),
+/// in parallel.
+fn fill_blocks<T: Send>((w, h): (usize, usize), out: &mut [T], value: impl Fn(usize, usize) -> T + Sync) {
+    out.par_chunks_mut(2 * w).enumerate().for_each(|(pair, out)| {
+        for (dy, y) in (2 * pair..(2 * pair + 2).min(h)).enumerate() {
+            for x in 0..w {
+                out[2 * x + dy] = value(x, y);
+            }
+        }
+    });
 }
 
 /// A pyramid over the cells on the torus: level 0 is the cells, each level above merges
@@ -456,40 +475,30 @@ impl Pyramid {
             }
             (lw, lh) = (lw.div_ceil(2), lh.div_ceil(2));
         }
-        // Each level a pair of rows at a time (the pairs lie apart in memory), in parallel.
         let base = &mut levels[0];
-        base.min.par_chunks_mut(2 * w).enumerate().for_each(|(pair, out)| {
-            for (dy, j) in (2 * pair..(2 * pair + 2).min(h)).enumerate() {
-                for i in 0..w {
-                    let k = j * w + i;
-                    let min = &mut out[2 * i + dy];
-                    min[0] = cells.least[k];
-                    for (s, member) in subsets.iter().enumerate() {
-                        if member(cells, k) {
-                            min[s + 1] = min[0];
-                        }
-                    }
+        fill_blocks((w, h), &mut base.min, |i, j| {
+            let k = j * w + i;
+            let mut min = [NO_CELL; SUBSETS];
+            min[0] = cells.least[k];
+            for (s, member) in subsets.iter().enumerate() {
+                if member(cells, k) {
+                    min[s + 1] = min[0];
                 }
             }
+            min
         });
         for l in 1..levels.len() {
             let (done, rest) = levels.split_at_mut(l);
             let (prev, next) = (&done[l - 1], &mut rest[0]);
-            let (nw, nh) = (next.w, next.h);
-            next.min.par_chunks_mut(2 * nw).enumerate().for_each(|(pair, out)| {
-                for (dy, y) in (2 * pair..(2 * pair + 2).min(nh)).enumerate() {
-                    for x in 0..nw {
-                        let min = &mut out[2 * x + dy];
-                        for cy in 2 * y..(2 * y + 2).min(prev.h) {
-                            for cx in 2 * x..(2 * x + 2).min(prev.w) {
-                                let child = prev.min[prev.index(cx, cy)];
-                                for s in 0..SUBSETS {
-                                    min[s] = min[s].min(child[s]);
-                                }
-                            }
-                        }
+            fill_blocks((next.w, next.h), &mut next.min, |x, y| {
+                let mut min = [NO_CELL; SUBSETS];
+                for (cx, cy) in prev.under(x, y) {
+                    let child = prev.min[prev.index(cx, cy)];
+                    for s in 0..SUBSETS {
+                        min[s] = min[s].min(child[s]);
                     }
                 }
+                min
             });
         }
         if slopes {
@@ -550,30 +559,21 @@ impl Slopes {
         // The children's centres lie half a child's span (in texels: that many half texels)
         // either way of the block's along each axis.
         let half = 1i32 << (level - 1);
-        let (ow, oh) = (out.w, out.h);
-        out.slopes.par_chunks_mut(2 * ow).enumerate().for_each(|(pair, slopes)| {
-            for (dy, y) in (2 * pair..(2 * pair + 2).min(oh)).enumerate() {
-                for x in 0..ow {
-                    let mut s = Slopes::NONE;
-                    for cy in 2 * y..(2 * y + 2).min(prev.h) {
-                        for cx in 2 * x..(2 * x + 2).min(prev.w) {
-                            let child = prev.slopes[prev.index(cx, cy)];
-                            if child.m == i32::MIN {
-                                continue;
-                            }
-                            let (ox, oy) = (
-                                if cx % 2 == 0 { -half } else { half },
-                                if cy % 2 == 0 { -half } else { half },
-                            );
-                            let most = |g: [i16; 2], o: i32| (g[0] as i32 * o).max(g[1] as i32 * o);
-                            s.gx = [s.gx[0].min(child.gx[0]), s.gx[1].max(child.gx[1])];
-                            s.gy = [s.gy[0].min(child.gy[0]), s.gy[1].max(child.gy[1])];
-                            s.m = s.m.max(child.m + most(child.gx, ox) + most(child.gy, oy));
-                        }
-                    }
-                    slopes[2 * x + dy] = s;
+        fill_blocks((out.w, out.h), &mut out.slopes, |x, y| {
+            let mut s = Slopes::NONE;
+            for (cx, cy) in prev.under(x, y) {
+                let child = prev.slopes[prev.index(cx, cy)];
+                if child.m == i32::MIN {
+                    continue;
                 }
+                let (ox, oy) =
+                    (if cx % 2 == 0 { -half } else { half }, if cy % 2 == 0 { -half } else { half });
+                let most = |g: [i16; 2], o: i32| (g[0] as i32 * o).max(g[1] as i32 * o);
+                s.gx = [s.gx[0].min(child.gx[0]), s.gx[1].max(child.gx[1])];
+                s.gy = [s.gy[0].min(child.gy[0]), s.gy[1].max(child.gy[1])];
+                s.m = s.m.max(child.m + most(child.gx, ox) + most(child.gy, oy));
             }
+            s
         });
     }
 
